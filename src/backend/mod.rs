@@ -1,0 +1,47 @@
+//! Backends: the boundary between the solver driver and where the particles live. The CPU
+//! backend (rayon) is the reference; a CUDA backend implements the same trait.
+
+pub mod cpu;
+pub mod setup;
+
+use crate::error::Result;
+use crate::integrator::OutMotive;
+pub use setup::Setup;
+
+/// Particle arrays in the backend's internal (cell-sorted) order, for output.
+#[derive(Debug, Clone, Default)]
+pub struct Snapshot {
+    pub idp: Vec<u32>,
+    pub pos: Vec<[f64; 3]>,
+    pub vel: Vec<[f32; 3]>,
+    pub rho: Vec<f32>,
+}
+
+/// A particle excluded during the run (formats.md §2.7).
+#[derive(Debug, Clone)]
+pub struct Excluded {
+    pub idp: u32,
+    pub pos: [f64; 3],
+    pub vel: [f32; 3],
+    pub rho: f32,
+    pub motive: OutMotive,
+}
+
+pub trait Backend {
+    /// One line naming the device.
+    fn describe(&self) -> String;
+    /// Advances one time step and returns the dt used.
+    fn step(&mut self) -> Result<f64>;
+    fn time(&self) -> f64;
+    fn np(&self) -> usize;
+    fn snapshot(&self) -> Snapshot;
+    /// Particles excluded since the last call.
+    fn drain_excluded(&mut self) -> Vec<Excluded>;
+    /// The dt the next Symplectic step will use (saved in Part files for restarts).
+    fn next_dt(&self) -> f64;
+    /// Bytes held in per-particle and per-cell arrays.
+    fn memory_bytes(&self) -> usize;
+    fn ncells(&self) -> usize;
+    /// Number of times dt fell below DtMin and was raised to it.
+    fn dt_modified(&self) -> u64;
+}

@@ -1,0 +1,258 @@
+//! The user case definition `Name_Def.xml` (formats.md §4.5–4.8): constants with GenCase's
+//! formulas, mk numbering, geometry, parameters and domain.
+
+use super::domain::DomainDef;
+use super::gencase::{Lattice, generate};
+use super::xml::{Ctx, Node, XmlDoc, child, collect_vars, elements};
+use super::{BlockKind, Case, Constants, Params, Particles};
+use crate::error::{Error, Result};
+use std::collections::HashMap;
+use std::path::Path;
+
+/// What GenCase needs besides the solver case to write `Name.xml`: the definition's text.
+pub struct DefSource {
+    pub text: String,
+}
+
+/// `value` attribute, or `None` when the element is absent or has `auto="true"`.
+fn value_or_auto(ctx: &Ctx, parent: Node, tag: &str) -> Result<Option<f64>> {
+    let Some(n) = child(parent, tag) else {
+        return Ok(None);
+    };
+    if ctx.bool_attr(n, "auto")? == Some(true) {
+        return Ok(None);
+    }
+    ctx.num_opt(n, "value")
+}
+
+fn required(ctx: &Ctx, parent: Node, tag: &str) -> Result<f64> {
+    let n = child(parent, tag)
+        .ok_or_else(|| ctx.err(parent, format!("missing required element <{tag}>")))?;
+    ctx.num(n, "value")
+}
+
+pub fn load_def(path: &Path, dp_override: Option<f64>) -> Result<(Case, DefSource)> {
+    let doc = XmlDoc::load(path)?;
+    let xml = doc.parse()?;
+    let root = xml.root_element();
+    let mut ctx = Ctx {
+        path,
+        doc: &xml,
+        vars: Default::default(),
+    };
+    let casedef = child(root, "casedef").ok_or_else(|| ctx.err(root, "missing <casedef>"))?;
+    collect_vars(&mut ctx, casedef)?;
+    let cdef =
+        child(casedef, "constantsdef").ok_or_else(|| ctx.err(casedef, "missing <constantsdef>"))?;
+    let geometry =
+        child(casedef, "geometry").ok_or_else(|| ctx.err(casedef, "missing <geometry>"))?;
+    let defn =
+        child(geometry, "definition").ok_or_else(|| ctx.err(geometry, "missing <definition>"))?;
+    let mut dp = ctx.num(defn, "dp")?;
+    if let Some(d) = dp_override {
+        dp = d;
+    }
+    if dp <= 0.0 {
+        return Err(ctx.err(defn, "dp must be positive"));
+    }
+    ctx.vars.set("Dp", dp);
+    let pmin =
+        ctx.xyz(child(defn, "pointmin").ok_or_else(|| ctx.err(defn, "missing <pointmin>"))?)?;
+    let pmax =
+        ctx.xyz(child(defn, "pointmax").ok_or_else(|| ctx.err(defn, "missing <pointmax>"))?)?;
+    let pref = match child(defn, "pointref") {
+        Some(n) => ctx.xyz(n)?,
+        None => [0.0; 3],
+    };
+    let data2d = pmin[1] == pmax[1];
+    let posy = pmin[1];
+
+    if let Some(m) = child(casedef, "motion")
+        && elements(m).next().is_some()
+    {
+        return Err(ctx.err(m, "moving boundaries (<motion>) are not supported yet"));
+    }
+    if let Some(f) = child(casedef, "floatings")
+        && elements(f).next().is_some()
+    {
+        return Err(ctx.err(f, "floating bodies are not supported"));
+    }
+
+    // mk numbering (formats.md §4.4).
+    let (mut fluidcount, mut _boundcount) = (9u32, 240u32);
+    if let Some(m) = child(casedef, "mkconfig") {
+        fluidcount = ctx.num_or(m, "fluidcount", 9.0)? as u32;
+        _boundcount = ctx.num_or(m, "boundcount", 240.0)? as u32;
+    }
+    let mkfluidfirst = 1;
+    let mkboundfirst = fluidcount + 1;
+
+    let rhop0 = required(&ctx, cdef, "rhop0")?;
+    let mut lat = Lattice::new(dp, pref, pmin, pmax, data2d);
+    let g = generate(
+        &ctx,
+        geometry,
+        &mut lat,
+        posy,
+        mkboundfirst,
+        mkfluidfirst,
+        rhop0 as f32,
+    )?;
+    let mut particles = g.particles;
+    let blocks = g.blocks;
+    if !blocks.iter().any(|b| b.kind == BlockKind::Fluid) {
+        return Err(ctx.err(geometry, "the geometry produces no fluid particles"));
+    }
+
+    // Constants (formats.md §4.6).
+    let gn = child(cdef, "gravity").ok_or_else(|| ctx.err(cdef, "missing <gravity>"))?;
+    let gravity = ctx.xyz(gn)?;
+    let gmag = (gravity[0].powi(2) + gravity[1].powi(2) + gravity[2].powi(2)).sqrt();
+    let gamma = required(&ctx, cdef, "gamma")?;
+    let cfl = required(&ctx, cdef, "cflnumber")?;
+    let coefsound = required(&ctx, cdef, "coefsound")?;
+    let fluid_z: Vec<f64> = fluid_range(&blocks).map(|i| particles.pos[i][2]).collect();
+    let zmin = fluid_z.iter().copied().fold(f64::INFINITY, f64::min);
+    let zmax = fluid_z.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let hswl = match child(cdef, "hswl") {
+        Some(n) if ctx.bool_attr(n, "auto")? != Some(true) => ctx.num(n, "value")?,
+        Some(_) => zmax - zmin,
+        None => return Err(ctx.err(cdef, "missing required element <hswl>")),
+    };
+    let speedsystem = value_or_auto(&ctx, cdef, "speedsystem")?.unwrap_or((gmag * hswl).sqrt());
+    let speedsound = value_or_auto(&ctx, cdef, "speedsound")?
+        .unwrap_or((coefsound * speedsystem).max(10.0 * (gmag * hswl).sqrt()));
+    let d = if data2d { 2.0 } else { 3.0 };
+    let coefh = child(cdef, "coefh")
+        .map(|n| ctx.num(n, "value"))
+        .transpose()?;
+    let hdp = child(cdef, "hdp")
+        .map(|n| ctx.num(n, "value"))
+        .transpose()?;
+    let h_formula = match (coefh, hdp) {
+        (Some(_), Some(_)) => {
+            return Err(ctx.err(cdef, "<coefh> and <hdp> are both defined; give one"));
+        }
+        (Some(c), None) => c * (d * dp * dp).sqrt(),
+        (None, Some(k)) => k * dp,
+        (None, None) => 0.866025 * (d * dp * dp).sqrt(),
+    };
+    let h = value_or_auto(&ctx, cdef, "h")?.unwrap_or(h_formula);
+    let b = value_or_auto(&ctx, cdef, "b")?.unwrap_or(speedsound * speedsound * rhop0 / gamma);
+    let mass = rhop0 * dp.powi(if data2d { 2 } else { 3 });
+    let mass_bound = value_or_auto(&ctx, cdef, "massbound")?.unwrap_or(mass);
+    let mass_fluid = value_or_auto(&ctx, cdef, "massfluid")?.unwrap_or(mass);
+    let constants = Constants {
+        data2d,
+        data2d_posy: posy,
+        gravity,
+        cfl,
+        gamma,
+        rhop0,
+        dp,
+        h,
+        b,
+        mass_bound,
+        mass_fluid,
+    };
+    let rg = match child(cdef, "rhopgradient") {
+        Some(n) => ctx.num(n, "value")? as i32,
+        None => 2,
+    };
+    hydrostatic_density(&mut particles, &blocks, &constants, rg, zmax, gmag);
+
+    let execution = child(root, "execution");
+    let params_node = execution.and_then(|e| child(e, "parameters"));
+    let (params, ignored) = Params::read(&ctx, params_node)?;
+    let domain = DomainDef::read(&ctx, params_node)?;
+    let name = path
+        .file_name()
+        .and_then(|f| f.to_str())
+        .unwrap_or("Case")
+        .trim_end_matches(".xml")
+        .trim_end_matches("_Def")
+        .to_string();
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    Ok((
+        Case {
+            name,
+            source: path.to_path_buf(),
+            constants,
+            params,
+            blocks,
+            mkboundfirst,
+            mkfluidfirst,
+            particles,
+            domain,
+            ignored,
+        },
+        DefSource { text },
+    ))
+}
+
+fn fluid_range(blocks: &[super::MkBlock]) -> impl Iterator<Item = usize> + '_ {
+    blocks
+        .iter()
+        .filter(|b| b.kind == BlockKind::Fluid)
+        .flat_map(|b| b.begin as usize..(b.begin + b.count) as usize)
+}
+
+/// Initial fluid density (`rhopgradient`, formats.md §4.6): 1 = rho0; 2 = hydrostatic per
+/// fluid column, z_surf the highest particle of the column; 3 = hydrostatic from the highest
+/// fluid particle. rho(z) = rho0 (1 + rho0 |g| (z_surf - z) / B)^(1/gamma).
+fn hydrostatic_density(
+    p: &mut Particles,
+    blocks: &[super::MkBlock],
+    c: &Constants,
+    mode: i32,
+    zmax: f64,
+    gmag: f64,
+) {
+    if mode == 1 {
+        return;
+    }
+    let key = |q: &[f64; 3]| ((q[0] / c.dp).round() as i64, (q[1] / c.dp).round() as i64);
+    let mut top: HashMap<(i64, i64), f64> = HashMap::new();
+    if mode == 2 {
+        for i in fluid_range(blocks) {
+            let e = top.entry(key(&p.pos[i])).or_insert(f64::NEG_INFINITY);
+            *e = e.max(p.pos[i][2]);
+        }
+    }
+    for i in fluid_range(blocks) {
+        let zs = if mode == 2 {
+            top[&key(&p.pos[i])]
+        } else {
+            zmax
+        };
+        let depth = zs - p.pos[i][2];
+        p.rho[i] = (c.rhop0 * (1.0 + c.rhop0 * gmag * depth / c.b).powf(1.0 / c.gamma)) as f32;
+    }
+}
+
+/// Writes GenCase's output `base.xml` + `base.bi4` for a definition (formats.md §2.3, §4.3).
+pub fn write_gencase(case: &Case, src: &DefSource, base: &Path) -> Result<()> {
+    if let Some(dir) = base.parent()
+        && !dir.as_os_str().is_empty()
+    {
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    }
+    let xml_path = base.with_extension("xml");
+    let generated = super::gencase_out::generated_sections(case);
+    let text = &src.text;
+    let out = if let Some(pos) = text.rfind("</execution>") {
+        format!("{}{}{}", &text[..pos], generated, &text[pos..])
+    } else if let Some(pos) = text.rfind("</case>") {
+        format!(
+            "{}<execution>\n{}</execution>\n{}",
+            &text[..pos],
+            generated,
+            &text[pos..]
+        )
+    } else {
+        return Err(Error::case(&case.source, "no </case> element"));
+    };
+    crate::output::bi4::write_atomic(&xml_path, out.as_bytes())?;
+    let bi4 = crate::output::part::case_bi4(case);
+    crate::output::bi4::write_atomic(&base.with_extension("bi4"), &bi4)
+}

@@ -1,0 +1,494 @@
+//! Particle generation from `<geometry>`, as GenCase does it (formats.md §4.8).
+//!
+//! Particles sit on the nodes of a lattice of spacing dp through `pointref` (default the
+//! origin), clipped to `[pointmin, pointmax]`. Commands run in order; a later draw overwrites
+//! an earlier one at the same node (that is how boundaries replace fluid at walls).
+//!
+//! Supported commands: `setmkfluid`, `setmkbound`, `setmkvoid`, `setdrawmode`, `drawbox`
+//! (`boxfill` solid / faces / all, `layers vdp`), `fillbox` (`modefill void`), `drawpoint`,
+//! `drawpoints`, `drawline`, `drawlines`, `drawpolygon` (2-D), `move`, `matrixreset`,
+//! `list` / `runlist`; `shapeout`, `setshapemode` and `normals` are ignored. Any other command
+//! is rejected with its name and line.
+
+use super::xml::{Ctx, Node, child, elements};
+use super::{BlockKind, MkBlock, Particles};
+use crate::error::Result;
+use std::collections::{HashMap, VecDeque};
+
+/// Lattice node contents: 0 void, `FLUID | mk` or `BOUND | mk` (mk = mkfluid / mkbound).
+const FLUID: u32 = 1 << 16;
+const BOUND: u32 = 2 << 16;
+const KIND_MASK: u32 = 3 << 16;
+const MK_MASK: u32 = 0xFFFF;
+
+/// Index tolerance when mapping coordinates onto the lattice.
+const LATTICE_EPS: f64 = 1e-4;
+
+pub struct Lattice {
+    pub dp: f64,
+    pub pref: [f64; 3],
+    pub lo: [i64; 3],
+    pub n: [usize; 3],
+    pub data2d: bool,
+    nodes: Vec<u32>,
+}
+
+impl Lattice {
+    pub fn new(dp: f64, pref: [f64; 3], pmin: [f64; 3], pmax: [f64; 3], data2d: bool) -> Self {
+        let mut lo = [0i64; 3];
+        let mut n = [1usize; 3];
+        for k in 0..3 {
+            if data2d && k == 1 {
+                lo[k] = 0;
+                n[k] = 1;
+                continue;
+            }
+            lo[k] = ((pmin[k] - pref[k]) / dp - LATTICE_EPS).ceil() as i64;
+            let hi = ((pmax[k] - pref[k]) / dp + LATTICE_EPS).floor() as i64;
+            n[k] = (hi - lo[k] + 1).max(0) as usize;
+        }
+        let total = n[0] * n[1] * n[2];
+        Lattice {
+            dp,
+            pref,
+            lo,
+            n,
+            data2d,
+            nodes: vec![0; total],
+        }
+    }
+    fn idx(&self, i: [i64; 3]) -> Option<usize> {
+        let mut r = 0usize;
+        let mut stride = 1usize;
+        for k in 0..3 {
+            let j = i[k] - self.lo[k];
+            if j < 0 || j as usize >= self.n[k] {
+                return None;
+            }
+            r += j as usize * stride;
+            stride *= self.n[k];
+        }
+        Some(r)
+    }
+    pub fn pos(&self, i: [i64; 3], posy: f64) -> [f64; 3] {
+        [
+            self.pref[0] + i[0] as f64 * self.dp,
+            if self.data2d {
+                posy
+            } else {
+                self.pref[1] + i[1] as f64 * self.dp
+            },
+            self.pref[2] + i[2] as f64 * self.dp,
+        ]
+    }
+    /// Lattice index range of coordinates [a, b] along axis k (inclusive; may be empty).
+    fn range(&self, k: usize, a: f64, b: f64) -> (i64, i64) {
+        if self.data2d && k == 1 {
+            return (0, 0);
+        }
+        let (a, b) = if a <= b { (a, b) } else { (b, a) };
+        (
+            ((a - self.pref[k]) / self.dp - LATTICE_EPS).ceil() as i64,
+            ((b - self.pref[k]) / self.dp + LATTICE_EPS).floor() as i64,
+        )
+    }
+    fn nearest(&self, p: [f64; 3]) -> [i64; 3] {
+        std::array::from_fn(|k| {
+            if self.data2d && k == 1 {
+                0
+            } else {
+                ((p[k] - self.pref[k]) / self.dp).round() as i64
+            }
+        })
+    }
+    fn set(&mut self, i: [i64; 3], v: u32) {
+        if let Some(j) = self.idx(i) {
+            self.nodes[j] = v;
+        }
+    }
+    fn get(&self, i: [i64; 3]) -> Option<u32> {
+        self.idx(i).map(|j| self.nodes[j])
+    }
+    fn index_of(&self, j: usize) -> [i64; 3] {
+        let x = j % self.n[0];
+        let y = (j / self.n[0]) % self.n[1];
+        let z = j / (self.n[0] * self.n[1]);
+        [
+            self.lo[0] + x as i64,
+            self.lo[1] + y as i64,
+            self.lo[2] + z as i64,
+        ]
+    }
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum DrawMode {
+    Full,
+    Solid,
+    Face,
+    Wire,
+}
+
+struct State {
+    mk: u32,
+    mode: DrawMode,
+    shift: [f64; 3],
+    depth: usize,
+}
+
+pub struct Generated {
+    pub particles: Particles,
+    pub blocks: Vec<MkBlock>,
+}
+
+/// Runs the geometry commands and returns the particles in id order (fixed, then fluid; each
+/// by mk, nodes in x-fastest order) with their blocks.
+pub fn generate(
+    ctx: &Ctx,
+    geometry: Node,
+    lat: &mut Lattice,
+    posy: f64,
+    mkboundfirst: u32,
+    mkfluidfirst: u32,
+    rho0: f32,
+) -> Result<Generated> {
+    let commands =
+        child(geometry, "commands").ok_or_else(|| ctx.err(geometry, "missing <commands>"))?;
+    let mut lists = HashMap::new();
+    for l in elements(commands).filter(|n| n.tag_name().name() == "list") {
+        if let Some(name) = l.attribute("name") {
+            lists.insert(name.to_string(), l);
+        }
+    }
+    let main =
+        child(commands, "mainlist").ok_or_else(|| ctx.err(commands, "missing <mainlist>"))?;
+    let mut st = State {
+        mk: 0,
+        mode: DrawMode::Full,
+        shift: [0.0; 3],
+        depth: 0,
+    };
+    run_list(ctx, main, lat, &mut st, &lists)?;
+
+    // Group nodes into blocks.
+    let mut groups: HashMap<u32, Vec<usize>> = HashMap::new();
+    for (j, &v) in lat.nodes.iter().enumerate() {
+        if v != 0 {
+            groups.entry(v).or_default().push(j);
+        }
+    }
+    let mut keys: Vec<u32> = groups.keys().copied().collect();
+    // Boundary (kind 2) before fluid (kind 1), then by mk.
+    keys.sort_by_key(|&k| (if k & KIND_MASK == BOUND { 0 } else { 1 }, k & MK_MASK));
+    let mut p = Particles::default();
+    let mut blocks = Vec::new();
+    for k in keys {
+        let nodes = &groups[&k];
+        let bound = k & KIND_MASK == BOUND;
+        let mktype = k & MK_MASK;
+        blocks.push(MkBlock {
+            kind: if bound {
+                BlockKind::Fixed
+            } else {
+                BlockKind::Fluid
+            },
+            mktype,
+            mk: mktype + if bound { mkboundfirst } else { mkfluidfirst },
+            begin: p.len() as u32,
+            count: nodes.len() as u32,
+        });
+        for &j in nodes {
+            p.idp.push(p.idp.len() as u32);
+            p.pos.push(lat.pos(lat.index_of(j), posy));
+            p.vel.push([0.0; 3]);
+            p.rho.push(rho0);
+        }
+    }
+    Ok(Generated {
+        particles: p,
+        blocks,
+    })
+}
+
+fn run_list(
+    ctx: &Ctx,
+    list: Node,
+    lat: &mut Lattice,
+    st: &mut State,
+    lists: &HashMap<String, Node>,
+) -> Result<()> {
+    for n in elements(list) {
+        let tag = n.tag_name().name();
+        match tag {
+            "setmkfluid" => st.mk = FLUID | ctx.num(n, "mk")? as u32,
+            "setmkbound" => st.mk = BOUND | ctx.num(n, "mk")? as u32,
+            "setmkvoid" => st.mk = 0,
+            "setdrawmode" => {
+                st.mode = match n.attribute("mode").unwrap_or("full").trim() {
+                    "full" => DrawMode::Full,
+                    "solid" => DrawMode::Solid,
+                    "face" => DrawMode::Face,
+                    "wire" => DrawMode::Wire,
+                    m => return Err(ctx.err(n, format!("unknown draw mode '{m}'"))),
+                }
+            }
+            "shapeout" | "setshapemode" | "normals" | "list" => {}
+            "move" => {
+                let d = ctx.xyz(n)?;
+                for k in 0..3 {
+                    st.shift[k] += d[k];
+                }
+            }
+            "matrixreset" => st.shift = [0.0; 3],
+            "runlist" => {
+                let name = n.attribute("name").unwrap_or("");
+                let l = lists
+                    .get(name)
+                    .ok_or_else(|| ctx.err(n, format!("no <list name=\"{name}\">")))?;
+                if st.depth > 32 {
+                    return Err(ctx.err(n, "runlist nested too deeply (recursive list?)"));
+                }
+                st.depth += 1;
+                run_list(ctx, *l, lat, st, lists)?;
+                st.depth -= 1;
+            }
+            "drawbox" => draw_box(ctx, n, lat, st)?,
+            "fillbox" => fill_box(ctx, n, lat, st)?,
+            "drawpoint" => {
+                let p = shifted(ctx.xyz(n)?, st);
+                let i = lat.nearest(p);
+                lat.set(i, st.mk);
+            }
+            "drawpoints" => {
+                for p in points(ctx, n)? {
+                    let i = lat.nearest(shifted(p, st));
+                    lat.set(i, st.mk);
+                }
+            }
+            "drawline" | "drawlines" => {
+                let pts = points(ctx, n)?;
+                for w in pts.windows(2) {
+                    draw_segment(lat, shifted(w[0], st), shifted(w[1], st), st.mk);
+                }
+            }
+            "drawpolygon" => draw_polygon(ctx, n, lat, st)?,
+            other => {
+                return Err(ctx.err(
+                    n,
+                    format!("geometry command '{other}' is not supported by sphyrna's GenCase (see README, 'Case definition')"),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+fn shifted(p: [f64; 3], st: &State) -> [f64; 3] {
+    [p[0] + st.shift[0], p[1] + st.shift[1], p[2] + st.shift[2]]
+}
+
+fn points(ctx: &Ctx, n: Node) -> Result<Vec<[f64; 3]>> {
+    elements(n)
+        .filter(|c| c.tag_name().name() == "point")
+        .map(|c| ctx.xyz(c))
+        .collect()
+}
+
+/// `point` + `size` (or `endpoint`) of a box, shifted by the current `move`.
+fn box_corners(ctx: &Ctx, n: Node, st: &State) -> Result<([f64; 3], [f64; 3])> {
+    let p = child(n, "point").ok_or_else(|| ctx.err(n, "missing <point>"))?;
+    let a = shifted(ctx.xyz(p)?, st);
+    let b = if let Some(s) = child(n, "size") {
+        let s = ctx.xyz(s)?;
+        [a[0] + s[0], a[1] + s[1], a[2] + s[2]]
+    } else if let Some(e) = child(n, "endpoint") {
+        shifted(ctx.xyz(e)?, st)
+    } else {
+        return Err(ctx.err(n, "missing <size> or <endpoint>"));
+    };
+    Ok((a, b))
+}
+
+/// `drawbox`: `boxfill` is `solid`, `all`, or faces `top|bottom|left|right|front|back`
+/// (left/right = x min/max, front/back = y min/max, bottom/top = z min/max). A face is the
+/// outermost node layer of the box; `layers vdp="0,1,…"` repeats the faces v nodes further
+/// out. In 2-D, front and back are ignored.
+fn draw_box(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &State) -> Result<()> {
+    let (a, b) = box_corners(ctx, n, st)?;
+    let fill = child(n, "boxfill")
+        .and_then(|f| f.text())
+        .unwrap_or("solid")
+        .to_ascii_lowercase();
+    let r: [(i64, i64); 3] = std::array::from_fn(|k| lat.range(k, a[k], b[k]));
+    let mut faces = [[false; 2]; 3];
+    let mut solid = false;
+    for w in fill.split('|').map(|s| s.trim()) {
+        match w {
+            "solid" => solid = true,
+            "all" => faces = [[true; 2]; 3],
+            "left" => faces[0][0] = true,
+            "right" => faces[0][1] = true,
+            "front" => faces[1][0] = true,
+            "back" => faces[1][1] = true,
+            "bottom" => faces[2][0] = true,
+            "top" => faces[2][1] = true,
+            "" => {}
+            o => return Err(ctx.err(n, format!("unknown boxfill '{o}'"))),
+        }
+    }
+    if lat.data2d {
+        faces[1] = [false; 2];
+    }
+    if solid {
+        for z in r[2].0..=r[2].1 {
+            for y in r[1].0..=r[1].1 {
+                for x in r[0].0..=r[0].1 {
+                    lat.set([x, y, z], st.mk);
+                }
+            }
+        }
+    }
+    let layers: Vec<i64> = match child(n, "layers").and_then(|l| l.attribute("vdp")) {
+        Some(s) => s
+            .split(',')
+            .map(|v| ctx.eval_str(n, "vdp", v).map(|x| x.round() as i64))
+            .collect::<Result<_>>()?,
+        None => vec![0],
+    };
+    for &v in &layers {
+        let rr: [(i64, i64); 3] = std::array::from_fn(|k| {
+            if lat.data2d && k == 1 {
+                (0, 0)
+            } else {
+                (r[k].0 - v, r[k].1 + v)
+            }
+        });
+        for (k, f) in faces.iter().enumerate() {
+            for (side, &on) in f.iter().enumerate() {
+                if !on {
+                    continue;
+                }
+                let plane = if side == 0 { rr[k].0 } else { rr[k].1 };
+                let (u, w) = ((k + 1) % 3, (k + 2) % 3);
+                for i in rr[u].0..=rr[u].1 {
+                    for j in rr[w].0..=rr[w].1 {
+                        let mut c = [0i64; 3];
+                        c[k] = plane;
+                        c[u] = i;
+                        c[w] = j;
+                        lat.set(c, st.mk);
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `fillbox`: flood fill of the empty nodes connected to the seed `x y z`, inside the box
+/// (`modefill void`). Drawn nodes stop the fill.
+fn fill_box(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &State) -> Result<()> {
+    let seed = shifted(ctx.xyz(n)?, st);
+    let modes = child(n, "modefill")
+        .and_then(|m| m.text())
+        .unwrap_or("void")
+        .to_ascii_lowercase();
+    for m in modes.split('|').map(|s| s.trim()) {
+        if m != "void" && !m.is_empty() {
+            return Err(ctx.err(n, format!("modefill '{m}' is not supported (only 'void')")));
+        }
+    }
+    let (a, b) = box_corners(ctx, n, st)?;
+    let r: [(i64, i64); 3] = std::array::from_fn(|k| lat.range(k, a[k], b[k]));
+    let inside = |c: [i64; 3]| (0..3).all(|k| c[k] >= r[k].0 && c[k] <= r[k].1);
+    let s = lat.nearest(seed);
+    if !inside(s) || lat.get(s) != Some(0) {
+        return Ok(());
+    }
+    let mut q = VecDeque::from([s]);
+    lat.set(s, st.mk);
+    let dirs: &[[i64; 3]] = if lat.data2d {
+        &[[1, 0, 0], [-1, 0, 0], [0, 0, 1], [0, 0, -1]]
+    } else {
+        &[
+            [1, 0, 0],
+            [-1, 0, 0],
+            [0, 1, 0],
+            [0, -1, 0],
+            [0, 0, 1],
+            [0, 0, -1],
+        ]
+    };
+    while let Some(c) = q.pop_front() {
+        for d in dirs {
+            let nb = [c[0] + d[0], c[1] + d[1], c[2] + d[2]];
+            if inside(nb) && lat.get(nb) == Some(0) {
+                lat.set(nb, st.mk);
+                q.push_back(nb);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Rasterised segment: the nearest node of every point sampled every dp/4.
+fn draw_segment(lat: &mut Lattice, a: [f64; 3], b: [f64; 3], mk: u32) {
+    let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2) + (b[2] - a[2]).powi(2)).sqrt();
+    let steps = ((len / (lat.dp * 0.25)).ceil() as usize).max(1);
+    for s in 0..=steps {
+        let t = s as f64 / steps as f64;
+        let p = std::array::from_fn(|k| a[k] + t * (b[k] - a[k]));
+        let i = lat.nearest(p);
+        lat.set(i, mk);
+    }
+}
+
+/// `drawpolygon` (2-D, points in the x-z plane): the outline (modes full, face, wire) and the
+/// nodes inside by the even-odd rule (modes full, solid).
+fn draw_polygon(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &State) -> Result<()> {
+    if !lat.data2d {
+        return Err(ctx.err(n, "drawpolygon is supported in 2-D cases only"));
+    }
+    let pts: Vec<[f64; 3]> = points(ctx, n)?
+        .into_iter()
+        .map(|p| shifted(p, st))
+        .collect();
+    if pts.len() < 3 {
+        return Err(ctx.err(n, "a polygon needs at least 3 points"));
+    }
+    if matches!(st.mode, DrawMode::Full | DrawMode::Solid) {
+        let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+        for p in &pts {
+            for k in 0..3 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        let rx = lat.range(0, lo[0], hi[0]);
+        let rz = lat.range(2, lo[2], hi[2]);
+        for z in rz.0..=rz.1 {
+            for x in rx.0..=rx.1 {
+                let p = lat.pos([x, 0, z], 0.0);
+                let mut inside = false;
+                for i in 0..pts.len() {
+                    let (a, b) = (pts[i], pts[(i + 1) % pts.len()]);
+                    if (a[2] > p[2]) != (b[2] > p[2]) {
+                        let xc = a[0] + (p[2] - a[2]) / (b[2] - a[2]) * (b[0] - a[0]);
+                        if p[0] < xc {
+                            inside = !inside;
+                        }
+                    }
+                }
+                if inside {
+                    lat.set([x, 0, z], st.mk);
+                }
+            }
+        }
+    }
+    if st.mode != DrawMode::Solid {
+        for i in 0..pts.len() {
+            draw_segment(lat, pts[i], pts[(i + 1) % pts.len()], st.mk);
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,231 @@
+//! GenCase output: `Name.xml` (with the generated `<particles>` and `<constants>` of
+//! formats.md §4.3) and `Name.bi4` (§2.3).
+
+use super::domain::DomainDef;
+use super::xml::{Ctx, XmlDoc, child, elements};
+use super::{BlockKind, Case, Constants, MkBlock, Params, Particles};
+use crate::error::{Error, Result};
+use crate::output::bi4::{Array, decode_file};
+use std::path::Path;
+
+/// The `<particles>`, `<constants>`, `<motion>` and `<vtkout>` sections GenCase adds.
+pub fn generated_sections(c: &Case) -> String {
+    let k = &c.constants;
+    let nb = c.nbound();
+    let nbf = c.count(BlockKind::Fixed);
+    let mut s = format!(
+        "        <particles np=\"{}\" nb=\"{}\" nbf=\"{}\" mkboundfirst=\"{}\" mkfluidfirst=\"{}\">\n",
+        c.np(),
+        nb,
+        nbf,
+        c.mkboundfirst,
+        c.mkfluidfirst
+    );
+    for b in &c.blocks {
+        let (tag, mkattr) = match b.kind {
+            BlockKind::Fixed => ("fixed", "mkbound"),
+            BlockKind::Moving => ("moving", "mkbound"),
+            BlockKind::Floating => ("floating", "mkbound"),
+            BlockKind::Fluid => ("fluid", "mkfluid"),
+        };
+        s += &format!(
+            "            <{tag} {mkattr}=\"{}\" mk=\"{}\" begin=\"{}\" count=\"{}\" />\n",
+            b.mktype, b.mk, b.begin, b.count
+        );
+    }
+    s += "        </particles>\n        <constants>\n";
+    s += &format!(
+        "            <data2d value=\"{}\" />\n            <data2dposy value=\"{}\" />\n",
+        k.data2d, k.data2d_posy
+    );
+    s += &format!(
+        "            <gravity x=\"{}\" y=\"{}\" z=\"{}\" />\n",
+        k.gravity[0], k.gravity[1], k.gravity[2]
+    );
+    for (tag, v) in [
+        ("cflnumber", k.cfl),
+        ("gamma", k.gamma),
+        ("rhop0", k.rhop0),
+        ("dp", k.dp),
+        ("h", k.h),
+        ("b", k.b),
+        ("massbound", k.mass_bound),
+        ("massfluid", k.mass_fluid),
+    ] {
+        s += &format!("            <{tag} value=\"{v:.12}\" />\n");
+    }
+    s += "        </constants>\n        <motion />\n";
+    s += &format!(
+        "        <vtkout mkboundfirst=\"{}\" mkfluidfirst=\"{}\" />\n",
+        c.mkboundfirst, c.mkfluidfirst
+    );
+    s
+}
+
+/// Loads `base.xml` + `base.bi4` written by GenCase (DualSPHysics's or ours).
+pub fn load_gencase(base: &Path) -> Result<Case> {
+    let xml_path = base.with_extension("xml");
+    let bi4_path = base.with_extension("bi4");
+    let doc = XmlDoc::load(&xml_path)?;
+    let xml = doc.parse()?;
+    let root = xml.root_element();
+    let mut ctx = Ctx {
+        path: &xml_path,
+        doc: &xml,
+        vars: Default::default(),
+    };
+    if let Some(cd) = child(root, "casedef") {
+        super::xml::collect_vars(&mut ctx, cd)?;
+    }
+    let exe = child(root, "execution").ok_or_else(|| ctx.err(root, "missing <execution>"))?;
+    let cn = child(exe, "constants").ok_or_else(|| {
+        ctx.err(
+            exe,
+            "missing <constants>: is this GenCase output (Name.xml), not a _Def.xml?",
+        )
+    })?;
+    let val = |tag: &str| -> Result<f64> {
+        let n = child(cn, tag).ok_or_else(|| ctx.err(cn, format!("missing <{tag}>")))?;
+        ctx.num(n, "value")
+    };
+    let d2 = child(cn, "data2d").ok_or_else(|| ctx.err(cn, "missing <data2d>"))?;
+    let data2d = ctx.bool_attr(d2, "value")?.unwrap_or(false);
+    let gn = child(cn, "gravity").ok_or_else(|| ctx.err(cn, "missing <gravity>"))?;
+    let constants = Constants {
+        data2d,
+        data2d_posy: if data2d { val("data2dposy")? } else { 0.0 },
+        gravity: ctx.xyz(gn)?,
+        cfl: val("cflnumber")?,
+        gamma: val("gamma")?,
+        rhop0: val("rhop0")?,
+        dp: val("dp")?,
+        h: val("h")?,
+        b: val("b")?,
+        mass_bound: val("massbound")?,
+        mass_fluid: val("massfluid")?,
+    };
+    let pn = child(exe, "particles").ok_or_else(|| ctx.err(exe, "missing <particles>"))?;
+    let mkboundfirst = ctx.num_or(pn, "mkboundfirst", 10.0)? as u32;
+    let mkfluidfirst = ctx.num_or(pn, "mkfluidfirst", 1.0)? as u32;
+    let mut blocks = Vec::new();
+    for n in elements(pn) {
+        let kind = match n.tag_name().name() {
+            "fixed" => BlockKind::Fixed,
+            "moving" => BlockKind::Moving,
+            "floating" => BlockKind::Floating,
+            "fluid" => BlockKind::Fluid,
+            _ => continue,
+        };
+        if matches!(kind, BlockKind::Moving | BlockKind::Floating) {
+            return Err(ctx.err(n, "moving and floating blocks are not supported yet"));
+        }
+        let mkattr = if kind == BlockKind::Fluid {
+            "mkfluid"
+        } else {
+            "mkbound"
+        };
+        let b = MkBlock {
+            kind,
+            mktype: ctx.num(n, mkattr)? as u32,
+            mk: ctx.num(n, "mk")? as u32,
+            begin: ctx.num(n, "begin")? as u32,
+            count: ctx.num(n, "count")? as u32,
+        };
+        if let Some(last) = blocks.last() {
+            let l: &MkBlock = last;
+            if b.begin != l.begin + l.count || b.kind < l.kind {
+                return Err(ctx.err(
+                    n,
+                    "blocks must be contiguous and ordered fixed, moving, floating, fluid",
+                ));
+            }
+        }
+        blocks.push(b);
+    }
+    let np = ctx.num(pn, "np")? as usize;
+    let total: u32 = blocks.iter().map(|b| b.count).sum();
+    if total as usize != np {
+        return Err(ctx.err(pn, format!("np={np} but the blocks hold {total} particles")));
+    }
+    let params_node = child(exe, "parameters");
+    let (params, ignored) = Params::read(&ctx, params_node)?;
+    let domain = DomainDef::read(&ctx, params_node)?;
+    let particles = read_case_bi4(&bi4_path, np)?;
+    let name = base
+        .file_name()
+        .and_then(|f| f.to_str())
+        .unwrap_or("Case")
+        .to_string();
+    Ok(Case {
+        name,
+        source: xml_path.clone(),
+        constants,
+        params,
+        blocks,
+        mkboundfirst,
+        mkfluidfirst,
+        particles,
+        domain,
+        ignored,
+    })
+}
+
+/// Particle arrays of a `JPartDataBi4` file (Case.bi4 or Part_XXXX.bi4), returned in id order.
+pub fn read_case_bi4(path: &Path, np_expected: usize) -> Result<Particles> {
+    let items = decode_file(path, "JPartDataBi4")?;
+    let root = &items[0];
+    let part = root
+        .items
+        .iter()
+        .find(|i| i.name.starts_with("PART_"))
+        .ok_or_else(|| Error::bi4(path, "no PART_ item"))?;
+    let npok = part.get_u32("Npok").map_err(|m| Error::bi4(path, m))? as usize;
+    let bad = |m: &str| Error::bi4(path, m.to_string());
+    let idp = match part.get_array("Idp") {
+        Some(Array::Uint(v)) => v.clone(),
+        Some(_) => {
+            return Err(bad(
+                "array 'Idp' is not of type uint (only Idp of 32 bits is valid)",
+            ));
+        }
+        None => return Err(bad("missing array 'Idp'")),
+    };
+    let pos: Vec<[f64; 3]> = match (part.get_array("Pos"), part.get_array("Posd")) {
+        (Some(Array::Float3(v)), _) => v.iter().map(|p| p.map(|c| c as f64)).collect(),
+        (Some(_), _) => return Err(bad("array 'Pos' is not of type float3")),
+        (None, Some(Array::Double3(v))) => v.clone(),
+        (None, Some(_)) => return Err(bad("array 'Posd' is not of type double3")),
+        (None, None) => return Err(bad("missing array 'Pos' or 'Posd'")),
+    };
+    let vel = match part.get_array("Vel") {
+        Some(Array::Float3(v)) => v.clone(),
+        Some(_) => return Err(bad("array 'Vel' is not of type float3")),
+        None => return Err(bad("missing array 'Vel'")),
+    };
+    let rho = match part.get_array("Rhop") {
+        Some(Array::Float(v)) => v.clone(),
+        Some(_) => return Err(bad("array 'Rhop' is not of type float")),
+        None => return Err(bad("missing array 'Rhop'")),
+    };
+    if [idp.len(), pos.len(), vel.len(), rho.len()]
+        .iter()
+        .any(|&n| n != npok)
+    {
+        return Err(bad("array lengths differ from Npok"));
+    }
+    if np_expected != usize::MAX && npok != np_expected {
+        return Err(Error::bi4(
+            path,
+            format!("holds {npok} particles, the case XML says {np_expected}"),
+        ));
+    }
+    // Into id order.
+    let mut order: Vec<usize> = (0..npok).collect();
+    order.sort_by_key(|&i| idp[i]);
+    Ok(Particles {
+        idp: order.iter().map(|&i| idp[i]).collect(),
+        pos: order.iter().map(|&i| pos[i]).collect(),
+        vel: order.iter().map(|&i| vel[i]).collect(),
+        rho: order.iter().map(|&i| rho[i]).collect(),
+    })
+}

@@ -1,0 +1,177 @@
+//! Case input: the `_Def.xml` definition (with sphyrna's own GenCase), GenCase's
+//! `Case.xml` + `Case.bi4`, and the solver-side description of a case.
+
+pub mod def;
+pub mod domain;
+pub mod expr;
+pub mod gencase;
+pub mod gencase_out;
+pub mod params;
+pub mod xml;
+
+pub use params::Params;
+
+use crate::error::{Error, Result};
+use std::path::{Path, PathBuf};
+
+/// Particle type of a block, in id order (formats.md §2.1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum BlockKind {
+    Fixed,
+    Moving,
+    Floating,
+    Fluid,
+}
+
+impl BlockKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            BlockKind::Fixed => "Fixed",
+            BlockKind::Moving => "Moving",
+            BlockKind::Floating => "Floating",
+            BlockKind::Fluid => "Fluid",
+        }
+    }
+    pub fn is_bound(self) -> bool {
+        self != BlockKind::Fluid
+    }
+}
+
+/// One mk block: a contiguous id range of one particle type (formats.md §4.3).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MkBlock {
+    pub kind: BlockKind,
+    /// mkbound or mkfluid number as written in `_Def.xml`.
+    pub mktype: u32,
+    /// Global mk = mktype + mkboundfirst / mkfluidfirst.
+    pub mk: u32,
+    pub begin: u32,
+    pub count: u32,
+}
+
+/// The constants block (`<constants>` of GenCase output; formats.md §4.3, numerics.md A5).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Constants {
+    pub data2d: bool,
+    pub data2d_posy: f64,
+    pub gravity: [f64; 3],
+    pub cfl: f64,
+    pub gamma: f64,
+    pub rhop0: f64,
+    pub dp: f64,
+    pub h: f64,
+    pub b: f64,
+    pub mass_bound: f64,
+    pub mass_fluid: f64,
+}
+
+impl Constants {
+    /// Reference speed of sound recomputed by the solver, c0 = sqrt(gamma B / rho0)
+    /// (numerics.md A5).
+    pub fn cs0(&self) -> f64 {
+        (self.gamma * self.b / self.rhop0).sqrt()
+    }
+    pub fn dim(&self) -> usize {
+        if self.data2d { 2 } else { 3 }
+    }
+}
+
+/// Particles of a case in id order.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Particles {
+    pub idp: Vec<u32>,
+    pub pos: Vec<[f64; 3]>,
+    pub vel: Vec<[f32; 3]>,
+    pub rho: Vec<f32>,
+}
+
+impl Particles {
+    pub fn len(&self) -> usize {
+        self.idp.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.idp.is_empty()
+    }
+}
+
+/// Everything the solver needs to run a case.
+#[derive(Debug, Clone)]
+pub struct Case {
+    pub name: String,
+    pub source: PathBuf,
+    pub constants: Constants,
+    pub params: Params,
+    pub blocks: Vec<MkBlock>,
+    pub mkboundfirst: u32,
+    pub mkfluidfirst: u32,
+    pub particles: Particles,
+    pub domain: domain::DomainDef,
+    /// Parameter keys present in the XML that sphyrna ignores (logged at start-up).
+    pub ignored: Vec<String>,
+}
+
+impl Case {
+    pub fn np(&self) -> usize {
+        self.particles.len()
+    }
+    pub fn count(&self, kind: BlockKind) -> usize {
+        self.blocks
+            .iter()
+            .filter(|b| b.kind == kind)
+            .map(|b| b.count as usize)
+            .sum()
+    }
+    pub fn nbound(&self) -> usize {
+        self.np() - self.count(BlockKind::Fluid)
+    }
+    pub fn pos_bounds(&self) -> ([f64; 3], [f64; 3]) {
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        for p in &self.particles.pos {
+            for k in 0..3 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        (lo, hi)
+    }
+}
+
+/// Options of `sphyrna run` that override the XML.
+#[derive(Debug, Clone, Default)]
+pub struct Overrides {
+    pub dp: Option<f64>,
+    pub tmax: Option<f64>,
+    pub tout: Option<f64>,
+}
+
+/// Loads CASE as `sphyrna run` takes it: `Name_Def.xml` (generated here), or the GenCase
+/// output `Name` (`Name.xml` + `Name.bi4`).
+pub fn load(case: &Path, ov: &Overrides) -> Result<Case> {
+    let s = case.to_string_lossy();
+    let mut c = if s.ends_with("_Def.xml") || s.ends_with("_Def") {
+        let p = if s.ends_with(".xml") {
+            case.to_path_buf()
+        } else {
+            PathBuf::from(format!("{s}.xml"))
+        };
+        def::load_def(&p, ov.dp)?.0
+    } else {
+        let base = PathBuf::from(s.strip_suffix(".xml").unwrap_or(&s).to_string());
+        if ov.dp.is_some() {
+            return Err(Error::case(
+                case,
+                "--dp needs a case definition (Name_Def.xml): GenCase output has fixed particles",
+            ));
+        }
+        gencase_out::load_gencase(&base)?
+    };
+    if let Some(t) = ov.tmax {
+        c.params.time_max = t;
+    }
+    if let Some(t) = ov.tout {
+        c.params.time_out = t;
+    }
+    c.params.validate(&c.source)?;
+    Ok(c)
+}

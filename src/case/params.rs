@@ -1,0 +1,225 @@
+//! `execution/parameters` with DualSPHysics's defaults (formats.md §4.10, numerics.md A19).
+
+use super::xml::{Ctx, Node, elements};
+use crate::error::{Error, Result};
+use std::path::Path;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum KernelKind {
+    /// `Kernel = 1`: cubic spline (Monaghan & Lattanzio 1985).
+    CubicSpline,
+    /// `Kernel = 2` (default): Wendland C2 (Wendland 1995).
+    Wendland,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ViscoKind {
+    /// `ViscoTreatment = 1` (default): artificial viscosity (Monaghan 1992).
+    Artificial,
+    /// `ViscoTreatment = 3`: laminar viscosity (Lo & Shao 2002).
+    Laminar,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DensityDiffusion {
+    None,
+    /// `DensityDT = 1`: Molteni & Colagrossi 2009.
+    Molteni,
+    /// `DensityDT = 2`: Fourtakas et al. 2019, off next to boundaries.
+    Fourtakas,
+    /// `DensityDT = 3`: Fourtakas et al. 2019 on all fluid, fluid neighbours only.
+    FourtakasFull,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StepAlgorithm {
+    /// `StepAlgorithm = 1` (default), Euler step every `VerletSteps`.
+    Verlet { steps: u32 },
+    /// `StepAlgorithm = 2`: symplectic position Verlet.
+    Symplectic,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Params {
+    pub step: StepAlgorithm,
+    pub kernel: KernelKind,
+    pub visco_kind: ViscoKind,
+    pub visco: f64,
+    pub visco_bound_factor: f64,
+    pub ddt: DensityDiffusion,
+    pub ddt_value: f64,
+    pub coef_dt_min: f64,
+    pub dt_ini: f64,
+    pub dt_min: f64,
+    pub dt_fixed: f64,
+    pub dt_all_particles: bool,
+    pub time_max: f64,
+    pub time_out: f64,
+    pub rhop_out_min: f64,
+    pub rhop_out_max: f64,
+    pub min_fluid_stop: f64,
+    pub save_pos_double: bool,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            step: StepAlgorithm::Verlet { steps: 40 },
+            kernel: KernelKind::Wendland,
+            visco_kind: ViscoKind::Artificial,
+            visco: f64::NAN,
+            visco_bound_factor: 1.0,
+            ddt: DensityDiffusion::None,
+            ddt_value: 0.1,
+            coef_dt_min: 0.05,
+            dt_ini: 0.0,
+            dt_min: 0.0,
+            dt_fixed: 0.0,
+            dt_all_particles: false,
+            time_max: f64::NAN,
+            time_out: f64::NAN,
+            rhop_out_min: 700.0,
+            rhop_out_max: 1300.0,
+            min_fluid_stop: 0.0,
+            save_pos_double: false,
+        }
+    }
+}
+
+/// Keys that DualSPHysics accepts and sphyrna reads as no-ops (deprecated or output-only),
+/// or that keep their default meaning here.
+const IGNORED_KEYS: &[&str] = &[
+    "PartsOutMax",
+    "WrnPartsOut",
+    "TimeOutExtra",
+    "FtPause",
+    "FtIgnoreRadius",
+    "RigidAlgorithm",
+    "DtFixedFile",
+    "NoPenetration",
+    "SlipMode",
+    "ShiftCoef",
+    "ShiftTFS",
+    "ShiftAdvCoef",
+    "ShiftAdvALE",
+    "ShiftAdvNCPress",
+    "DivCleanKp",
+    "SaveExtraParts",
+    "FtSaveAce",
+    "MdbcCorrector",
+    "MdbcThreshold",
+    "MdbcFastSingle",
+];
+
+impl Params {
+    /// Reads `<parameters>`; returns the parameters and the keys ignored with a reason.
+    pub fn read(ctx: &Ctx, node: Option<Node>) -> Result<(Params, Vec<String>)> {
+        let mut p = Params::default();
+        let mut ignored = Vec::new();
+        let Some(node) = node else {
+            return Ok((p, ignored));
+        };
+        let mut verlet_steps = 40u32;
+        let mut algo = 1i64;
+        for n in elements(node).filter(|n| n.tag_name().name() == "parameter") {
+            let Some(key) = n.attribute("key") else {
+                return Err(ctx.err(n, "parameter without 'key'"));
+            };
+            let v = || ctx.num(n, "value");
+            let iv = || -> Result<i64> { Ok(v()?.round() as i64) };
+            match key {
+                "StepAlgorithm" => algo = iv()?,
+                "VerletSteps" => verlet_steps = iv()?.max(1) as u32,
+                "Kernel" => {
+                    p.kernel = match iv()? {
+                        1 => KernelKind::CubicSpline,
+                        2 => KernelKind::Wendland,
+                        k => return Err(ctx.err(n, format!("Kernel={k} is not 1 or 2"))),
+                    }
+                }
+                "ViscoTreatment" => {
+                    p.visco_kind = match iv()? {
+                        1 => ViscoKind::Artificial,
+                        3 => ViscoKind::Laminar,
+                        2 => {
+                            return Err(ctx.err(
+                                n,
+                                "ViscoTreatment=2 (laminar+SPS) is not supported; use 1 or 3",
+                            ));
+                        }
+                        k => return Err(ctx.err(n, format!("ViscoTreatment={k} is not 1, 2 or 3"))),
+                    }
+                }
+                "Visco" => p.visco = v()?,
+                "ViscoBoundFactor" => p.visco_bound_factor = v()?,
+                "DensityDT" | "DeltaSPH" => {
+                    p.ddt = match iv()? {
+                        0 => DensityDiffusion::None,
+                        1 => DensityDiffusion::Molteni,
+                        2 => DensityDiffusion::Fourtakas,
+                        3 => DensityDiffusion::FourtakasFull,
+                        k => return Err(ctx.err(n, format!("DensityDT={k} is not 0-3"))),
+                    }
+                }
+                "DensityDTvalue" => p.ddt_value = v()?,
+                "CoefDtMin" => p.coef_dt_min = v()?,
+                "DtIni" => p.dt_ini = v()?,
+                "DtMin" => p.dt_min = v()?,
+                "DtFixed" => p.dt_fixed = v()?,
+                "DtAllParticles" => p.dt_all_particles = iv()? != 0,
+                "TimeMax" => p.time_max = v()?,
+                "TimeOut" => p.time_out = v()?,
+                "RhopOutMin" => p.rhop_out_min = v()?,
+                "RhopOutMax" => p.rhop_out_max = v()?,
+                "MinFluidStop" => p.min_fluid_stop = v()?,
+                "SavePosDouble" | "PosDouble" => p.save_pos_double = iv()? != 0,
+                "Boundary" => {
+                    if iv()? != 1 {
+                        return Err(ctx.err(n, "only Boundary=1 (DBC) is supported; mDBC is not"));
+                    }
+                }
+                "Shifting" => {
+                    if iv()? != 0 {
+                        return Err(ctx.err(n, "particle shifting (Shifting>0) is not supported"));
+                    }
+                }
+                k if k.contains("Periodic") => {
+                    return Err(ctx.err(n, format!("periodic boundaries ({k}) are not supported")));
+                }
+                k if IGNORED_KEYS.contains(&k) => ignored.push(k.to_string()),
+                k => ignored.push(format!("{k} (unknown key)")),
+            }
+        }
+        p.step = match algo {
+            1 => StepAlgorithm::Verlet {
+                steps: verlet_steps,
+            },
+            2 => StepAlgorithm::Symplectic,
+            k => {
+                return Err(Error::case(
+                    ctx.path,
+                    format!("StepAlgorithm={k} is not 1 (Verlet) or 2 (Symplectic)"),
+                ));
+            }
+        };
+        Ok((p, ignored))
+    }
+
+    /// Checks the values that have no default.
+    pub fn validate(&self, path: &Path) -> Result<()> {
+        let need = |v: f64, k: &str| {
+            if v.is_finite() {
+                Ok(())
+            } else {
+                Err(Error::case(path, format!("parameter '{k}' is required")))
+            }
+        };
+        need(self.visco, "Visco")?;
+        need(self.time_max, "TimeMax")?;
+        need(self.time_out, "TimeOut")?;
+        if self.time_out <= 0.0 {
+            return Err(Error::case(path, "TimeOut must be positive"));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,213 @@
+//! Lenient XML loading (TinyXML accepts what the shipped DualSPHysics examples rely on,
+//! formats.md §4.2) and typed attribute access with `#` expressions.
+
+use super::expr::{Vars, eval};
+use crate::error::{Error, Result};
+use std::path::{Path, PathBuf};
+
+/// Rewrites the TinyXML leniencies into well-formed XML without moving any line break, so that
+/// line numbers in messages stay those of the user's file:
+/// * the `<?xml …?>` declaration is blanked wherever it stands (a comment may precede it);
+/// * `<` and `>` inside quoted attribute values become entities;
+/// * a bare `&` that starts no entity becomes `&amp;`.
+pub fn make_well_formed(src: &str) -> String {
+    let b = src.as_bytes();
+    let mut out = String::with_capacity(src.len() + 64);
+    let mut i = 0;
+    while i < b.len() {
+        if src[i..].starts_with("<!--") {
+            let end = src[i..].find("-->").map(|e| i + e + 3).unwrap_or(b.len());
+            out.push_str(&src[i..end]);
+            i = end;
+        } else if src[i..].starts_with("<?") {
+            let end = src[i..].find("?>").map(|e| i + e + 2).unwrap_or(b.len());
+            out.extend(
+                src[i..end]
+                    .chars()
+                    .map(|c| if c == '\n' { '\n' } else { ' ' }),
+            );
+            i = end;
+        } else if src[i..].starts_with("<![CDATA[") {
+            let end = src[i..].find("]]>").map(|e| i + e + 3).unwrap_or(b.len());
+            out.push_str(&src[i..end]);
+            i = end;
+        } else if b[i] == b'<' {
+            // Inside a tag: copy until the closing '>' that is outside quotes.
+            let mut quote: Option<u8> = None;
+            out.push('<');
+            i += 1;
+            while i < b.len() {
+                let c = b[i];
+                match quote {
+                    Some(q) if c == q => quote = None,
+                    Some(_) if c == b'<' => {
+                        out.push_str("&lt;");
+                        i += 1;
+                        continue;
+                    }
+                    Some(_) if c == b'>' => {
+                        out.push_str("&gt;");
+                        i += 1;
+                        continue;
+                    }
+                    Some(_) if c == b'&' && !starts_entity(&src[i..]) => {
+                        out.push_str("&amp;");
+                        i += 1;
+                        continue;
+                    }
+                    None if c == b'"' || c == b'\'' => quote = Some(c),
+                    None if c == b'>' => {
+                        out.push('>');
+                        i += 1;
+                        break;
+                    }
+                    _ => {}
+                }
+                let ch = src[i..].chars().next().unwrap();
+                out.push(ch);
+                i += ch.len_utf8();
+            }
+        } else {
+            if b[i] == b'&' && !starts_entity(&src[i..]) {
+                out.push_str("&amp;");
+                i += 1;
+                continue;
+            }
+            if b[i] == b'>' {
+                out.push_str("&gt;");
+                i += 1;
+                continue;
+            }
+            let ch = src[i..].chars().next().unwrap();
+            out.push(ch);
+            i += ch.len_utf8();
+        }
+    }
+    out
+}
+
+fn starts_entity(s: &str) -> bool {
+    let end = s.find(';').unwrap_or(0);
+    end > 1
+        && end < 10
+        && s[1..end]
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '#')
+}
+
+/// A parsed document with its path, for error messages with line numbers.
+pub struct XmlDoc {
+    pub path: PathBuf,
+    pub text: String,
+}
+
+impl XmlDoc {
+    pub fn load(path: &Path) -> Result<Self> {
+        let raw = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+        // Some shipped files carry Windows-1252 bytes: read them as Latin-1 (formats.md §8).
+        let text = match String::from_utf8(raw) {
+            Ok(s) => s,
+            Err(e) => e.into_bytes().iter().map(|&c| c as char).collect(),
+        };
+        Ok(XmlDoc {
+            path: path.to_path_buf(),
+            text: make_well_formed(&text),
+        })
+    }
+    pub fn parse(&self) -> Result<roxmltree::Document<'_>> {
+        roxmltree::Document::parse(&self.text).map_err(|e| Error::Xml {
+            path: self.path.clone(),
+            msg: e.to_string(),
+        })
+    }
+}
+
+/// Attribute access for one document: resolves `#` expressions against the case variables
+/// and reports faults with the file, the line and the element.
+pub struct Ctx<'a> {
+    pub path: &'a Path,
+    pub doc: &'a roxmltree::Document<'a>,
+    pub vars: Vars,
+}
+
+pub type Node<'a, 'i> = roxmltree::Node<'a, 'i>;
+
+impl<'a> Ctx<'a> {
+    pub fn line(&self, n: Node) -> u32 {
+        self.doc.text_pos_at(n.range().start).row
+    }
+    pub fn err(&self, n: Node, msg: impl std::fmt::Display) -> Error {
+        Error::case(
+            self.path,
+            format!("line {}: <{}>: {}", self.line(n), n.tag_name().name(), msg),
+        )
+    }
+    pub fn attr_str<'n>(&self, n: Node<'n, '_>, name: &str) -> Option<&'n str> {
+        n.attribute(name)
+    }
+    /// A numeric attribute; `#expr` values are evaluated.
+    pub fn num_opt(&self, n: Node, name: &str) -> Result<Option<f64>> {
+        let Some(s) = n.attribute(name) else {
+            return Ok(None);
+        };
+        self.eval_str(n, name, s).map(Some)
+    }
+    pub fn eval_str(&self, n: Node, name: &str, s: &str) -> Result<f64> {
+        let s = s.trim();
+        let e = s.strip_prefix('#').unwrap_or(s);
+        eval(e, &self.vars).map_err(|m| self.err(n, format!("attribute {name}=\"{s}\": {m}")))
+    }
+    pub fn num(&self, n: Node, name: &str) -> Result<f64> {
+        self.num_opt(n, name)?
+            .ok_or_else(|| self.err(n, format!("missing attribute '{name}'")))
+    }
+    pub fn num_or(&self, n: Node, name: &str, def: f64) -> Result<f64> {
+        Ok(self.num_opt(n, name)?.unwrap_or(def))
+    }
+    /// `x y z` attributes of a point-like element (missing components are 0).
+    pub fn xyz(&self, n: Node) -> Result<[f64; 3]> {
+        Ok([
+            self.num_or(n, "x", 0.0)?,
+            self.num_or(n, "y", 0.0)?,
+            self.num_or(n, "z", 0.0)?,
+        ])
+    }
+    pub fn bool_attr(&self, n: Node, name: &str) -> Result<Option<bool>> {
+        match n.attribute(name).map(|s| s.trim().to_ascii_lowercase()) {
+            None => Ok(None),
+            Some(s) if s == "true" || s == "1" => Ok(Some(true)),
+            Some(s) if s == "false" || s == "0" => Ok(Some(false)),
+            Some(s) => Err(self.err(n, format!("attribute {name}=\"{s}\" is not a boolean"))),
+        }
+    }
+}
+
+/// Element children, skipping the `_`-prefixed ones (ignored everywhere, formats.md §4.2) and
+/// those with `active="false"`.
+pub fn elements<'a, 'i>(n: Node<'a, 'i>) -> impl Iterator<Item = Node<'a, 'i>> {
+    n.children().filter(|c| {
+        c.is_element()
+            && !c.tag_name().name().starts_with('_')
+            && !matches!(c.attribute("active").map(|s| s.trim().to_ascii_lowercase()), Some(ref s) if s == "false" || s == "0")
+    })
+}
+
+pub fn child<'a, 'i>(n: Node<'a, 'i>, name: &str) -> Option<Node<'a, 'i>> {
+    elements(n).find(|c| c.tag_name().name().eq_ignore_ascii_case(name))
+}
+
+/// Collects `<newvarcte name="value" …/>` variables (any depth under `node`, in document order).
+pub fn collect_vars(ctx: &mut Ctx, node: Node) -> Result<()> {
+    for n in node.descendants().filter(|n| n.is_element()) {
+        if n.tag_name().name() == "newvarcte" || n.tag_name().name() == "setvar" {
+            for a in n.attributes() {
+                if a.name().starts_with('_') || a.name() == "comment" {
+                    continue;
+                }
+                let v = ctx.eval_str(n, a.name(), a.value())?;
+                ctx.vars.set(a.name(), v);
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,23 @@
+//! sphyrna: a weakly-compressible SPH solver that follows DualSPHysics (case XML, numerics,
+//! output files), with a rayon CPU backend.
+//!
+//! Architecture: `case` (input) → `backend` (where particles live; uses `physics`,
+//! `neighbour`, `integrator`) → `output` (DualSPHysics files), driven by `run`; `post` holds
+//! the post-processing tools and `validation` the error metrics against reference data.
+
+// Index loops over the three components read like the formulas they implement.
+#![allow(clippy::needless_range_loop)]
+
+pub mod backend;
+pub mod bench;
+pub mod case;
+pub mod error;
+pub mod integrator;
+pub mod neighbour;
+pub mod output;
+pub mod physics;
+pub mod post;
+pub mod run;
+pub mod validation;
+
+pub use error::{Error, Result};

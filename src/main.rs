@@ -1,0 +1,249 @@
+use clap::{Parser, Subcommand};
+use sphyrna::case::Overrides;
+use sphyrna::run::{RunOptions, run};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// sphyrna: weakly-compressible SPH that reads and writes DualSPHysics files.
+#[derive(Parser)]
+#[command(version, about)]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Run a case: CASE is Name_Def.xml, or GenCase output Name (Name.xml + Name.bi4).
+    Run {
+        case: PathBuf,
+        outdir: PathBuf,
+        /// Run on the CPU (rayon); also accepted as -cpu.
+        #[arg(long)]
+        cpu: bool,
+        /// Run on the GPU; also accepted as -gpu.
+        #[arg(long)]
+        gpu: bool,
+        /// Override TimeMax [s].
+        #[arg(long)]
+        tmax: Option<f64>,
+        /// Override TimeOut [s].
+        #[arg(long)]
+        tout: Option<f64>,
+        /// Override the definition's dp [m] (case definitions only).
+        #[arg(long)]
+        dp: Option<f64>,
+        /// Number of CPU threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Continue from the last Part file in OUTDIR/data.
+        #[arg(long)]
+        restart: bool,
+        /// No progress bar and no log on standard output (Run.out is still written).
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// Generate GenCase output OUT.xml + OUT.bi4 from a case definition.
+    Gencase {
+        def: PathBuf,
+        out: PathBuf,
+        #[arg(long)]
+        dp: Option<f64>,
+    },
+    /// Convert OUTDIR/data/Part_XXXX.bi4 to legacy VTK files for ParaView (like PartVTK).
+    Vtk {
+        outdir: PathBuf,
+        /// Output prefix (default OUTDIR/vtks/PartVtk).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Interpolate variables at points from the Part files (MeasureTool CSV layout).
+    Measure {
+        outdir: PathBuf,
+        /// MeasureTool points file (POINTS / POINTSLIST / POINTSENDLIST).
+        #[arg(long)]
+        points: PathBuf,
+        /// Comma-separated list of press, vel, rhop, kcorr.
+        #[arg(long, default_value = "press,vel")]
+        vars: String,
+        /// Output prefix (default OUTDIR/Measure).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Dam-break surge front (max x of fluid with z < ZLIM) per PART, as CSV.
+    Front {
+        outdir: PathBuf,
+        #[arg(long, default_value_t = 0.1)]
+        zlim: f64,
+    },
+    /// Run time against error: run DamBreak2D and StillTank2D over a series of dp.
+    Bench {
+        /// Comma-separated dp list.
+        #[arg(long, default_value = "0.04,0.02,0.01")]
+        dp: String,
+        /// Cases (DamBreak2D, StillTank2D).
+        #[arg(long, default_value = "DamBreak2D,StillTank2D")]
+        cases: String,
+        #[arg(long, default_value = "cases")]
+        cases_dir: PathBuf,
+        #[arg(long, default_value = "../shared/data")]
+        data_dir: PathBuf,
+        #[arg(long, default_value = "bench-out")]
+        work: PathBuf,
+        /// Override TimeMax of every run.
+        #[arg(long)]
+        tmax: Option<f64>,
+        /// CSV file to append the rows to.
+        #[arg(long, default_value = "bench-out/accuracy.csv")]
+        csv: PathBuf,
+    },
+}
+
+/// DualSPHysics spells some options with one dash (`-cpu`, `-gpu`); accept those too.
+fn dsph_args() -> Vec<String> {
+    std::env::args()
+        .map(|a| match a.as_str() {
+            "-cpu" => "--cpu".into(),
+            "-gpu" => "--gpu".into(),
+            _ => a,
+        })
+        .collect()
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse_from(dsph_args());
+    match real_main(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("sphyrna: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn real_main(cli: Cli) -> sphyrna::Result<()> {
+    match cli.cmd {
+        Cmd::Run {
+            case,
+            outdir,
+            cpu: _,
+            gpu,
+            tmax,
+            tout,
+            dp,
+            threads,
+            restart,
+            quiet,
+        } => {
+            if gpu {
+                return Err(sphyrna::Error::Run(
+                    "--gpu: this binary was built without CUDA support (CPU only)".into(),
+                ));
+            }
+            if let Some(n) = threads {
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(n)
+                    .build_global()
+                    .map_err(|e| sphyrna::Error::Run(format!("--threads {n}: {e}")))?;
+            }
+            let opts = RunOptions {
+                case,
+                out: outdir,
+                overrides: Overrides { dp, tmax, tout },
+                restart,
+                progress: !quiet && std::io::stderr().is_terminal(),
+                quiet,
+            };
+            run(&opts)?;
+        }
+        Cmd::Gencase { def, out, dp } => {
+            let (case, src) = sphyrna::case::def::load_def(&def, dp)?;
+            sphyrna::case::def::write_gencase(&case, &src, &out)?;
+            println!(
+                "{}: {} particles ({} boundary, {} fluid) -> {}.xml, {}.bi4",
+                case.name,
+                case.np(),
+                case.nbound(),
+                case.np() - case.nbound(),
+                out.display(),
+                out.display()
+            );
+        }
+        Cmd::Vtk { outdir, out } => {
+            let n = sphyrna::post::vtk_command(&outdir, out.as_deref())?;
+            println!("{n} VTK files written");
+        }
+        Cmd::Measure {
+            outdir,
+            points,
+            vars,
+            out,
+        } => {
+            let vs = vars
+                .split(',')
+                .map(|v| {
+                    sphyrna::post::measure::Var::parse(v).ok_or_else(|| {
+                        sphyrna::Error::Run(format!(
+                            "--vars: unknown variable '{v}' (press, vel, rhop, kcorr)"
+                        ))
+                    })
+                })
+                .collect::<sphyrna::Result<Vec<_>>>()?;
+            let prefix = out.unwrap_or_else(|| outdir.join("Measure"));
+            for p in sphyrna::post::measure::measure_command(&outdir, &points, &vs, &prefix)? {
+                println!("{}", p.display());
+            }
+        }
+        Cmd::Front { outdir, zlim } => {
+            println!("time [s];front [m]");
+            for (t, x) in sphyrna::validation::front_series(&outdir, zlim)? {
+                println!("{t};{x}");
+            }
+        }
+        Cmd::Bench {
+            dp,
+            cases,
+            cases_dir,
+            data_dir,
+            work,
+            tmax,
+            csv,
+        } => {
+            use std::io::Write;
+            if let Some(d) = csv.parent() {
+                std::fs::create_dir_all(d).map_err(|e| sphyrna::Error::io(d, e))?;
+            }
+            let new = !csv.exists();
+            let mut f = std::fs::OpenOptions::new()
+                .create(true)
+                .append(true)
+                .open(&csv)
+                .map_err(|e| sphyrna::Error::io(&csv, e))?;
+            if new {
+                writeln!(f, "{}", sphyrna::bench::CSV_HEADER)
+                    .map_err(|e| sphyrna::Error::io(&csv, e))?;
+            }
+            println!("{}", sphyrna::bench::CSV_HEADER);
+            for c in cases.split(',') {
+                for d in dp.split(',') {
+                    let d: f64 = d
+                        .trim()
+                        .parse()
+                        .map_err(|_| sphyrna::Error::Run(format!("--dp: '{d}' is not a number")))?;
+                    let row = sphyrna::bench::bench_case(
+                        c.trim(),
+                        d,
+                        tmax,
+                        &cases_dir,
+                        &data_dir,
+                        &work,
+                    )?;
+                    println!("{}", row.csv());
+                    writeln!(f, "{}", row.csv()).map_err(|e| sphyrna::Error::io(&csv, e))?;
+                }
+            }
+        }
+    }
+    Ok(())
+}

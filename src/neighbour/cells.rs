@@ -1,0 +1,119 @@
+//! Cell grid, counting sort by cell and begin arrays.
+//!
+//! Cells have the size of the kernel support 2h, so the neighbours of a particle lie in the
+//! 3 x 3 (x 3) cells around its own. Particles are kept sorted by the linear cell index
+//! `cx + cy nx + cz nx ny`, boundary particles first: the cells of one row in x are then
+//! adjacent in memory and each row of the search is one contiguous range (numerics.md B2).
+
+use rayon::prelude::*;
+
+#[derive(Debug, Clone)]
+pub struct CellGrid {
+    pub min: [f64; 3],
+    pub size: f64,
+    pub n: [usize; 3],
+}
+
+impl CellGrid {
+    pub fn new(min: [f64; 3], max: [f64; 3], size: f64, data2d: bool) -> Self {
+        let n = std::array::from_fn(|k| {
+            if data2d && k == 1 {
+                1
+            } else {
+                (((max[k] - min[k]) / size).floor() as usize + 1).max(1)
+            }
+        });
+        CellGrid { min, size, n }
+    }
+    pub fn ncells(&self) -> usize {
+        self.n[0] * self.n[1] * self.n[2]
+    }
+    #[inline(always)]
+    pub fn coords(&self, p: &[f64; 3]) -> [usize; 3] {
+        std::array::from_fn(|k| {
+            let c = ((p[k] - self.min[k]) / self.size) as isize;
+            c.clamp(0, self.n[k] as isize - 1) as usize
+        })
+    }
+    #[inline(always)]
+    pub fn key(&self, c: [usize; 3]) -> usize {
+        c[0] + self.n[0] * (c[1] + self.n[1] * c[2])
+    }
+}
+
+/// Sorted order and begin arrays of one particle range (boundary or fluid).
+#[derive(Debug, Clone, Default)]
+pub struct CellList {
+    /// `begin[c]..begin[c+1]` is the range of cell c, as absolute particle indices.
+    pub begin: Vec<u32>,
+}
+
+impl CellList {
+    /// Counting sort of `pos[range]` by cell: returns the permutation (absolute indices, new
+    /// order) and fills the begin array. Stable, so ties keep their previous order and a run
+    /// is deterministic.
+    pub fn sort(
+        &mut self,
+        grid: &CellGrid,
+        pos: impl Fn(usize) -> [f64; 3] + Sync,
+        range: std::ops::Range<usize>,
+        keys: &mut Vec<u32>,
+        perm: &mut Vec<u32>,
+    ) {
+        let nc = grid.ncells();
+        let n = range.len();
+        keys.resize(n, 0);
+        keys.par_iter_mut()
+            .enumerate()
+            .for_each(|(i, k)| *k = grid.key(grid.coords(&pos(range.start + i))) as u32);
+        self.begin.clear();
+        self.begin.resize(nc + 1, 0);
+        for &k in keys.iter() {
+            self.begin[k as usize + 1] += 1;
+        }
+        let base = range.start as u32;
+        self.begin[0] = base;
+        for c in 0..nc {
+            self.begin[c + 1] += self.begin[c];
+        }
+        let mut next: Vec<u32> = self.begin[..nc].to_vec();
+        perm.resize(n, 0);
+        for (i, &k) in keys.iter().enumerate() {
+            let slot = &mut next[k as usize];
+            perm[(*slot - base) as usize] = base + i as u32;
+            *slot += 1;
+        }
+    }
+
+    /// Particle index range of the cells `x0..=x1` of row (y, z).
+    #[inline(always)]
+    pub fn row(&self, grid: &CellGrid, x0: usize, x1: usize, y: usize, z: usize) -> (usize, usize) {
+        let r = grid.n[0] * (y + grid.n[1] * z);
+        (self.begin[r + x0] as usize, self.begin[r + x1 + 1] as usize)
+    }
+}
+
+/// Calls `f(begin, end)` for each contiguous row range around cell `c` (9 ranges in 3-D,
+/// 3 in 2-D), clamped to the grid.
+#[inline(always)]
+pub fn for_each_row(
+    grid: &CellGrid,
+    list: &CellList,
+    c: [usize; 3],
+    mut f: impl FnMut(usize, usize),
+) {
+    let x0 = c[0].saturating_sub(1);
+    let x1 = (c[0] + 1).min(grid.n[0] - 1);
+    let y0 = c[1].saturating_sub(1);
+    let y1 = (c[1] + 1).min(grid.n[1] - 1);
+    let z0 = c[2].saturating_sub(1);
+    let z1 = (c[2] + 1).min(grid.n[2] - 1);
+    for z in z0..=z1 {
+        for y in y0..=y1 {
+            let (b, e) = list.row(grid, x0, x1, y, z);
+            if b < e {
+                f(b, e);
+            }
+        }
+    }
+}

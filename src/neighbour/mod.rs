@@ -1,0 +1,5 @@
+//! Neighbour search: a cell-linked list over cells of size 2h with particles sorted by cell,
+//! boundary first (numerics.md B1), and the row-range traversal of B2.
+
+pub mod cells;
+pub use cells::{CellGrid, CellList};

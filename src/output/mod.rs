@@ -1,0 +1,8 @@
+//! Output files in DualSPHysics's layouts (formats.md §2-3, §6): Part files, Part_Head,
+//! PartInfo, PartOut, Run.csv, Run.out, VTK and MeasureTool-style CSV.
+
+pub mod bi4;
+pub mod csvfmt;
+pub mod log;
+pub mod part;
+pub mod vtk;

@@ -1,0 +1,27 @@
+//! Equation of state (numerics.md A5).
+
+/// Tait equation of state (Monaghan 1994; Batchelor 1967):
+/// P = B [(rho/rho0)^gamma - 1], B = c0^2 rho0 / gamma. gamma = 7 is computed by
+/// multiplications (numerics.md B9.3), other exponents by `powf`.
+#[inline(always)]
+pub fn tait_pressure(rho: f32, rho0: f32, b: f32, gamma: f32) -> f32 {
+    let x = rho / rho0;
+    let xg = if gamma == 7.0 {
+        let x2 = x * x;
+        x2 * x2 * x2 * x
+    } else {
+        x.powf(gamma)
+    };
+    b * (xg - 1.0)
+}
+
+/// Inverse of the Tait EOS: rho = rho0 (1 + P/B)^(1/gamma); used for the hydrostatic
+/// initial density (formats.md §4.6) and by tests.
+pub fn tait_density(p: f64, rho0: f64, b: f64, gamma: f64) -> f64 {
+    rho0 * (1.0 + p / b).powf(1.0 / gamma)
+}
+
+/// Speed of sound of the Tait EOS at density rho: c^2 = dP/drho = c0^2 (rho/rho0)^(gamma-1).
+pub fn tait_sound_speed(rho: f64, rho0: f64, b: f64, gamma: f64) -> f64 {
+    (gamma * b / rho0 * (rho / rho0).powf(gamma - 1.0)).sqrt()
+}

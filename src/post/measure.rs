@@ -1,0 +1,194 @@
+//! `sphyrna measure`: values at points interpolated from the Part files with the Shepard-
+//! corrected kernel sum over fluid particles, written as MeasureTool's CSV (formats.md §6).
+//!
+//! A_p = sum_j V_j A_j W(r_pj) / sum_j V_j W(r_pj), V_j = m_j / rho_j, Wendland kernel; where
+//! the kernel sum `Kcorr` is below `kclimit` (0.5, MeasureTool's default) the value is 0.
+
+use super::{PartData, part_files};
+use crate::case::params::KernelKind;
+use crate::error::{Error, Result};
+use crate::output::bi4::write_atomic;
+use crate::output::csvfmt::fmt_g;
+use crate::physics::kernel::{KernelConsts, wendland_w};
+use std::collections::HashMap;
+use std::path::Path;
+
+/// MeasureTool's default `-kclimit`.
+pub const KC_LIMIT: f64 = 0.5;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Var {
+    Press,
+    Vel,
+    Rhop,
+    Kcorr,
+}
+
+impl Var {
+    pub fn parse(s: &str) -> Option<Var> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "press" => Some(Var::Press),
+            "vel" => Some(Var::Vel),
+            "rhop" | "rho" => Some(Var::Rhop),
+            "kcorr" => Some(Var::Kcorr),
+            _ => None,
+        }
+    }
+    fn name(self) -> &'static str {
+        match self {
+            Var::Press => "Press",
+            Var::Vel => "Vel",
+            Var::Rhop => "Rhop",
+            Var::Kcorr => "Kcorr",
+        }
+    }
+    fn unit(self) -> &'static str {
+        match self {
+            Var::Press => " [Pa]",
+            Var::Vel => " [m/s]",
+            Var::Rhop => " [kg/m^3]",
+            Var::Kcorr => "",
+        }
+    }
+}
+
+/// Interpolated values at one point: pressure, velocity, density, kernel sum.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Sample {
+    pub press: f64,
+    pub vel: [f64; 3],
+    pub rhop: f64,
+    pub kcorr: f64,
+}
+
+/// Interpolates at `points` from the fluid particles of one PART.
+pub fn interpolate(pd: &PartData, points: &[[f64; 3]]) -> Vec<Sample> {
+    let dim = if pd.data2d { 2 } else { 3 };
+    let k = KernelConsts::new(KernelKind::Wendland, pd.h, pd.h, dim);
+    let cell = 2.0 * pd.h;
+    let first_fluid = pd.id_limits[2];
+    let press = pd.press();
+    let key = |p: &[f64; 3]| -> (i64, i64, i64) {
+        (
+            (p[0] / cell).floor() as i64,
+            (p[1] / cell).floor() as i64,
+            (p[2] / cell).floor() as i64,
+        )
+    };
+    let mut grid: HashMap<(i64, i64, i64), Vec<usize>> = HashMap::new();
+    for (i, p) in pd.snap.pos.iter().enumerate() {
+        if pd.snap.idp[i] as u64 >= first_fluid {
+            grid.entry(key(p)).or_default().push(i);
+        }
+    }
+    points
+        .iter()
+        .map(|pt| {
+            let c = key(pt);
+            let mut s = Sample::default();
+            let mut sum = [0.0f64; 6];
+            for dz in -1..=1 {
+                for dy in -1..=1 {
+                    for dx in -1..=1 {
+                        let Some(list) = grid.get(&(c.0 + dx, c.1 + dy, c.2 + dz)) else {
+                            continue;
+                        };
+                        for &j in list {
+                            let q = pd.snap.pos[j];
+                            let r2 = (0..3).map(|a| (pt[a] - q[a]).powi(2)).sum::<f64>();
+                            if r2 > 4.0 * pd.h * pd.h {
+                                continue;
+                            }
+                            let w = wendland_w(r2.sqrt() as f32, &k) as f64;
+                            let rho = pd.snap.rho[j] as f64;
+                            let vw = pd.mass_fluid / rho * w;
+                            sum[0] += vw;
+                            sum[1] += vw * press[j] as f64;
+                            sum[2] += vw * rho;
+                            for a in 0..3 {
+                                sum[3 + a] += vw * pd.snap.vel[j][a] as f64;
+                            }
+                        }
+                    }
+                }
+            }
+            s.kcorr = sum[0];
+            if sum[0] >= KC_LIMIT {
+                s.press = sum[1] / sum[0];
+                s.rhop = sum[2] / sum[0];
+                s.vel = [sum[3] / sum[0], sum[4] / sum[0], sum[5] / sum[0]];
+            }
+            s
+        })
+        .collect()
+}
+
+/// Runs the measurement over every PART of `out` and writes `<prefix>_<Var>.csv`.
+pub fn measure_command(
+    out: &Path,
+    points_file: &Path,
+    vars: &[Var],
+    prefix: &Path,
+) -> Result<Vec<std::path::PathBuf>> {
+    let pts = super::points::read_points(points_file)?;
+    let files = part_files(out)?;
+    let mut rows: Vec<(u32, f64, Vec<Sample>)> = Vec::with_capacity(files.len());
+    for f in &files {
+        let pd = PartData::read(f)?;
+        rows.push((pd.cpart, pd.time, interpolate(&pd, &pts)));
+    }
+    if let Some(d) = prefix.parent()
+        && !d.as_os_str().is_empty()
+    {
+        std::fs::create_dir_all(d).map_err(|e| Error::io(d, e))?;
+    }
+    let mut written = Vec::new();
+    for &v in vars {
+        let mut s = String::new();
+        if v == Var::Vel {
+            s += " ;Pos X/Y/Z [m]:";
+            for p in &pts {
+                s += &format!(";{};{};{}", fmt_g(p[0]), fmt_g(p[1]), fmt_g(p[2]));
+            }
+            s += "\nPart;Time [s]";
+            for i in 0..pts.len() {
+                for c in ["x", "y", "z"] {
+                    s += &format!(";Vel_{i}.{c} [m/s]");
+                }
+            }
+        } else {
+            for (a, label) in ["PosX", "PosY", "PosZ"].iter().enumerate() {
+                s += &format!(" ;{label} [m]:");
+                for p in &pts {
+                    s += &format!(";{}", fmt_g(p[a]));
+                }
+                s += "\n";
+            }
+            s += "Part;Time [s]";
+            for i in 0..pts.len() {
+                s += &format!(";{}_{i}{}", v.name(), v.unit());
+            }
+        }
+        s += "\n";
+        for (cpart, time, samples) in &rows {
+            s += &format!("{cpart};{}", fmt_g(*time));
+            for x in samples {
+                match v {
+                    Var::Vel => {
+                        for c in x.vel {
+                            s += &format!(";{}", fmt_g(c));
+                        }
+                    }
+                    Var::Press => s += &format!(";{}", fmt_g(x.press)),
+                    Var::Rhop => s += &format!(";{}", fmt_g(x.rhop)),
+                    Var::Kcorr => s += &format!(";{}", fmt_g(x.kcorr)),
+                }
+            }
+            s += "\n";
+        }
+        let path = std::path::PathBuf::from(format!("{}_{}.csv", prefix.display(), v.name()));
+        write_atomic(&path, s.as_bytes())?;
+        written.push(path);
+    }
+    Ok(written)
+}

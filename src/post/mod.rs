@@ -1,0 +1,125 @@
+//! Post-processing of a finished run's Part files, as DualSPHysics's PartVTK and MeasureTool
+//! do it.
+
+pub mod measure;
+pub mod points;
+
+use crate::backend::Snapshot;
+use crate::error::{Error, Result};
+use crate::output::bi4::decode_file;
+use crate::output::vtk::{VtkFields, write_vtk};
+use crate::physics::eos::tait_pressure;
+use std::path::{Path, PathBuf};
+
+/// One Part file with the constants its root carries.
+pub struct PartData {
+    pub cpart: u32,
+    pub time: f64,
+    pub snap: Snapshot,
+    pub h: f64,
+    pub b: f64,
+    pub rho0: f64,
+    pub gamma: f64,
+    pub mass_fluid: f64,
+    pub data2d: bool,
+    /// First fluid id (CaseNp - CaseNfluid) and the fixed/moving/floating id limits.
+    pub id_limits: [u64; 3],
+}
+
+impl PartData {
+    pub fn read(path: &Path) -> Result<Self> {
+        let items = decode_file(path, "JPartDataBi4")?;
+        let r = &items[0];
+        let e = |m: String| Error::bi4(path, m);
+        let part = r
+            .items
+            .iter()
+            .find(|i| i.name.starts_with("PART_"))
+            .ok_or_else(|| Error::bi4(path, "no PART_ item"))?;
+        let p = crate::case::gencase_out::read_case_bi4(path, usize::MAX)?;
+        let nfixed = r.get_u64("CaseNfixed").map_err(e)?;
+        let nmoving = r.get_u64("CaseNmoving").map_err(e)?;
+        let nfloat = r.get_u64("CaseNfloat").map_err(e)?;
+        Ok(PartData {
+            cpart: part.get_u32("Cpart").map_err(e)?,
+            time: part.get_f64("TimeStep").map_err(e)?,
+            snap: Snapshot {
+                idp: p.idp,
+                pos: p.pos,
+                vel: p.vel,
+                rho: p.rho,
+            },
+            h: r.get_f64("H").map_err(e)?,
+            b: r.get_f64("B").map_err(e)?,
+            rho0: r.get_f64("Rhop0").map_err(e)?,
+            gamma: r.get_f64("Gamma").map_err(e)?,
+            mass_fluid: r.get_f64("MassFluid").map_err(e)?,
+            data2d: r.get_bool("Data2d").map_err(e)?,
+            id_limits: [nfixed, nfixed + nmoving, nfixed + nmoving + nfloat],
+        })
+    }
+    /// PartVTK's Type: 0 fixed, 1 moving, 2 floating, 3 fluid, from the id ranges.
+    pub fn kind(&self, idp: u32) -> u8 {
+        let i = idp as u64;
+        self.id_limits.iter().position(|&l| i < l).unwrap_or(3) as u8
+    }
+    pub fn press(&self) -> Vec<f32> {
+        self.snap
+            .rho
+            .iter()
+            .map(|&r| tait_pressure(r, self.rho0 as f32, self.b as f32, self.gamma as f32))
+            .collect()
+    }
+}
+
+/// `OUTDIR/data/Part_XXXX.bi4` files in PART order.
+pub fn part_files(out: &Path) -> Result<Vec<PathBuf>> {
+    let dir = out.join("data");
+    let rd = std::fs::read_dir(&dir).map_err(|e| Error::io(&dir, e))?;
+    let mut v: Vec<(u32, PathBuf)> = rd
+        .filter_map(|e| {
+            let e = e.ok()?;
+            let name = e.file_name().into_string().ok()?;
+            let n = name
+                .strip_prefix("Part_")?
+                .strip_suffix(".bi4")?
+                .parse()
+                .ok()?;
+            Some((n, e.path()))
+        })
+        .collect();
+    if v.is_empty() {
+        return Err(Error::Run(format!(
+            "no Part_XXXX.bi4 files in {}",
+            dir.display()
+        )));
+    }
+    v.sort();
+    Ok(v.into_iter().map(|(_, p)| p).collect())
+}
+
+/// `sphyrna vtk`: one `PREFIX_XXXX.vtk` per Part file.
+pub fn vtk_command(out: &Path, prefix: Option<&Path>) -> Result<usize> {
+    let files = part_files(out)?;
+    let prefix = prefix
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| out.join("vtks").join("PartVtk"));
+    if let Some(d) = prefix.parent() {
+        std::fs::create_dir_all(d).map_err(|e| Error::io(d, e))?;
+    }
+    for f in &files {
+        let pd = PartData::read(f)?;
+        let kind: Vec<u8> = pd.snap.idp.iter().map(|&i| pd.kind(i)).collect();
+        let press = pd.press();
+        let path = PathBuf::from(format!("{}_{:04}.vtk", prefix.display(), pd.cpart));
+        write_vtk(
+            &path,
+            &VtkFields {
+                snap: &pd.snap,
+                press: &press,
+                kind: &kind,
+            },
+        )?;
+    }
+    Ok(files.len())
+}

@@ -1,0 +1,520 @@
+//! The solver driver of `sphyrna run`: loads the case, picks the backend, advances time,
+//! writes PARTs, the log and the run summary, and resumes from the last PART on `--restart`.
+
+use crate::backend::cpu::CpuBackend;
+use crate::backend::{Backend, Excluded, Setup, Snapshot};
+use crate::case::params::{DensityDiffusion, KernelKind, StepAlgorithm, ViscoKind};
+use crate::case::{self, BlockKind, Case, Overrides};
+use crate::error::{Error, Result};
+use crate::integrator::OutMotive;
+use crate::output::bi4::{decode_file, write_atomic};
+use crate::output::csvfmt::{fmt_g, thousands};
+use crate::output::log::RunLog;
+use crate::output::part::{APP_NAME, PartStats, PartWriter, RunHeader, now_string, run_code};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    pub case: PathBuf,
+    pub out: PathBuf,
+    pub overrides: Overrides,
+    pub restart: bool,
+    pub progress: bool,
+    pub quiet: bool,
+}
+
+/// What a finished run reports (also written to `Run.csv`).
+#[derive(Debug, Clone)]
+pub struct RunSummary {
+    pub np: usize,
+    pub np_final: usize,
+    pub steps: u64,
+    pub wall: f64,
+    pub physical_time: f64,
+    pub particle_steps_per_s: f64,
+    pub parts_out: usize,
+    pub memory_bytes: usize,
+    pub dt_modified: u64,
+}
+
+/// The active formulation with its references, logged at start-up (numerics.md B9.7).
+pub fn formulation_lines(case: &Case, s: &Setup) -> Vec<String> {
+    let p = &case.params;
+    let c = &case.constants;
+    let mut v = vec![
+        format!(
+            "Kernel: {}",
+            match p.kernel {
+                KernelKind::Wendland => "Wendland C2 (Wendland 1995, Adv. Comput. Math. 4:389-396, doi:10.1007/BF02123482)",
+                KernelKind::CubicSpline => "Cubic spline (Monaghan & Lattanzio 1985, A&A 149:135-143) with tensile correction (Monaghan 2000, J. Comput. Phys. 159:290-311)",
+            }
+        ),
+        format!(
+            "Viscosity: {}, Visco={} ViscoBoundFactor={}",
+            match p.visco_kind {
+                ViscoKind::Artificial => "Artificial (Monaghan 1992, Annu. Rev. Astron. Astrophys. 30:543-574, doi:10.1146/annurev.aa.30.090192.002551)",
+                ViscoKind::Laminar => "Laminar (Lo & Shao 2002, Appl. Ocean Res. 24:275-286, doi:10.1016/S0141-1187(03)00002-6)",
+            },
+            fmt_g(p.visco),
+            fmt_g(p.visco_bound_factor)
+        ),
+        format!(
+            "DensityDiffusion: {}",
+            match p.ddt {
+                DensityDiffusion::None => "None".to_string(),
+                DensityDiffusion::Molteni => format!("Molteni (Molteni & Colagrossi 2009, Comput. Phys. Commun. 180:861-872, doi:10.1016/j.cpc.2008.12.004), delta={}", fmt_g(p.ddt_value)),
+                DensityDiffusion::Fourtakas => format!("Fourtakas (Fourtakas et al. 2019, Comput. Fluids 190:346-361, doi:10.1016/j.compfluid.2019.06.009), delta={}", fmt_g(p.ddt_value)),
+                DensityDiffusion::FourtakasFull => format!("Fourtakas full (Fourtakas et al. 2019, Comput. Fluids 190:346-361, doi:10.1016/j.compfluid.2019.06.009), delta={}", fmt_g(p.ddt_value)),
+            }
+        ),
+        format!(
+            "StepAlgorithm: {}",
+            match p.step {
+                StepAlgorithm::Verlet { steps } => format!("Verlet (Verlet 1967, Phys. Rev. 159:98-103), VerletSteps={steps}"),
+                StepAlgorithm::Symplectic => "Symplectic position Verlet (Leimkuhler & Matthews 2016), density update of Parshikov et al. 2000".to_string(),
+            }
+        ),
+        "EOS: Tait (Monaghan 1994, J. Comput. Phys. 110:399-406; Batchelor 1967)".to_string(),
+        "Boundary: DBC (Crespo, Gomez-Gesteira & Dalrymple 2007, CMC 5:173-184)".to_string(),
+        "Time step: variable, CFL with force and viscous-acoustic limits (Monaghan & Kos 1999; DualSPHysics, Dominguez et al. 2022, Comput. Part. Mech. 9:867-895, doi:10.1007/s40571-021-00404-2)".to_string(),
+        format!(
+            "Dp={} H={} (h/dp={:.4}) CteB={} Gamma={} RhopZero={} Cs0={:.6} CFLnumber={}",
+            fmt_g(c.dp), fmt_g(c.h), c.h / c.dp, fmt_g(c.b), fmt_g(c.gamma), fmt_g(c.rhop0), s.cs0, fmt_g(c.cfl)
+        ),
+        format!(
+            "MassFluid={} MassBound={} Gravity=({}, {}, {})",
+            fmt_g(c.mass_fluid), fmt_g(c.mass_bound), fmt_g(c.gravity[0]), fmt_g(c.gravity[1]), fmt_g(c.gravity[2])
+        ),
+        format!(
+            "DtIni={} DtMin={} DtFixed={} TimeMax={} TimeOut={} RhopOut=[{}, {}]",
+            fmt_g(s.dt_ini), fmt_g(s.dt_min), fmt_g(p.dt_fixed), fmt_g(p.time_max), fmt_g(p.time_out),
+            fmt_g(p.rhop_out_min), fmt_g(p.rhop_out_max)
+        ),
+        format!(
+            "MapPos=({:.6}, {:.6}, {:.6})-({:.6}, {:.6}, {:.6}) Cells={}x{}x{} of {}",
+            s.limits.map_min[0], s.limits.map_min[1], s.limits.map_min[2],
+            s.limits.map_max[0], s.limits.map_max[1], s.limits.map_max[2],
+            s.grid.n[0], s.grid.n[1], s.grid.n[2], fmt_g(s.grid.size)
+        ),
+    ];
+    for k in &case.ignored {
+        v.push(format!("Parameter ignored: {k}"));
+    }
+    v
+}
+
+/// The last `Part_XXXX.bi4` of `data/`.
+fn last_part(dir: &Path) -> Option<(u32, PathBuf)> {
+    let rd = std::fs::read_dir(dir).ok()?;
+    rd.filter_map(|e| {
+        let e = e.ok()?;
+        let name = e.file_name().into_string().ok()?;
+        let n = name
+            .strip_prefix("Part_")?
+            .strip_suffix(".bi4")?
+            .parse::<u32>()
+            .ok()?;
+        Some((n, e.path()))
+    })
+    .max_by_key(|(n, _)| *n)
+}
+
+struct Resume {
+    cpart: u32,
+    time: f64,
+    step: u64,
+    dt_next: Option<f64>,
+    snap: Snapshot,
+}
+
+fn read_resume(out: &Path, case: &Case) -> Result<Resume> {
+    let dir = out.join("data");
+    let (cpart, path) = last_part(&dir)
+        .ok_or_else(|| Error::Run(format!("--restart: no Part_XXXX.bi4 in {}", dir.display())))?;
+    let p = case::gencase_out::read_case_bi4(&path, usize::MAX)?;
+    let items = decode_file(&path, "JPartDataBi4")?;
+    let part = items[0]
+        .items
+        .iter()
+        .find(|i| i.name.starts_with("PART_"))
+        .ok_or_else(|| Error::bi4(&path, "no PART_ item"))?;
+    let e = |m: String| Error::bi4(&path, m);
+    let time = part.get_f64("TimeStep").map_err(e)?;
+    let step = part.get_u32("Step").map_err(e)? as u64;
+    let dt_next = part.get_f64("SymplecticDtPre").ok();
+    if p.len() > case.np() {
+        return Err(Error::bi4(&path, "holds more particles than the case"));
+    }
+    Ok(Resume {
+        cpart,
+        time,
+        step,
+        dt_next,
+        snap: Snapshot {
+            idp: p.idp,
+            pos: p.pos,
+            vel: p.vel,
+            rho: p.rho,
+        },
+    })
+}
+
+/// Runs a case to TimeMax.
+pub fn run(opts: &RunOptions) -> Result<RunSummary> {
+    let t_start = Instant::now();
+    std::fs::create_dir_all(&opts.out).map_err(|e| Error::io(&opts.out, e))?;
+    let case = load_and_gencase(opts)?;
+    let setup = Setup::new(&case);
+    let mut log = RunLog::create(&opts.out.join("Run.out"), opts.restart)?;
+    log.quiet = opts.quiet;
+    log.line(format!(
+        "{APP_NAME} - weakly-compressible SPH, DualSPHysics-compatible"
+    ))?;
+    log.line(format!("Case: {} ({})", case.name, case.source.display()))?;
+    log.line(format!(
+        "Particles: {} ({} fixed, {} fluid), {}",
+        thousands(case.np() as u64),
+        thousands(case.count(BlockKind::Fixed) as u64),
+        thousands(case.count(BlockKind::Fluid) as u64),
+        if case.constants.data2d { "2-D" } else { "3-D" }
+    ))?;
+    for l in formulation_lines(&case, &setup) {
+        log.line(l)?;
+    }
+
+    let npb = case.nbound();
+    let resume = if opts.restart {
+        Some(read_resume(&opts.out, &case)?)
+    } else {
+        None
+    };
+    let (snap0, t0, cpart0, step0, dt0) = match resume {
+        Some(r) => (r.snap, r.time, r.cpart, r.step, r.dt_next),
+        None => (
+            Snapshot {
+                idp: case.particles.idp.clone(),
+                pos: case.particles.pos.clone(),
+                vel: case.particles.vel.clone(),
+                rho: case.particles.rho.clone(),
+            },
+            0.0,
+            0,
+            0,
+            None,
+        ),
+    };
+    let mut be: Box<dyn Backend> = Box::new(CpuBackend::new(setup.clone(), snap0, npb, t0, dt0)?);
+    log.line(format!("Backend: {}", be.describe()))?;
+    if opts.restart {
+        log.line(format!(
+            "Restart from PART {cpart0} at t={t0:.6} s, step {step0}"
+        ))?;
+    }
+    let header = RunHeader {
+        run_code: run_code(),
+        date: now_string(),
+        map_min: setup.limits.map_min,
+        map_max: setup.limits.map_max,
+        symplectic: matches!(case.params.step, StepAlgorithm::Symplectic),
+    };
+    let writer = PartWriter::create(&case, &opts.out, header, cpart0, opts.restart)?;
+    let mut stats = PartAcc::default();
+    let mut excluded: Vec<Excluded> = be.drain_excluded();
+    let mut nout_total = excluded.len();
+    let mut cpart = cpart0;
+    let mut steps = step0;
+    let tout = case.params.time_out;
+    let mut tmax = case.params.time_max;
+    if !opts.restart {
+        write_part(
+            &writer,
+            &case,
+            &*be,
+            cpart,
+            steps,
+            &mut stats,
+            &mut excluded,
+            t_start,
+        )?;
+    }
+    log.line(
+        "PART   PartTime   TotalSteps   Steps    Particles    Cells        Time/Sec   Finish time",
+    )?;
+    log.line("=====  =========  ===========  =======  ===========  ===========  =========  ===================")?;
+    let bar = opts.progress.then(|| progress_bar(tmax, t0));
+    let t_loop = Instant::now();
+    let mut particle_steps: f64 = 0.0;
+    let mut steps_in_part = 0u64;
+    let mut next_out = (cpart + 1) as f64 * tout;
+    let mut t_part = Instant::now();
+    while be.time() < tmax - 1e-12 * tmax.max(1.0) {
+        let np = be.np();
+        let dt = be.step()?;
+        steps += 1;
+        steps_in_part += 1;
+        particle_steps += np as f64;
+        stats.add(dt);
+        if let Some(b) = &bar
+            && steps % 20 == 0
+        {
+            b.set_position((be.time() * 1e6) as u64);
+            b.set_message(format!(
+                "step {steps}  t={:.4} s  dt={:.3e}  np={}",
+                be.time(),
+                dt,
+                be.np()
+            ));
+        }
+        let t = be.time();
+        if t >= next_out - 1e-9 * tout || t >= tmax - 1e-12 * tmax.max(1.0) {
+            cpart += 1;
+            let mut out = be.drain_excluded();
+            nout_total += out.len();
+            excluded.append(&mut out);
+            write_part(
+                &writer,
+                &case,
+                &*be,
+                cpart,
+                steps,
+                &mut stats,
+                &mut excluded,
+                t_start,
+            )?;
+            let el = t_part.elapsed().as_secs_f64();
+            t_part = Instant::now();
+            let rate = el / tout;
+            let eta = (tmax - t) * t_loop.elapsed().as_secs_f64() / (t - t0).max(1e-12);
+            let line = format!(
+                "{cpart:05}  {t:9.6}  {:>11}  {:>7}  {:>11}  {:>11}  {:9.2}  ETA {:.0} s",
+                steps,
+                steps_in_part,
+                thousands(be.np() as u64),
+                thousands(be.ncells() as u64),
+                rate,
+                eta
+            );
+            match &bar {
+                Some(b) => {
+                    log.quiet = true;
+                    log.line(&line)?;
+                    log.quiet = opts.quiet;
+                    b.println(&line);
+                }
+                None => log.line(&line)?,
+            }
+            steps_in_part = 0;
+            next_out = (cpart + 1) as f64 * tout;
+            if let Some(nt) = read_terminate(&opts.out) {
+                log.line(format!("TERMINATE file found: TimeMax changed to {nt} s"))?;
+                tmax = nt;
+            }
+            if case.params.min_fluid_stop > 0.0 {
+                let nf = be.np() - npb;
+                if (nf as f64) < case.params.min_fluid_stop * case.count(BlockKind::Fluid) as f64 {
+                    log.line("Fluid particles below MinFluidStop: run stopped")?;
+                    break;
+                }
+            }
+        }
+    }
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let wall = t_loop.elapsed().as_secs_f64();
+    let summary = RunSummary {
+        np: case.np(),
+        np_final: be.np(),
+        steps: steps - step0,
+        wall,
+        physical_time: be.time() - t0,
+        particle_steps_per_s: particle_steps / wall.max(1e-9),
+        parts_out: nout_total,
+        memory_bytes: be.memory_bytes(),
+        dt_modified: be.dt_modified(),
+    };
+    log.line(format!(
+        "Total runtime: {:.3} s ({:.3} s in the time loop)",
+        t_start.elapsed().as_secs_f64(),
+        wall
+    ))?;
+    log.line(format!(
+        "Steps: {}  Particle-steps per second: {:.4e}  Time per physical second: {:.3} s",
+        summary.steps,
+        summary.particle_steps_per_s,
+        wall / summary.physical_time.max(1e-12)
+    ))?;
+    log.line(format!(
+        "Particles excluded: {}  DtMin applied: {} times  Memory: {} bytes ({:.1} B/particle)",
+        summary.parts_out,
+        summary.dt_modified,
+        thousands(summary.memory_bytes as u64),
+        summary.memory_bytes as f64 / case.np() as f64
+    ))?;
+    write_run_csv(
+        &opts.out,
+        &case,
+        &summary,
+        cpart,
+        &*be,
+        t_start.elapsed().as_secs_f64(),
+    )?;
+    Ok(summary)
+}
+
+fn load_and_gencase(opts: &RunOptions) -> Result<Case> {
+    let s = opts.case.to_string_lossy();
+    if s.ends_with("_Def.xml") || s.ends_with("_Def") {
+        let p = if s.ends_with(".xml") {
+            opts.case.clone()
+        } else {
+            PathBuf::from(format!("{s}.xml"))
+        };
+        let (mut case, src) = case::def::load_def(&p, opts.overrides.dp)?;
+        // As GenCase would: write Name.xml + Name.bi4 next to the results.
+        case::def::write_gencase(&case, &src, &opts.out.join(&case.name))?;
+        if let Some(t) = opts.overrides.tmax {
+            case.params.time_max = t;
+        }
+        if let Some(t) = opts.overrides.tout {
+            case.params.time_out = t;
+        }
+        case.params.validate(&case.source)?;
+        Ok(case)
+    } else {
+        case::load(&opts.case, &opts.overrides)
+    }
+}
+
+fn read_terminate(out: &Path) -> Option<f64> {
+    let s = std::fs::read_to_string(out.join("TERMINATE")).ok()?;
+    s.trim().parse().ok()
+}
+
+#[derive(Default)]
+struct PartAcc {
+    n: u64,
+    sum: f64,
+    min: f64,
+    max: f64,
+}
+
+impl PartAcc {
+    fn add(&mut self, dt: f64) {
+        if self.n == 0 {
+            self.min = dt;
+            self.max = dt;
+        }
+        self.n += 1;
+        self.sum += dt;
+        self.min = self.min.min(dt);
+        self.max = self.max.max(dt);
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn write_part(
+    w: &PartWriter,
+    case: &Case,
+    be: &dyn Backend,
+    cpart: u32,
+    steps: u64,
+    acc: &mut PartAcc,
+    excluded: &mut Vec<Excluded>,
+    t_start: Instant,
+) -> Result<()> {
+    let snap = be.snapshot();
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for p in &snap.pos {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let count = |m: OutMotive| excluded.iter().filter(|e| e.motive == m).count() as u32;
+    let s = PartStats {
+        cpart,
+        time: be.time(),
+        npok: snap.idp.len() as u32,
+        nout: excluded.len() as u32,
+        step: steps as u32,
+        run_time: t_start.elapsed().as_secs_f64(),
+        domain_min: lo,
+        domain_max: hi,
+        dt_next: be.next_dt(),
+        dtmean: if acc.n > 0 {
+            acc.sum / acc.n as f64
+        } else {
+            0.0
+        },
+        dtmin: acc.min,
+        dtmax: acc.max,
+        timesim: t_start.elapsed().as_secs_f64(),
+        nct: be.ncells() as u32,
+        noutpos: count(OutMotive::Position),
+        noutrho: count(OutMotive::Density),
+        noutmov: count(OutMotive::Movement),
+        npb: case.nbound() as u32,
+        mem: be.memory_bytes() as i64,
+    };
+    w.write_part(case, &s, &snap, excluded)?;
+    excluded.clear();
+    *acc = PartAcc::default();
+    Ok(())
+}
+
+fn progress_bar(tmax: f64, t0: f64) -> indicatif::ProgressBar {
+    let b = indicatif::ProgressBar::new((tmax * 1e6) as u64);
+    b.set_position((t0 * 1e6) as u64);
+    b.set_style(
+        indicatif::ProgressStyle::with_template("{bar:30} {percent:>3}%  {msg}  ETA {eta}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    b
+}
+
+/// `Run.csv`: one header line and one data line (formats.md §3.3).
+fn write_run_csv(
+    out: &Path,
+    case: &Case,
+    s: &RunSummary,
+    nparts: u32,
+    be: &dyn Backend,
+    total: f64,
+) -> Result<()> {
+    let header = "#RunName;Rcode-VersionInfo;DateTime;Np;TSimul;TSeg;TTotal;MemCpu;MemGpu;MemGpuCells;Steps;GPIPS;PhysicalTime;PartFiles;PartsOut;MaxParticles;MaxCells;Hardware;RunMode;Configuration;Nbound;Nfixed;Dp;H;PartsOutRho;PartsOutVel;ParticleStepsPerSec;";
+    let c = &case.constants;
+    let line = format!(
+        "{};{};{};{};{};{};{};{};0;0;{};0;{};{};{};{};{};{};{};{};{};{};{};{};0;0;{};",
+        case.name,
+        APP_NAME,
+        now_string(),
+        thousands(case.np() as u64),
+        fmt_g(s.wall),
+        fmt_g(s.wall / s.physical_time.max(1e-12)),
+        fmt_g(total),
+        thousands(s.memory_bytes as u64),
+        thousands(s.steps),
+        fmt_g(s.physical_time),
+        nparts + 1,
+        thousands(s.parts_out as u64),
+        thousands(case.np() as u64),
+        thousands(be.ncells() as u64),
+        be.describe(),
+        "Single-Cpu",
+        format!("{:?}", case.params.step)
+            .split_whitespace()
+            .next()
+            .unwrap_or(""),
+        thousands(case.nbound() as u64),
+        thousands(case.count(BlockKind::Fixed) as u64),
+        fmt_g(c.dp),
+        fmt_g(c.h),
+        fmt_g(s.particle_steps_per_s)
+    );
+    write_atomic(
+        &out.join("Run.csv"),
+        format!("{header}\n{line}\n").as_bytes(),
+    )
+}
