@@ -163,7 +163,6 @@ fn read_resume(out: &Path, case: &Case) -> Result<Resume> {
 /// Runs a case to TimeMax.
 pub fn run(opts: &RunOptions) -> Result<RunSummary> {
     let t_start = Instant::now();
-    std::fs::create_dir_all(&opts.out).map_err(|e| Error::io(&opts.out, e))?;
     let case = load_and_gencase(opts)?;
     let setup = Setup::new(&case);
     let mut log = RunLog::create(&opts.out.join("Run.out"), opts.restart)?;
@@ -372,8 +371,6 @@ fn load_and_gencase(opts: &RunOptions) -> Result<Case> {
             PathBuf::from(format!("{s}.xml"))
         };
         let (mut case, src) = case::def::load_def(&p, opts.overrides.dp)?;
-        // As GenCase would: write Name.xml + Name.bi4 next to the results.
-        case::def::write_gencase(&case, &src, &opts.out.join(&case.name))?;
         if let Some(t) = opts.overrides.tmax {
             case.params.time_max = t;
         }
@@ -381,9 +378,14 @@ fn load_and_gencase(opts: &RunOptions) -> Result<Case> {
             case.params.time_out = t;
         }
         case.params.validate(&case.source)?;
+        // As GenCase would: write Name.xml + Name.bi4 next to the results.
+        std::fs::create_dir_all(&opts.out).map_err(|e| Error::io(&opts.out, e))?;
+        case::def::write_gencase(&case, &src, &opts.out.join(&case.name))?;
         Ok(case)
     } else {
-        case::load(&opts.case, &opts.overrides)
+        let case = case::load(&opts.case, &opts.overrides)?;
+        std::fs::create_dir_all(&opts.out).map_err(|e| Error::io(&opts.out, e))?;
+        Ok(case)
     }
 }
 

@@ -1,0 +1,110 @@
+//! sphyrna's GenCase: particle counts and positions of the shipped cases, constants, the
+//! hydrostatic initial density, and GenCase output read back.
+
+use sphyrna::case::{self, BlockKind, Overrides};
+use std::path::PathBuf;
+
+fn case_path(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("cases")
+        .join(name)
+}
+
+#[test]
+fn dam_break_matches_gencase() {
+    // validation.md §2.3: GenCase gives 21 001 particles, 1 001 fixed (mk 10), 20 000 fluid (mk 1).
+    let c = case::load(&case_path("DamBreak2D_Def.xml"), &Overrides::default()).unwrap();
+    assert_eq!(c.np(), 21001);
+    assert_eq!(c.count(BlockKind::Fixed), 1001);
+    assert_eq!(c.count(BlockKind::Fluid), 20000);
+    assert_eq!(c.blocks[0].mk, 10);
+    assert_eq!(c.blocks[1].mk, 1);
+    let k = &c.constants;
+    assert!(k.data2d);
+    assert!((k.h - 0.014_142_135_6).abs() < 1e-9);
+    assert!((k.b - 1_115_537.14).abs() < 0.1, "B = {}", k.b);
+    assert!((k.cs0() - 88.3672).abs() < 1e-3);
+    assert!((k.mass_fluid - 0.1).abs() < 1e-12 && (k.mass_bound - 0.1).abs() < 1e-12);
+    // Fluid from z = 0.01 to 2.0 m and x = 0.01 to 1.0 m; walls at x = 0, 4 and z = 0.
+    let fluid = c.blocks[1].begin as usize..c.np();
+    let zs: Vec<f64> = fluid.clone().map(|i| c.particles.pos[i][2]).collect();
+    let zmin = zs.iter().copied().fold(f64::INFINITY, f64::min);
+    let zmax = zs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    assert!((zmin - 0.01).abs() < 1e-12 && (zmax - 2.0).abs() < 1e-12);
+    // Hydrostatic density as stored by GenCase: 1002.4815 at z = 0.01 (formats.md §4.6).
+    let i = fluid
+        .clone()
+        .find(|&i| (c.particles.pos[i][2] - 0.01).abs() < 1e-9)
+        .unwrap();
+    assert!(
+        (c.particles.rho[i] - 1002.4815).abs() < 1e-3,
+        "{}",
+        c.particles.rho[i]
+    );
+    let top = fluid
+        .clone()
+        .find(|&i| (c.particles.pos[i][2] - 2.0).abs() < 1e-9)
+        .unwrap();
+    assert_eq!(c.particles.rho[top], 1000.0);
+    for b in 0..1001 {
+        assert_eq!(c.particles.rho[b], 1000.0);
+        let p = c.particles.pos[b];
+        assert!(p[0].abs() < 1e-12 || (p[0] - 4.0).abs() < 1e-12 || p[2].abs() < 1e-12);
+    }
+    // DtIni = h/c0 = 1.6004e-4 s (formats.md §4.6).
+    assert!((k.h / k.cs0() - 1.6004e-4).abs() < 1e-8);
+}
+
+#[test]
+fn dp_override_scales_the_counts() {
+    let c = case::load(
+        &case_path("DamBreak2D_Def.xml"),
+        &Overrides {
+            dp: Some(0.02),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    // Fluid 50 x 100 nodes, walls 201 + 151 + 151 - 2.
+    assert_eq!(c.count(BlockKind::Fluid), 5000);
+    assert_eq!(c.count(BlockKind::Fixed), 501);
+    assert!((c.constants.mass_fluid - 0.4).abs() < 1e-12);
+}
+
+#[test]
+fn still_tank_and_spheric2_counts() {
+    let c = case::load(&case_path("StillTank2D_Def.xml"), &Overrides::default()).unwrap();
+    // Water 1 x 0.5 m on 0.01 m: 99 x 50 interior nodes; walls 101 + 2 x 70.
+    assert_eq!(c.count(BlockKind::Fluid), 99 * 50);
+    assert_eq!(c.count(BlockKind::Fixed), 101 + 2 * 70);
+    let c = case::load(
+        &case_path("Spheric2_Def.xml"),
+        &Overrides {
+            dp: Some(0.04),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(!c.constants.data2d);
+    assert!((c.constants.h - 0.08).abs() < 1e-12, "h = 2 dp");
+    // Water: x nodes 50..=80 (31), y 0..=25 (26), z 0..=13 (14) on dp = 0.04.
+    assert_eq!(c.count(BlockKind::Fluid), 31 * 26 * 14);
+    // Obstacle block mkbound 1 (mk 11): x 0.68..0.80 (4), y 0.32..0.68 (10), z 0..0.16 (5).
+    let ob = c.blocks.iter().find(|b| b.mktype == 1).unwrap();
+    assert_eq!(ob.count, 4 * 10 * 5);
+    assert_eq!(ob.mk, 11);
+}
+
+#[test]
+fn gencase_output_round_trips_through_the_solver_loader() {
+    let dir = std::env::temp_dir().join(format!("sphyrna-gencase-{}", std::process::id()));
+    let (c, src) = case::def::load_def(&case_path("DamBreak2D_Def.xml"), Some(0.02)).unwrap();
+    case::def::write_gencase(&c, &src, &dir.join("DamBreak2D")).unwrap();
+    let back = case::load(&dir.join("DamBreak2D"), &Overrides::default()).unwrap();
+    assert_eq!(back.np(), c.np());
+    assert_eq!(back.blocks, c.blocks);
+    assert_eq!(back.particles, c.particles);
+    assert_eq!(back.params, c.params);
+    assert!((back.constants.b - c.constants.b).abs() < 1e-6);
+    std::fs::remove_dir_all(&dir).ok();
+}

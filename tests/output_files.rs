@@ -1,0 +1,249 @@
+//! The output folder of a run (formats.md §2-3, §6): file set, item layout, restart, probes.
+
+use sphyrna::case::Overrides;
+use sphyrna::output::bi4::{Array, Value, decode_file};
+use sphyrna::run::{RunOptions, run};
+use std::path::{Path, PathBuf};
+
+fn opts(out: &Path, tmax: f64, restart: bool) -> RunOptions {
+    RunOptions {
+        case: Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/DamBreak2D_Def.xml"),
+        out: out.to_path_buf(),
+        overrides: Overrides {
+            dp: Some(0.05),
+            tmax: Some(tmax),
+            tout: Some(0.01),
+        },
+        restart,
+        progress: false,
+        quiet: true,
+    }
+}
+
+fn out_dir(name: &str) -> PathBuf {
+    std::env::temp_dir().join(format!("sphyrna-out-{}-{name}", std::process::id()))
+}
+
+#[test]
+fn run_writes_dualsphysics_files() {
+    let out = out_dir("files");
+    run(&opts(&out, 0.05, false)).unwrap();
+    let data = out.join("data");
+    for k in 0..=5 {
+        assert!(
+            data.join(format!("Part_{k:04}.bi4")).exists(),
+            "Part_{k:04}"
+        );
+    }
+    assert!(!data.join("Part_0006.bi4").exists());
+    for f in ["Part_Head.ibi4", "PartInfo.ibi4", "PartOut_000.obi4"] {
+        assert!(data.join(f).exists(), "{f}");
+    }
+    assert!(out.join("DamBreak2D.xml").exists() && out.join("DamBreak2D.bi4").exists());
+    for e in std::fs::read_dir(&data).unwrap() {
+        let n = e.unwrap().file_name().into_string().unwrap();
+        assert!(!n.ends_with(".tmp"), "left a temporary file {n}");
+    }
+
+    // Part file: root values in DualSPHysics's order and types, one PART item, arrays.
+    let items = decode_file(&data.join("Part_0003.bi4"), "JPartDataBi4").unwrap();
+    let root = &items[0];
+    let names: Vec<&str> = root.values.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "Piece",
+            "Npiece",
+            "RunCode",
+            "Date",
+            "AppName",
+            "CaseName",
+            "Data2d",
+            "Data2dPosY",
+            "MapPosMin",
+            "MapPosMax",
+            "PeriMode",
+            "PeriXinc",
+            "PeriYinc",
+            "PeriZinc",
+            "AxisDiv",
+            "CaseNp",
+            "CaseNfixed",
+            "CaseNmoving",
+            "CaseNfloat",
+            "CaseNfluid",
+            "CasePosMin",
+            "CasePosMax",
+            "NpDynamic",
+            "ReuseIds",
+            "Dp",
+            "H",
+            "B",
+            "Rhop0",
+            "Gamma",
+            "MassBound",
+            "MassFluid",
+            "Symmetry",
+            "Splitting"
+        ]
+    );
+    assert_eq!(root.value("RunCode"), Some(&Value::Text("00000000".into())));
+    assert_eq!(root.value("Date"), Some(&Value::Text("???".into())));
+    assert_eq!(root.value("Data2d"), Some(&Value::Bool(true)));
+    assert_eq!(root.items.len(), 1);
+    let part = &root.items[0];
+    assert_eq!(part.name, "PART_0003");
+    assert_eq!(part.get_u32("Cpart").unwrap(), 3);
+    let t = part.get_f64("TimeStep").unwrap();
+    assert!((0.03..0.031).contains(&t), "{t}");
+    let np = part.get_u32("Npok").unwrap() as usize;
+    let arrays: Vec<&str> = part.arrays.iter().map(|(n, _, _)| n.as_str()).collect();
+    assert_eq!(arrays, ["Idp", "Pos", "Vel", "Rhop"]);
+    assert!(matches!(part.get_array("Pos"), Some(Array::Float3(v)) if v.len() == np));
+    // Boundary particles first; every id once.
+    if let Some(Array::Uint(ids)) = part.get_array("Idp") {
+        let nb = root.get_u64("CaseNfixed").unwrap() as u32;
+        let first_fluid = ids.iter().position(|&i| i >= nb).unwrap();
+        assert!(ids[first_fluid..].iter().all(|&i| i >= nb));
+        let mut s = ids.clone();
+        s.sort();
+        s.dedup();
+        assert_eq!(s.len(), np);
+    }
+
+    // PartInfo: root + one hidden PART item per PART, no arrays.
+    let info = decode_file(&data.join("PartInfo.ibi4"), "JPartDataBi4_Info").unwrap();
+    assert_eq!(info.len(), 1 + 6);
+    assert!(info[1..].iter().all(|i| i.hide && i.arrays.is_empty()));
+    assert_ne!(
+        info[0].value("RunCode"),
+        Some(&Value::Text("00000000".into()))
+    );
+
+    // Part_Head with the mk blocks.
+    let head = decode_file(&data.join("Part_Head.ibi4"), "JPartDataHead").unwrap();
+    let mk = head[0].items.iter().find(|i| i.name == "MkBlocks").unwrap();
+    assert_eq!(mk.get_u32("Count").unwrap(), 2);
+    assert_eq!(
+        mk.items[0].value("Type"),
+        Some(&Value::Text("Fixed".into()))
+    );
+    assert_eq!(mk.items[1].get_u32("Mk").unwrap(), 1);
+
+    let out_items = decode_file(&data.join("PartOut_000.obi4"), "JPartOutBi4").unwrap();
+    assert_eq!(out_items[0].name, "JPartOutBi4");
+
+    // Run.csv: header and one data line; Run.out names the formulation.
+    let csv = std::fs::read_to_string(out.join("Run.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 2);
+    assert!(lines[0].starts_with("#RunName;Rcode-VersionInfo;DateTime;Np;"));
+    assert!(lines[1].starts_with("DamBreak2D;"));
+    let log = std::fs::read_to_string(out.join("Run.out")).unwrap();
+    assert!(log.contains("Wendland") && log.contains("Fourtakas") && log.contains("Verlet"));
+    std::fs::remove_dir_all(&out).ok();
+}
+
+#[test]
+fn restart_continues_from_the_last_part() {
+    let a = out_dir("restart");
+    let b = out_dir("straight");
+    run(&opts(&a, 0.04, false)).unwrap();
+    run(&opts(&a, 0.08, true)).unwrap();
+    run(&opts(&b, 0.08, false)).unwrap();
+    let info = decode_file(&a.join("data/PartInfo.ibi4"), "JPartDataBi4_Info").unwrap();
+    assert_eq!(info.len(), 1 + 9, "PARTs 0..8 in PartInfo");
+    let head = decode_file(&a.join("data/Part_Head.ibi4"), "JPartDataHead").unwrap();
+    assert_eq!(head[0].get_u32("FirstPart").unwrap(), 4);
+    let pa = sphyrna::post::PartData::read(&a.join("data/Part_0008.bi4")).unwrap();
+    let pb = sphyrna::post::PartData::read(&b.join("data/Part_0008.bi4")).unwrap();
+    assert_eq!(pa.snap.idp, pb.snap.idp);
+    assert!((pa.time - pb.time).abs() < 1e-3);
+    // The restart re-seeds the Verlet n-1 state and reads float positions; it stays close.
+    let dmax = pa
+        .snap
+        .pos
+        .iter()
+        .zip(&pb.snap.pos)
+        .map(|(x, y)| (0..3).map(|k| (x[k] - y[k]).abs()).fold(0.0, f64::max))
+        .fold(0.0, f64::max);
+    assert!(dmax < 0.05 / 10.0, "max deviation {dmax}");
+    std::fs::remove_dir_all(&a).ok();
+    std::fs::remove_dir_all(&b).ok();
+}
+
+#[test]
+fn measure_csv_layout() {
+    let out = out_dir("measure");
+    run(&opts(&out, 0.02, false)).unwrap();
+    let pts = out.join("pts.txt");
+    std::fs::write(&pts, "POINTSLIST\n0.5 0 0.2\n0 0 0.2\n1 1 2\n").unwrap();
+    let prefix = out.join("Probe");
+    use sphyrna::post::measure::{Var, measure_command};
+    measure_command(&out, &pts, &[Var::Press, Var::Vel], &prefix).unwrap();
+    let p = std::fs::read_to_string(out.join("Probe_Press.csv")).unwrap();
+    let lines: Vec<&str> = p.lines().collect();
+    assert_eq!(lines[0], " ;PosX [m]:;0.5;0.5");
+    assert_eq!(lines[1], " ;PosY [m]:;0;0");
+    assert_eq!(lines[2], " ;PosZ [m]:;0.2;0.4");
+    assert_eq!(lines[3], "Part;Time [s];Press_0 [Pa];Press_1 [Pa]");
+    assert_eq!(lines.len(), 4 + 3);
+    assert!(lines[4].starts_with("0;0;"));
+    // Hydrostatic start: p(0.2) = rho0 g (2 - 0.2) within the kernel's smoothing.
+    let p0: f64 = lines[4].split(';').nth(2).unwrap().parse().unwrap();
+    assert!((p0 - 1000.0 * 9.81 * 1.8).abs() < 0.02 * 17658.0, "{p0}");
+    assert!(!p.contains('\r'));
+    let v = std::fs::read_to_string(out.join("Probe_Vel.csv")).unwrap();
+    let vl: Vec<&str> = v.lines().collect();
+    assert_eq!(vl[0], " ;Pos X/Y/Z [m]:;0.5;0;0.2;0.5;0;0.4");
+    assert_eq!(
+        vl[1],
+        "Part;Time [s];Vel_0.x [m/s];Vel_0.y [m/s];Vel_0.z [m/s];Vel_1.x [m/s];Vel_1.y [m/s];Vel_1.z [m/s]"
+    );
+    std::fs::remove_dir_all(&out).ok();
+}
+
+/// Gather-only loops and fixed-order sums: Part files do not depend on the thread count
+/// (NoRtimes blanks the run-dependent values, formats.md §2.2).
+#[test]
+fn results_do_not_depend_on_the_thread_count() {
+    let case = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/DamBreak2D_Def.xml");
+    let mut parts = Vec::new();
+    for threads in ["1", "2"] {
+        let out = out_dir(&format!("threads{threads}"));
+        let st = std::process::Command::new(env!("CARGO_BIN_EXE_sphyrna"))
+            .args([
+                "run",
+                case.to_str().unwrap(),
+                out.to_str().unwrap(),
+                "-q",
+                "--dp",
+                "0.05",
+            ])
+            .args(["--tmax", "0.03", "--tout", "0.01", "--threads", threads])
+            .status()
+            .unwrap();
+        assert!(st.success());
+        parts.push(std::fs::read(out.join("data/Part_0003.bi4")).unwrap());
+        std::fs::remove_dir_all(&out).ok();
+    }
+    assert!(
+        parts[0] == parts[1],
+        "Part_0003.bi4 differs between 1 and 2 threads"
+    );
+}
+
+#[test]
+fn vtk_conversion() {
+    let out = out_dir("vtk");
+    run(&opts(&out, 0.01, false)).unwrap();
+    let n = sphyrna::post::vtk_command(&out, None).unwrap();
+    assert_eq!(n, 2);
+    let v = std::fs::read(out.join("vtks/PartVtk_0001.vtk")).unwrap();
+    assert!(v.starts_with(b"# vtk DataFile Version 3.0"));
+    let text = String::from_utf8_lossy(&v);
+    for field in ["POINTS", "Idp", "Vel", "Rhop", "Press", "Type"] {
+        assert!(text.contains(field), "{field}");
+    }
+    std::fs::remove_dir_all(&out).ok();
+}
