@@ -724,14 +724,18 @@ fn bound_continuity<K: Kernel, const D3: bool>(
         let mut bs = [0.0f32; LANES];
         let mut bv = [0.0f32; LANES];
         for c0 in (0..n).step_by(LANES) {
+            let lane = |a: &[f32; NB_CAP + LANES]| -> [f32; LANES] {
+                a[c0..c0 + LANES].try_into().unwrap()
+            };
+            let (ldx, ldy, ldz, lr2) = (lane(&d.dx), lane(&d.dy), lane(&d.dz), lane(&d.r2));
+            let (lvx, lvy, lvz, linv) =
+                (lane(&d.dvx), lane(&d.dvy), lane(&d.dvz), lane(&d.inv_rho));
             for l in 0..LANES {
-                let k = c0 + l;
-                let fac = K::fac(d.r2[k].sqrt(), &c.kernel);
-                let vdotr = d.dvx[k] * d.dx[k]
-                    + if D3 { d.dvy[k] * d.dy[k] } else { 0.0 }
-                    + d.dvz[k] * d.dz[k];
-                bs[l] += c.mass_fluid * d.inv_rho[k] * fac * vdotr;
-                let vt = vdotr / (d.r2[k] + c.eta2);
+                let fac = K::fac(lr2[l].sqrt(), &c.kernel);
+                let vdotr =
+                    lvx[l] * ldx[l] + if D3 { lvy[l] * ldy[l] } else { 0.0 } + lvz[l] * ldz[l];
+                bs[l] += c.mass_fluid * linv[l] * fac * vdotr;
+                let vt = vdotr / (lr2[l] + c.eta2);
                 bv[l] = if vt > bv[l] { vt } else { bv[l] };
             }
         }
@@ -831,19 +835,24 @@ fn fluid_pairs<K: Kernel, V: Viscosity, D: Diffusion, const D3: bool>(
     let mut diff = [0.0f32; LANES];
     let mut visc = [0.0f32; LANES];
     for c0 in (0..n).step_by(LANES) {
+        // Fixed-size views: no bounds checks inside the lane loop, so it vectorises.
+        let lane =
+            |a: &[f32; NB_CAP + LANES]| -> [f32; LANES] { a[c0..c0 + LANES].try_into().unwrap() };
+        let (ldx, ldy, ldz, lr2) = (lane(&d.dx), lane(&d.dy), lane(&d.dz), lane(&d.r2));
+        let (lvx, lvy, lvz) = (lane(&d.dvx), lane(&d.dvy), lane(&d.dvz));
+        let (lrho, lpress, linv) = (lane(&d.rho), lane(&d.press), lane(&d.inv_rho));
         for l in 0..LANES {
-            let k = c0 + l;
-            let (dx, dy, dz, r2) = (d.dx[k], d.dy[k], d.dz[k], d.r2[k]);
+            let (dx, dy, dz, r2) = (ldx[l], ldy[l], ldz[l], lr2[l]);
             let r = r2.sqrt();
             let fac = K::fac(r, &c.kernel);
-            let dv = [d.dvx[k], d.dvy[k], d.dvz[k]];
+            let dv = [lvx[l], lvy[l], lvz[l]];
             let vdotr = dv[0] * dx + if D3 { dv[1] * dy } else { 0.0 } + dv[2] * dz;
             let inv_r2eta2 = 1.0 / (r2 + c.eta2);
-            let vol_j = mass_j * d.inv_rho[k];
+            let vol_j = mass_j * linv[l];
             // Continuity (A4): rho_i sum_j V_j v_ij . grad W, rho_i applied by the caller.
             cont[l] += vol_j * fac * vdotr;
             // Pressure (A4): -m_j ((P_i + P_j)/(rho_i rho_j) + tensile + Pi_ij) grad W.
-            let mut pfac = (pi.press + d.press[k]) * pi.inv_rho * d.inv_rho[k];
+            let mut pfac = (pi.press + lpress[l]) * pi.inv_rho * linv[l];
             if K::TENSILE {
                 let w = K::w(r, &c.kernel);
                 pfac += cubic_spline_tensile_correction(
@@ -851,8 +860,8 @@ fn fluid_pairs<K: Kernel, V: Viscosity, D: Diffusion, const D3: bool>(
                     c.kernel.w_dp,
                     pi.press,
                     pi.rho,
-                    d.press[k],
-                    d.rho[k],
+                    lpress[l],
+                    lrho[l],
                 );
             }
             let mut a = [0.0f32; 3];
@@ -866,7 +875,7 @@ fn fluid_pairs<K: Kernel, V: Viscosity, D: Diffusion, const D3: bool>(
                 fac * r2,
                 inv_r2eta2,
                 pi.rho,
-                d.rho[k],
+                lrho[l],
                 c,
             );
             let sp = mass_j * pfac * fac;
@@ -887,7 +896,7 @@ fn fluid_pairs<K: Kernel, V: Viscosity, D: Diffusion, const D3: bool>(
                     c.ddt_kh_cs0,
                     vol_j,
                     pi.rho,
-                    d.rho[k],
+                    lrho[l],
                     rho_h,
                     fac * r2,
                     inv_r2eta2,
