@@ -72,6 +72,7 @@ pub fn bench_case(
     };
     let out: PathBuf = work.join(format!("{name}_dp{dp}"));
     let opts = RunOptions {
+        device: crate::run::Device::Auto,
         case: cases.join(file),
         out: out.clone(),
         overrides: Overrides {

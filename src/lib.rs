@@ -12,6 +12,7 @@ pub mod backend;
 pub mod bench;
 pub mod case;
 pub mod error;
+pub mod gpucheck;
 pub mod integrator;
 pub mod neighbour;
 pub mod output;

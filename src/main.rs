@@ -1,6 +1,6 @@
 use clap::{Parser, Subcommand};
 use sphyrna::case::Overrides;
-use sphyrna::run::{RunOptions, run};
+use sphyrna::run::{Device, RunOptions, run};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -34,6 +34,9 @@ enum Cmd {
         /// Override the definition's dp [m] (case definitions only).
         #[arg(long)]
         dp: Option<f64>,
+        /// GPU number (with --gpu; default 0).
+        #[arg(long)]
+        device: Option<usize>,
         /// Number of CPU threads (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
@@ -76,6 +79,11 @@ enum Cmd {
         outdir: PathBuf,
         #[arg(long, default_value_t = 0.1)]
         zlim: f64,
+    },
+    /// CPU against GPU: pair terms on random pairs and whole runs; PASS/FAIL lines.
+    GpuCheck {
+        #[arg(long, default_value = "cases")]
+        cases_dir: PathBuf,
     },
     /// Run time against error: run DamBreak2D and StillTank2D over a series of dp.
     Bench {
@@ -127,8 +135,9 @@ fn real_main(cli: Cli) -> sphyrna::Result<()> {
         Cmd::Run {
             case,
             outdir,
-            cpu: _,
+            cpu,
             gpu,
+            device,
             tmax,
             tout,
             dp,
@@ -136,11 +145,18 @@ fn real_main(cli: Cli) -> sphyrna::Result<()> {
             restart,
             quiet,
         } => {
-            if gpu {
+            if cpu && (gpu || device.is_some()) {
                 return Err(sphyrna::Error::Run(
-                    "--gpu: this binary was built without CUDA support (CPU only)".into(),
+                    "--cpu and --gpu/--device exclude each other".into(),
                 ));
             }
+            let device = if cpu {
+                Device::Cpu
+            } else if gpu || device.is_some() {
+                Device::Gpu(device.unwrap_or(0))
+            } else {
+                Device::Auto
+            };
             if let Some(n) = threads {
                 rayon::ThreadPoolBuilder::new()
                     .num_threads(n)
@@ -148,6 +164,7 @@ fn real_main(cli: Cli) -> sphyrna::Result<()> {
                     .map_err(|e| sphyrna::Error::Run(format!("--threads {n}: {e}")))?;
             }
             let opts = RunOptions {
+                device,
                 case,
                 out: outdir,
                 overrides: Overrides { dp, tmax, tout },
@@ -193,6 +210,11 @@ fn real_main(cli: Cli) -> sphyrna::Result<()> {
             let prefix = out.unwrap_or_else(|| outdir.join("Measure"));
             for p in sphyrna::post::measure::measure_command(&outdir, &points, &vs, &prefix)? {
                 println!("{}", p.display());
+            }
+        }
+        Cmd::GpuCheck { cases_dir } => {
+            if !sphyrna::gpucheck::gpu_check(&cases_dir)? {
+                return Err(sphyrna::Error::Run("gpu-check: some checks failed".into()));
             }
         }
         Cmd::Front { outdir, zlim } => {

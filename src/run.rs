@@ -14,8 +14,20 @@ use crate::output::part::{APP_NAME, PartStats, PartWriter, RunHeader, now_string
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+/// Which backend runs the case.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Device {
+    /// The GPU when the binary carries the kernels and a CUDA driver is present, else the CPU.
+    #[default]
+    Auto,
+    Cpu,
+    /// GPU number N.
+    Gpu(usize),
+}
+
 #[derive(Debug, Clone)]
 pub struct RunOptions {
+    pub device: Device,
     pub case: PathBuf,
     pub out: PathBuf,
     pub overrides: Overrides,
@@ -203,7 +215,7 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
             None,
         ),
     };
-    let mut be: Box<dyn Backend> = Box::new(CpuBackend::new(setup.clone(), snap0, npb, t0, dt0)?);
+    let mut be = make_backend(opts.device, &setup, snap0, npb, t0, dt0)?;
     log.line(format!("Backend: {}", be.describe()))?;
     if opts.restart {
         log.line(format!(
@@ -360,6 +372,50 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
         t_start.elapsed().as_secs_f64(),
     )?;
     Ok(summary)
+}
+
+/// Builds the backend the options ask for (numerics.md Part B for the GPU).
+pub fn make_backend(
+    device: Device,
+    setup: &Setup,
+    snap: Snapshot,
+    npb: usize,
+    t0: f64,
+    dt0: Option<f64>,
+) -> Result<Box<dyn Backend>> {
+    use crate::backend::cuda;
+    let gpu = match device {
+        Device::Cpu => None,
+        Device::Gpu(n) => {
+            if !cuda::BUILT_WITH_CUDA {
+                return Err(Error::Run(
+                    "--gpu: this binary was built without CUDA (nvcc was not found at build time; see scripts/install-cuda.sh)".into(),
+                ));
+            }
+            Some(n)
+        }
+        Device::Auto => (cuda::BUILT_WITH_CUDA && cuda::driver_present()).then_some(0),
+    };
+    match gpu {
+        #[cfg(sphyrna_cuda)]
+        Some(n) => Ok(Box::new(cuda::CudaBackend::new(
+            setup.clone(),
+            snap,
+            npb,
+            t0,
+            dt0,
+            n,
+        )?)),
+        #[cfg(not(sphyrna_cuda))]
+        Some(_) => unreachable!("GPU chosen in a build without CUDA"),
+        None => Ok(Box::new(CpuBackend::new(
+            setup.clone(),
+            snap,
+            npb,
+            t0,
+            dt0,
+        )?)),
+    }
 }
 
 fn load_and_gencase(opts: &RunOptions) -> Result<Case> {

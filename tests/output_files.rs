@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 fn opts(out: &Path, tmax: f64, restart: bool) -> RunOptions {
     RunOptions {
+        device: sphyrna::run::Device::Cpu,
         case: Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/DamBreak2D_Def.xml"),
         out: out.to_path_buf(),
         overrides: Overrides {

@@ -15,6 +15,7 @@ fn out_dir(name: &str) -> PathBuf {
 
 fn run_case(file: &str, out: &Path, dp: f64, tmax: f64) {
     run(&RunOptions {
+        device: sphyrna::run::Device::Cpu,
         case: root().join("cases").join(file),
         out: out.to_path_buf(),
         overrides: Overrides {

@@ -2,6 +2,7 @@
 //! backend (rayon) is the reference; a CUDA backend implements the same trait.
 
 pub mod cpu;
+pub mod cuda;
 pub mod setup;
 
 use crate::error::Result;

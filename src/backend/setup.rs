@@ -6,6 +6,10 @@ use crate::integrator::OutLimits;
 use crate::neighbour::CellGrid;
 use crate::physics::{MOV_LIMIT_COEF, PairConsts};
 
+/// Cells of 2h with a 3 x 3 (x 3) search, DualSPHysics's default `CellMode full`. Cells of h
+/// (reach 2, 5 x 5 search, fewer candidates) measured no faster on the 2-core CPU.
+pub const CELL_REACH: usize = 1;
+
 #[derive(Debug, Clone)]
 pub struct Setup {
     pub pair: PairConsts,
@@ -35,7 +39,7 @@ impl Setup {
         let (lo, hi) = case.pos_bounds();
         let (map_min, map_max) = case.domain.resolve(lo, hi, h, c.data2d);
         let cell = 2.0 * h;
-        let grid = CellGrid::new(map_min, map_max, cell, c.data2d);
+        let grid = CellGrid::new(map_min, map_max, cell, CELL_REACH, c.data2d);
         let dt_ini = if p.dt_ini > 0.0 { p.dt_ini } else { h / cs0 };
         let dt_min = if p.dt_min > 0.0 {
             p.dt_min

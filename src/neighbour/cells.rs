@@ -12,10 +12,15 @@ pub struct CellGrid {
     pub min: [f64; 3],
     pub size: f64,
     pub n: [usize; 3],
+    /// Cells searched on each side: the support 2h spans `reach` cells.
+    pub reach: usize,
 }
 
 impl CellGrid {
-    pub fn new(min: [f64; 3], max: [f64; 3], size: f64, data2d: bool) -> Self {
+    /// A grid of cells of `support / reach` (reach 1: cells of 2h and a 3 x 3 (x 3) search,
+    /// DualSPHysics's `CellMode full`; reach 2: cells of h and 5 x 5 (x 5), `half`).
+    pub fn new(min: [f64; 3], max: [f64; 3], support: f64, reach: usize, data2d: bool) -> Self {
+        let size = support / reach as f64;
         let n = std::array::from_fn(|k| {
             if data2d && k == 1 {
                 1
@@ -23,7 +28,12 @@ impl CellGrid {
                 (((max[k] - min[k]) / size).floor() as usize + 1).max(1)
             }
         });
-        CellGrid { min, size, n }
+        CellGrid {
+            min,
+            size,
+            n,
+            reach,
+        }
     }
     pub fn ncells(&self) -> usize {
         self.n[0] * self.n[1] * self.n[2]
@@ -93,8 +103,8 @@ impl CellList {
     }
 }
 
-/// Calls `f(begin, end)` for each contiguous row range around cell `c` (9 ranges in 3-D,
-/// 3 in 2-D), clamped to the grid.
+/// Calls `f(begin, end)` for each contiguous row range around cell `c` ((2 reach + 1)^2 ranges
+/// in 3-D, 2 reach + 1 in 2-D), clamped to the grid.
 #[inline(always)]
 pub fn for_each_row(
     grid: &CellGrid,
@@ -102,12 +112,13 @@ pub fn for_each_row(
     c: [usize; 3],
     mut f: impl FnMut(usize, usize),
 ) {
-    let x0 = c[0].saturating_sub(1);
-    let x1 = (c[0] + 1).min(grid.n[0] - 1);
-    let y0 = c[1].saturating_sub(1);
-    let y1 = (c[1] + 1).min(grid.n[1] - 1);
-    let z0 = c[2].saturating_sub(1);
-    let z1 = (c[2] + 1).min(grid.n[2] - 1);
+    let r = grid.reach;
+    let x0 = c[0].saturating_sub(r);
+    let x1 = (c[0] + r).min(grid.n[0] - 1);
+    let y0 = c[1].saturating_sub(r);
+    let y1 = (c[1] + r).min(grid.n[1] - 1);
+    let z0 = c[2].saturating_sub(r);
+    let z1 = (c[2] + r).min(grid.n[2] - 1);
     for z in z0..=z1 {
         for y in y0..=y1 {
             let (b, e) = list.row(grid, x0, x1, y, z);

@@ -4,8 +4,10 @@
 
 use crate::case::params::KernelKind;
 
-/// Kernel constants for one case (h, dimension), shared with the CUDA side.
+/// Kernel constants for one case (h, dimension), shared with the CUDA side
+/// (`cuda/sph_params.h`, same layout).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C)]
 pub struct KernelConsts {
     pub h: f32,
     /// Normalisation alpha_D of the active kernel.

@@ -1,0 +1,58 @@
+//! Compiles the CUDA kernels of `cuda/` to PTX and embeds them (issue: CUDA backend).
+//!
+//! nvcc is looked up in `$NVCC`, `$CUDA_HOME/bin`, `PATH`, and `.cuda/nvidia/cu13/bin` (the
+//! toolkit `scripts/install-cuda.sh` installs from PyPI). Without nvcc the build succeeds
+//! CPU-only with a cargo warning, and `--gpu` then says the binary was built without CUDA.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn find_nvcc() -> Option<PathBuf> {
+    let mut cands: Vec<PathBuf> = Vec::new();
+    if let Ok(p) = std::env::var("NVCC") {
+        cands.push(p.into());
+    }
+    if let Ok(h) = std::env::var("CUDA_HOME") {
+        cands.push(Path::new(&h).join("bin/nvcc"));
+    }
+    if let Ok(path) = std::env::var("PATH") {
+        cands.extend(std::env::split_paths(&path).map(|d| d.join("nvcc")));
+    }
+    let root = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").unwrap());
+    cands.push(root.join(".cuda/nvidia/cu13/bin/nvcc"));
+    cands.into_iter().find(|p| p.is_file())
+}
+
+fn main() {
+    println!("cargo::rustc-check-cfg=cfg(sphyrna_cuda)");
+    println!("cargo::rerun-if-changed=cuda");
+    println!("cargo::rerun-if-env-changed=NVCC");
+    println!("cargo::rerun-if-env-changed=CUDA_HOME");
+    println!("cargo::rerun-if-env-changed=SPHYRNA_NO_CUDA");
+    if std::env::var_os("SPHYRNA_NO_CUDA").is_some() {
+        println!("cargo::warning=SPHYRNA_NO_CUDA set: building without the CUDA backend");
+        return;
+    }
+    let Some(nvcc) = find_nvcc() else {
+        println!(
+            "cargo::warning=nvcc not found ($NVCC, $CUDA_HOME/bin, PATH, .cuda/): building CPU-only; run scripts/install-cuda.sh for the GPU backend"
+        );
+        return;
+    };
+    let out = PathBuf::from(std::env::var("OUT_DIR").unwrap()).join("sph.ptx");
+    let status = Command::new(&nvcc)
+        .args(["-ptx", "-arch=compute_90", "-O3", "-std=c++17", "-Icuda"])
+        .arg("cuda/sph.cu")
+        .arg("-o")
+        .arg(&out)
+        .status();
+    match status {
+        Ok(s) if s.success() => {
+            println!("cargo::rustc-cfg=sphyrna_cuda");
+            println!("cargo::rustc-env=SPHYRNA_PTX_PATH={}", out.display());
+            println!("cargo::rustc-env=SPHYRNA_NVCC={}", nvcc.display());
+        }
+        Ok(s) => panic!("nvcc failed on cuda/sph.cu ({s}): the CUDA kernels do not compile"),
+        Err(e) => panic!("could not run {}: {e}", nvcc.display()),
+    }
+}

@@ -1,0 +1,499 @@
+// sphyrna CUDA kernels: WCSPH of DualSPHysics v5.4 (numerics.md), single phase, DBC.
+// Every pair term is a __device__ twin of the Rust function of the same name in src/physics;
+// tests/gpu (scripts/gpu-check.sh) compares the twins on random pairs.
+#include "sph_params.h"
+
+#define PHYS __device__ __forceinline__
+#define ALMOST_ZERO 1e-18f
+
+// ---------------------------------------------------------------- pair terms (twins)
+PHYS float wendland_w(float r, const KernelConsts& k) {
+    float q = r / k.h;
+    if (q >= 2.f) return 0.f;
+    float w = 1.f - 0.5f * q, w2 = w * w;
+    return k.alpha * w2 * w2 * (2.f * q + 1.f);
+}
+PHYS float wendland_fac(float r, const KernelConsts& k) {
+    float q = r / k.h;
+    float w = 1.f - 0.5f * q;
+    return -5.f * k.alpha / (k.h * k.h) * w * w * w;
+}
+PHYS float cubic_spline_w(float r, const KernelConsts& k) {
+    float q = r / k.h;
+    if (q <= 1.f) return k.alpha * (1.f - 1.5f * q * q + 0.75f * q * q * q);
+    if (q <= 2.f) { float t = 2.f - q; return k.alpha * 0.25f * t * t * t; }
+    return 0.f;
+}
+PHYS float cubic_spline_fac(float r, const KernelConsts& k) {
+    float q = r / k.h;
+    float dwdr;
+    if (q <= 1.f) dwdr = k.alpha / k.h * (-3.f * q + 2.25f * q * q);
+    else { float t = 2.f - q; dwdr = -0.75f * k.alpha / k.h * t * t; }
+    return dwdr / r;
+}
+PHYS float tensile_r(float p, float rho) { float c = p > 0.f ? 0.01f : -0.2f; return c * p / (rho * rho); }
+PHYS float cubic_spline_tensile_correction(float w, float w_dp, float p_i, float rho_i, float p_j, float rho_j) {
+    float f = w / w_dp, f2 = f * f;
+    return f2 * f2 * (tensile_r(p_i, rho_i) + tensile_r(p_j, rho_j));
+}
+PHYS float tait_pressure(float rho, float rho0, float b, float gamma) {
+    float x = rho / rho0, xg;
+    if (gamma == 7.f) { float x2 = x * x; xg = x2 * x2 * x2 * x; }
+    else xg = powf(x, gamma);
+    return b * (xg - 1.f);
+}
+PHYS float artificial_viscosity_pi(float vdotr, float inv_r2eta2, float h, float c0, float alpha, float rho_i, float rho_j) {
+    float mu = h * vdotr * inv_r2eta2;
+    float pi = -2.f * alpha * c0 * mu / (rho_i + rho_j);
+    return vdotr < 0.f ? pi : 0.f;
+}
+PHYS float laminar_viscosity_factor(float mass_j, float nu0, float rdotgradw, float inv_r2eta2, float rho_i, float rho_j) {
+    return mass_j * 4.f * nu0 * rdotgradw * inv_r2eta2 / (rho_i + rho_j);
+}
+PHYS float fourtakas_hydrostatic_density(float x, float rho0, float inv_gamma) {
+    float a = inv_gamma;
+    float c2 = 0.5f * a * (a - 1.f);
+    float c3 = c2 * (a - 2.f) / 3.f;
+    return rho0 * x * (a + x * (c2 + x * c3));
+}
+PHYS float density_diffusion(float ddt_kh_cs0, float vol_j, float rho_i, float rho_j, float rho_h, float r2fac, float inv_r2eta2) {
+    return ddt_kh_cs0 * vol_j * ((rho_i - rho_j) + rho_h) * r2fac * inv_r2eta2;
+}
+
+// Pair-term check: one thread per random pair, every term (see src/backend/cuda/check.rs).
+extern "C" __global__ void pair_terms_check(const KernelConsts k, unsigned n, const float* in, float* out) {
+    unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i >= n) return;
+    const float* a = in + 8 * i;
+    float* o = out + 10 * i;
+    float r = a[0];
+    o[0] = wendland_w(r, k);
+    o[1] = wendland_fac(r, k);
+    o[2] = cubic_spline_w(r, k);
+    o[3] = cubic_spline_fac(r, k);
+    o[4] = cubic_spline_tensile_correction(a[1], k.w_dp, a[2], a[3], a[4], a[5]);
+    o[5] = tait_pressure(a[3], 1000.f, a[6], 7.f) + tait_pressure(a[5] * 0.001f, 1.f, a[6], 1.4f);
+    o[6] = artificial_viscosity_pi(a[2] * 1e-4f, a[7], k.h, 40.f, 0.02f, a[3], a[5]);
+    o[7] = laminar_viscosity_factor(0.1f, 1e-6f, a[1], a[7], a[3], a[5]);
+    o[8] = fourtakas_hydrostatic_density(a[4] * 1e-7f, 1000.f, 1.f / 7.f);
+    o[9] = density_diffusion(0.2f, 1e-4f, a[3], a[5], a[6] * 1e-6f, a[1], a[7]);
+}
+
+// ---------------------------------------------------------------- cells and positions
+__device__ __forceinline__ void cell_of(const SphParams& p, double x, double y, double z, int& cx, int& cy, int& cz) {
+    cx = min(max((int)((x - p.map_min[0]) / p.cell_size), 0), p.ncx - 1);
+    cy = min(max((int)((y - p.map_min[1]) / p.cell_size), 0), p.ncy - 1);
+    cz = min(max((int)((z - p.map_min[2]) / p.cell_size), 0), p.ncz - 1);
+}
+
+// Sort keys of particles [first, np): the cell index, or ncells for excluded particles;
+// counts per key by atomics (the order within a cell is fixed afterwards by id).
+extern "C" __global__ void cell_keys(const SphParams p, unsigned first, const double* pos, const unsigned char* out,
+                                     unsigned* key, unsigned* count) {
+    unsigned i = first + blockIdx.x * blockDim.x + threadIdx.x;
+    if (i >= p.np) return;
+    unsigned k;
+    if (out[i]) k = p.ncells;
+    else {
+        int cx, cy, cz;
+        cell_of(p, pos[3 * i], pos[3 * i + 1], pos[3 * i + 2], cx, cy, cz);
+        k = cx + p.ncx * (cy + p.ncy * cz);
+    }
+    key[i - first] = k;
+    atomicAdd(&count[k], 1u);
+}
+
+// Exclusive scan, level 1: each block of 1024 scans its counts into begin (plus base) and
+// writes its total.
+extern "C" __global__ void scan_blocks(unsigned n, const unsigned* count, unsigned* begin, unsigned* block_sum) {
+    __shared__ unsigned s[1024];
+    unsigned t = threadIdx.x, i = blockIdx.x * 1024 + t;
+    unsigned v = i < n ? count[i] : 0;
+    s[t] = v;
+    __syncthreads();
+    for (unsigned off = 1; off < 1024; off <<= 1) {
+        unsigned a = t >= off ? s[t - off] : 0;
+        __syncthreads();
+        s[t] += a;
+        __syncthreads();
+    }
+    if (i < n) begin[i] = s[t] - v;
+    if (t == 1023) block_sum[blockIdx.x] = s[1023];
+}
+// Level 2: one block scans the block totals sequentially in chunks (any number of blocks).
+extern "C" __global__ void scan_sums(unsigned nblocks, unsigned* block_sum) {
+    __shared__ unsigned s[1024];
+    __shared__ unsigned carry;
+    unsigned t = threadIdx.x;
+    if (t == 0) carry = 0;
+    __syncthreads();
+    for (unsigned c0 = 0; c0 < nblocks; c0 += 1024) {
+        unsigned i = c0 + t;
+        unsigned v = i < nblocks ? block_sum[i] : 0;
+        s[t] = v;
+        __syncthreads();
+        for (unsigned off = 1; off < 1024; off <<= 1) {
+            unsigned a = t >= off ? s[t - off] : 0;
+            __syncthreads();
+            s[t] += a;
+            __syncthreads();
+        }
+        if (i < nblocks) block_sum[i] = carry + s[t] - v;
+        __syncthreads();
+        if (t == 1023) carry += s[1023];
+        __syncthreads();
+    }
+}
+// Level 3: add the block offsets and the absolute base; also the cursor for the scatter.
+// begin[n] = end = the particle count.
+extern "C" __global__ void scan_add(unsigned n, unsigned base, unsigned end, const unsigned* block_sum, unsigned* begin,
+                                    unsigned* cursor) {
+    unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i < n) {
+        unsigned b = begin[i] + block_sum[i / 1024] + base;
+        begin[i] = b;
+        cursor[i] = b;
+    }
+    if (i == n) begin[n] = end;
+}
+
+// Scatter: slot of particle i in the new order; perm[slot] = i.
+extern "C" __global__ void scatter(unsigned first, unsigned n, const unsigned* key, unsigned* cursor, unsigned* perm) {
+    unsigned t = blockIdx.x * blockDim.x + threadIdx.x;
+    if (t >= n) return;
+    unsigned slot = atomicAdd(&cursor[key[t]], 1u);
+    perm[slot] = first + t;
+}
+
+// Deterministic order within each cell (the atomics above are not): sort each cell's range
+// of perm by particle id. Cells hold a few tens of particles; insertion sort.
+extern "C" __global__ void sort_cells_by_id(unsigned nkeys, const unsigned* begin, const unsigned* idp, unsigned* perm) {
+    unsigned c = blockIdx.x * blockDim.x + threadIdx.x;
+    if (c >= nkeys) return;
+    unsigned b = begin[c], e = begin[c + 1];
+    for (unsigned i = b + 1; i < e; i++) {
+        unsigned v = perm[i], id = idp[v];
+        unsigned j = i;
+        while (j > b && idp[perm[j - 1]] > id) { perm[j] = perm[j - 1]; j--; }
+        perm[j] = v;
+    }
+}
+
+// Gathers: dst[i] = src[perm[i]] for i in [first, first + n).
+extern "C" __global__ void gather_f4(unsigned first, unsigned n, const unsigned* perm, const float4* src, float4* dst) {
+    unsigned i = first + blockIdx.x * blockDim.x + threadIdx.x;
+    if (i < first + n) dst[i] = src[perm[i]];
+}
+extern "C" __global__ void gather_d3(unsigned first, unsigned n, const unsigned* perm, const double* src, double* dst) {
+    unsigned i = first + blockIdx.x * blockDim.x + threadIdx.x;
+    if (i < first + n) {
+        unsigned j = perm[i];
+        dst[3 * i] = src[3 * j]; dst[3 * i + 1] = src[3 * j + 1]; dst[3 * i + 2] = src[3 * j + 2];
+    }
+}
+extern "C" __global__ void gather_u32(unsigned first, unsigned n, const unsigned* perm, const unsigned* src, unsigned* dst) {
+    unsigned i = first + blockIdx.x * blockDim.x + threadIdx.x;
+    if (i < first + n) dst[i] = src[perm[i]];
+}
+extern "C" __global__ void gather_u8(unsigned first, unsigned n, const unsigned* perm, const unsigned char* src, unsigned char* dst) {
+    unsigned i = first + blockIdx.x * blockDim.x + threadIdx.x;
+    if (i < first + n) dst[i] = src[perm[i]];
+}
+
+// Cell-relative float positions (numerics.md B3): xyz relative to the particle's cell corner,
+// differences taken in double; w carries the packed cell coordinates.
+extern "C" __global__ void pos_cell(const SphParams p, unsigned first, const double* pos, float4* posc) {
+    unsigned i = first + blockIdx.x * blockDim.x + threadIdx.x;
+    if (i >= p.np) return;
+    double x = pos[3 * i], y = pos[3 * i + 1], z = pos[3 * i + 2];
+    int cx, cy, cz;
+    cell_of(p, x, y, z, cx, cy, cz);
+    unsigned code = (unsigned)cx | ((unsigned)cy << p.bits_x) | ((unsigned)cz << (p.bits_x + p.bits_y));
+    posc[i] = make_float4((float)(x - (p.map_min[0] + cx * p.cell_size)), (float)(y - (p.map_min[1] + cy * p.cell_size)),
+                          (float)(z - (p.map_min[2] + cz * p.cell_size)), __uint_as_float(code));
+}
+
+__device__ __forceinline__ void unpack_cell(const SphParams& p, float w, int& cx, int& cy, int& cz) {
+    unsigned c = __float_as_uint(w);
+    cx = c & ((1u << p.bits_x) - 1u);
+    cy = (c >> p.bits_x) & ((1u << p.bits_y) - 1u);
+    cz = c >> (p.bits_x + p.bits_y);
+}
+
+// ---------------------------------------------------------------- interaction
+enum { K_CUBIC = 1, K_WENDLAND = 2 };
+enum { V_ARTIFICIAL = 1, V_LAMINAR = 3 };
+enum { DDT_NONE = 0, DDT_MOLTENI = 1, DDT_FOURTAKAS = 2, DDT_FOURTAKAS_FULL = 3 };
+
+template <int KERNEL> PHYS float kfac(float r, const KernelConsts& k) {
+    return KERNEL == K_WENDLAND ? wendland_fac(r, k) : cubic_spline_fac(r, k);
+}
+template <int KERNEL> PHYS float kw(float r, const KernelConsts& k) {
+    return KERNEL == K_WENDLAND ? wendland_w(r, k) : cubic_spline_w(r, k);
+}
+
+// Loops over the rows of cells around (cx, cy, cz) of one cell list: f(j) for each candidate.
+template <typename F>
+__device__ __forceinline__ void for_rows(const SphParams& p, const unsigned* begin, int cx, int cy, int cz, F f) {
+    int x0 = max(cx - 1, 0), x1 = min(cx + 1, p.ncx - 1);
+    int y0 = max(cy - 1, 0), y1 = min(cy + 1, p.ncy - 1);
+    int z0 = max(cz - 1, 0), z1 = min(cz + 1, p.ncz - 1);
+    for (int z = z0; z <= z1; z++)
+        for (int y = y0; y <= y1; y++) {
+            unsigned row = p.ncx * (y + p.ncy * z);
+            unsigned b = begin[row + x0], e = begin[row + x1 + 1];
+            for (unsigned j = b; j < e; j++) f(j);
+        }
+}
+
+// Fluid particle i: continuity, pressure (Colagrossi-Landrini form), viscosity, density
+// diffusion (numerics.md A4, A6, A7); gather only, no atomics. Output (a, drho/dt) and the
+// particle's largest viscous-dt term.
+template <int KERNEL, int VISCO, int DDT, bool D3>
+__device__ void fluid_forces(const SphParams& p, const float4* __restrict__ posc, const float4* __restrict__ velrho,
+                             const unsigned* __restrict__ begin_b, const unsigned* __restrict__ begin_f,
+                             float4* __restrict__ acear, float* __restrict__ viscdt) {
+    unsigned i = p.npb + blockIdx.x * blockDim.x + threadIdx.x;
+    if (i >= p.np) return;
+    const float4 pi = posc[i], vi = velrho[i];
+    int cx, cy, cz;
+    unpack_cell(p, pi.w, cx, cy, cz);
+    const float press_i = tait_pressure(vi.w, p.rho0, p.b, p.gamma);
+    const float inv_rho_i = 1.f / vi.w;
+    float ax = 0.f, ay = 0.f, az = 0.f, cont = 0.f, diff = 0.f, visc = 0.f;
+    bool near_bound = false;
+    const float L = (float)p.cell_size;
+    auto pair = [&](unsigned j, bool bound) {
+        const float4 pj = posc[j];
+        int jx, jy, jz;
+        unpack_cell(p, pj.w, jx, jy, jz);
+        float dx = (pi.x - pj.x) + (cx - jx) * L;
+        float dy = D3 ? (pi.y - pj.y) + (cy - jy) * L : 0.f;
+        float dz = (pi.z - pj.z) + (cz - jz) * L;
+        float r2 = dx * dx + dy * dy + dz * dz;
+        if (r2 > p.fourh2 || r2 < ALMOST_ZERO) return;
+        if (bound) near_bound = true;
+        const float4 vj = velrho[j];
+        float r = sqrtf(r2);
+        float fac = kfac<KERNEL>(r, p.kernel);
+        float dvx = vi.x - vj.x, dvy = vi.y - vj.y, dvz = vi.z - vj.z;
+        float vdotr = dvx * dx + (D3 ? dvy * dy : 0.f) + dvz * dz;
+        float inv_r2eta2 = 1.f / (r2 + p.eta2);
+        float mass_j = bound ? p.mass_bound : p.mass_fluid;
+        float vcoef = bound ? p.visco_bound : p.visco;
+        float inv_rho_j = 1.f / vj.w;
+        float vol_j = mass_j * inv_rho_j;
+        cont += vol_j * fac * vdotr;
+        float press_j = tait_pressure(vj.w, p.rho0, p.b, p.gamma);
+        float pfac = (press_i + press_j) * inv_rho_i * inv_rho_j;
+        if (KERNEL == K_CUBIC)
+            pfac += cubic_spline_tensile_correction(kw<KERNEL>(r, p.kernel), p.kernel.w_dp, press_i, vi.w, press_j, vj.w);
+        if (VISCO == V_ARTIFICIAL) {
+            pfac += artificial_viscosity_pi(vdotr, inv_r2eta2, p.h, p.cs0, vcoef, vi.w, vj.w);
+        } else {
+            float s = laminar_viscosity_factor(mass_j, vcoef, fac * r2, inv_r2eta2, vi.w, vj.w);
+            ax += s * dvx; ay += s * dvy; az += s * dvz;
+        }
+        float sp = mass_j * pfac * fac;
+        ax -= sp * dx;
+        if (D3) ay -= sp * dy;
+        az -= sp * dz;
+        visc = fmaxf(visc, vdotr * inv_r2eta2);
+        if (DDT != DDT_NONE && !bound && !((DDT == DDT_MOLTENI || DDT == DDT_FOURTAKAS) && near_bound)) {
+            float rho_h = DDT == DDT_MOLTENI ? 0.f : fourtakas_hydrostatic_density(p.ddt_gz * dz, p.rho0, p.inv_gamma);
+            diff += density_diffusion(p.ddt_kh_cs0, vol_j, vi.w, vj.w, rho_h, fac * r2, inv_r2eta2);
+        }
+    };
+    for_rows(p, begin_b, cx, cy, cz, [&](unsigned j) { pair(j, true); });
+    for_rows(p, begin_f, cx, cy, cz, [&](unsigned j) { pair(j, false); });
+    float drho = vi.w * cont;
+    if (DDT != DDT_NONE && !((DDT == DDT_MOLTENI || DDT == DDT_FOURTAKAS) && near_bound)) drho += diff;
+    if (!D3) ay = 0.f;
+    acear[i] = make_float4(ax, ay, az, drho);
+    viscdt[i] = visc;
+}
+
+// DBC boundary particle i: continuity from fluid neighbours (numerics.md A4, A11.1).
+template <int KERNEL, bool D3>
+__device__ void bound_continuity(const SphParams& p, const float4* __restrict__ posc, const float4* __restrict__ velrho,
+                                 const unsigned* __restrict__ begin_f, float4* __restrict__ acear, float* __restrict__ viscdt) {
+    unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i >= p.npb) return;
+    const float4 pi = posc[i], vi = velrho[i];
+    int cx, cy, cz;
+    unpack_cell(p, pi.w, cx, cy, cz);
+    const float L = (float)p.cell_size;
+    float sum = 0.f, visc = 0.f;
+    for_rows(p, begin_f, cx, cy, cz, [&](unsigned j) {
+        const float4 pj = posc[j];
+        int jx, jy, jz;
+        unpack_cell(p, pj.w, jx, jy, jz);
+        float dx = (pi.x - pj.x) + (cx - jx) * L;
+        float dy = D3 ? (pi.y - pj.y) + (cy - jy) * L : 0.f;
+        float dz = (pi.z - pj.z) + (cz - jz) * L;
+        float r2 = dx * dx + dy * dy + dz * dz;
+        if (r2 > p.fourh2 || r2 < ALMOST_ZERO) return;
+        const float4 vj = velrho[j];
+        float fac = kfac<KERNEL>(sqrtf(r2), p.kernel);
+        float vdotr = (vi.x - vj.x) * dx + (D3 ? (vi.y - vj.y) * dy : 0.f) + (vi.z - vj.z) * dz;
+        sum += p.mass_fluid / vj.w * fac * vdotr;
+        visc = fmaxf(visc, vdotr / (r2 + p.eta2));
+    });
+    acear[i] = make_float4(0.f, 0.f, 0.f, vi.w * sum);
+    viscdt[i] = visc;
+}
+
+#define FLUID_VARIANT(NAME, K, V, D, D3)                                                                       \
+    extern "C" __global__ void __launch_bounds__(128) NAME(const SphParams p, const float4* posc,              \
+        const float4* velrho, const unsigned* begin_b, const unsigned* begin_f, float4* acear, float* viscdt) { \
+        fluid_forces<K, V, D, D3>(p, posc, velrho, begin_b, begin_f, acear, viscdt);                           \
+    }
+#define FLUID_DIMS(K, KN, V, VN, D)                                        \
+    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_2d, K, V, D, false)  \
+    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_3d, K, V, D, true)
+#define FLUID_DDT(K, KN, V, VN) FLUID_DIMS(K, KN, V, VN, 0) FLUID_DIMS(K, KN, V, VN, 1) \
+    FLUID_DIMS(K, KN, V, VN, 2) FLUID_DIMS(K, KN, V, VN, 3)
+FLUID_DDT(K_WENDLAND, wendland, V_ARTIFICIAL, artificial)
+FLUID_DDT(K_WENDLAND, wendland, V_LAMINAR, laminar)
+FLUID_DDT(K_CUBIC, cubic, V_ARTIFICIAL, artificial)
+FLUID_DDT(K_CUBIC, cubic, V_LAMINAR, laminar)
+
+#define BOUND_VARIANT(NAME, K, D3)                                                                 \
+    extern "C" __global__ void NAME(const SphParams p, const float4* posc, const float4* velrho,   \
+                                    const unsigned* begin_f, float4* acear, float* viscdt) {       \
+        bound_continuity<K, D3>(p, posc, velrho, begin_f, acear, viscdt);                          \
+    }
+BOUND_VARIANT(bound_continuity_wendland_2d, K_WENDLAND, false)
+BOUND_VARIANT(bound_continuity_wendland_3d, K_WENDLAND, true)
+BOUND_VARIANT(bound_continuity_cubic_2d, K_CUBIC, false)
+BOUND_VARIANT(bound_continuity_cubic_3d, K_CUBIC, true)
+
+// ---------------------------------------------------------------- fused reduction
+// One pass: max |a|^2 and max |v|^2 over the fluid, max viscous-dt term over all particles;
+// warp shuffles, then one partial per block. A second launch with nblocks = 1 over the
+// partials gives the three numbers.
+__device__ __forceinline__ float warp_max(float v) {
+    for (int o = 16; o > 0; o >>= 1) v = fmaxf(v, __shfl_down_sync(0xffffffffu, v, o));
+    return v;
+}
+extern "C" __global__ void reduce_dt(const SphParams p, const float4* acear, const float4* velrho, const float* viscdt,
+                                     float* partial) {
+    __shared__ float s[3][32];
+    float a = 0.f, v = 0.f, c = 0.f;
+    for (unsigned i = blockIdx.x * blockDim.x + threadIdx.x; i < p.np; i += gridDim.x * blockDim.x) {
+        c = fmaxf(c, viscdt[i]);
+        if (i >= p.npb) {
+            float4 q = acear[i], w = velrho[i];
+            a = fmaxf(a, q.x * q.x + q.y * q.y + q.z * q.z);
+            v = fmaxf(v, w.x * w.x + w.y * w.y + w.z * w.z);
+        }
+    }
+    a = warp_max(a); v = warp_max(v); c = warp_max(c);
+    unsigned lane = threadIdx.x & 31, wid = threadIdx.x >> 5;
+    if (lane == 0) { s[0][wid] = a; s[1][wid] = v; s[2][wid] = c; }
+    __syncthreads();
+    if (wid == 0) {
+        unsigned nw = blockDim.x >> 5;
+        a = lane < nw ? s[0][lane] : 0.f; v = lane < nw ? s[1][lane] : 0.f; c = lane < nw ? s[2][lane] : 0.f;
+        a = warp_max(a); v = warp_max(v); c = warp_max(c);
+        if (lane == 0) { partial[3 * blockIdx.x] = a; partial[3 * blockIdx.x + 1] = v; partial[3 * blockIdx.x + 2] = c; }
+    }
+}
+extern "C" __global__ void reduce_partials(unsigned n, const float* partial, float* result) {
+    __shared__ float s[3][32];
+    float a = 0.f, v = 0.f, c = 0.f;
+    for (unsigned i = threadIdx.x; i < n; i += blockDim.x) {
+        a = fmaxf(a, partial[3 * i]); v = fmaxf(v, partial[3 * i + 1]); c = fmaxf(c, partial[3 * i + 2]);
+    }
+    a = warp_max(a); v = warp_max(v); c = warp_max(c);
+    unsigned lane = threadIdx.x & 31, wid = threadIdx.x >> 5;
+    if (lane == 0) { s[0][wid] = a; s[1][wid] = v; s[2][wid] = c; }
+    __syncthreads();
+    if (wid == 0) {
+        unsigned nw = blockDim.x >> 5;
+        a = lane < nw ? s[0][lane] : 0.f; v = lane < nw ? s[1][lane] : 0.f; c = lane < nw ? s[2][lane] : 0.f;
+        a = warp_max(a); v = warp_max(v); c = warp_max(c);
+        if (lane == 0) { result[0] = a; result[1] = v; result[2] = c; }
+    }
+}
+
+// ---------------------------------------------------------------- updates (numerics.md A9)
+__device__ __forceinline__ unsigned char out_motive(const SphParams& p, double x, double y, double z, double dx, double dy,
+                                                    double dz, float rho) {
+    bool inside = x >= p.map_min[0] && x <= p.map_max[0] && z >= p.map_min[2] && z <= p.map_max[2] &&
+                  (p.data2d || (y >= p.map_min[1] && y <= p.map_max[1]));
+    if (!inside) return 1;
+    if (!(rho >= p.rho_out_min && rho <= p.rho_out_max)) return 2;
+    if (dx * dx + dy * dy + dz * dz > p.mov_limit2) return 3;
+    return 0;
+}
+
+// Verlet: leapfrog or (euler != 0) Euler velocity and density, second-order position.
+extern "C" __global__ void update_verlet(const SphParams p, double dt, int euler, const float4* acear, double* pos,
+                                         float4* velrho, float4* velrho_m1, unsigned char* out) {
+    unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i >= p.np) return;
+    float4 v = velrho[i], m = velrho_m1[i], a = acear[i];
+    float f = (float)(euler ? dt : 2.0 * dt);
+    if (i < p.npb) {
+        float prev = euler ? v.w : m.w;
+        velrho_m1[i] = v;
+        v.w = fmaxf(prev + f * a.w, p.rho0);
+        velrho[i] = v;
+        return;
+    }
+    float gx = a.x + p.gravity[0], gy = a.y + p.gravity[1], gz = a.z + p.gravity[2];
+    double ddx = dt * v.x + 0.5 * dt * dt * gx, ddy = dt * v.y + 0.5 * dt * dt * gy, ddz = dt * v.z + 0.5 * dt * dt * gz;
+    float4 pv = euler ? v : m;
+    float4 n = make_float4(pv.x + f * gx, pv.y + f * gy, pv.z + f * gz, pv.w + f * a.w);
+    velrho_m1[i] = v;
+    velrho[i] = n;
+    double x = pos[3 * i] + ddx, y = pos[3 * i + 1] + ddy, z = pos[3 * i + 2] + ddz;
+    pos[3 * i] = x; pos[3 * i + 1] = y; pos[3 * i + 2] = z;
+    out[i] = out_motive(p, x, y, z, ddx, ddy, ddz, n.w);
+}
+
+// Symplectic predictor: saves state n, then half steps.
+extern "C" __global__ void update_symplectic_pre(const SphParams p, double dt, const float4* acear, double* pos,
+                                                 float4* velrho, double* pos_pre, float4* velrho_pre) {
+    unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i >= p.np) return;
+    float4 v = velrho[i], a = acear[i];
+    double x = pos[3 * i], y = pos[3 * i + 1], z = pos[3 * i + 2];
+    pos_pre[3 * i] = x; pos_pre[3 * i + 1] = y; pos_pre[3 * i + 2] = z;
+    velrho_pre[i] = v;
+    float hf = (float)(0.5 * dt);
+    if (i < p.npb) {
+        v.w = fmaxf(v.w + hf * a.w, p.rho0);
+        velrho[i] = v;
+        return;
+    }
+    double hdt = 0.5 * dt;
+    pos[3 * i] = x + hdt * v.x; pos[3 * i + 1] = y + hdt * v.y; pos[3 * i + 2] = z + hdt * v.z;
+    velrho[i] = make_float4(v.x + hf * (a.x + p.gravity[0]), v.y + hf * (a.y + p.gravity[1]), v.z + hf * (a.z + p.gravity[2]),
+                            v.w + hf * a.w);
+}
+
+// Symplectic corrector.
+extern "C" __global__ void update_symplectic_cor(const SphParams p, double dt, const float4* acear, double* pos,
+                                                 float4* velrho, const double* pos_pre, const float4* velrho_pre,
+                                                 unsigned char* out) {
+    unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i >= p.np) return;
+    float4 vh = velrho[i], vn = velrho_pre[i], a = acear[i];
+    float f = (float)dt;
+    float eps = -a.w / vh.w * f;
+    float rho1 = vn.w * (2.f - eps) / (2.f + eps);
+    if (i < p.npb) {
+        vn.w = fmaxf(rho1, p.rho0);
+        velrho[i] = vn;
+        return;
+    }
+    float4 v1 = make_float4(vn.x + f * (a.x + p.gravity[0]), vn.y + f * (a.y + p.gravity[1]), vn.z + f * (a.z + p.gravity[2]), rho1);
+    double ddx = 0.5 * dt * ((double)vn.x + (double)v1.x), ddy = 0.5 * dt * ((double)vn.y + (double)v1.y),
+           ddz = 0.5 * dt * ((double)vn.z + (double)v1.z);
+    double x = pos_pre[3 * i] + ddx, y = pos_pre[3 * i + 1] + ddy, z = pos_pre[3 * i + 2] + ddz;
+    pos[3 * i] = x; pos[3 * i + 1] = y; pos[3 * i + 2] = z;
+    velrho[i] = v1;
+    out[i] = out_motive(p, x, y, z, ddx, ddy, ddz, rho1);
+}

@@ -1,0 +1,33 @@
+/* Parameter block shared by the host (Rust, src/backend/cuda/params.rs mirrors it with the
+ * same layout; a test checks sizes and offsets) and the CUDA kernels. Doubles first so that
+ * C and Rust agree on the layout without padding surprises. */
+#ifndef SPHYRNA_SPH_PARAMS_H
+#define SPHYRNA_SPH_PARAMS_H
+
+/* Kernel constants (src/physics/kernel.rs KernelConsts). */
+typedef struct KernelConsts {
+    float h;
+    float alpha;
+    float w_dp;
+} KernelConsts;
+
+typedef struct SphParams {
+    double map_min[3];   /* lower corner of the cell grid and domain */
+    double map_max[3];   /* upper corner of the domain (exclusion) */
+    double cell_size;    /* cell edge: 2h */
+    double mov_limit2;   /* (0.9 cell)^2, largest displacement per step squared */
+    KernelConsts kernel;
+    float h, fourh2, eta2, cs0, rho0, b, gamma, inv_gamma;
+    float mass_fluid, mass_bound, visco, visco_bound, ddt_kh_cs0, ddt_gz;
+    float gravity[3];
+    float rho_out_min, rho_out_max;
+    int ncx, ncy, ncz;   /* cells per axis */
+    unsigned int ncells; /* ncx*ncy*ncz */
+    unsigned int bits_x, bits_y; /* packed cell code: cx | cy << bits_x | cz << (bits_x+bits_y) */
+    unsigned int npb;    /* boundary particles (first in the arrays) */
+    unsigned int np;     /* particles in the arrays */
+    int data2d;
+    int pad;
+} SphParams;
+
+#endif

@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# GPU throughput: the 2-D dam break (Verlet, h = 1.41 dp) and the 3-D SPHERIC-2 dam break
+# (Symplectic, h = 2 dp) over particle counts. One CSV row per run on stdout and in
+# bench-out/gpu.csv: case, dp, particles, steps, wall s, particle-steps/s, s per step,
+# device bytes per particle, card.
+# Usage: scripts/bench-gpu.sh [path/to/sphyrna] [quick]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bin=${1:-target/release/sphyrna}
+mode=${2:-full}
+out=${OUT:-bench-out}/gpu-runs
+mkdir -p "$out"
+card=$(nvidia-smi --query-gpu=name --format=csv,noheader | head -1 || echo unknown)
+csv=${OUT:-bench-out}/gpu.csv
+echo "case;dp;particles;steps;wall_s;particle_steps_per_s;s_per_step;device_bytes_per_particle;card" | tee "$csv"
+run() { # case dp tmax
+  local d="$out/$1_$2"
+  "$bin" run "cases/$1_Def.xml" "$d" --gpu --dp "$2" --tmax "$3" --tout "$3" -q
+  local line; line=$(tail -1 "$d/Run.csv")
+  python3 - "$1" "$2" "$line" "$card" "$d/Run.out" <<'PY' | tee -a "$csv"
+import sys, re
+case, dp, line, card, log = sys.argv[1:]
+f = line.split(';')
+np_ = int(f[3].replace(',', '')); steps = int(f[10].replace(',', '')); wall = float(f[4])
+mem = re.search(r'Memory: ([0-9,]+) bytes', open(log).read())
+mb = int(mem.group(1).replace(',', '')) / np_ if mem else float('nan')
+print(f"{case};{dp};{np_};{steps};{wall:.3f};{np_*steps/wall:.4e};{wall/steps:.3e};{mb:.1f};{card}")
+PY
+}
+if [[ $mode == quick ]]; then
+  run DamBreak2D 0.0045 0.02
+  run Spheric2 0.02 0.02
+  exit 0
+fi
+run DamBreak2D 0.0045 0.05      # ~0.1 M
+run DamBreak2D 0.0014 0.01      # ~1 M
+run DamBreak2D 0.0007 0.005     # ~4 M
+run DamBreak2D 0.00035 0.002    # ~16 M
+run Spheric2 0.024 0.05         # ~0.1 M
+run Spheric2 0.0102 0.02        # ~1 M
+run Spheric2 0.006 0.01         # ~4 M

@@ -1,0 +1,610 @@
+//! Device state and the step sequence of the CUDA backend (numerics.md A18, Part B).
+
+use super::params::SphParams;
+use crate::backend::{Backend, Excluded, Setup, Snapshot};
+use crate::case::params::{DensityDiffusion, KernelKind, StepAlgorithm, ViscoKind};
+use crate::error::{Error, Result};
+use crate::integrator::OutMotive;
+use crate::physics::KernelConsts;
+use crate::physics::timestep::variable_dt;
+use cudarc::driver::{
+    CudaContext, CudaFunction, CudaSlice, CudaStream, LaunchConfig, PushKernelArg,
+};
+use cudarc::nvrtc::Ptx;
+use std::sync::Arc;
+
+const PTX: &str = include_str!(env!("SPHYRNA_PTX_PATH"));
+/// Threads per block: interaction kernels (numerics.md B7) and the rest.
+const BS_FORCES: u32 = 128;
+const BS: u32 = 256;
+const REDUCE_BLOCKS: u32 = 512;
+
+fn cu(e: cudarc::driver::DriverError) -> Error {
+    Error::Run(format!("CUDA: {e}"))
+}
+
+fn cfg(n: usize, bs: u32) -> LaunchConfig {
+    LaunchConfig {
+        grid_dim: ((n as u32).div_ceil(bs).max(1), 1, 1),
+        block_dim: (bs, 1, 1),
+        shared_mem_bytes: 0,
+    }
+}
+
+struct Funcs {
+    fluid: CudaFunction,
+    bound: CudaFunction,
+    cell_keys: CudaFunction,
+    scan_blocks: CudaFunction,
+    scan_sums: CudaFunction,
+    scan_add: CudaFunction,
+    scatter: CudaFunction,
+    sort_cells: CudaFunction,
+    gather_f4: CudaFunction,
+    gather_d3: CudaFunction,
+    gather_u32: CudaFunction,
+    gather_u8: CudaFunction,
+    pos_cell: CudaFunction,
+    reduce_dt: CudaFunction,
+    reduce_partials: CudaFunction,
+    update_verlet: CudaFunction,
+    update_sym_pre: CudaFunction,
+    update_sym_cor: CudaFunction,
+}
+
+/// Kernel variant names: one PTX function per (kernel, viscosity, DDT, dimension), so a case
+/// runs only the code it uses (numerics.md B6).
+pub fn variant_names(s: &Setup) -> (String, String) {
+    let k = match s.kernel {
+        KernelKind::Wendland => "wendland",
+        KernelKind::CubicSpline => "cubic",
+    };
+    let v = match s.visco {
+        ViscoKind::Artificial => "artificial",
+        ViscoKind::Laminar => "laminar",
+    };
+    let d = match s.ddt {
+        DensityDiffusion::None => 0,
+        DensityDiffusion::Molteni => 1,
+        DensityDiffusion::Fourtakas => 2,
+        DensityDiffusion::FourtakasFull => 3,
+    };
+    let dim = if s.data2d { "2d" } else { "3d" };
+    (
+        format!("fluid_forces_{k}_{v}_ddt{d}_{dim}"),
+        format!("bound_continuity_{k}_{dim}"),
+    )
+}
+
+fn load_module(ctx: &Arc<CudaContext>) -> Result<Arc<cudarc::driver::CudaModule>> {
+    ctx.load_module(Ptx::from_src(PTX)).map_err(cu)
+}
+
+pub struct CudaBackend {
+    s: Setup,
+    p: SphParams,
+    name: String,
+    stream: Arc<CudaStream>,
+    f: Funcs,
+    pos: CudaSlice<f64>,
+    velrho: CudaSlice<f32>,
+    /// Verlet n-1 state, or the Symplectic state n.
+    prev: CudaSlice<f32>,
+    pos_pre: CudaSlice<f64>,
+    idp: CudaSlice<u32>,
+    out: CudaSlice<u8>,
+    posc: CudaSlice<f32>,
+    acear: CudaSlice<f32>,
+    viscdt: CudaSlice<f32>,
+    key: CudaSlice<u32>,
+    perm: CudaSlice<u32>,
+    count: CudaSlice<u32>,
+    begin_b: CudaSlice<u32>,
+    begin_f: CudaSlice<u32>,
+    cursor: CudaSlice<u32>,
+    block_sum: CudaSlice<u32>,
+    partial: CudaSlice<f32>,
+    result: CudaSlice<f32>,
+    s_d3: CudaSlice<f64>,
+    s_f4: CudaSlice<f32>,
+    s_u8: CudaSlice<u8>,
+    time: f64,
+    verlet_count: u32,
+    dt_next: f64,
+    excluded: Vec<Excluded>,
+    dt_modif: u64,
+    np0: usize,
+}
+
+impl CudaBackend {
+    pub fn new(
+        s: Setup,
+        snap: Snapshot,
+        npb: usize,
+        time: f64,
+        dt_next: Option<f64>,
+        device: usize,
+    ) -> Result<Self> {
+        if !super::driver_present() {
+            return Err(Error::Run(
+                "no CUDA driver (libcuda) on this machine; run with --cpu".into(),
+            ));
+        }
+        let ctx = CudaContext::new(device).map_err(cu)?;
+        let name = ctx.name().map_err(cu)?;
+        let stream = ctx.default_stream();
+        let np = snap.idp.len();
+        let p = SphParams::new(&s, npb, np)?;
+        let nc = p.ncells as usize;
+        let symplectic = matches!(s.step, StepAlgorithm::Symplectic);
+        // Bytes the run will hold on the device.
+        let per_particle = 24 * 2 + 16 * 4 + if symplectic { 24 } else { 0 } + 4 * 3 + 2 + 16 + 4;
+        let need = np * per_particle + (nc * 4 + 16) * 4;
+        let (free, total) = cudarc::driver::result::mem_get_info().map_err(cu)?;
+        if need > free {
+            return Err(Error::Run(format!(
+                "the case needs {} MiB of device memory, {} MiB of {} MiB are free on {name}",
+                need >> 20,
+                free >> 20,
+                total >> 20
+            )));
+        }
+        let m = load_module(&ctx)?;
+        let (fluid, bound) = variant_names(&s);
+        let lf = |n: &str| {
+            m.load_function(n)
+                .map_err(|e| Error::Run(format!("CUDA kernel {n}: {e}")))
+        };
+        let f = Funcs {
+            fluid: lf(&fluid)?,
+            bound: lf(&bound)?,
+            cell_keys: lf("cell_keys")?,
+            scan_blocks: lf("scan_blocks")?,
+            scan_sums: lf("scan_sums")?,
+            scan_add: lf("scan_add")?,
+            scatter: lf("scatter")?,
+            sort_cells: lf("sort_cells_by_id")?,
+            gather_f4: lf("gather_f4")?,
+            gather_d3: lf("gather_d3")?,
+            gather_u32: lf("gather_u32")?,
+            gather_u8: lf("gather_u8")?,
+            pos_cell: lf("pos_cell")?,
+            reduce_dt: lf("reduce_dt")?,
+            reduce_partials: lf("reduce_partials")?,
+            update_verlet: lf("update_verlet")?,
+            update_sym_pre: lf("update_symplectic_pre")?,
+            update_sym_cor: lf("update_symplectic_cor")?,
+        };
+        let pos_h: Vec<f64> = snap.pos.iter().flatten().copied().collect();
+        let vr_h: Vec<f32> = (0..np)
+            .flat_map(|i| [snap.vel[i][0], snap.vel[i][1], snap.vel[i][2], snap.rho[i]])
+            .collect();
+        let st = &stream;
+        let a32 = |n: usize| st.alloc_zeros::<u32>(n.max(1)).map_err(cu);
+        let af = |n: usize| st.alloc_zeros::<f32>(n.max(1)).map_err(cu);
+        let perm_h: Vec<u32> = (0..np as u32).collect();
+        let nblocks = (nc + 1).div_ceil(1024);
+        let mut b = CudaBackend {
+            pos: st.clone_htod(&pos_h).map_err(cu)?,
+            velrho: st.clone_htod(&vr_h).map_err(cu)?,
+            prev: st.clone_htod(&vr_h).map_err(cu)?,
+            pos_pre: st
+                .alloc_zeros::<f64>(if symplectic { 3 * np } else { 1 })
+                .map_err(cu)?,
+            idp: st.clone_htod(&snap.idp).map_err(cu)?,
+            out: st.alloc_zeros::<u8>(np.max(1)).map_err(cu)?,
+            posc: af(4 * np)?,
+            acear: af(4 * np)?,
+            viscdt: af(np)?,
+            key: a32(np)?,
+            perm: st.clone_htod(&perm_h).map_err(cu)?,
+            count: a32(nc + 1)?,
+            begin_b: a32(nc + 2)?,
+            begin_f: a32(nc + 2)?,
+            cursor: a32(nc + 1)?,
+            block_sum: a32(nblocks)?,
+            partial: af(3 * REDUCE_BLOCKS as usize)?,
+            result: af(4)?,
+            s_d3: st.alloc_zeros::<f64>(3 * np.max(1)).map_err(cu)?,
+            s_f4: af(4 * np)?,
+            s_u8: st.alloc_zeros::<u8>(np.max(1)).map_err(cu)?,
+            time,
+            verlet_count: 0,
+            dt_next: dt_next.unwrap_or(s.dt_ini),
+            excluded: Vec::new(),
+            dt_modif: 0,
+            np0: np,
+            name,
+            f,
+            stream,
+            p,
+            s,
+        };
+        b.sort(true)?;
+        Ok(b)
+    }
+
+    fn np(&self) -> usize {
+        self.p.np as usize
+    }
+
+    /// Counting sort by cell of [first, np) (boundary at start-up, fluid every step) with the
+    /// order within a cell fixed by particle id, so runs are reproducible bit for bit.
+    fn sort_range(&mut self, first: usize, bound: bool) -> Result<()> {
+        let np = self.np();
+        let last = if bound { self.p.npb as usize } else { np };
+        let n = last - first;
+        let nc = self.p.ncells as usize;
+        let nkeys = nc + 1;
+        let mut p = self.p;
+        p.np = last as u32;
+        let (first_u, last_u, n_u, nkeys_u) = (first as u32, last as u32, n as u32, nkeys as u32);
+        let st = self.stream.clone();
+        st.memset_zeros(&mut self.count).map_err(cu)?;
+        if n > 0 {
+            let mut l = st.launch_builder(&self.f.cell_keys);
+            l.arg(&p)
+                .arg(&first_u)
+                .arg(&self.pos)
+                .arg(&self.out)
+                .arg(&mut self.key)
+                .arg(&mut self.count);
+            unsafe { l.launch(cfg(n, BS)) }.map_err(cu)?;
+        }
+        let begin = if bound {
+            &mut self.begin_b
+        } else {
+            &mut self.begin_f
+        };
+        let nblocks = nkeys.div_ceil(1024) as u32;
+        let mut l = st.launch_builder(&self.f.scan_blocks);
+        l.arg(&nkeys_u)
+            .arg(&self.count)
+            .arg(&mut *begin)
+            .arg(&mut self.block_sum);
+        unsafe {
+            l.launch(LaunchConfig {
+                grid_dim: (nblocks, 1, 1),
+                block_dim: (1024, 1, 1),
+                shared_mem_bytes: 0,
+            })
+        }
+        .map_err(cu)?;
+        let mut l = st.launch_builder(&self.f.scan_sums);
+        l.arg(&nblocks).arg(&mut self.block_sum);
+        unsafe {
+            l.launch(LaunchConfig {
+                grid_dim: (1, 1, 1),
+                block_dim: (1024, 1, 1),
+                shared_mem_bytes: 0,
+            })
+        }
+        .map_err(cu)?;
+        let mut l = st.launch_builder(&self.f.scan_add);
+        l.arg(&nkeys_u)
+            .arg(&first_u)
+            .arg(&last_u)
+            .arg(&self.block_sum)
+            .arg(&mut *begin)
+            .arg(&mut self.cursor);
+        unsafe { l.launch(cfg(nkeys + 1, BS)) }.map_err(cu)?;
+        if n == 0 {
+            return Ok(());
+        }
+        let mut l = st.launch_builder(&self.f.scatter);
+        l.arg(&first_u)
+            .arg(&n_u)
+            .arg(&self.key)
+            .arg(&mut self.cursor)
+            .arg(&mut self.perm);
+        unsafe { l.launch(cfg(n, BS)) }.map_err(cu)?;
+        let begin = if bound { &self.begin_b } else { &self.begin_f };
+        let mut l = st.launch_builder(&self.f.sort_cells);
+        l.arg(&nkeys_u)
+            .arg(begin)
+            .arg(&self.idp)
+            .arg(&mut self.perm);
+        unsafe { l.launch(cfg(nkeys, BS)) }.map_err(cu)?;
+        self.gather_all()
+    }
+
+    /// Reorders every per-particle array by `perm` over [0, np) (the identity outside the
+    /// range just sorted), through one scratch buffer per element type.
+    fn gather_all(&mut self) -> Result<()> {
+        let st = self.stream.clone();
+        let nn = self.p.np;
+        let c = cfg(nn as usize, BS);
+        macro_rules! gather {
+            ($func:expr, $arr:expr, $scratch:expr) => {{
+                let mut l = st.launch_builder(&$func);
+                l.arg(&0u32)
+                    .arg(&nn)
+                    .arg(&self.perm)
+                    .arg(&$arr)
+                    .arg(&mut $scratch);
+                unsafe { l.launch(c) }.map_err(cu)?;
+                std::mem::swap(&mut $arr, &mut $scratch);
+            }};
+        }
+        gather!(self.f.gather_d3, self.pos, self.s_d3);
+        gather!(self.f.gather_f4, self.velrho, self.s_f4);
+        gather!(self.f.gather_f4, self.prev, self.s_f4);
+        if matches!(self.s.step, StepAlgorithm::Symplectic) {
+            gather!(self.f.gather_d3, self.pos_pre, self.s_d3);
+        }
+        gather!(self.f.gather_u32, self.idp, self.key);
+        gather!(self.f.gather_u8, self.out, self.s_u8);
+        Ok(())
+    }
+
+    /// Sort (boundary too when `init`), drop excluded particles, cell-relative positions.
+    fn sort(&mut self, init: bool) -> Result<()> {
+        if init {
+            self.sort_range(0, true)?;
+            let id: Vec<u32> = (0..self.np0 as u32).collect();
+            self.stream.memcpy_htod(&id, &mut self.perm).map_err(cu)?;
+        }
+        let npb = self.p.npb as usize;
+        self.sort_range(npb, false)?;
+        // Excluded particles sit in the last bucket, after begin_f[ncells].
+        let nc = self.p.ncells as usize;
+        let mut first_out = [0u32; 1];
+        self.stream
+            .memcpy_dtoh(&self.begin_f.slice(nc..nc + 1), &mut first_out)
+            .map_err(cu)?;
+        let keep = first_out[0] as usize;
+        if keep < self.np() {
+            self.take_excluded(keep)?;
+            self.p.np = keep as u32;
+        }
+        let np_now = self.np();
+        let mut l = self.stream.launch_builder(&self.f.pos_cell);
+        l.arg(&self.p).arg(&0u32).arg(&self.pos).arg(&mut self.posc);
+        unsafe { l.launch(cfg(np_now, BS)) }.map_err(cu)?;
+        Ok(())
+    }
+
+    /// Copies the excluded tail [keep, np) to the host for PartOut.
+    fn take_excluded(&mut self, keep: usize) -> Result<()> {
+        let np = self.np();
+        let st = &self.stream;
+        let pos = st
+            .clone_dtoh(&self.pos.slice(3 * keep..3 * np))
+            .map_err(cu)?;
+        let vr = st
+            .clone_dtoh(&self.velrho.slice(4 * keep..4 * np))
+            .map_err(cu)?;
+        let idp = st.clone_dtoh(&self.idp.slice(keep..np)).map_err(cu)?;
+        let out = st.clone_dtoh(&self.out.slice(keep..np)).map_err(cu)?;
+        for k in 0..np - keep {
+            self.excluded.push(Excluded {
+                idp: idp[k],
+                pos: [pos[3 * k], pos[3 * k + 1], pos[3 * k + 2]],
+                vel: [vr[4 * k], vr[4 * k + 1], vr[4 * k + 2]],
+                rho: vr[4 * k + 3],
+                motive: match out[k] {
+                    1 => OutMotive::Position,
+                    2 => OutMotive::Density,
+                    _ => OutMotive::Movement,
+                },
+            });
+        }
+        // Clear the flags of the slots that are reused.
+        st.memset_zeros(&mut self.out.slice_mut(keep..np))
+            .map_err(cu)?;
+        Ok(())
+    }
+
+    /// Interaction (boundary and fluid kernels) and the fused dt reduction; returns
+    /// (max |a|, max |v|, max viscous-dt term).
+    fn interaction(&mut self) -> Result<(f64, f64, f64)> {
+        let st = self.stream.clone();
+        let npb = self.p.npb as usize;
+        let nf = self.np() - npb;
+        if npb > 0 {
+            let mut l = st.launch_builder(&self.f.bound);
+            l.arg(&self.p)
+                .arg(&self.posc)
+                .arg(&self.velrho)
+                .arg(&self.begin_f)
+                .arg(&mut self.acear)
+                .arg(&mut self.viscdt);
+            unsafe { l.launch(cfg(npb, BS_FORCES)) }.map_err(cu)?;
+        }
+        if nf > 0 {
+            let mut l = st.launch_builder(&self.f.fluid);
+            l.arg(&self.p)
+                .arg(&self.posc)
+                .arg(&self.velrho)
+                .arg(&self.begin_b)
+                .arg(&self.begin_f)
+                .arg(&mut self.acear)
+                .arg(&mut self.viscdt);
+            unsafe { l.launch(cfg(nf, BS_FORCES)) }.map_err(cu)?;
+        }
+        let blocks = (self.np() as u32).div_ceil(BS).clamp(1, REDUCE_BLOCKS);
+        let mut l = st.launch_builder(&self.f.reduce_dt);
+        l.arg(&self.p)
+            .arg(&self.acear)
+            .arg(&self.velrho)
+            .arg(&self.viscdt)
+            .arg(&mut self.partial);
+        unsafe {
+            l.launch(LaunchConfig {
+                grid_dim: (blocks, 1, 1),
+                block_dim: (BS, 1, 1),
+                shared_mem_bytes: 0,
+            })
+        }
+        .map_err(cu)?;
+        let mut l = st.launch_builder(&self.f.reduce_partials);
+        l.arg(&blocks).arg(&self.partial).arg(&mut self.result);
+        unsafe {
+            l.launch(LaunchConfig {
+                grid_dim: (1, 1, 1),
+                block_dim: (BS, 1, 1),
+                shared_mem_bytes: 0,
+            })
+        }
+        .map_err(cu)?;
+        let mut r = [0f32; 4];
+        st.memcpy_dtoh(&self.result, &mut r).map_err(cu)?;
+        Ok(((r[0] as f64).sqrt(), (r[1] as f64).sqrt(), r[2] as f64))
+    }
+
+    fn compute_dt(&mut self, amax: f64, vmax: f64, visc: f64) -> Result<f64> {
+        if self.s.dt_fixed > 0.0 {
+            return Ok(self.s.dt_fixed);
+        }
+        let dt = variable_dt(self.s.h, self.s.cfl, self.s.cs0, amax, vmax, visc);
+        if !dt.is_finite() {
+            return Err(Error::Run(format!(
+                "the time step is not finite at t={:.6} s (max |a| = {amax}, max |v| = {vmax}) on the GPU",
+                self.time
+            )));
+        }
+        if dt < self.s.dt_min {
+            self.dt_modif += 1;
+            return Ok(self.s.dt_min);
+        }
+        Ok(dt)
+    }
+
+    fn step_verlet(&mut self, nsteps: u32) -> Result<f64> {
+        let (a, v, c) = self.interaction()?;
+        let dt = self.compute_dt(a, v, c)?;
+        self.verlet_count += 1;
+        let euler = self.verlet_count >= nsteps;
+        if euler {
+            self.verlet_count = 0;
+        }
+        let euler_i = euler as i32;
+        let np_now = self.np();
+        let mut l = self.stream.launch_builder(&self.f.update_verlet);
+        l.arg(&self.p)
+            .arg(&dt)
+            .arg(&euler_i)
+            .arg(&self.acear)
+            .arg(&mut self.pos)
+            .arg(&mut self.velrho)
+            .arg(&mut self.prev)
+            .arg(&mut self.out);
+        unsafe { l.launch(cfg(np_now, BS)) }.map_err(cu)?;
+        self.time += dt;
+        self.sort(false)?;
+        Ok(dt)
+    }
+
+    fn step_symplectic(&mut self) -> Result<f64> {
+        let dt = self.dt_next;
+        let (a, v, c) = self.interaction()?;
+        let dt_pre = self.compute_dt(a, v, c)?;
+        let np_now = self.np();
+        let mut l = self.stream.launch_builder(&self.f.update_sym_pre);
+        l.arg(&self.p)
+            .arg(&dt)
+            .arg(&self.acear)
+            .arg(&mut self.pos)
+            .arg(&mut self.velrho)
+            .arg(&mut self.pos_pre)
+            .arg(&mut self.prev);
+        unsafe { l.launch(cfg(np_now, BS)) }.map_err(cu)?;
+        self.sort(false)?;
+        let (a, v, c) = self.interaction()?;
+        let dt_cor = self.compute_dt(a, v, c)?;
+        let np_now = self.np();
+        let mut l = self.stream.launch_builder(&self.f.update_sym_cor);
+        l.arg(&self.p)
+            .arg(&dt)
+            .arg(&self.acear)
+            .arg(&mut self.pos)
+            .arg(&mut self.velrho)
+            .arg(&self.pos_pre)
+            .arg(&self.prev)
+            .arg(&mut self.out);
+        unsafe { l.launch(cfg(np_now, BS)) }.map_err(cu)?;
+        self.time += dt;
+        self.dt_next = if self.s.dt_fixed > 0.0 {
+            self.s.dt_fixed
+        } else {
+            dt_pre.min(dt_cor)
+        };
+        self.sort(false)?;
+        Ok(dt)
+    }
+}
+
+impl Backend for CudaBackend {
+    fn describe(&self) -> String {
+        let (free, total) = cudarc::driver::result::mem_get_info().unwrap_or((0, 0));
+        format!(
+            "GPU {} ({} MiB, {} MiB free), PTX compute_90",
+            self.name,
+            total >> 20,
+            free >> 20
+        )
+    }
+    fn step(&mut self) -> Result<f64> {
+        match self.s.step {
+            StepAlgorithm::Verlet { steps } => self.step_verlet(steps),
+            StepAlgorithm::Symplectic => self.step_symplectic(),
+        }
+    }
+    fn time(&self) -> f64 {
+        self.time
+    }
+    fn np(&self) -> usize {
+        self.p.np as usize
+    }
+    fn snapshot(&self) -> Snapshot {
+        let np = self.p.np as usize;
+        let st = &self.stream;
+        let pos = st
+            .clone_dtoh(&self.pos.slice(0..3 * np))
+            .unwrap_or_default();
+        let vr = st
+            .clone_dtoh(&self.velrho.slice(0..4 * np))
+            .unwrap_or_default();
+        let idp = st.clone_dtoh(&self.idp.slice(0..np)).unwrap_or_default();
+        Snapshot {
+            idp,
+            pos: pos.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
+            vel: vr.chunks_exact(4).map(|c| [c[0], c[1], c[2]]).collect(),
+            rho: vr.chunks_exact(4).map(|c| c[3]).collect(),
+        }
+    }
+    fn drain_excluded(&mut self) -> Vec<Excluded> {
+        std::mem::take(&mut self.excluded)
+    }
+    fn next_dt(&self) -> f64 {
+        self.dt_next
+    }
+    fn memory_bytes(&self) -> usize {
+        let n = self.np0;
+        let sym = matches!(self.s.step, StepAlgorithm::Symplectic);
+        n * (24 * 2 + 16 * 5 + if sym { 24 } else { 0 } + 4 * 4 + 2) + (self.p.ncells as usize) * 16
+    }
+    fn ncells(&self) -> usize {
+        self.p.ncells as usize
+    }
+    fn dt_modified(&self) -> u64 {
+        self.dt_modif
+    }
+}
+
+/// Evaluates every CUDA pair-term twin on `n` random input rows (8 floats each, layout of
+/// `pair_terms_check` in cuda/sph.cu); returns 10 outputs per row.
+pub fn gpu_pair_terms(k: KernelConsts, input: &[f32], device: usize) -> Result<Vec<f32>> {
+    let ctx = CudaContext::new(device).map_err(cu)?;
+    let st = ctx.default_stream();
+    let m = load_module(&ctx)?;
+    let f = m.load_function("pair_terms_check").map_err(cu)?;
+    let n = input.len() / 8;
+    let din = st.clone_htod(input).map_err(cu)?;
+    let mut dout = st.alloc_zeros::<f32>(10 * n).map_err(cu)?;
+    let n_u = n as u32;
+    let mut l = st.launch_builder(&f);
+    l.arg(&k).arg(&n_u).arg(&din).arg(&mut dout);
+    unsafe { l.launch(cfg(n, BS)) }.map_err(cu)?;
+    st.clone_dtoh(&dout).map_err(cu)
+}

@@ -1,0 +1,139 @@
+//! Rust mirror of `cuda/sph_params.h` (the parameter block passed by value to every kernel).
+//! `tests/cuda_params.rs` checks the field order against the header and the size, so the two
+//! cannot drift apart silently.
+
+use crate::physics::KernelConsts;
+
+#[derive(Debug, Clone, Copy)]
+#[repr(C)]
+pub struct SphParams {
+    pub map_min: [f64; 3],
+    pub map_max: [f64; 3],
+    pub cell_size: f64,
+    pub mov_limit2: f64,
+    pub kernel: KernelConsts,
+    pub h: f32,
+    pub fourh2: f32,
+    pub eta2: f32,
+    pub cs0: f32,
+    pub rho0: f32,
+    pub b: f32,
+    pub gamma: f32,
+    pub inv_gamma: f32,
+    pub mass_fluid: f32,
+    pub mass_bound: f32,
+    pub visco: f32,
+    pub visco_bound: f32,
+    pub ddt_kh_cs0: f32,
+    pub ddt_gz: f32,
+    pub gravity: [f32; 3],
+    pub rho_out_min: f32,
+    pub rho_out_max: f32,
+    pub ncx: i32,
+    pub ncy: i32,
+    pub ncz: i32,
+    pub ncells: u32,
+    pub bits_x: u32,
+    pub bits_y: u32,
+    pub npb: u32,
+    pub np: u32,
+    pub data2d: i32,
+    pub pad: i32,
+}
+
+/// Field names in declaration order (checked against the C header by a test).
+pub const FIELDS: &[&str] = &[
+    "map_min",
+    "map_max",
+    "cell_size",
+    "mov_limit2",
+    "kernel",
+    "h",
+    "fourh2",
+    "eta2",
+    "cs0",
+    "rho0",
+    "b",
+    "gamma",
+    "inv_gamma",
+    "mass_fluid",
+    "mass_bound",
+    "visco",
+    "visco_bound",
+    "ddt_kh_cs0",
+    "ddt_gz",
+    "gravity",
+    "rho_out_min",
+    "rho_out_max",
+    "ncx",
+    "ncy",
+    "ncz",
+    "ncells",
+    "bits_x",
+    "bits_y",
+    "npb",
+    "np",
+    "data2d",
+    "pad",
+];
+
+#[cfg(sphyrna_cuda)]
+unsafe impl cudarc::driver::DeviceRepr for SphParams {}
+#[cfg(sphyrna_cuda)]
+unsafe impl cudarc::driver::DeviceRepr for KernelConsts {}
+
+/// Bits needed for cell coordinates 0..n-1.
+pub fn bits_for(n: usize) -> u32 {
+    (usize::BITS - (n.max(2) - 1).leading_zeros()).max(1)
+}
+
+impl SphParams {
+    pub fn new(s: &crate::backend::Setup, npb: usize, np: usize) -> crate::Result<Self> {
+        let c = &s.pair;
+        let g = &s.grid;
+        let (bx, by, bz) = (bits_for(g.n[0]), bits_for(g.n[1]), bits_for(g.n[2]));
+        if bx + by + bz > 32 {
+            return Err(crate::Error::Run(format!(
+                "cell grid {}x{}x{} needs {} bits for the packed cell code (32 available)",
+                g.n[0],
+                g.n[1],
+                g.n[2],
+                bx + by + bz
+            )));
+        }
+        Ok(SphParams {
+            map_min: s.limits.map_min,
+            map_max: s.limits.map_max,
+            cell_size: g.size,
+            mov_limit2: s.limits.mov_limit2,
+            kernel: c.kernel,
+            h: c.h,
+            fourh2: c.fourh2,
+            eta2: c.eta2,
+            cs0: c.cs0,
+            rho0: c.rho0,
+            b: c.b,
+            gamma: c.gamma,
+            inv_gamma: c.inv_gamma,
+            mass_fluid: c.mass_fluid,
+            mass_bound: c.mass_bound,
+            visco: c.visco,
+            visco_bound: c.visco_bound,
+            ddt_kh_cs0: c.ddt_kh_cs0,
+            ddt_gz: c.ddt_gz,
+            gravity: s.gravity,
+            rho_out_min: s.limits.rho_min,
+            rho_out_max: s.limits.rho_max,
+            ncx: g.n[0] as i32,
+            ncy: g.n[1] as i32,
+            ncz: g.n[2] as i32,
+            ncells: g.ncells() as u32,
+            bits_x: bx,
+            bits_y: by,
+            npb: npb as u32,
+            np: np as u32,
+            data2d: s.data2d as i32,
+            pad: 0,
+        })
+    }
+}

@@ -1,0 +1,226 @@
+//! `sphyrna gpu-check`: CPU against GPU, pair term by pair term and over whole runs; prints
+//! PASS/FAIL lines (scripts/gpu-check.sh). Needs a binary built with CUDA and a GPU.
+
+use crate::backend::{Setup, Snapshot};
+use crate::case::{self, Overrides};
+use crate::error::Result;
+use crate::run::{Device, make_backend};
+use std::path::Path;
+
+/// Deterministic pseudo-random numbers in [0, 1) (xorshift64*).
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f32 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        ((self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 40) as f32) / (1u64 << 24) as f32
+    }
+}
+
+/// CPU values of the 10 outputs of `pair_terms_check` (cuda/sph.cu) for one input row.
+pub fn cpu_pair_terms(k: &crate::physics::KernelConsts, a: &[f32]) -> [f32; 10] {
+    use crate::physics::ddt::{density_diffusion, fourtakas_hydrostatic_density};
+    use crate::physics::eos::tait_pressure;
+    use crate::physics::kernel::*;
+    use crate::physics::viscosity::{artificial_viscosity_pi, laminar_viscosity_factor};
+    let r = a[0];
+    [
+        wendland_w(r, k),
+        wendland_fac(r, k),
+        cubic_spline_w(r, k),
+        cubic_spline_fac(r, k),
+        cubic_spline_tensile_correction(a[1], k.w_dp, a[2], a[3], a[4], a[5]),
+        tait_pressure(a[3], 1000.0, a[6], 7.0) + tait_pressure(a[5] * 0.001, 1.0, a[6], 1.4),
+        artificial_viscosity_pi(a[2] * 1e-4, a[7], k.h, 40.0, 0.02, a[3], a[5]),
+        laminar_viscosity_factor(0.1, 1e-6, a[1], a[7], a[3], a[5]),
+        fourtakas_hydrostatic_density(a[4] * 1e-7, 1000.0, 1.0 / 7.0),
+        density_diffusion(0.2, 1e-4, a[3], a[5], a[6] * 1e-6, a[1], a[7]),
+    ]
+}
+
+/// Random input rows for the pair-term check: r in (0, 2h), pressures, densities, factors.
+pub fn random_pair_inputs(k: &crate::physics::KernelConsts, n: usize) -> Vec<f32> {
+    let mut g = Rng(0x9E37_79B9_7F4A_7C15);
+    let mut v = Vec::with_capacity(8 * n);
+    for _ in 0..n {
+        v.push(2.0 * k.h * (0.001 + 0.998 * g.next()));
+        v.push(k.alpha * g.next());
+        v.push(2e4 * (g.next() - 0.3));
+        v.push(980.0 + 60.0 * g.next());
+        v.push(2e4 * (g.next() - 0.3));
+        v.push(980.0 + 60.0 * g.next());
+        v.push(1e5 + 1e6 * g.next());
+        v.push(1.0 / (k.h * k.h * (0.01 + g.next())));
+    }
+    v
+}
+
+fn line(ok: bool, what: &str, detail: String) -> bool {
+    println!("{} {what}: {detail}", if ok { "PASS" } else { "FAIL" });
+    ok
+}
+
+/// Relative difference with an absolute floor relative to the row's scale.
+fn rel(a: f32, b: f32, scale: f32) -> f32 {
+    (a - b).abs() / a.abs().max(b.abs()).max(scale)
+}
+
+#[cfg(sphyrna_cuda)]
+fn pair_check() -> Result<bool> {
+    use crate::case::params::KernelKind;
+    let mut ok = true;
+    for (dim, h) in [(2usize, 0.0141f64), (3, 0.04)] {
+        let k = crate::physics::KernelConsts::new(KernelKind::Wendland, h, h / 1.41, dim);
+        let n = 100_000;
+        let input = random_pair_inputs(&k, n);
+        let gpu = crate::backend::cuda::gpu_pair_terms(k, &input, 0)?;
+        let mut worst = [0f32; 10];
+        let mut scale = [0f32; 10];
+        for i in 0..n {
+            let c = cpu_pair_terms(&k, &input[8 * i..8 * i + 8]);
+            for t in 0..10 {
+                scale[t] = scale[t].max(c[t].abs());
+            }
+        }
+        for i in 0..n {
+            let c = cpu_pair_terms(&k, &input[8 * i..8 * i + 8]);
+            for t in 0..10 {
+                worst[t] = worst[t].max(rel(c[t], gpu[10 * i + t], 1e-6 * scale[t]));
+            }
+        }
+        let names = [
+            "wendland_w",
+            "wendland_fac",
+            "cubic_spline_w",
+            "cubic_spline_fac",
+            "cubic_spline_tensile_correction",
+            "tait_pressure",
+            "artificial_viscosity_pi",
+            "laminar_viscosity_factor",
+            "fourtakas_hydrostatic_density",
+            "density_diffusion",
+        ];
+        for t in 0..10 {
+            ok &= line(
+                worst[t] < 1e-5,
+                &format!("pair term {} ({dim}-D, {n} random pairs)", names[t]),
+                format!("max relative difference {:.2e}", worst[t]),
+            );
+        }
+    }
+    Ok(ok)
+}
+
+#[cfg(not(sphyrna_cuda))]
+fn pair_check() -> Result<bool> {
+    Err(crate::Error::Run(
+        "gpu-check: this binary was built without CUDA".into(),
+    ))
+}
+
+fn snapshot_of(case: &case::Case) -> Snapshot {
+    Snapshot {
+        idp: case.particles.idp.clone(),
+        pos: case.particles.pos.clone(),
+        vel: case.particles.vel.clone(),
+        rho: case.particles.rho.clone(),
+    }
+}
+
+fn by_id(s: &Snapshot) -> Vec<usize> {
+    let mut o: Vec<usize> = (0..s.idp.len()).collect();
+    o.sort_by_key(|&i| s.idp[i]);
+    o
+}
+
+/// Largest differences (position, velocity, density) between two snapshots, matched by id.
+fn deviation(a: &Snapshot, b: &Snapshot) -> Option<(f64, f64, f64)> {
+    if a.idp.len() != b.idp.len() {
+        return None;
+    }
+    let (oa, ob) = (by_id(a), by_id(b));
+    let mut d = (0f64, 0f64, 0f64);
+    for (&i, &j) in oa.iter().zip(&ob) {
+        if a.idp[i] != b.idp[j] {
+            return None;
+        }
+        for k in 0..3 {
+            d.0 = d.0.max((a.pos[i][k] - b.pos[j][k]).abs());
+            d.1 = d.1.max((a.vel[i][k] - b.vel[j][k]).abs() as f64);
+        }
+        d.2 = d.2.max((a.rho[i] - b.rho[j]).abs() as f64);
+    }
+    Some(d)
+}
+
+fn run_steps(
+    device: Device,
+    setup: &Setup,
+    case: &case::Case,
+    steps: usize,
+) -> Result<(Snapshot, f64)> {
+    let mut be = make_backend(device, setup, snapshot_of(case), case.nbound(), 0.0, None)?;
+    for _ in 0..steps {
+        be.step()?;
+    }
+    Ok((be.snapshot(), be.time()))
+}
+
+/// Runs the whole check; returns whether everything passed.
+pub fn gpu_check(cases: &Path) -> Result<bool> {
+    let mut ok = pair_check()?;
+    for (file, dp, steps) in [
+        ("DamBreak2D_Def.xml", 0.01, 100),
+        ("Spheric2_Def.xml", 0.04, 100),
+    ] {
+        let c = case::load(
+            &cases.join(file),
+            &Overrides {
+                dp: Some(dp),
+                ..Default::default()
+            },
+        )?;
+        let setup = Setup::new(&c);
+        let (cpu, tc) = run_steps(Device::Cpu, &setup, &c, steps)?;
+        let (gpu, tg) = run_steps(Device::Gpu(0), &setup, &c, steps)?;
+        let (gpu2, _) = run_steps(Device::Gpu(0), &setup, &c, steps)?;
+        let name = file.trim_end_matches("_Def.xml");
+        match deviation(&cpu, &gpu) {
+            Some((dx, dv, dr)) => {
+                ok &= line(
+                    dx < dp / 100.0 && (tc - tg).abs() < 1e-3 * tc,
+                    &format!(
+                        "{name} CPU vs GPU after {steps} steps ({} particles)",
+                        c.np()
+                    ),
+                    format!(
+                        "max |dx| = {dx:.3e} m (dp/100 = {:.1e}), max |dv| = {dv:.3e} m/s, max |drho| = {dr:.3e}, t = {tc:.6} / {tg:.6} s",
+                        dp / 100.0
+                    ),
+                );
+            }
+            None => {
+                ok &= line(
+                    false,
+                    &format!("{name} CPU vs GPU"),
+                    "different particle sets".into(),
+                )
+            }
+        }
+        let same = gpu.idp == gpu2.idp
+            && gpu.pos == gpu2.pos
+            && gpu.vel == gpu2.vel
+            && gpu.rho == gpu2.rho;
+        ok &= line(
+            same,
+            &format!("{name} GPU run twice"),
+            if same {
+                "bitwise identical".into()
+            } else {
+                "runs differ".into()
+            },
+        );
+    }
+    Ok(ok)
+}

@@ -1,0 +1,44 @@
+//! The Rust mirror of the kernels' parameter block matches `cuda/sph_params.h`.
+
+use sphyrna::backend::cuda::params::{FIELDS, SphParams, bits_for};
+
+#[test]
+fn params_match_the_c_header() {
+    let h =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cuda/sph_params.h")).unwrap();
+    let body = &h[h.find("typedef struct SphParams").unwrap()..];
+    let body = &body[body.find('{').unwrap() + 1..body.find("} SphParams;").unwrap()];
+    let mut names = Vec::new();
+    for line in body.lines() {
+        let code = line.split("/*").next().unwrap().trim();
+        if code.is_empty() {
+            continue;
+        }
+        let decl = code.trim_end_matches(';');
+        let mut words = decl.split_whitespace();
+        words.next(); // type
+        if decl.starts_with("unsigned") {
+            words.next();
+        }
+        let rest: String = words.collect::<Vec<_>>().join(" ");
+        for n in rest.split(',') {
+            names.push(n.trim().split('[').next().unwrap().to_string());
+        }
+    }
+    assert_eq!(
+        names, FIELDS,
+        "cuda/sph_params.h and src/backend/cuda/params.rs differ"
+    );
+    // 8 doubles, 3 + 14 + 3 + 2 floats, 3 + 5 + 2 ints: 192 bytes, no padding.
+    assert_eq!(std::mem::size_of::<SphParams>(), 192);
+    assert_eq!(std::mem::align_of::<SphParams>(), 8);
+}
+
+#[test]
+fn cell_code_bits() {
+    assert_eq!(bits_for(1), 1);
+    assert_eq!(bits_for(2), 1);
+    assert_eq!(bits_for(3), 2);
+    assert_eq!(bits_for(1024), 10);
+    assert_eq!(bits_for(1025), 11);
+}
