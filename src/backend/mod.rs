@@ -45,4 +45,8 @@ pub trait Backend {
     fn ncells(&self) -> usize;
     /// Number of times dt fell below DtMin and was raised to it.
     fn dt_modified(&self) -> u64;
+    /// Time per phase of a step, when profiling was asked for (`SPHYRNA_PROFILE=1`).
+    fn profile(&self) -> Option<String> {
+        None
+    }
 }

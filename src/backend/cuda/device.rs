@@ -114,6 +114,9 @@ pub struct CudaBackend {
     excluded: Vec<Excluded>,
     dt_modif: u64,
     np0: usize,
+    /// Seconds in interaction, reduction + dt copy, update, sort (`SPHYRNA_PROFILE=1`: the
+    /// stream is synchronised after each phase, which costs a little throughput).
+    prof: Option<[f64; 4]>,
 }
 
 impl CudaBackend {
@@ -214,6 +217,7 @@ impl CudaBackend {
             excluded: Vec::new(),
             dt_modif: 0,
             np0: np,
+            prof: std::env::var_os("SPHYRNA_PROFILE").map(|_| [0.0; 4]),
             name,
             f,
             stream,
@@ -226,6 +230,19 @@ impl CudaBackend {
 
     fn np(&self) -> usize {
         self.p.np as usize
+    }
+
+    /// With profiling on, waits for the stream and books the time since `t` to phase `k`.
+    fn mark(&mut self, k: usize, t: &mut std::time::Instant) -> Result<()> {
+        if self.prof.is_some() {
+            self.stream.synchronize().map_err(cu)?;
+            let now = std::time::Instant::now();
+            if let Some(p) = self.prof.as_mut() {
+                p[k] += (now - *t).as_secs_f64();
+            }
+            *t = now;
+        }
+        Ok(())
     }
 
     /// Counting sort by cell of [first, np) (boundary at start-up, fluid every step) with the
@@ -339,6 +356,7 @@ impl CudaBackend {
 
     /// Sort (boundary too when `init`), drop excluded particles, cell-relative positions.
     fn sort(&mut self, init: bool) -> Result<()> {
+        let mut t = std::time::Instant::now();
         if init {
             self.sort_range(0, true)?;
             let id: Vec<u32> = (0..self.np0 as u32).collect();
@@ -361,6 +379,7 @@ impl CudaBackend {
         let mut l = self.stream.launch_builder(&self.f.pos_cell);
         l.arg(&self.p).arg(&0u32).arg(&self.pos).arg(&mut self.posc);
         unsafe { l.launch(cfg(np_now, BS)) }.map_err(cu)?;
+        self.mark(3, &mut t)?;
         Ok(())
     }
 
@@ -398,6 +417,7 @@ impl CudaBackend {
     /// Interaction (boundary and fluid kernels) and the fused dt reduction; returns
     /// (max |a|, max |v|, max viscous-dt term).
     fn interaction(&mut self) -> Result<(f64, f64, f64)> {
+        let mut t = std::time::Instant::now();
         let st = self.stream.clone();
         let npb = self.p.npb as usize;
         let nf = self.np() - npb;
@@ -422,6 +442,7 @@ impl CudaBackend {
                 .arg(&mut self.viscdt);
             unsafe { l.launch(cfg(nf, BS_FORCES)) }.map_err(cu)?;
         }
+        self.mark(0, &mut t)?;
         let blocks = (self.np() as u32).div_ceil(BS).clamp(1, REDUCE_BLOCKS);
         let mut l = st.launch_builder(&self.f.reduce_dt);
         l.arg(&self.p)
@@ -449,6 +470,7 @@ impl CudaBackend {
         .map_err(cu)?;
         let mut r = [0f32; 4];
         st.memcpy_dtoh(&self.result, &mut r).map_err(cu)?;
+        self.mark(1, &mut t)?;
         Ok(((r[0] as f64).sqrt(), (r[1] as f64).sqrt(), r[2] as f64))
     }
 
@@ -490,6 +512,7 @@ impl CudaBackend {
             .arg(&mut self.prev)
             .arg(&mut self.out);
         unsafe { l.launch(cfg(np_now, BS)) }.map_err(cu)?;
+        self.mark(2, &mut std::time::Instant::now())?;
         self.time += dt;
         self.sort(false)?;
         Ok(dt)
@@ -589,6 +612,19 @@ impl Backend for CudaBackend {
     }
     fn dt_modified(&self) -> u64 {
         self.dt_modif
+    }
+    fn profile(&self) -> Option<String> {
+        let p = self.prof?;
+        let tot: f64 = p.iter().sum::<f64>().max(1e-12);
+        let pc = |x: f64| 100.0 * x / tot;
+        Some(format!(
+            "GPU phases (synchronised timing): interaction {:.1} %, reduction + dt copy {:.1} %, update {:.1} %, sort + gathers + cell positions {:.1} % of {:.3} s",
+            pc(p[0]),
+            pc(p[1]),
+            pc(p[2]),
+            pc(p[3]),
+            tot
+        ))
     }
 }
 
