@@ -453,14 +453,13 @@ extern "C" __global__ void update_verlet(const SphParams p, double dt, int euler
     out[i] = out_motive(p, x, y, z, ddx, ddy, ddz, n.w);
 }
 
-// Symplectic predictor: saves state n, then half steps.
+// Symplectic predictor: saves velocity and density of state n, then half steps.
 extern "C" __global__ void update_symplectic_pre(const SphParams p, double dt, const float4* acear, double* pos,
-                                                 float4* velrho, double* pos_pre, float4* velrho_pre) {
+                                                 float4* velrho, float4* velrho_pre) {
     unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
     if (i >= p.np) return;
     float4 v = velrho[i], a = acear[i];
     double x = pos[3 * i], y = pos[3 * i + 1], z = pos[3 * i + 2];
-    pos_pre[3 * i] = x; pos_pre[3 * i + 1] = y; pos_pre[3 * i + 2] = z;
     velrho_pre[i] = v;
     float hf = (float)(0.5 * dt);
     if (i < p.npb) {
@@ -476,8 +475,7 @@ extern "C" __global__ void update_symplectic_pre(const SphParams p, double dt, c
 
 // Symplectic corrector.
 extern "C" __global__ void update_symplectic_cor(const SphParams p, double dt, const float4* acear, double* pos,
-                                                 float4* velrho, const double* pos_pre, const float4* velrho_pre,
-                                                 unsigned char* out) {
+                                                 float4* velrho, const float4* velrho_pre, unsigned char* out) {
     unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
     if (i >= p.np) return;
     float4 vh = velrho[i], vn = velrho_pre[i], a = acear[i];
@@ -492,7 +490,8 @@ extern "C" __global__ void update_symplectic_cor(const SphParams p, double dt, c
     float4 v1 = make_float4(vn.x + f * (a.x + p.gravity[0]), vn.y + f * (a.y + p.gravity[1]), vn.z + f * (a.z + p.gravity[2]), rho1);
     double ddx = 0.5 * dt * ((double)vn.x + (double)v1.x), ddy = 0.5 * dt * ((double)vn.y + (double)v1.y),
            ddz = 0.5 * dt * ((double)vn.z + (double)v1.z);
-    double x = pos_pre[3 * i] + ddx, y = pos_pre[3 * i + 1] + ddy, z = pos_pre[3 * i + 2] + ddz;
+    // r^{n+1} = r^{n+1/2} + dt/2 v^{n+1} (= r^n + dt/2 (v^n + v^{n+1}); r^n is not kept).
+    double x = pos[3 * i] + 0.5 * dt * v1.x, y = pos[3 * i + 1] + 0.5 * dt * v1.y, z = pos[3 * i + 2] + 0.5 * dt * v1.z;
     pos[3 * i] = x; pos[3 * i + 1] = y; pos[3 * i + 2] = z;
     velrho[i] = v1;
     out[i] = out_motive(p, x, y, z, ddx, ddy, ddz, rho1);

@@ -36,14 +36,9 @@ pub struct VelRho {
     pub rho: f32,
 }
 
-/// State at the start of a Symplectic step.
-#[derive(Debug, Clone, Copy, Default)]
-#[repr(C)]
-pub struct PreState {
-    pub pos: [f64; 3],
-    pub vel: [f32; 3],
-    pub rho: f32,
-}
+/// Velocity and density at the start of a Symplectic step. The position r^n is not kept:
+/// the corrector moves from r^{n+1/2} = r^n + dt/2 v^n by dt/2 v^{n+1}.
+pub type PreState = VelRho;
 
 /// Chunk of target particles per rayon task.
 const CHUNK: usize = 256;
@@ -474,7 +469,6 @@ impl CpuBackend {
             .zip(self.p.par_iter())
             .for_each(|(s, q)| {
                 *s = PreState {
-                    pos: q.pos,
                     vel: q.vel,
                     rho: q.rho,
                 }
@@ -519,7 +513,8 @@ impl CpuBackend {
                 .for_each(|(((q, s), (a, &d)), o)| {
                     let acc = [a[0] + g[0], a[1] + g[1], a[2] + g[2]];
                     let (disp, v, r) = symplectic_corrector(s.vel, s.rho, q.rho, acc, d, dt);
-                    q.pos = std::array::from_fn(|k| s.pos[k] + disp[k]);
+                    // r^{n+1} = r^{n+1/2} + dt/2 v^{n+1}; disp is the whole step from r^n.
+                    q.pos = std::array::from_fn(|k| q.pos[k] + 0.5 * dt * v[k] as f64);
                     q.vel = v;
                     q.rho = r;
                     if let Some(mo) = lim.check(&q.pos, &disp, r) {

@@ -22,7 +22,8 @@ pub fn symplectic_predictor(
 
 /// Corrector: v^{n+1} = v^n + dt A^{n+1/2}, r^{n+1} = r^n + dt/2 (v^n + v^{n+1}),
 /// rho^{n+1} = rho^n (2 - eps)/(2 + eps), eps = -D^{n+1/2}/rho^{n+1/2} dt (the (1,1) Padé
-/// form of rho^n exp(dt D/rho)). Returns (displacement from r^n, v^{n+1}, rho^{n+1}).
+/// form of rho^n exp(dt D/rho)). Returns (displacement from r^n, v^{n+1}, rho^{n+1}); the
+/// backends move particles from r^{n+1/2} by dt/2 v^{n+1}, which is the same position.
 #[inline(always)]
 pub fn symplectic_corrector(
     v_n: [f32; 3],

@@ -88,9 +88,8 @@ pub struct CudaBackend {
     f: Funcs,
     pos: CudaSlice<f64>,
     velrho: CudaSlice<f32>,
-    /// Verlet n-1 state, or the Symplectic state n.
+    /// Verlet n-1 state, or the Symplectic state n (velocity and density).
     prev: CudaSlice<f32>,
-    pos_pre: CudaSlice<f64>,
     idp: CudaSlice<u32>,
     out: CudaSlice<u8>,
     posc: CudaSlice<f32>,
@@ -139,9 +138,8 @@ impl CudaBackend {
         let np = snap.idp.len();
         let p = SphParams::new(&s, npb, np)?;
         let nc = p.ncells as usize;
-        let symplectic = matches!(s.step, StepAlgorithm::Symplectic);
         // Bytes the run will hold on the device.
-        let per_particle = 24 * 2 + 16 * 4 + if symplectic { 24 } else { 0 } + 4 * 3 + 2 + 16 + 4;
+        let per_particle = 24 * 2 + 16 * 5 + 4 * 4 + 2;
         let need = np * per_particle + (nc * 4 + 16) * 4;
         let (free, total) = cudarc::driver::result::mem_get_info().map_err(cu)?;
         if need > free {
@@ -191,9 +189,6 @@ impl CudaBackend {
             pos: st.clone_htod(&pos_h).map_err(cu)?,
             velrho: st.clone_htod(&vr_h).map_err(cu)?,
             prev: st.clone_htod(&vr_h).map_err(cu)?,
-            pos_pre: st
-                .alloc_zeros::<f64>(if symplectic { 3 * np } else { 1 })
-                .map_err(cu)?,
             idp: st.clone_htod(&snap.idp).map_err(cu)?,
             out: st.alloc_zeros::<u8>(np.max(1)).map_err(cu)?,
             posc: af(4 * np)?,
@@ -346,9 +341,6 @@ impl CudaBackend {
         gather!(self.f.gather_d3, self.pos, self.s_d3);
         gather!(self.f.gather_f4, self.velrho, self.s_f4);
         gather!(self.f.gather_f4, self.prev, self.s_f4);
-        if matches!(self.s.step, StepAlgorithm::Symplectic) {
-            gather!(self.f.gather_d3, self.pos_pre, self.s_d3);
-        }
         gather!(self.f.gather_u32, self.idp, self.key);
         gather!(self.f.gather_u8, self.out, self.s_u8);
         Ok(())
@@ -529,7 +521,6 @@ impl CudaBackend {
             .arg(&self.acear)
             .arg(&mut self.pos)
             .arg(&mut self.velrho)
-            .arg(&mut self.pos_pre)
             .arg(&mut self.prev);
         unsafe { l.launch(cfg(np_now, BS)) }.map_err(cu)?;
         self.sort(false)?;
@@ -542,7 +533,6 @@ impl CudaBackend {
             .arg(&self.acear)
             .arg(&mut self.pos)
             .arg(&mut self.velrho)
-            .arg(&self.pos_pre)
             .arg(&self.prev)
             .arg(&mut self.out);
         unsafe { l.launch(cfg(np_now, BS)) }.map_err(cu)?;
@@ -604,8 +594,8 @@ impl Backend for CudaBackend {
     }
     fn memory_bytes(&self) -> usize {
         let n = self.np0;
-        let sym = matches!(self.s.step, StepAlgorithm::Symplectic);
-        n * (24 * 2 + 16 * 5 + if sym { 24 } else { 0 } + 4 * 4 + 2) + (self.p.ncells as usize) * 16
+        // pos + scratch, velrho, prev, posc, acear + scratch, viscdt, idp, key, perm, out + scratch.
+        n * (24 * 2 + 16 * 5 + 4 * 4 + 2) + (self.p.ncells as usize) * 16
     }
     fn ncells(&self) -> usize {
         self.p.ncells as usize
