@@ -105,7 +105,6 @@ pub struct CudaBackend {
     partial: CudaSlice<f32>,
     result: CudaSlice<f32>,
     s_d3: CudaSlice<f64>,
-    s_f4: CudaSlice<f32>,
     s_u8: CudaSlice<u8>,
     time: f64,
     verlet_count: u32,
@@ -139,7 +138,7 @@ impl CudaBackend {
         let p = SphParams::new(&s, npb, np)?;
         let nc = p.ncells as usize;
         // Bytes the run will hold on the device.
-        let per_particle = 24 * 2 + 16 * 5 + 4 * 4 + 2;
+        let per_particle = 24 * 2 + 16 * 4 + 4 * 4 + 2;
         let need = np * per_particle + (nc * 4 + 16) * 4;
         let (free, total) = cudarc::driver::result::mem_get_info().map_err(cu)?;
         if need > free {
@@ -204,7 +203,6 @@ impl CudaBackend {
             partial: af(3 * REDUCE_BLOCKS as usize)?,
             result: af(4)?,
             s_d3: st.alloc_zeros::<f64>(3 * np.max(1)).map_err(cu)?,
-            s_f4: af(4 * np)?,
             s_u8: st.alloc_zeros::<u8>(np.max(1)).map_err(cu)?,
             time,
             verlet_count: 0,
@@ -339,8 +337,10 @@ impl CudaBackend {
             }};
         }
         gather!(self.f.gather_d3, self.pos, self.s_d3);
-        gather!(self.f.gather_f4, self.velrho, self.s_f4);
-        gather!(self.f.gather_f4, self.prev, self.s_f4);
+        // The accelerations are dead between the update and the next interaction: their buffer
+        // is the scratch of the float4 arrays.
+        gather!(self.f.gather_f4, self.velrho, self.acear);
+        gather!(self.f.gather_f4, self.prev, self.acear);
         gather!(self.f.gather_u32, self.idp, self.key);
         gather!(self.f.gather_u8, self.out, self.s_u8);
         Ok(())
@@ -594,8 +594,9 @@ impl Backend for CudaBackend {
     }
     fn memory_bytes(&self) -> usize {
         let n = self.np0;
-        // pos + scratch, velrho, prev, posc, acear + scratch, viscdt, idp, key, perm, out + scratch.
-        n * (24 * 2 + 16 * 5 + 4 * 4 + 2) + (self.p.ncells as usize) * 16
+        // pos + scratch, velrho, prev, posc, acear (also the float4 scratch), viscdt, idp, key
+        // (also the idp scratch), perm, out + scratch.
+        n * (24 * 2 + 16 * 4 + 4 * 4 + 2) + (self.p.ncells as usize) * 16
     }
     fn ncells(&self) -> usize {
         self.p.ncells as usize
