@@ -10,7 +10,7 @@ dps=${1:-0.04,0.02,0.01}
 cargo build --release
 mkdir -p bench-out
 ./target/release/sphyrna bench --dp "$dps" --cases DamBreak2D,StillTank2D \
-  --data-dir ../shared/data --work bench-out --csv bench-out/accuracy.csv
+  --data-dir cases/data --work bench-out --csv bench-out/accuracy.csv
 if python3 -c "import matplotlib" 2>/dev/null; then
   python3 scripts/plot-accuracy.py bench-out/accuracy.csv bench-out/accuracy.png
 else

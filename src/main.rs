@@ -95,7 +95,7 @@ enum Cmd {
         cases: String,
         #[arg(long, default_value = "cases")]
         cases_dir: PathBuf,
-        #[arg(long, default_value = "../shared/data")]
+        #[arg(long, default_value = "cases/data")]
         data_dir: PathBuf,
         #[arg(long, default_value = "bench-out")]
         work: PathBuf,

@@ -52,7 +52,7 @@ fn dam_break_front_follows_koshizuka_oka() {
     let out = out_dir("dambreak");
     run_case("DamBreak2D_Def.xml", &out, 0.02, 0.72);
     let reference = read_front_reference(
-        &root().join("../shared/data/koshizuka_oka_1996_dualsphysics_dimensional.csv"),
+        &root().join("cases/data/koshizuka_oka_1996_dualsphysics_dimensional.csv"),
     )
     .unwrap();
     let sim = front_series(&out, 0.1).unwrap();
