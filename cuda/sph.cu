@@ -220,6 +220,19 @@ __device__ __forceinline__ void unpack_cell(const SphParams& p, float w, int& cx
     cz = c >> (p.bits_x + p.bits_y);
 }
 
+// r_ij from cell-relative positions: (p_i - p_j) + (c_i - c_j) L, all in float (B3).
+template <bool D3>
+__device__ __forceinline__ float rel_pos(const SphParams& p, const float4& pi, int cx, int cy, int cz, const float4& pj,
+                                         float& dx, float& dy, float& dz) {
+    int jx, jy, jz;
+    unpack_cell(p, pj.w, jx, jy, jz);
+    const float L = (float)p.cell_size;
+    dx = (pi.x - pj.x) + (cx - jx) * L;
+    dy = D3 ? (pi.y - pj.y) + (cy - jy) * L : 0.f;
+    dz = (pi.z - pj.z) + (cz - jz) * L;
+    return dx * dx + dy * dy + dz * dz;
+}
+
 // ---------------------------------------------------------------- interaction
 enum { K_CUBIC = 1, K_WENDLAND = 2 };
 enum { V_ARTIFICIAL = 1, V_LAMINAR = 3 };
@@ -262,15 +275,9 @@ __device__ void fluid_forces(const SphParams& p, const float4* __restrict__ posc
     const float inv_rho_i = 1.f / vi.w;
     float ax = 0.f, ay = 0.f, az = 0.f, cont = 0.f, diff = 0.f, visc = 0.f;
     bool near_bound = false;
-    const float L = (float)p.cell_size;
     auto pair = [&](unsigned j, bool bound) {
-        const float4 pj = posc[j];
-        int jx, jy, jz;
-        unpack_cell(p, pj.w, jx, jy, jz);
-        float dx = (pi.x - pj.x) + (cx - jx) * L;
-        float dy = D3 ? (pi.y - pj.y) + (cy - jy) * L : 0.f;
-        float dz = (pi.z - pj.z) + (cz - jz) * L;
-        float r2 = dx * dx + dy * dy + dz * dz;
+        float dx, dy, dz;
+        float r2 = rel_pos<D3>(p, pi, cx, cy, cz, posc[j], dx, dy, dz);
         if (r2 > p.fourh2 || r2 < ALMOST_ZERO) return;
         if (bound) near_bound = true;
         const float4 vj = velrho[j];
@@ -322,16 +329,10 @@ __device__ void bound_continuity(const SphParams& p, const float4* __restrict__ 
     const float4 pi = posc[i], vi = velrho[i];
     int cx, cy, cz;
     unpack_cell(p, pi.w, cx, cy, cz);
-    const float L = (float)p.cell_size;
     float sum = 0.f, visc = 0.f;
     for_rows(p, begin_f, cx, cy, cz, [&](unsigned j) {
-        const float4 pj = posc[j];
-        int jx, jy, jz;
-        unpack_cell(p, pj.w, jx, jy, jz);
-        float dx = (pi.x - pj.x) + (cx - jx) * L;
-        float dy = D3 ? (pi.y - pj.y) + (cy - jy) * L : 0.f;
-        float dz = (pi.z - pj.z) + (cz - jz) * L;
-        float r2 = dx * dx + dy * dy + dz * dz;
+        float dx, dy, dz;
+        float r2 = rel_pos<D3>(p, pi, cx, cy, cz, posc[j], dx, dy, dz);
         if (r2 > p.fourh2 || r2 < ALMOST_ZERO) return;
         const float4 vj = velrho[j];
         float fac = kfac<KERNEL>(sqrtf(r2), p.kernel);

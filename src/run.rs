@@ -116,22 +116,6 @@ pub fn formulation_lines(case: &Case, s: &Setup) -> Vec<String> {
     v
 }
 
-/// The last `Part_XXXX.bi4` of `data/`.
-fn last_part(dir: &Path) -> Option<(u32, PathBuf)> {
-    let rd = std::fs::read_dir(dir).ok()?;
-    rd.filter_map(|e| {
-        let e = e.ok()?;
-        let name = e.file_name().into_string().ok()?;
-        let n = name
-            .strip_prefix("Part_")?
-            .strip_suffix(".bi4")?
-            .parse::<u32>()
-            .ok()?;
-        Some((n, e.path()))
-    })
-    .max_by_key(|(n, _)| *n)
-}
-
 struct Resume {
     cpart: u32,
     time: f64,
@@ -141,9 +125,10 @@ struct Resume {
 }
 
 fn read_resume(out: &Path, case: &Case) -> Result<Resume> {
-    let dir = out.join("data");
-    let (cpart, path) = last_part(&dir)
-        .ok_or_else(|| Error::Run(format!("--restart: no Part_XXXX.bi4 in {}", dir.display())))?;
+    let path = crate::post::part_files(out)
+        .map_err(|e| Error::Run(format!("--restart: {e}")))?
+        .pop()
+        .expect("part_files returns at least one file");
     let p = case::gencase_out::read_case_bi4(&path, usize::MAX)?;
     let items = decode_file(&path, "JPartDataBi4")?;
     let part = items[0]
@@ -152,6 +137,7 @@ fn read_resume(out: &Path, case: &Case) -> Result<Resume> {
         .find(|i| i.name.starts_with("PART_"))
         .ok_or_else(|| Error::bi4(&path, "no PART_ item"))?;
     let e = |m: String| Error::bi4(&path, m);
+    let cpart = part.get_u32("Cpart").map_err(e)?;
     let time = part.get_f64("TimeStep").map_err(e)?;
     let step = part.get_u32("Step").map_err(e)? as u64;
     let dt_next = part.get_f64("SymplecticDtPre").ok();

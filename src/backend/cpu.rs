@@ -11,7 +11,6 @@ use crate::neighbour::cells::{CellList, for_each_row};
 use crate::physics::ddt::{self, Diffusion, density_diffusion, fourtakas_hydrostatic_density};
 use crate::physics::eos::tait_pressure;
 use crate::physics::kernel::{self, Kernel, cubic_spline_tensile_correction};
-use crate::physics::timestep::variable_dt;
 use crate::physics::viscosity::{self, Viscosity};
 use crate::physics::{ALMOST_ZERO, PairConsts};
 use rayon::prelude::*;
@@ -354,25 +353,13 @@ impl CpuBackend {
     }
 
     fn compute_dt(&mut self, f: &Forces, vmax: f64) -> Result<f64> {
-        if self.s.dt_fixed > 0.0 {
-            return Ok(self.s.dt_fixed);
+        match self.s.choose_dt(f.amax as f64, vmax, f.visc as f64) {
+            Ok((dt, modified)) => {
+                self.dt_modif += modified as u64;
+                Ok(dt)
+            }
+            Err(m) => Err(self.diagnose(&m)),
         }
-        let dt = variable_dt(
-            self.s.h,
-            self.s.cfl,
-            self.s.cs0,
-            f.amax as f64,
-            vmax,
-            f.visc as f64,
-        );
-        if !dt.is_finite() {
-            return Err(self.diagnose("the time step is not finite"));
-        }
-        if dt < self.s.dt_min {
-            self.dt_modif += 1;
-            return Ok(self.s.dt_min);
-        }
-        Ok(dt)
     }
 
     /// Names the first particle with a non-finite acceleration, density or position.

@@ -73,3 +73,26 @@ impl Setup {
         }
     }
 }
+
+impl Setup {
+    /// The time step of numerics.md A10 from the reduced maxima: `DtFixed` when set, else
+    /// [`variable_dt`](crate::physics::timestep::variable_dt) raised to `DtMin` when below it
+    /// (the `bool` says so). `Err` carries a description when dt is not finite.
+    pub fn choose_dt(&self, amax: f64, vmax: f64, visc: f64) -> Result<(f64, bool), String> {
+        if self.dt_fixed > 0.0 {
+            return Ok((self.dt_fixed, false));
+        }
+        let dt =
+            crate::physics::timestep::variable_dt(self.h, self.cfl, self.cs0, amax, vmax, visc);
+        if !dt.is_finite() {
+            return Err(format!(
+                "the time step is not finite (max |a| = {amax}, max |v| = {vmax})"
+            ));
+        }
+        Ok(if dt < self.dt_min {
+            (self.dt_min, true)
+        } else {
+            (dt, false)
+        })
+    }
+}

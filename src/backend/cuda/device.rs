@@ -6,7 +6,6 @@ use crate::case::params::{DensityDiffusion, KernelKind, StepAlgorithm, ViscoKind
 use crate::error::{Error, Result};
 use crate::integrator::OutMotive;
 use crate::physics::KernelConsts;
-use crate::physics::timestep::variable_dt;
 use cudarc::driver::{
     CudaContext, CudaFunction, CudaSlice, CudaStream, LaunchConfig, PushKernelArg,
 };
@@ -467,20 +466,11 @@ impl CudaBackend {
     }
 
     fn compute_dt(&mut self, amax: f64, vmax: f64, visc: f64) -> Result<f64> {
-        if self.s.dt_fixed > 0.0 {
-            return Ok(self.s.dt_fixed);
-        }
-        let dt = variable_dt(self.s.h, self.s.cfl, self.s.cs0, amax, vmax, visc);
-        if !dt.is_finite() {
-            return Err(Error::Run(format!(
-                "the time step is not finite at t={:.6} s (max |a| = {amax}, max |v| = {vmax}) on the GPU",
-                self.time
-            )));
-        }
-        if dt < self.s.dt_min {
-            self.dt_modif += 1;
-            return Ok(self.s.dt_min);
-        }
+        let (dt, modified) = self
+            .s
+            .choose_dt(amax, vmax, visc)
+            .map_err(|m| Error::Run(format!("{m} at t={:.6} s on the GPU", self.time)))?;
+        self.dt_modif += modified as u64;
         Ok(dt)
     }
 
