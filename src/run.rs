@@ -384,14 +384,21 @@ pub fn make_backend(
     };
     match gpu {
         #[cfg(sphyrna_cuda)]
-        Some(n) => Ok(Box::new(cuda::CudaBackend::new(
-            setup.clone(),
-            snap,
-            npb,
-            t0,
-            dt0,
-            n,
-        )?)),
+        Some(n) => match cuda::CudaBackend::new(setup.clone(), snap.clone(), npb, t0, dt0, n) {
+            Ok(b) => Ok(Box::new(b)),
+            // Picked by itself: a GPU that cannot take the case leaves the run to the CPU.
+            Err(e) if device == Device::Auto => {
+                eprintln!("sphyrna: GPU not used ({e}); running on the CPU");
+                Ok(Box::new(CpuBackend::new(
+                    setup.clone(),
+                    snap,
+                    npb,
+                    t0,
+                    dt0,
+                )?))
+            }
+            Err(e) => Err(e),
+        },
         #[cfg(not(sphyrna_cuda))]
         Some(_) => unreachable!("GPU chosen in a build without CUDA"),
         None => Ok(Box::new(CpuBackend::new(
