@@ -40,7 +40,7 @@ pub struct VelRho {
 pub type PreState = VelRho;
 
 /// Chunk of target particles per rayon task.
-const CHUNK: usize = 256;
+const CHUNK: usize = 64;
 
 pub struct CpuBackend {
     s: Setup,
