@@ -248,9 +248,10 @@ template <int KERNEL> PHYS float kw(float r, const KernelConsts& k) {
 // Loops over the rows of cells around (cx, cy, cz) of one cell list: f(j) for each candidate.
 template <typename F>
 __device__ __forceinline__ void for_rows(const SphParams& p, const unsigned* begin, int cx, int cy, int cz, F f) {
-    int x0 = max(cx - 1, 0), x1 = min(cx + 1, p.ncx - 1);
-    int y0 = max(cy - 1, 0), y1 = min(cy + 1, p.ncy - 1);
-    int z0 = max(cz - 1, 0), z1 = min(cz + 1, p.ncz - 1);
+    const int r = p.reach;
+    int x0 = max(cx - r, 0), x1 = min(cx + r, p.ncx - 1);
+    int y0 = max(cy - r, 0), y1 = min(cy + r, p.ncy - 1);
+    int z0 = max(cz - r, 0), z1 = min(cz + r, p.ncz - 1);
     for (int z = z0; z <= z1; z++)
         for (int y = y0; y <= y1; y++) {
             unsigned row = p.ncx * (y + p.ncy * z);

@@ -27,7 +27,7 @@ typedef struct SphParams {
     unsigned int npb;    /* boundary particles (first in the arrays) */
     unsigned int np;     /* particles in the arrays */
     int data2d;
-    int pad;
+    int reach;           /* cells searched on each side (support 2h = reach cells) */
 } SphParams;
 
 #endif

@@ -83,10 +83,14 @@ fn pair_check() -> Result<bool> {
                 scale[t] = scale[t].max(c[t].abs());
             }
         }
+        // tait_pressure (x^gamma - 1) and density_diffusion (rho_i - rho_j) subtract nearly
+        // equal numbers: one ulp of their inputs is a large relative change of a result near
+        // zero, so their floor is 1e-4 of the term's scale, the others' 1e-6.
+        let floor = |t: usize| if t == 5 || t == 9 { 1e-4 } else { 1e-6 };
         for i in 0..n {
             let c = cpu_pair_terms(&k, &input[8 * i..8 * i + 8]);
             for t in 0..10 {
-                worst[t] = worst[t].max(rel(c[t], gpu[10 * i + t], 1e-6 * scale[t]));
+                worst[t] = worst[t].max(rel(c[t], gpu[10 * i + t], floor(t) * scale[t]));
             }
         }
         let names = [

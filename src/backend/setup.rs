@@ -6,9 +6,10 @@ use crate::integrator::OutLimits;
 use crate::neighbour::CellGrid;
 use crate::physics::{MOV_LIMIT_COEF, PairConsts};
 
-/// Cells of 2h with a 3 x 3 (x 3) search, DualSPHysics's default `CellMode full`. Cells of h
-/// (reach 2, 5 x 5 search, fewer candidates) measured no faster on the 2-core CPU.
-pub const CELL_REACH: usize = 1;
+/// Cells of h with a 5 x 5 (x 5) search (DualSPHysics's `CellMode half`): 42 % fewer
+/// candidate pairs than cells of 2h in 3-D (numerics.md B2). Measured as fast on the 2-core
+/// CPU and faster on the GPU (BENCHMARKS.md).
+pub const CELL_REACH: usize = 2;
 
 #[derive(Debug, Clone)]
 pub struct Setup {

@@ -38,7 +38,7 @@ pub struct SphParams {
     pub npb: u32,
     pub np: u32,
     pub data2d: i32,
-    pub pad: i32,
+    pub reach: i32,
 }
 
 /// Field names in declaration order (checked against the C header by a test).
@@ -74,7 +74,7 @@ pub const FIELDS: &[&str] = &[
     "npb",
     "np",
     "data2d",
-    "pad",
+    "reach",
 ];
 
 #[cfg(sphyrna_cuda)]
@@ -133,7 +133,7 @@ impl SphParams {
             npb: npb as u32,
             np: np as u32,
             data2d: s.data2d as i32,
-            pad: 0,
+            reach: g.reach as i32,
         })
     }
 }
