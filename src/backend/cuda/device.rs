@@ -99,7 +99,6 @@ pub struct CudaBackend {
     count: CudaSlice<u32>,
     begin_b: CudaSlice<u32>,
     begin_f: CudaSlice<u32>,
-    cursor: CudaSlice<u32>,
     block_sum: CudaSlice<u32>,
     partial: CudaSlice<f32>,
     result: CudaSlice<f32>,
@@ -138,7 +137,7 @@ impl CudaBackend {
         let nc = p.ncells as usize;
         // Bytes the run will hold on the device.
         let per_particle = 24 * 2 + 16 * 4 + 4 * 4 + 2;
-        let need = np * per_particle + (nc * 4 + 16) * 4;
+        let need = np * per_particle + (nc * 3 + 16) * 4;
         let (free, total) = cudarc::driver::result::mem_get_info().map_err(cu)?;
         if need > free {
             return Err(Error::Run(format!(
@@ -197,7 +196,6 @@ impl CudaBackend {
             count: a32(nc + 1)?,
             begin_b: a32(nc + 2)?,
             begin_f: a32(nc + 2)?,
-            cursor: a32(nc + 1)?,
             block_sum: a32(nblocks)?,
             partial: af(3 * REDUCE_BLOCKS as usize)?,
             result: af(4)?,
@@ -295,7 +293,7 @@ impl CudaBackend {
             .arg(&last_u)
             .arg(&self.block_sum)
             .arg(&mut *begin)
-            .arg(&mut self.cursor);
+            .arg(&mut self.count);
         unsafe { l.launch(cfg(nkeys + 1, BS)) }.map_err(cu)?;
         if n == 0 {
             return Ok(());
@@ -304,7 +302,7 @@ impl CudaBackend {
         l.arg(&first_u)
             .arg(&n_u)
             .arg(&self.key)
-            .arg(&mut self.cursor)
+            .arg(&mut self.count)
             .arg(&mut self.perm);
         unsafe { l.launch(cfg(n, BS)) }.map_err(cu)?;
         let begin = if bound { &self.begin_b } else { &self.begin_f };
