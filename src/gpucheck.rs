@@ -83,10 +83,16 @@ fn pair_check() -> Result<bool> {
                 scale[t] = scale[t].max(c[t].abs());
             }
         }
-        // tait_pressure (x^gamma - 1) and density_diffusion (rho_i - rho_j) subtract nearly
-        // equal numbers: one ulp of their inputs is a large relative change of a result near
-        // zero, so their floor is 1e-4 of the term's scale, the others' 1e-6.
-        let floor = |t: usize| if t == 5 || t == 9 { 1e-4 } else { 1e-6 };
+        // tait_pressure (B (x^gamma - 1)) and density_diffusion (rho_i - rho_j) subtract
+        // nearly equal numbers: one ulp of x^gamma (powf differs by an ulp between libm and
+        // CUDA) or of an input is a large relative change of a result near zero. The EOS is
+        // therefore compared relative to its pressure scale (about B), the diffusion with a
+        // floor of 1e-4 of its scale, the other terms with 1e-6.
+        let floor = |t: usize| match t {
+            5 => 1.0,
+            9 => 1e-4,
+            _ => 1e-6,
+        };
         for i in 0..n {
             let c = cpu_pair_terms(&k, &input[8 * i..8 * i + 8]);
             for t in 0..10 {

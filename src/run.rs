@@ -349,6 +349,9 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
         thousands(summary.memory_bytes as u64),
         summary.memory_bytes as f64 / case.np() as f64
     ))?;
+    if let Some(p) = be.profile() {
+        log.line(p)?;
+    }
     write_run_csv(
         &opts.out,
         &case,
