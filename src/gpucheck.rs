@@ -179,6 +179,11 @@ fn run_steps(
 
 /// Runs the whole check; returns whether everything passed.
 pub fn gpu_check(cases: &Path) -> Result<bool> {
+    if !crate::backend::cuda::driver_present() {
+        return Err(crate::Error::Run(
+            "gpu-check: no CUDA driver (libcuda) on this machine".into(),
+        ));
+    }
     let mut ok = pair_check()?;
     for (file, dp, steps) in [
         ("DamBreak2D_Def.xml", 0.01, 100),

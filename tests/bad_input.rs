@@ -178,3 +178,28 @@ fn truncated_bi4() {
     assert_ne!(code, 0);
     assert!(err.contains("Gc.bi4") && err.contains("truncated"), "{err}");
 }
+
+/// Without a CUDA driver, asking for the GPU is an error message, not a panic (cudarc with
+/// dynamic loading panics when libcuda is missing, so the driver is probed first).
+#[test]
+fn gpu_without_a_driver() {
+    if sphyrna::backend::cuda::driver_present() {
+        return; // a machine with a GPU runs these for real (scripts/gpu-check.sh)
+    }
+    let d = tmp("gpu");
+    let def = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/DamBreak2D_Def.xml");
+    let (code, err) = sphyrna(&[
+        "run",
+        def.to_str().unwrap(),
+        d.join("out").to_str().unwrap(),
+        "-q",
+        "--gpu",
+        "--dp",
+        "0.05",
+    ]);
+    assert_ne!(code, 0);
+    assert!(err.contains("CUDA"), "{err}");
+    let (code, err) = sphyrna(&["gpu-check", "--cases-dir", "cases"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("CUDA"), "{err}");
+}

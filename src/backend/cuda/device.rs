@@ -610,6 +610,11 @@ impl Backend for CudaBackend {
 /// Evaluates every CUDA pair-term twin on `n` random input rows (8 floats each, layout of
 /// `pair_terms_check` in cuda/sph.cu); returns 10 outputs per row.
 pub fn gpu_pair_terms(k: KernelConsts, input: &[f32], device: usize) -> Result<Vec<f32>> {
+    if !super::driver_present() {
+        return Err(Error::Run(
+            "no CUDA driver (libcuda) on this machine".into(),
+        ));
+    }
     let ctx = CudaContext::new(device).map_err(cu)?;
     let st = ctx.default_stream();
     let m = load_module(&ctx)?;
