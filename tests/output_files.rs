@@ -248,3 +248,31 @@ fn vtk_conversion() {
     }
     std::fs::remove_dir_all(&out).ok();
 }
+
+/// With no device option the binary picks the GPU only where a CUDA driver is present.
+#[test]
+fn backend_is_picked_by_itself() {
+    let out = out_dir("auto");
+    let case = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/DamBreak2D_Def.xml");
+    let st = std::process::Command::new(env!("CARGO_BIN_EXE_sphyrna"))
+        .args([
+            "run",
+            case.to_str().unwrap(),
+            out.to_str().unwrap(),
+            "-q",
+            "--dp",
+            "0.05",
+            "--tmax",
+            "0.01",
+        ])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let log = std::fs::read_to_string(out.join("Run.out")).unwrap();
+    let gpu = sphyrna::backend::cuda::BUILT_WITH_CUDA && sphyrna::backend::cuda::driver_present();
+    assert!(
+        log.contains(if gpu { "Backend: GPU" } else { "Backend: CPU" }),
+        "{log}"
+    );
+    std::fs::remove_dir_all(&out).ok();
+}
