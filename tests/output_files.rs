@@ -21,6 +21,24 @@ fn opts(out: &Path, tmax: f64, restart: bool) -> RunOptions {
     }
 }
 
+/// Runs the binary on the dam break at dp = 0.05 into `out` with extra options.
+fn run_binary(out: &Path, extra: &[&str]) {
+    let case = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/DamBreak2D_Def.xml");
+    let st = std::process::Command::new(env!("CARGO_BIN_EXE_sphyrna"))
+        .args([
+            "run",
+            case.to_str().unwrap(),
+            out.to_str().unwrap(),
+            "-q",
+            "--dp",
+            "0.05",
+        ])
+        .args(extra)
+        .status()
+        .unwrap();
+    assert!(st.success(), "sphyrna run {extra:?} failed");
+}
+
 fn out_dir(name: &str) -> PathBuf {
     std::env::temp_dir().join(format!("sphyrna-out-{}-{name}", std::process::id()))
 }
@@ -208,23 +226,21 @@ fn measure_csv_layout() {
 /// (NoRtimes blanks the run-dependent values, formats.md §2.2).
 #[test]
 fn results_do_not_depend_on_the_thread_count() {
-    let case = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/DamBreak2D_Def.xml");
     let mut parts = Vec::new();
     for threads in ["1", "2"] {
         let out = out_dir(&format!("threads{threads}"));
-        let st = std::process::Command::new(env!("CARGO_BIN_EXE_sphyrna"))
-            .args([
-                "run",
-                case.to_str().unwrap(),
-                out.to_str().unwrap(),
-                "-q",
-                "--dp",
-                "0.05",
-            ])
-            .args(["--tmax", "0.03", "--tout", "0.01", "--threads", threads])
-            .status()
-            .unwrap();
-        assert!(st.success());
+        run_binary(
+            &out,
+            &[
+                "--cpu",
+                "--tmax",
+                "0.03",
+                "--tout",
+                "0.01",
+                "--threads",
+                threads,
+            ],
+        );
         parts.push(std::fs::read(out.join("data/Part_0003.bi4")).unwrap());
         std::fs::remove_dir_all(&out).ok();
     }
@@ -253,21 +269,7 @@ fn vtk_conversion() {
 #[test]
 fn backend_is_picked_by_itself() {
     let out = out_dir("auto");
-    let case = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/DamBreak2D_Def.xml");
-    let st = std::process::Command::new(env!("CARGO_BIN_EXE_sphyrna"))
-        .args([
-            "run",
-            case.to_str().unwrap(),
-            out.to_str().unwrap(),
-            "-q",
-            "--dp",
-            "0.05",
-            "--tmax",
-            "0.01",
-        ])
-        .status()
-        .unwrap();
-    assert!(st.success());
+    run_binary(&out, &["--tmax", "0.01"]);
     let log = std::fs::read_to_string(out.join("Run.out")).unwrap();
     let gpu = sphyrna::backend::cuda::BUILT_WITH_CUDA && sphyrna::backend::cuda::driver_present();
     assert!(

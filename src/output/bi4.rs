@@ -158,9 +158,6 @@ impl Item {
         self.arrays.push((name.to_string(), false, a));
         self
     }
-    pub fn child(&mut self, name: &str) -> Option<&Item> {
-        self.items.iter().find(|i| i.name == name)
-    }
     pub fn value(&self, name: &str) -> Option<&Value> {
         self.values.iter().find(|(n, _)| n == name).map(|(_, v)| v)
     }

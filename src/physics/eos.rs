@@ -20,8 +20,3 @@ pub fn tait_pressure(rho: f32, rho0: f32, b: f32, gamma: f32) -> f32 {
 pub fn tait_density(p: f64, rho0: f64, b: f64, gamma: f64) -> f64 {
     rho0 * (1.0 + p / b).powf(1.0 / gamma)
 }
-
-/// Speed of sound of the Tait EOS at density rho: c^2 = dP/drho = c0^2 (rho/rho0)^(gamma-1).
-pub fn tait_sound_speed(rho: f64, rho0: f64, b: f64, gamma: f64) -> f64 {
-    (gamma * b / rho0 * (rho / rho0).powf(gamma - 1.0)).sqrt()
-}
