@@ -321,10 +321,12 @@ __device__ void fluid_forces(const SphParams& p, const float4* __restrict__ posc
     viscdt[i] = visc;
 }
 
-// DBC boundary particle i: continuity from fluid neighbours (numerics.md A4, A11.1).
-template <int KERNEL, bool D3>
-__device__ void bound_continuity(const SphParams& p, const float4* __restrict__ posc, const float4* __restrict__ velrho,
-                                 const unsigned* __restrict__ begin_f, float4* __restrict__ acear, float* __restrict__ viscdt) {
+// DBC boundary particle i: continuity from fluid neighbours (numerics.md A4, A11.1);
+// mass_of(j) is the neighbour's mass (one fluid mass, or per phase in multiphase.cuh).
+template <int KERNEL, bool D3, typename Mass>
+__device__ __forceinline__ void bound_continuity_with(const SphParams& p, const float4* __restrict__ posc,
+                                                      const float4* __restrict__ velrho, const unsigned* __restrict__ begin_f,
+                                                      float4* __restrict__ acear, float* __restrict__ viscdt, Mass mass_of) {
     unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
     if (i >= p.npb) return;
     const float4 pi = posc[i], vi = velrho[i];
@@ -338,11 +340,16 @@ __device__ void bound_continuity(const SphParams& p, const float4* __restrict__ 
         const float4 vj = velrho[j];
         float fac = kfac<KERNEL>(sqrtf(r2), p.kernel);
         float vdotr = (vi.x - vj.x) * dx + (D3 ? (vi.y - vj.y) * dy : 0.f) + (vi.z - vj.z) * dz;
-        sum += p.mass_fluid / vj.w * fac * vdotr;
+        sum += mass_of(j) / vj.w * fac * vdotr;
         visc = fmaxf(visc, vdotr / (r2 + p.eta2));
     });
     acear[i] = make_float4(0.f, 0.f, 0.f, vi.w * sum);
     viscdt[i] = visc;
+}
+template <int KERNEL, bool D3>
+__device__ void bound_continuity(const SphParams& p, const float4* __restrict__ posc, const float4* __restrict__ velrho,
+                                 const unsigned* __restrict__ begin_f, float4* __restrict__ acear, float* __restrict__ viscdt) {
+    bound_continuity_with<KERNEL, D3>(p, posc, velrho, begin_f, acear, viscdt, [&](unsigned) { return p.mass_fluid; });
 }
 
 #define FLUID_VARIANT(NAME, K, V, D, D3)                                                                       \
@@ -498,3 +505,5 @@ extern "C" __global__ void update_symplectic_cor(const SphParams p, double dt, c
     velrho[i] = v1;
     out[i] = out_motive(p, x, y, z, ddx, ddy, ddz, rho1);
 }
+
+#include "multiphase.cuh"

@@ -30,4 +30,25 @@ typedef struct SphParams {
     int reach;           /* cells searched on each side (support 2h = reach cells) */
 } SphParams;
 
+/* Two-phase model (numerics.md Part C): constants of one phase (src/physics/multiphase.rs
+ * PhaseConsts, 64 bytes) and of the model (MpConsts). Passed only to the two-phase kernels. */
+typedef struct PhaseConsts {
+    float rho0, b, gamma, inv_gamma, cs0, mass, visco, mu;
+    float colour, cohesion_a, ddt_gz, ddt_kh_cs0, visco_bound;
+    float _pad[3];
+} PhaseConsts;
+
+typedef struct MpParams {
+    PhaseConsts phases[4];
+    float p_background; /* added to every EOS */
+    float eps_over_h;   /* |grad C| > eps/h defines a normal */
+    float sigma;        /* surface-tension coefficient */
+    float w0;           /* W(0) */
+    int harmonic;       /* 1: harmonic mean of mu */
+    int nphases;
+    float csf_inv_rho_mean; /* 0: CSF divided by rho_i; else 1/rho_mean (density-scaled) */
+    int bound_phase;    /* phase of the boundary particles */
+    int ddt;            /* DensityDT 0-3 */
+} MpParams;
+
 #endif

@@ -39,6 +39,86 @@ pub fn cpu_pair_terms(k: &crate::physics::KernelConsts, a: &[f32]) -> [f32; 10] 
     ]
 }
 
+/// Two-phase constants for the pair-term check: water (c0 50 m/s) and air (c0 400 m/s, with
+/// cohesion), a background pressure of 10 Pa.
+pub fn mp_check_consts() -> crate::physics::multiphase::MpConsts {
+    use crate::physics::multiphase::{MpConsts, PhaseConsts};
+    let phase = |rho0: f32, c0: f32, gamma: f32, colour: f32, a: f32| PhaseConsts {
+        rho0,
+        b: c0 * c0 * rho0 / gamma,
+        gamma,
+        inv_gamma: 1.0 / gamma,
+        cs0: c0,
+        mass: rho0 * 1e-4,
+        visco: 1e-6,
+        mu: 1e-6 * rho0,
+        colour,
+        cohesion_a: a,
+        ..Default::default()
+    };
+    let mut m = MpConsts::default();
+    m.phases[0] = phase(1000.0, 50.0, 7.0, 0.0, 0.0);
+    m.phases[1] = phase(1.2, 400.0, 1.4, 1.0, 0.5);
+    m.p_background = 10.0;
+    m.eps_over_h = 0.5;
+    m.sigma = 0.0728;
+    m.w0 = 1234.5;
+    m.nphases = 2;
+    m
+}
+
+/// CPU values of the 12 outputs of `mp_pair_terms_check` (cuda/multiphase.cuh).
+pub fn cpu_mp_pair_terms(m: &crate::physics::multiphase::MpConsts, a: &[f32]) -> [f32; 12] {
+    use crate::physics::multiphase::*;
+    let (n, ok) = interface_normal([a[1] - 0.5, a[2] - 0.5, a[3] - 0.5], a[4] * 10.0);
+    let (num, den) = curvature_terms(a[5], n, [a[1], a[2], a[3]], a[6], [a[7], a[4], a[0]], a[3]);
+    let f = csf_acceleration(
+        0.0728,
+        a[1] * 100.0,
+        [a[2], a[3], a[4]],
+        1.0 / (a[0] * 1000.0),
+    );
+    [
+        phase_pressure(a[0] * m.phases[0].rho0, &m.phases[0], m.p_background),
+        phase_pressure(a[0] * m.phases[1].rho0, &m.phases[1], m.p_background),
+        gas_cohesion_term(a[1], 1.2, 1.0 / (a[0] * 1.2), 1.0 / (a[2] * 1.2)),
+        pair_viscosity_sum(a[3], a[4], false),
+        pair_viscosity_sum(a[3], a[4], true),
+        multiphase_laminar_factor(
+            a[5],
+            a[3] + a[4],
+            a[6],
+            a[7],
+            1.0 / (a[0] * 1000.0),
+            1.0 / (a[2] * 1.2),
+        ),
+        smoothed_colour(if a[1] > 0.5 { 1.0 } else { 0.0 }, m.w0, a[3] * a[5], a[5]),
+        colour_gradient_term(a[5], a[1], a[2] - 0.5, a[6]),
+        if ok {
+            n[0] + 2.0 * n[1] + 3.0 * n[2]
+        } else {
+            -9.0
+        },
+        num,
+        den,
+        f[0] + 2.0 * f[1] + 3.0 * f[2],
+    ]
+}
+
+/// Random rows for the two-phase check: a density ratio rho/rho0 in [0.98, 1.02], then
+/// seven numbers in [0, 1).
+pub fn random_mp_inputs(n: usize) -> Vec<f32> {
+    let mut g = Rng(0xD1B5_4A32_D192_ED03);
+    let mut v = Vec::with_capacity(8 * n);
+    for _ in 0..n {
+        v.push(0.98 + 0.04 * g.next());
+        for _ in 0..7 {
+            v.push(g.next());
+        }
+    }
+    v
+}
+
 /// Random input rows for the pair-term check: r in (0, 2h), pressures, densities, factors.
 pub fn random_pair_inputs(k: &crate::physics::KernelConsts, n: usize) -> Vec<f32> {
     let mut g = Rng(0x9E37_79B9_7F4A_7C15);
@@ -122,6 +202,59 @@ fn pair_check() -> Result<bool> {
     Ok(ok)
 }
 
+#[cfg(sphyrna_cuda)]
+fn mp_pair_check() -> Result<bool> {
+    let m = mp_check_consts();
+    let n = 100_000;
+    let input = random_mp_inputs(n);
+    let gpu = crate::backend::cuda::gpu_mp_pair_terms(m, &input, 0)?;
+    let mut scale = [0f32; 12];
+    let cpu: Vec<[f32; 12]> = (0..n)
+        .map(|i| cpu_mp_pair_terms(&m, &input[8 * i..8 * i + 8]))
+        .collect();
+    for c in &cpu {
+        for t in 0..12 {
+            scale[t] = scale[t].max(c[t].abs());
+        }
+    }
+    // The EOS subtracts nearly equal numbers (see pair_check): compared to its scale.
+    let floor = |t: usize| if t < 2 { 1.0 } else { 1e-6 };
+    let mut worst = [0f32; 12];
+    for (i, c) in cpu.iter().enumerate() {
+        for t in 0..12 {
+            worst[t] = worst[t].max(rel(c[t], gpu[12 * i + t], floor(t) * scale[t]));
+        }
+    }
+    let names = [
+        "phase_pressure (liquid)",
+        "phase_pressure (gas, cohesion, background)",
+        "gas_cohesion_term",
+        "pair_viscosity_sum (arithmetic)",
+        "pair_viscosity_sum (harmonic)",
+        "multiphase_laminar_factor",
+        "smoothed_colour",
+        "colour_gradient_term",
+        "interface_normal",
+        "curvature_terms (numerator)",
+        "curvature_terms (denominator)",
+        "csf_acceleration",
+    ];
+    let mut ok = true;
+    for t in 0..12 {
+        ok &= line(
+            worst[t] < 1e-5,
+            &format!("two-phase pair term {} ({n} random rows)", names[t]),
+            format!("max relative difference {:.2e}", worst[t]),
+        );
+    }
+    Ok(ok)
+}
+
+#[cfg(not(sphyrna_cuda))]
+fn mp_pair_check() -> Result<bool> {
+    pair_check()
+}
+
 #[cfg(not(sphyrna_cuda))]
 fn pair_check() -> Result<bool> {
     Err(crate::Error::Run(
@@ -185,9 +318,12 @@ pub fn gpu_check(cases: &Path) -> Result<bool> {
         ));
     }
     let mut ok = pair_check()?;
+    ok &= mp_pair_check()?;
     for (file, dp, steps) in [
         ("DamBreak2D_Def.xml", 0.01, 100),
         ("Spheric2_Def.xml", 0.04, 100),
+        ("Droplet2D_Def.xml", 0.0005, 100),
+        ("DamBreakAir2D_Def.xml", 0.02, 100),
     ] {
         let c = case::load(
             &cases.join(file),

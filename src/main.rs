@@ -80,6 +80,32 @@ enum Cmd {
         #[arg(long, default_value_t = 0.1)]
         zlim: f64,
     },
+    /// Droplet metrics of a two-phase run: Laplace jump against sigma/R, spurious currents,
+    /// drop semi-axes; with --series, the semi-axes per PART (oscillating droplet).
+    Droplet {
+        case: PathBuf,
+        outdir: PathBuf,
+        /// Average the jump over Part files from this time (default: second half).
+        #[arg(long)]
+        from: Option<f64>,
+        /// Print the drop semi-axes per PART instead (CSV).
+        #[arg(long)]
+        series: bool,
+        /// --dp the run used (case definitions only).
+        #[arg(long)]
+        dp: Option<f64>,
+    },
+    /// Two-phase run per PART: liquid front (max x with z < ZLIM), particles surrounded by
+    /// the other phase, fluid particles; CSV.
+    Twophase {
+        case: PathBuf,
+        outdir: PathBuf,
+        #[arg(long, default_value_t = 0.1)]
+        zlim: f64,
+        /// --dp the run used (case definitions only).
+        #[arg(long)]
+        dp: Option<f64>,
+    },
     /// CPU against GPU: pair terms on random pairs and whole runs; PASS/FAIL lines.
     GpuCheck {
         #[arg(long, default_value = "cases")]
@@ -215,6 +241,56 @@ fn real_main(cli: Cli) -> sphyrna::Result<()> {
         Cmd::GpuCheck { cases_dir } => {
             if !sphyrna::gpucheck::gpu_check(&cases_dir)? {
                 return Err(sphyrna::Error::Run("gpu-check: some checks failed".into()));
+            }
+        }
+        Cmd::Droplet {
+            case,
+            outdir,
+            from,
+            series,
+            dp,
+        } => {
+            let ov = Overrides {
+                dp,
+                ..Default::default()
+            };
+            let c = sphyrna::case::load(&case, &ov)?;
+            if series {
+                println!("time [s];ax [m];az [m];jump [Pa]");
+                for [t, ax, az, j] in sphyrna::validation::droplet::drop_series(&c, &outdir)? {
+                    println!("{t};{ax};{az};{j}");
+                }
+            } else {
+                let m = sphyrna::validation::droplet::droplet_metrics(&c, &outdir, from)?;
+                println!(
+                    "R={:.6e} m  jump={:.6e} Pa  sigma/R={:.6e} Pa  error={:+.2}%  vmax={:.3e} m/s  Ca={:.3e}  axes=({:.5e},{:.5e}) m  parts={} from t={:.4} s",
+                    m.radius,
+                    m.jump,
+                    m.jump_exact,
+                    100.0 * m.rel_error(),
+                    m.vmax,
+                    m.capillary_number,
+                    m.axes.0,
+                    m.axes.1,
+                    m.nparts,
+                    m.time_from
+                );
+            }
+        }
+        Cmd::Twophase {
+            case,
+            outdir,
+            zlim,
+            dp,
+        } => {
+            let ov = Overrides {
+                dp,
+                ..Default::default()
+            };
+            let c = sphyrna::case::load(&case, &ov)?;
+            println!("time [s];front [m];isolated;fluid");
+            for r in sphyrna::validation::twophase::phase_series(&c, &outdir, zlim)? {
+                println!("{};{};{};{}", r.time, r.front, r.isolated, r.nfluid);
             }
         }
         Cmd::Front { outdir, zlim } => {

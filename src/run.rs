@@ -110,6 +110,47 @@ pub fn formulation_lines(case: &Case, s: &Setup) -> Vec<String> {
             s.grid.n[0], s.grid.n[1], s.grid.n[2], fmt_g(s.grid.size)
         ),
     ];
+    if let (Some(t), Some(m)) = (case.multiphase(), &s.mp) {
+        v.push("Two-phase model: Sun et al. 2015 (Procedia Eng. 116:428-435): per-phase Tait EOS, Colagrossi & Landrini 2003 pair form (J. Comput. Phys. 191:448-475), laminar/artificial viscosity between phases, density diffusion within a phase".to_string());
+        for (k, f) in t.phases.iter().enumerate() {
+            let pc = &m.phases[k];
+            v.push(format!(
+                "  Phase {k} '{}': {} rhop0={} gamma={} cs0={} B={} visco={} mass={} colour={}{}",
+                f.name,
+                if f.gas { "gas" } else { "liquid" },
+                fmt_g(f.rho0),
+                fmt_g(f.gamma),
+                fmt_g(f.cs0),
+                fmt_g(f.b()),
+                fmt_g(pc.visco as f64),
+                fmt_g(pc.mass as f64),
+                pc.colour,
+                if pc.cohesion_a > 0.0 {
+                    format!(" cohesion a={}", fmt_g(pc.cohesion_a as f64))
+                } else {
+                    String::new()
+                }
+            ));
+        }
+        let mp = &p.multiphase;
+        v.push(format!(
+            "  MPBackgroundPressure={} MPCoefficient={} (gas cohesion, Mokos et al. 2015, Comput. Phys. Commun. 196:304-316) MPViscoMean={}",
+            fmt_g(mp.background_pressure),
+            fmt_g(mp.cohesion),
+            if mp.harmonic_viscosity { "harmonic" } else { "arithmetic (Morris, Fox & Zhu 1997)" }
+        ));
+        if m.csf() {
+            v.push(format!(
+                "  Surface tension: CSF (Brackbill et al. 1992; Morris 2000, Int. J. Numer. Meth. Fluids 33:333-353), smoothed colour (Zainali et al. 2013), {}, sigma={} MPInterfaceEps={}; capillary dt limit {}",
+                if mp.density_scaled_csf { "density-scaled force (MPSurfaceForce=1)" } else { "force / rho_i (MPSurfaceForce=0)" },
+                fmt_g(m.sigma as f64),
+                fmt_g(mp.interface_eps),
+                fmt_g(s.dt_capillary)
+            ));
+        } else {
+            v.push("  Surface tension: none (sigma = 0: no colour passes)".to_string());
+        }
+    }
     for k in &case.ignored {
         v.push(format!("Parameter ignored: {k}"));
     }

@@ -1,13 +1,14 @@
 //! The Rust mirror of the kernels' parameter block matches `cuda/sph_params.h`.
 
-use sphyrna::backend::cuda::params::{FIELDS, SphParams, bits_for};
+use sphyrna::backend::cuda::params::{FIELDS, MP_FIELDS, PHASE_FIELDS, SphParams, bits_for};
+use sphyrna::physics::multiphase::{MpConsts, PhaseConsts};
 
-#[test]
-fn params_match_the_c_header() {
+/// Field names of `typedef struct NAME { ... } NAME;` in the header, in order.
+fn header_fields(name: &str) -> Vec<String> {
     let h =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cuda/sph_params.h")).unwrap();
-    let body = &h[h.find("typedef struct SphParams").unwrap()..];
-    let body = &body[body.find('{').unwrap() + 1..body.find("} SphParams;").unwrap()];
+    let body = &h[h.find(&format!("typedef struct {name}")).unwrap()..];
+    let body = &body[body.find('{').unwrap() + 1..body.find(&format!("}} {name};")).unwrap()];
     let mut names = Vec::new();
     for line in body.lines() {
         let code = line.split("/*").next().unwrap().trim();
@@ -25,13 +26,28 @@ fn params_match_the_c_header() {
             names.push(n.trim().split('[').next().unwrap().to_string());
         }
     }
+    names
+}
+
+#[test]
+fn params_match_the_c_header() {
     assert_eq!(
-        names, FIELDS,
+        header_fields("SphParams"),
+        FIELDS,
         "cuda/sph_params.h and src/backend/cuda/params.rs differ"
     );
     // 8 doubles, 3 + 14 + 3 + 2 floats, 3 + 5 + 2 ints: 192 bytes, no padding.
     assert_eq!(std::mem::size_of::<SphParams>(), 192);
     assert_eq!(std::mem::align_of::<SphParams>(), 8);
+}
+
+#[test]
+fn two_phase_params_match_the_c_header() {
+    assert_eq!(header_fields("MpParams"), MP_FIELDS);
+    assert_eq!(header_fields("PhaseConsts"), PHASE_FIELDS);
+    // 16 floats per phase; 4 phases and 9 scalars of 4 bytes.
+    assert_eq!(std::mem::size_of::<PhaseConsts>(), 64);
+    assert_eq!(std::mem::size_of::<MpConsts>(), 4 * 64 + 36);
 }
 
 #[test]

@@ -4,6 +4,7 @@ use crate::case::Case;
 use crate::case::params::{DensityDiffusion, KernelKind, StepAlgorithm, ViscoKind};
 use crate::integrator::OutLimits;
 use crate::neighbour::CellGrid;
+use crate::physics::multiphase::{MpConsts, capillary_dt, pair_viscosity_sum, viscous_dt};
 use crate::physics::{MOV_LIMIT_COEF, PairConsts};
 
 /// Cells of h with a 5 x 5 (x 5) search (DualSPHysics's `CellMode half`): 42 % fewer
@@ -28,7 +29,15 @@ pub struct Setup {
     pub dt_min: f64,
     pub dt_fixed: f64,
     pub data2d: bool,
+    /// Density floor of the boundary particles (their reference density).
     pub rho0: f32,
+    /// The two-phase model's constants; `None` runs the single-phase solver unchanged.
+    pub mp: Option<MpConsts>,
+    /// Two-phase limits of numerics.md C4: CFL times the capillary limit and the viscous
+    /// limit 0.125 h^2 / nu_max (laminar); infinite when they do not apply.
+    pub dt_capillary: f64,
+    /// Phase of each particle by id (empty for a single-phase case).
+    pub phase_of_id: Vec<u8>,
 }
 
 impl Setup {
@@ -36,7 +45,9 @@ impl Setup {
         let c = &case.constants;
         let p = &case.params;
         let h = c.h;
-        let cs0 = c.cs0();
+        let mp = MpConsts::new(case);
+        // dt and DtIni follow the largest phase speed of sound (numerics.md C3).
+        let cs0 = mp.map_or(c.cs0(), |m| m.cs0_max() as f64);
         let (lo, hi) = case.pos_bounds();
         let (map_min, map_max) = case.domain.resolve(lo, hi, h, c.data2d);
         let cell = 2.0 * h;
@@ -70,7 +81,26 @@ impl Setup {
             dt_min,
             dt_fixed: p.dt_fixed,
             data2d: c.data2d,
-            rho0: c.rhop0 as f32,
+            rho0: mp.map_or(c.rhop0 as f32, |m| m.phases[m.bound_phase as usize].rho0),
+            dt_capillary: mp.map_or(f64::INFINITY, |m| {
+                // The largest effective kinematic viscosity of a pair: the laminar term
+                // gives particle i of phase a the viscosity (mu_a + mu_b)/2 / rho_a.
+                let n = m.nphases as usize;
+                let mut nu_max = 0.0f64;
+                for a in &m.phases[..n] {
+                    for b in &m.phases[..n] {
+                        let s = pair_viscosity_sum(a.mu, b.mu, m.harmonic != 0) as f64;
+                        nu_max = nu_max.max(0.5 * s / a.rho0 as f64);
+                    }
+                }
+                (c.cfl * capillary_dt(m.rho0_max() as f64, h, m.sigma as f64))
+                    .min(viscous_dt(h, nu_max))
+            }),
+            phase_of_id: match (&mp, case.multiphase()) {
+                (Some(_), Some(t)) => t.particle_phase(&case.blocks, case.np()),
+                _ => Vec::new(),
+            },
+            mp,
         }
     }
 }
@@ -84,7 +114,8 @@ impl Setup {
             return Ok((self.dt_fixed, false));
         }
         let dt =
-            crate::physics::timestep::variable_dt(self.h, self.cfl, self.cs0, amax, vmax, visc);
+            crate::physics::timestep::variable_dt(self.h, self.cfl, self.cs0, amax, vmax, visc)
+                .min(self.dt_capillary);
         if !dt.is_finite() {
             return Err(format!(
                 "the time step is not finite (max |a| = {amax}, max |v| = {vmax})"

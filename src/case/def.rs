@@ -159,7 +159,17 @@ pub fn load_def(path: &Path, dp_override: Option<f64>) -> Result<(Case, DefSourc
         Some(n) => ctx.num(n, "value")? as i32,
         None => 2,
     };
-    hydrostatic_density(&mut particles, &blocks, &constants, rg, zmax, gmag);
+    let none: Vec<Option<String>> = vec![None; blocks.len()];
+    let phases = super::phases::read(&ctx, root, &blocks, &none)?;
+    hydrostatic_density(
+        &mut particles,
+        &blocks,
+        &constants,
+        phases.as_ref(),
+        rg,
+        zmax,
+        gmag,
+    );
 
     let execution = child(root, "execution");
     let params_node = execution.and_then(|e| child(e, "parameters"));
@@ -185,6 +195,7 @@ pub fn load_def(path: &Path, dp_override: Option<f64>) -> Result<(Case, DefSourc
             particles,
             domain,
             ignored,
+            phases,
         },
         DefSource { text },
     ))
@@ -199,34 +210,58 @@ fn fluid_range(blocks: &[super::MkBlock]) -> impl Iterator<Item = usize> + '_ {
 
 /// Initial fluid density (`rhopgradient`, formats.md §4.6): 1 = rho0; 2 = hydrostatic per
 /// fluid column, z_surf the highest particle of the column; 3 = hydrostatic from the highest
-/// fluid particle. rho(z) = rho0 (1 + rho0 |g| (z_surf - z) / B)^(1/gamma).
+/// fluid particle. rho(z) = rho0 (1 + rho0 |g| (z_surf - z) / B)^(1/gamma). In a multiphase
+/// case each phase uses its own rho0, B and gamma, and its columns are its own particles.
 fn hydrostatic_density(
     p: &mut Particles,
     blocks: &[super::MkBlock],
     c: &Constants,
+    phases: Option<&super::phases::PhaseTable>,
     mode: i32,
     zmax: f64,
     gmag: f64,
 ) {
+    let table = phases.filter(|t| t.is_multiphase(blocks));
+    let phase = table.map(|t| t.particle_phase(blocks, p.len()));
+    let ph = |i: usize| phase.as_ref().map_or(0, |v| v[i]);
     if mode == 1 {
+        if let Some(t) = table {
+            for i in fluid_range(blocks) {
+                p.rho[i] = t.phases[ph(i) as usize].rho0 as f32;
+            }
+        }
         return;
     }
-    let key = |q: &[f64; 3]| ((q[0] / c.dp).round() as i64, (q[1] / c.dp).round() as i64);
-    let mut top: HashMap<(i64, i64), f64> = HashMap::new();
-    if mode == 2 {
-        for i in fluid_range(blocks) {
-            let e = top.entry(key(&p.pos[i])).or_insert(f64::NEG_INFINITY);
-            *e = e.max(p.pos[i][2]);
-        }
+    let key = |i: usize, q: &[f64; 3]| {
+        (
+            (q[0] / c.dp).round() as i64,
+            (q[1] / c.dp).round() as i64,
+            ph(i),
+        )
+    };
+    let mut top: HashMap<(i64, i64, u8), f64> = HashMap::new();
+    let mut top_phase = [f64::NEG_INFINITY; super::phases::MAX_PHASES];
+    for i in fluid_range(blocks) {
+        let e = top.entry(key(i, &p.pos[i])).or_insert(f64::NEG_INFINITY);
+        *e = e.max(p.pos[i][2]);
+        let t = &mut top_phase[ph(i) as usize];
+        *t = t.max(p.pos[i][2]);
     }
     for i in fluid_range(blocks) {
-        let zs = if mode == 2 {
-            top[&key(&p.pos[i])]
-        } else {
-            zmax
+        let zs = match (mode, table) {
+            (2, _) => top[&key(i, &p.pos[i])],
+            (_, Some(_)) => top_phase[ph(i) as usize],
+            _ => zmax,
+        };
+        let (rho0, b, gamma) = match table {
+            Some(t) => {
+                let f = &t.phases[ph(i) as usize];
+                (f.rho0, f.b(), f.gamma)
+            }
+            None => (c.rhop0, c.b, c.gamma),
         };
         let depth = zs - p.pos[i][2];
-        p.rho[i] = (c.rhop0 * (1.0 + c.rhop0 * gmag * depth / c.b).powf(1.0 / c.gamma)) as f32;
+        p.rho[i] = (rho0 * (1.0 + rho0 * gmag * depth / b).powf(1.0 / gamma)) as f32;
     }
 }
 

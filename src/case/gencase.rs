@@ -6,7 +6,8 @@
 //!
 //! Supported commands: `setmkfluid`, `setmkbound`, `setmkvoid`, `setdrawmode`, `drawbox`
 //! (`boxfill` solid / faces / all, `layers vdp`), `fillbox` (`modefill void`), `drawpoint`,
-//! `drawpoints`, `drawline`, `drawlines`, `drawpolygon` (2-D), `move`, `matrixreset`,
+//! `drawpoints`, `drawline`, `drawlines`, `drawpolygon` (2-D), `drawsphere`, `drawcylinder`,
+//! `drawellipsoid` (solid fill), `move`, `matrixreset`,
 //! `list` / `runlist`; `shapeout`, `setshapemode` and `normals` are ignored. Any other command
 //! is rejected with its name and line.
 
@@ -272,6 +273,7 @@ fn run_list(
                 }
             }
             "drawpolygon" => draw_polygon(ctx, n, lat, st)?,
+            "drawsphere" | "drawcylinder" | "drawellipsoid" => draw_round(ctx, n, lat, st)?,
             other => {
                 return Err(ctx.err(
                     n,
@@ -488,6 +490,102 @@ fn draw_polygon(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &State) -> Result<()>
     if st.mode != DrawMode::Solid {
         for i in 0..pts.len() {
             draw_segment(lat, pts[i], pts[(i + 1) % pts.len()], st.mk);
+        }
+    }
+    Ok(())
+}
+
+/// `drawsphere radius` + `point` (centre), `drawcylinder radius` + two `point`s (axis ends),
+/// `drawellipsoid` + `point` (centre) + `radius x y z`: the lattice nodes inside the shape
+/// (distance to centre or axis at most the radius). In a 2-D case the shape is cut by the
+/// plane y = data2dposy, so a sphere or a cylinder along y draws a disc, an ellipsoid an
+/// ellipse. Only the solid fill is drawn (draw modes full and solid).
+fn draw_round(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &State) -> Result<()> {
+    if !matches!(st.mode, DrawMode::Full | DrawMode::Solid) {
+        return Err(ctx.err(
+            n,
+            "only draw modes full and solid are supported for this shape",
+        ));
+    }
+    let tag = n.tag_name().name();
+    let pts: Vec<[f64; 3]> = points(ctx, n)?
+        .into_iter()
+        .map(|p| shifted(p, st))
+        .collect();
+    let need = if tag == "drawcylinder" { 2 } else { 1 };
+    if pts.len() != need {
+        return Err(ctx.err(n, format!("<{tag}> needs {need} <point>")));
+    }
+    let c = pts[0];
+    let radii: [f64; 3] = if tag == "drawellipsoid" {
+        let r = child(n, "radius").ok_or_else(|| ctx.err(n, "missing <radius x y z>"))?;
+        ctx.xyz(r)?
+    } else {
+        let r = ctx.num(n, "radius")?;
+        [r; 3]
+    };
+    if radii
+        .iter()
+        .enumerate()
+        .any(|(k, &r)| r < 0.0 || (r == 0.0 && !(lat.data2d && k == 1)))
+    {
+        return Err(ctx.err(n, "radius must be positive"));
+    }
+    let posy = c[1];
+    let (lo, hi): ([f64; 3], [f64; 3]) = if tag == "drawcylinder" {
+        let b = pts[1];
+        (
+            std::array::from_fn(|k| c[k].min(b[k]) - radii[0]),
+            std::array::from_fn(|k| c[k].max(b[k]) + radii[0]),
+        )
+    } else {
+        (
+            std::array::from_fn(|k| c[k] - radii[k]),
+            std::array::from_fn(|k| c[k] + radii[k]),
+        )
+    };
+    let inside = |p: [f64; 3]| -> bool {
+        let tol = 1.0 + 1e-9;
+        match tag {
+            "drawcylinder" => {
+                let b = pts[1];
+                let ax: [f64; 3] = std::array::from_fn(|k| b[k] - c[k]);
+                let l2: f64 = ax.iter().map(|a| a * a).sum();
+                let d: [f64; 3] = std::array::from_fn(|k| p[k] - c[k]);
+                let t = if l2 > 0.0 {
+                    d.iter().zip(&ax).map(|(a, b)| a * b).sum::<f64>() / l2
+                } else {
+                    0.0
+                };
+                let e: [f64; 3] = std::array::from_fn(|k| d[k] - t * ax[k]);
+                (-1e-9..=1.0 + 1e-9).contains(&t)
+                    && e.iter().map(|a| a * a).sum::<f64>() <= radii[0] * radii[0] * tol
+            }
+            _ => {
+                let mut q = 0.0;
+                for k in 0..3 {
+                    if radii[k] > 0.0 {
+                        q += ((p[k] - c[k]) / radii[k]).powi(2);
+                    }
+                }
+                q <= tol
+            }
+        }
+    };
+    let rx = lat.range(0, lo[0], hi[0]);
+    let ry = lat.range(1, lo[1], hi[1]);
+    let rz = lat.range(2, lo[2], hi[2]);
+    for z in rz.0..=rz.1 {
+        for y in ry.0..=ry.1 {
+            for x in rx.0..=rx.1 {
+                let mut p = lat.pos([x, y, z], posy);
+                if lat.data2d {
+                    p[1] = posy;
+                }
+                if inside(p) {
+                    lat.set([x, y, z], st.mk);
+                }
+            }
         }
     }
     Ok(())

@@ -108,6 +108,7 @@ pub fn load_gencase(base: &Path) -> Result<Case> {
     let mkboundfirst = ctx.num_or(pn, "mkboundfirst", 10.0)? as u32;
     let mkfluidfirst = ctx.num_or(pn, "mkfluidfirst", 1.0)? as u32;
     let mut blocks = Vec::new();
+    let mut block_props = Vec::new();
     for n in elements(pn) {
         let kind = match n.tag_name().name() {
             "fixed" => BlockKind::Fixed,
@@ -141,7 +142,9 @@ pub fn load_gencase(base: &Path) -> Result<Case> {
             }
         }
         blocks.push(b);
+        block_props.push(n.attribute("property").map(|s| s.trim().to_string()));
     }
+    let phases = super::phases::read(&ctx, root, &blocks, &block_props)?;
     let np = ctx.num(pn, "np")? as usize;
     let total: u32 = blocks.iter().map(|b| b.count).sum();
     if total as usize != np {
@@ -167,6 +170,7 @@ pub fn load_gencase(base: &Path) -> Result<Case> {
         particles,
         domain,
         ignored,
+        phases,
     })
 }
 

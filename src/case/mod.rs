@@ -7,6 +7,7 @@ pub mod expr;
 pub mod gencase;
 pub mod gencase_out;
 pub mod params;
+pub mod phases;
 pub mod xml;
 
 pub use params::Params;
@@ -108,6 +109,8 @@ pub struct Case {
     pub domain: domain::DomainDef,
     /// Parameter keys present in the XML that sphyrna ignores (logged at start-up).
     pub ignored: Vec<String>,
+    /// Phases declared in `<properties>` (numerics.md C3); `None` for a plain case.
+    pub phases: Option<phases::PhaseTable>,
 }
 
 impl Case {
@@ -123,6 +126,12 @@ impl Case {
     }
     pub fn nbound(&self) -> usize {
         self.np() - self.count(BlockKind::Fluid)
+    }
+    /// The phase table when the two-phase model runs (two or more fluid phases).
+    pub fn multiphase(&self) -> Option<&phases::PhaseTable> {
+        self.phases
+            .as_ref()
+            .filter(|t| t.is_multiphase(&self.blocks))
     }
     pub fn pos_bounds(&self) -> ([f64; 3], [f64; 3]) {
         let mut lo = [f64::INFINITY; 3];

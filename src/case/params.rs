@@ -59,6 +59,40 @@ pub struct Params {
     pub rhop_out_max: f64,
     pub min_fluid_stop: f64,
     pub save_pos_double: bool,
+    pub multiphase: MultiphaseParams,
+}
+
+/// Execution parameters of the two-phase model (numerics.md C1-C3); read only when the case
+/// has two or more fluid phases.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MultiphaseParams {
+    /// `MPInterfaceEps` (0.01): the colour gradient defines a normal only where
+    /// |grad C| > eps / h (Morris 2000).
+    pub interface_eps: f64,
+    /// `MPBackgroundPressure` (0 Pa): added to every phase's EOS (Colagrossi & Landrini 2003).
+    pub background_pressure: f64,
+    /// `MPCoefficient` (0 = off): gas cohesion coefficient of Mokos et al. 2015,
+    /// a = 1.5 MPCoefficient |g| h rho0_max / rho0_gas.
+    pub cohesion: f64,
+    /// `MPViscoMean` (0): mean of the two dynamic viscosities in the laminar pair term,
+    /// 0 arithmetic (Morris et al. 1997 sum form), 1 harmonic.
+    pub harmonic_viscosity: bool,
+    /// `MPSurfaceForce` (0): 0 the paper's acceleration sigma kappa grad C / rho_i;
+    /// 1 density-scaled, sigma kappa grad C / rho_mean (rho_mean the mean of the phases'
+    /// rho0), which puts the force on the heavy side and keeps large density ratios stable.
+    pub density_scaled_csf: bool,
+}
+
+impl Default for MultiphaseParams {
+    fn default() -> Self {
+        MultiphaseParams {
+            interface_eps: 0.01,
+            background_pressure: 0.0,
+            cohesion: 0.0,
+            harmonic_viscosity: false,
+            density_scaled_csf: false,
+        }
+    }
 }
 
 impl Default for Params {
@@ -82,6 +116,7 @@ impl Default for Params {
             rhop_out_max: 1300.0,
             min_fluid_stop: 0.0,
             save_pos_double: false,
+            multiphase: MultiphaseParams::default(),
         }
     }
 }
@@ -173,6 +208,23 @@ impl Params {
                 "RhopOutMax" => p.rhop_out_max = v()?,
                 "MinFluidStop" => p.min_fluid_stop = v()?,
                 "SavePosDouble" | "PosDouble" => p.save_pos_double = iv()? != 0,
+                "MPInterfaceEps" => p.multiphase.interface_eps = v()?,
+                "MPBackgroundPressure" => p.multiphase.background_pressure = v()?,
+                "MPCoefficient" => p.multiphase.cohesion = v()?,
+                "MPViscoMean" => {
+                    p.multiphase.harmonic_viscosity = match iv()? {
+                        0 => false,
+                        1 => true,
+                        k => return Err(ctx.err(n, format!("MPViscoMean={k} is not 0 or 1"))),
+                    }
+                }
+                "MPSurfaceForce" => {
+                    p.multiphase.density_scaled_csf = match iv()? {
+                        0 => false,
+                        1 => true,
+                        k => return Err(ctx.err(n, format!("MPSurfaceForce={k} is not 0 or 1"))),
+                    }
+                }
                 "Boundary" => {
                     if iv()? != 1 {
                         return Err(ctx.err(n, "only Boundary=1 (DBC) is supported; mDBC is not"));

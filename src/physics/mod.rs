@@ -4,6 +4,7 @@
 pub mod ddt;
 pub mod eos;
 pub mod kernel;
+pub mod multiphase;
 pub mod timestep;
 pub mod viscosity;
 

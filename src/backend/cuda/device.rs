@@ -49,6 +49,47 @@ struct Funcs {
     update_verlet: CudaFunction,
     update_sym_pre: CudaFunction,
     update_sym_cor: CudaFunction,
+    mp: Option<MpFuncs>,
+}
+
+/// The two-phase kernels (cuda/multiphase.cuh), loaded only for two-phase cases.
+struct MpFuncs {
+    colour: CudaFunction,
+    gradient: CudaFunction,
+    bound: CudaFunction,
+    fluid: CudaFunction,
+}
+
+/// Two-phase device arrays: phase (sorted with the particles), and with surface tension the
+/// smoothed colour (C, mark) and grad C.
+struct MpArrays {
+    consts: crate::physics::multiphase::MpConsts,
+    csf: bool,
+    phase: CudaSlice<u8>,
+    colour: CudaSlice<f32>,
+    gradc: CudaSlice<f32>,
+}
+
+/// Names of the two-phase kernel variants (kernel, viscosity, dimension, CSF).
+pub fn mp_variant_names(s: &Setup, csf: bool) -> [String; 4] {
+    let k = match s.kernel {
+        KernelKind::Wendland => "wendland",
+        KernelKind::CubicSpline => "cubic",
+    };
+    let v = match s.visco {
+        ViscoKind::Artificial => "artificial",
+        ViscoKind::Laminar => "laminar",
+    };
+    let dim = if s.data2d { "2d" } else { "3d" };
+    [
+        format!("colour_smooth_{k}_{dim}"),
+        format!("colour_gradient_{k}_{dim}"),
+        format!("bound_continuity_mp_{k}_{dim}"),
+        format!(
+            "fluid_forces_mp_{k}_{v}_{dim}{}",
+            if csf { "_csf" } else { "" }
+        ),
+    ]
 }
 
 /// Kernel variant names: one PTX function per (kernel, viscosity, DDT, dimension), so a case
@@ -110,6 +151,9 @@ pub struct CudaBackend {
     excluded: Vec<Excluded>,
     dt_modif: u64,
     np0: usize,
+    mp: Option<MpArrays>,
+    /// Interaction kernels this run launches (logged at start-up).
+    kernels: String,
     /// Seconds in interaction, reduction + dt copy, update, sort (`SPHYRNA_PROFILE=1`: the
     /// stream is synchronised after each phase, which costs a little throughput).
     prof: Option<[f64; 4]>,
@@ -136,7 +180,8 @@ impl CudaBackend {
         let p = SphParams::new(&s, npb, np)?;
         let nc = p.ncells as usize;
         // Bytes the run will hold on the device.
-        let per_particle = 24 * 2 + 16 * 4 + 4 * 4 + 2;
+        let mp_bytes = s.mp.map_or(0, |m| 1 + if m.csf() { 24 } else { 0 });
+        let per_particle = 24 * 2 + 16 * 4 + 4 * 4 + 2 + mp_bytes;
         let need = np * per_particle + (nc * 3 + 16) * 4;
         let (free, total) = cudarc::driver::result::mem_get_info().map_err(cu)?;
         if need > free {
@@ -149,6 +194,7 @@ impl CudaBackend {
         }
         let m = load_module(&ctx)?;
         let (fluid, bound) = variant_names(&s);
+        let mut kernels = format!("{bound}, {fluid}");
         let lf = |n: &str| {
             m.load_function(n)
                 .map_err(|e| Error::Run(format!("CUDA kernel {n}: {e}")))
@@ -172,6 +218,23 @@ impl CudaBackend {
             update_verlet: lf("update_verlet")?,
             update_sym_pre: lf("update_symplectic_pre")?,
             update_sym_cor: lf("update_symplectic_cor")?,
+            mp: match &s.mp {
+                Some(m) => {
+                    let [c, g, b, fl] = mp_variant_names(&s, m.csf());
+                    kernels = if m.csf() {
+                        format!("{c}, {g}, {b}, {fl}")
+                    } else {
+                        format!("{b}, {fl}")
+                    };
+                    Some(MpFuncs {
+                        colour: lf(&c)?,
+                        gradient: lf(&g)?,
+                        bound: lf(&b)?,
+                        fluid: lf(&fl)?,
+                    })
+                }
+                None => None,
+            },
         };
         let pos_h: Vec<f64> = snap.pos.iter().flatten().copied().collect();
         let vr_h: Vec<f32> = (0..np)
@@ -182,7 +245,28 @@ impl CudaBackend {
         let af = |n: usize| st.alloc_zeros::<f32>(n.max(1)).map_err(cu);
         let perm_h: Vec<u32> = (0..np as u32).collect();
         let nblocks = (nc + 1).div_ceil(1024);
+        let mp = match &s.mp {
+            Some(m) => {
+                let ph: Vec<u8> = snap
+                    .idp
+                    .iter()
+                    .map(|&id| s.phase_of_id[id as usize])
+                    .collect();
+                let csf = m.csf();
+                let n_csf = if csf { np } else { 0 };
+                Some(MpArrays {
+                    consts: *m,
+                    csf,
+                    phase: st.clone_htod(&ph).map_err(cu)?,
+                    colour: af(2 * n_csf)?,
+                    gradc: af(4 * n_csf)?,
+                })
+            }
+            None => None,
+        };
         let mut b = CudaBackend {
+            mp,
+            kernels,
             pos: st.clone_htod(&pos_h).map_err(cu)?,
             velrho: st.clone_htod(&vr_h).map_err(cu)?,
             prev: st.clone_htod(&vr_h).map_err(cu)?,
@@ -340,6 +424,9 @@ impl CudaBackend {
         gather!(self.f.gather_f4, self.prev, self.acear);
         gather!(self.f.gather_u32, self.idp, self.key);
         gather!(self.f.gather_u8, self.out, self.s_u8);
+        if let Some(m) = self.mp.as_mut() {
+            gather!(self.f.gather_u8, m.phase, self.s_u8);
+        }
         Ok(())
     }
 
@@ -407,9 +494,76 @@ impl CudaBackend {
     /// (max |a|, max |v|, max viscous-dt term).
     fn interaction(&mut self) -> Result<(f64, f64, f64)> {
         let mut t = std::time::Instant::now();
-        let st = self.stream.clone();
         let npb = self.p.npb as usize;
         let nf = self.np() - npb;
+        if self.mp.is_some() {
+            self.interaction_mp(npb, nf)?;
+        } else {
+            self.interaction_single(npb, nf)?;
+        }
+        self.mark(0, &mut t)?;
+        self.reduce()
+    }
+
+    /// The two-phase kernels (numerics.md Part C): with surface tension the colour and
+    /// colour-gradient passes, then boundary continuity and the two-phase forces.
+    fn interaction_mp(&mut self, npb: usize, nf: usize) -> Result<()> {
+        let st = self.stream.clone();
+        let (Some(m), Some(f)) = (self.mp.as_mut(), self.f.mp.as_ref()) else {
+            return Ok(());
+        };
+        let c = m.consts;
+        if m.csf && nf > 0 {
+            let mut l = st.launch_builder(&f.colour);
+            l.arg(&self.p)
+                .arg(&c)
+                .arg(&self.posc)
+                .arg(&m.phase)
+                .arg(&self.begin_f)
+                .arg(&mut m.colour);
+            unsafe { l.launch(cfg(nf, BS_FORCES)) }.map_err(cu)?;
+            let mut l = st.launch_builder(&f.gradient);
+            l.arg(&self.p)
+                .arg(&c)
+                .arg(&self.posc)
+                .arg(&self.velrho)
+                .arg(&m.phase)
+                .arg(&self.begin_f)
+                .arg(&m.colour)
+                .arg(&mut m.gradc);
+            unsafe { l.launch(cfg(nf, BS_FORCES)) }.map_err(cu)?;
+        }
+        if npb > 0 {
+            let mut l = st.launch_builder(&f.bound);
+            l.arg(&self.p)
+                .arg(&c)
+                .arg(&self.posc)
+                .arg(&self.velrho)
+                .arg(&m.phase)
+                .arg(&self.begin_f)
+                .arg(&mut self.acear)
+                .arg(&mut self.viscdt);
+            unsafe { l.launch(cfg(npb, BS_FORCES)) }.map_err(cu)?;
+        }
+        if nf > 0 {
+            let mut l = st.launch_builder(&f.fluid);
+            l.arg(&self.p)
+                .arg(&c)
+                .arg(&self.posc)
+                .arg(&self.velrho)
+                .arg(&m.phase)
+                .arg(&self.begin_b)
+                .arg(&self.begin_f)
+                .arg(&m.gradc)
+                .arg(&mut self.acear)
+                .arg(&mut self.viscdt);
+            unsafe { l.launch(cfg(nf, BS_FORCES)) }.map_err(cu)?;
+        }
+        Ok(())
+    }
+
+    fn interaction_single(&mut self, npb: usize, nf: usize) -> Result<()> {
+        let st = self.stream.clone();
         if npb > 0 {
             let mut l = st.launch_builder(&self.f.bound);
             l.arg(&self.p)
@@ -431,7 +585,13 @@ impl CudaBackend {
                 .arg(&mut self.viscdt);
             unsafe { l.launch(cfg(nf, BS_FORCES)) }.map_err(cu)?;
         }
-        self.mark(0, &mut t)?;
+        Ok(())
+    }
+
+    /// The fused dt reduction; returns (max |a|, max |v|, max viscous-dt term).
+    fn reduce(&mut self) -> Result<(f64, f64, f64)> {
+        let mut t = std::time::Instant::now();
+        let st = self.stream.clone();
         let blocks = (self.np() as u32).div_ceil(BS).clamp(1, REDUCE_BLOCKS);
         let mut l = st.launch_builder(&self.f.reduce_dt);
         l.arg(&self.p)
@@ -539,10 +699,11 @@ impl Backend for CudaBackend {
     fn describe(&self) -> String {
         let (free, total) = cudarc::driver::result::mem_get_info().unwrap_or((0, 0));
         format!(
-            "GPU {} ({} MiB, {} MiB free), PTX compute_90",
+            "GPU {} ({} MiB, {} MiB free), PTX compute_90; Kernels: {}",
             self.name,
             total >> 20,
-            free >> 20
+            free >> 20,
+            self.kernels
         )
     }
     fn step(&mut self) -> Result<f64> {
@@ -584,7 +745,11 @@ impl Backend for CudaBackend {
         let n = self.np0;
         // pos + scratch, velrho, prev, posc, acear (also the float4 scratch), viscdt, idp, key
         // (also the idp scratch), perm, out + scratch.
-        n * (24 * 2 + 16 * 4 + 4 * 4 + 2) + (self.p.ncells as usize) * 16
+        let mp = self
+            .mp
+            .as_ref()
+            .map_or(0, |m| 1 + if m.csf { 8 + 16 } else { 0 });
+        n * (24 * 2 + 16 * 4 + 4 * 4 + 2 + mp) + (self.p.ncells as usize) * 16
     }
     fn ncells(&self) -> usize {
         self.p.ncells as usize
@@ -607,9 +772,15 @@ impl Backend for CudaBackend {
     }
 }
 
-/// Evaluates every CUDA pair-term twin on `n` random input rows (8 floats each, layout of
-/// `pair_terms_check` in cuda/sph.cu); returns 10 outputs per row.
-pub fn gpu_pair_terms(k: KernelConsts, input: &[f32], device: usize) -> Result<Vec<f32>> {
+/// Runs a pair-term check kernel `name(consts, n, in, out)` on rows of 8 inputs and returns
+/// `nout` outputs per row.
+fn run_check_kernel<T: cudarc::driver::DeviceRepr>(
+    name: &str,
+    consts: T,
+    input: &[f32],
+    nout: usize,
+    device: usize,
+) -> Result<Vec<f32>> {
     if !super::driver_present() {
         return Err(Error::Run(
             "no CUDA driver (libcuda) on this machine".into(),
@@ -618,13 +789,29 @@ pub fn gpu_pair_terms(k: KernelConsts, input: &[f32], device: usize) -> Result<V
     let ctx = CudaContext::new(device).map_err(cu)?;
     let st = ctx.default_stream();
     let m = load_module(&ctx)?;
-    let f = m.load_function("pair_terms_check").map_err(cu)?;
+    let f = m.load_function(name).map_err(cu)?;
     let n = input.len() / 8;
     let din = st.clone_htod(input).map_err(cu)?;
-    let mut dout = st.alloc_zeros::<f32>(10 * n).map_err(cu)?;
+    let mut dout = st.alloc_zeros::<f32>(nout * n).map_err(cu)?;
     let n_u = n as u32;
     let mut l = st.launch_builder(&f);
-    l.arg(&k).arg(&n_u).arg(&din).arg(&mut dout);
+    l.arg(&consts).arg(&n_u).arg(&din).arg(&mut dout);
     unsafe { l.launch(cfg(n, BS)) }.map_err(cu)?;
     st.clone_dtoh(&dout).map_err(cu)
+}
+
+/// Evaluates every CUDA pair-term twin on `n` random input rows (8 floats each, layout of
+/// `pair_terms_check` in cuda/sph.cu); returns 10 outputs per row.
+pub fn gpu_pair_terms(k: KernelConsts, input: &[f32], device: usize) -> Result<Vec<f32>> {
+    run_check_kernel("pair_terms_check", k, input, 10, device)
+}
+
+/// Evaluates the two-phase CUDA twins on random rows (8 floats each, layout of
+/// `mp_pair_terms_check` in cuda/multiphase.cuh); returns 12 outputs per row.
+pub fn gpu_mp_pair_terms(
+    m: crate::physics::multiphase::MpConsts,
+    input: &[f32],
+    device: usize,
+) -> Result<Vec<f32>> {
+    run_check_kernel("mp_pair_terms_check", m, input, 12, device)
 }

@@ -77,10 +77,42 @@ pub const FIELDS: &[&str] = &[
     "reach",
 ];
 
+/// Field names of `MpParams` (the Rust `MpConsts`) and `PhaseConsts` in declaration order.
+pub const MP_FIELDS: &[&str] = &[
+    "phases",
+    "p_background",
+    "eps_over_h",
+    "sigma",
+    "w0",
+    "harmonic",
+    "nphases",
+    "csf_inv_rho_mean",
+    "bound_phase",
+    "ddt",
+];
+pub const PHASE_FIELDS: &[&str] = &[
+    "rho0",
+    "b",
+    "gamma",
+    "inv_gamma",
+    "cs0",
+    "mass",
+    "visco",
+    "mu",
+    "colour",
+    "cohesion_a",
+    "ddt_gz",
+    "ddt_kh_cs0",
+    "visco_bound",
+    "_pad",
+];
+
 #[cfg(sphyrna_cuda)]
 unsafe impl cudarc::driver::DeviceRepr for SphParams {}
 #[cfg(sphyrna_cuda)]
 unsafe impl cudarc::driver::DeviceRepr for KernelConsts {}
+#[cfg(sphyrna_cuda)]
+unsafe impl cudarc::driver::DeviceRepr for crate::physics::multiphase::MpConsts {}
 
 /// Bits needed for cell coordinates 0..n-1.
 pub fn bits_for(n: usize) -> u32 {
@@ -111,7 +143,8 @@ impl SphParams {
             fourh2: c.fourh2,
             eta2: c.eta2,
             cs0: c.cs0,
-            rho0: c.rho0,
+            // The boundary density floor (equal to rhop0 in single-phase cases).
+            rho0: s.rho0,
             b: c.b,
             gamma: c.gamma,
             inv_gamma: c.inv_gamma,

@@ -4,6 +4,9 @@
 use crate::error::{Error, Result};
 use crate::post::PartData;
 use crate::post::measure::interpolate;
+
+pub mod droplet;
+pub mod twophase;
 use std::path::Path;
 
 /// Front of the dam break: the largest x of fluid particles with z below `zlim`

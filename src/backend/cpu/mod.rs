@@ -15,6 +15,8 @@ use crate::physics::viscosity::{self, Viscosity};
 use crate::physics::{ALMOST_ZERO, PairConsts};
 use rayon::prelude::*;
 
+mod multiphase;
+
 /// What the pair loop reads of a neighbour: 48 bytes.
 #[derive(Debug, Clone, Copy, Default)]
 #[repr(C)]
@@ -67,6 +69,8 @@ pub struct CpuBackend {
     dt_next: f64,
     excluded: Vec<Excluded>,
     dt_modif: u64,
+    /// Two-phase model data; `None` for single-phase cases (no array, no pass).
+    mp: Option<multiphase::MpState>,
 }
 
 struct Forces {
@@ -125,8 +129,17 @@ impl CpuBackend {
             dt_next: dt0,
             excluded: Vec::new(),
             dt_modif: 0,
+            mp: None,
             s,
         };
+        if b.s.mp.is_some() {
+            let phase = b
+                .idp
+                .iter()
+                .map(|&id| b.s.phase_of_id[id as usize])
+                .collect();
+            b.mp = Some(multiphase::MpState::new(phase));
+        }
         // Particles outside the domain at the start are excluded (Motive 1).
         for i in npb..np {
             let q = &b.p[i];
@@ -175,6 +188,9 @@ impl CpuBackend {
         if !self.m1.is_empty() {
             gather(&mut self.m1, &perm, 0, &mut self.scratch_v);
         }
+        if let Some(m) = &mut self.mp {
+            gather(&mut m.phase, &perm, 0, &mut m.scratch);
+        }
         self.perm = perm;
     }
 
@@ -198,6 +214,9 @@ impl CpuBackend {
         gather(&mut self.idp, &perm, npb, &mut self.scratch_i);
         if !self.m1.is_empty() {
             gather(&mut self.m1, &perm, npb, &mut self.scratch_v);
+        }
+        if let Some(m) = &mut self.mp {
+            gather(&mut m.phase, &perm, npb, &mut m.scratch);
         }
         if !self.pre.is_empty() {
             gather(&mut self.pre, &perm, npb, &mut self.scratch_s);
@@ -225,6 +244,9 @@ impl CpuBackend {
             }
             self.p[w] = self.p[r];
             self.idp[w] = self.idp[r];
+            if let Some(m) = &mut self.mp {
+                m.phase[w] = m.phase[r];
+            }
             if !self.m1.is_empty() {
                 self.m1[w] = self.m1[r];
             }
@@ -236,6 +258,9 @@ impl CpuBackend {
         let n = w;
         self.p.truncate(n);
         self.idp.truncate(n);
+        if let Some(m) = &mut self.mp {
+            m.phase.truncate(n);
+        }
         self.ace.truncate(n);
         self.ar.truncate(n);
         self.out.truncate(n);
@@ -253,6 +278,14 @@ impl CpuBackend {
     fn pre_interaction(&mut self) -> f64 {
         let c = self.s.pair;
         let npb = self.npb;
+        if let (Some(m), Some(mc)) = (&self.mp, &self.s.mp) {
+            multiphase::pressures(&mut self.p, &m.phase, mc);
+            let v2 = self.p[npb..]
+                .par_iter()
+                .map(|q| q.vel[0] * q.vel[0] + q.vel[1] * q.vel[1] + q.vel[2] * q.vel[2])
+                .reduce(|| 0.0, f32::max);
+            return (v2 as f64).sqrt();
+        }
         let v2 = self
             .p
             .par_iter_mut()
@@ -272,6 +305,18 @@ impl CpuBackend {
     }
 
     fn interaction(&mut self) -> Forces {
+        if self.mp.is_some() {
+            return match (self.s.kernel, self.s.data2d) {
+                (KernelKind::Wendland, true) => self.interaction_mp::<kernel::Wendland, false>(),
+                (KernelKind::Wendland, false) => self.interaction_mp::<kernel::Wendland, true>(),
+                (KernelKind::CubicSpline, true) => {
+                    self.interaction_mp::<kernel::CubicSpline, false>()
+                }
+                (KernelKind::CubicSpline, false) => {
+                    self.interaction_mp::<kernel::CubicSpline, true>()
+                }
+            };
+        }
         match (self.s.kernel, self.s.visco, self.s.data2d) {
             (KernelKind::Wendland, ViscoKind::Artificial, true) => {
                 self.interaction_k::<kernel::Wendland, viscosity::Artificial, false>()
@@ -297,6 +342,33 @@ impl CpuBackend {
             (KernelKind::CubicSpline, ViscoKind::Laminar, false) => {
                 self.interaction_k::<kernel::CubicSpline, viscosity::Laminar, true>()
             }
+        }
+    }
+
+    /// The two-phase interaction (numerics.md Part C): colour passes when a phase has
+    /// surface tension, then the force pass.
+    fn interaction_mp<K: Kernel, const D3: bool>(&mut self) -> Forces {
+        let mut st = self.mp.take().expect("two-phase state");
+        let csf = self.s.mp.as_ref().is_some_and(|m| m.csf());
+        let sc = multiphase::Scene {
+            p: &self.p,
+            s: &self.s,
+            bc: &self.bcells,
+            fc: &self.fcells,
+            npb: self.npb,
+        };
+        if csf {
+            multiphase::colour_passes::<K, D3>(&mut st, &sc);
+        }
+        let (amax, visc) = if csf {
+            multiphase::forces::<K, D3, true>(&st, &sc, &mut self.ace, &mut self.ar)
+        } else {
+            multiphase::forces::<K, D3, false>(&st, &sc, &mut self.ace, &mut self.ar)
+        };
+        self.mp = Some(st);
+        Forces {
+            amax: amax.sqrt(),
+            visc,
         }
     }
 
@@ -939,6 +1011,7 @@ impl Backend for CpuBackend {
             + self.scratch_v.capacity() * size_of::<VelRho>()
             + self.scratch_s.capacity() * size_of::<PreState>()
             + self.scratch_i.capacity() * 4
+            + self.mp.as_ref().map_or(0, |m| m.bytes())
     }
     fn ncells(&self) -> usize {
         self.s.grid.ncells()

@@ -1,0 +1,216 @@
+//! Metrics of the two-phase validation cases (validation.md §6-8): the Laplace pressure jump
+//! and spurious currents of a droplet, its radius and shape.
+
+use crate::case::Case;
+use crate::error::{Error, Result};
+use crate::physics::multiphase::{MpConsts, phase_pressure};
+use crate::post::{PartData, part_files};
+use std::path::Path;
+
+/// What `sphyrna droplet` reports.
+#[derive(Debug, Clone)]
+pub struct DropletMetrics {
+    /// Part files averaged and the first time used.
+    pub nparts: usize,
+    pub time_from: f64,
+    /// Radius of the circle (sphere) with the drop's volume, N dp^d.
+    pub radius: f64,
+    /// Measured p_in - p_out, averaged over the Part files.
+    pub jump: f64,
+    /// Laplace's sigma / R (2-D) or 2 sigma / R (3-D).
+    pub jump_exact: f64,
+    /// Largest fluid speed in the last Part file (spurious currents).
+    pub vmax: f64,
+    /// Capillary number of the spurious currents mu_drop vmax / sigma.
+    pub capillary_number: f64,
+    /// Semi-axes of the drop in x and z (from the second moments) in the last Part file.
+    pub axes: (f64, f64),
+}
+
+impl DropletMetrics {
+    pub fn rel_error(&self) -> f64 {
+        (self.jump - self.jump_exact) / self.jump_exact
+    }
+}
+
+/// Radius of the circle (2-D) or sphere (3-D) with the volume of `n` particles.
+fn equivalent_radius(n: f64, dp: f64, d3: bool) -> f64 {
+    if d3 {
+        (3.0 * n * dp.powi(3) / (4.0 * std::f64::consts::PI)).cbrt()
+    } else {
+        (n * dp * dp / std::f64::consts::PI).sqrt()
+    }
+}
+
+/// The drop: the fluid phase with the fewest particles.
+fn drop_phase(phase_of_id: &[u8], nphases: usize, first_fluid: usize) -> u8 {
+    let mut count = vec![0usize; nphases];
+    for &p in &phase_of_id[first_fluid..] {
+        count[p as usize] += 1;
+    }
+    (0..nphases)
+        .filter(|&k| count[k] > 0)
+        .min_by_key(|&k| count[k])
+        .unwrap_or(0) as u8
+}
+
+/// Centroid, second-moment semi-axes (x, z) and particles of the drop in one Part file.
+fn drop_geometry(pd: &PartData, phase_of_id: &[u8], drop: u8, d3: bool) -> ([f64; 3], (f64, f64)) {
+    let mut c = [0.0; 3];
+    let mut n = 0.0f64;
+    for (p, &id) in pd.snap.pos.iter().zip(&pd.snap.idp) {
+        if phase_of_id[id as usize] == drop && (id as u64) >= pd.id_limits[2] {
+            for k in 0..3 {
+                c[k] += p[k];
+            }
+            n += 1.0;
+        }
+    }
+    c.iter_mut().for_each(|x| *x /= n.max(1.0));
+    let (mut sxx, mut szz) = (0.0, 0.0);
+    for (p, &id) in pd.snap.pos.iter().zip(&pd.snap.idp) {
+        if phase_of_id[id as usize] == drop && (id as u64) >= pd.id_limits[2] {
+            sxx += (p[0] - c[0]).powi(2);
+            szz += (p[2] - c[2]).powi(2);
+        }
+    }
+    let _ = d3;
+    // A uniform ellipse with semi-axes a, b has <x^2> = a^2/4.
+    (c, (2.0 * (sxx / n).sqrt(), 2.0 * (szz / n).sqrt()))
+}
+
+/// What every droplet metric needs: the phases, which one is the drop, its radius.
+struct DropSetup {
+    m: MpConsts,
+    phase_of_id: Vec<u8>,
+    drop: u8,
+    radius: f64,
+    h: f64,
+    d3: bool,
+}
+
+impl DropSetup {
+    fn new(case: &Case) -> Result<Self> {
+        let m = MpConsts::new(case)
+            .ok_or_else(|| Error::case(&case.source, "not a two-phase case (one fluid phase)"))?;
+        let t = case.multiphase().expect("two-phase table");
+        let phase_of_id = t.particle_phase(&case.blocks, case.np());
+        let first_fluid = case.nbound();
+        let drop = drop_phase(&phase_of_id, t.phases.len(), first_fluid);
+        let c = &case.constants;
+        let d3 = !c.data2d;
+        let ndrop = phase_of_id[first_fluid..]
+            .iter()
+            .filter(|&&p| p == drop)
+            .count() as f64;
+        Ok(DropSetup {
+            m,
+            drop,
+            radius: equivalent_radius(ndrop, c.dp, d3),
+            h: c.h,
+            d3,
+            phase_of_id,
+        })
+    }
+    fn geometry(&self, pd: &PartData) -> ([f64; 3], (f64, f64)) {
+        drop_geometry(pd, &self.phase_of_id, self.drop, self.d3)
+    }
+}
+
+/// p_in - p_out of one Part file (see [`droplet_metrics`]); `None` without particles in
+/// either region.
+fn part_jump(pd: &PartData, ds: &DropSetup) -> Option<f64> {
+    let (m, phase_of_id, drop, radius, h, d3) =
+        (&ds.m, &ds.phase_of_id, ds.drop, ds.radius, ds.h, ds.d3);
+    let (centre, _) = ds.geometry(pd);
+    let (mut pin, mut nin, mut pout, mut nout) = (0.0, 0.0, 0.0, 0.0);
+    for ((p, &id), &rho) in pd.snap.pos.iter().zip(&pd.snap.idp).zip(&pd.snap.rho) {
+        if (id as u64) < pd.id_limits[2] {
+            continue;
+        }
+        let r = ((p[0] - centre[0]).powi(2)
+            + if d3 { (p[1] - centre[1]).powi(2) } else { 0.0 }
+            + (p[2] - centre[2]).powi(2))
+        .sqrt();
+        let ph = phase_of_id[id as usize];
+        let press = phase_pressure(rho, &m.phases[ph as usize], m.p_background) as f64;
+        if ph == drop && r < 0.5 * radius {
+            pin += press;
+            nin += 1.0;
+        } else if ph != drop && r > radius + 3.0 * h {
+            pout += press;
+            nout += 1.0;
+        }
+    }
+    (nin > 0.0 && nout > 0.0).then(|| pin / nin - pout / nout)
+}
+
+/// Laplace jump of a droplet run: the mean pressure of drop particles within R/2 of the
+/// drop's centroid minus the mean pressure of the other phase beyond R + 3h, each from the
+/// particle's own phase EOS, averaged over the Part files with t >= `from` (default: the
+/// second half of the run).
+pub fn droplet_metrics(case: &Case, out: &Path, from: Option<f64>) -> Result<DropletMetrics> {
+    let ds = DropSetup::new(case)?;
+    let files = part_files(out)?;
+    let last = PartData::read(files.last().expect("non-empty"))?;
+    let from = from.unwrap_or(0.5 * last.time);
+    let (m, radius, d3, drop) = (&ds.m, ds.radius, ds.d3, ds.drop);
+    let sigma = m.sigma as f64;
+    let jump_exact = if d3 {
+        2.0 * sigma / radius
+    } else {
+        sigma / radius
+    };
+    let (mut sum, mut nparts) = (0.0, 0usize);
+    for f in &files {
+        let pd = PartData::read(f)?;
+        if pd.time + 1e-12 < from {
+            continue;
+        }
+        if let Some(j) = part_jump(&pd, &ds) {
+            sum += j;
+            nparts += 1;
+        }
+    }
+    if nparts == 0 {
+        return Err(Error::Run(format!(
+            "{}: no Part file at t >= {from} with particles inside and outside the drop",
+            out.display()
+        )));
+    }
+    let vmax = last
+        .snap
+        .vel
+        .iter()
+        .zip(&last.snap.idp)
+        .filter(|(_, id)| **id as u64 >= last.id_limits[2])
+        .map(|(v, _)| ((v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) as f64).sqrt())
+        .fold(0.0, f64::max);
+    let mu = m.phases[drop as usize].mu as f64;
+    let (_, axes) = ds.geometry(&last);
+    Ok(DropletMetrics {
+        nparts,
+        time_from: from,
+        radius,
+        jump: sum / nparts as f64,
+        jump_exact,
+        vmax,
+        capillary_number: mu * vmax / sigma,
+        axes,
+    })
+}
+
+/// Per Part file: time, the drop's semi-axes in x and z (oscillating droplet) and the jump
+/// p_in - p_out (NaN when undefined).
+pub fn drop_series(case: &Case, out: &Path) -> Result<Vec<[f64; 4]>> {
+    let ds = DropSetup::new(case)?;
+    part_files(out)?
+        .iter()
+        .map(|f| {
+            let pd = PartData::read(f)?;
+            let (_, (ax, az)) = ds.geometry(&pd);
+            let j = part_jump(&pd, &ds).unwrap_or(f64::NAN);
+            Ok([pd.time, ax, az, j])
+        })
+        .collect()
+}

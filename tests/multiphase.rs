@@ -1,0 +1,319 @@
+//! The two-phase model (issue 4): case input, pair terms against hand values and limits,
+//! the colour function on an exact interface, and the static droplet's Laplace jump.
+
+use sphyrna::backend::Setup;
+use sphyrna::case::{self, Overrides, params::KernelKind};
+use sphyrna::physics::kernel::{KernelConsts, wendland_fac, wendland_w};
+use sphyrna::physics::multiphase::*;
+use sphyrna::physics::viscosity::laminar_viscosity_factor;
+use std::path::{Path, PathBuf};
+
+fn tmp_out(name: &str) -> PathBuf {
+    std::env::temp_dir().join(format!("sphyrna-mp-{}-{name}", std::process::id()))
+}
+
+fn run_ok(args: &[&str]) {
+    let st = std::process::Command::new(env!("CARGO_BIN_EXE_sphyrna"))
+        .args(args)
+        .status()
+        .unwrap();
+    assert!(st.success(), "sphyrna {args:?} failed");
+}
+
+fn cases() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("cases")
+}
+
+fn load(name: &str, dp: Option<f64>) -> case::Case {
+    case::load(
+        &cases().join(name),
+        &Overrides {
+            dp,
+            ..Default::default()
+        },
+    )
+    .unwrap()
+}
+
+#[test]
+fn phases_are_read_and_linked() {
+    let c = load("DamBreakAir2D_Def.xml", Some(0.05));
+    let t = c.multiphase().expect("two phases");
+    assert_eq!(t.phases.len(), 2);
+    assert_eq!(t.phases[0].name, "water");
+    assert!(t.phases[1].gas && !t.phases[0].gas);
+    let m = MpConsts::new(&c).unwrap();
+    // Masses per phase: rho0_k dp^2.
+    assert!((m.phases[0].mass - 1000.0 * 0.0025).abs() < 1e-4);
+    assert!((m.phases[1].mass - 1.18 * 0.0025).abs() < 1e-7);
+    assert_eq!(m.bound_phase, 0);
+    assert!(m.phases[1].cohesion_a > 0.0 && m.phases[0].cohesion_a == 0.0);
+    // Initial density: hydrostatic per phase, air near 1.18, water near 1000.
+    let ph = t.particle_phase(&c.blocks, c.np());
+    let nb = c.nbound();
+    for (&r, &phase) in c.particles.rho[nb..].iter().zip(&ph[nb..]) {
+        if phase == 1 {
+            assert!((r - 1.18).abs() < 0.01, "air rho {r}");
+        } else {
+            assert!((1000.0..1030.0).contains(&r), "water rho {r}");
+        }
+    }
+    // dt follows the fastest phase.
+    let s = Setup::new(&c);
+    assert_eq!(s.cs0, 343.0);
+}
+
+#[test]
+fn single_phase_cases_carry_no_two_phase_state() {
+    let c = load("DamBreak2D_Def.xml", Some(0.05));
+    assert!(c.multiphase().is_none());
+    let s = Setup::new(&c);
+    assert!(s.mp.is_none() && s.phase_of_id.is_empty());
+    assert!(s.dt_capillary.is_infinite());
+}
+
+fn write_variant(name: &str, from: &str, to: &str) -> PathBuf {
+    let text = std::fs::read_to_string(cases().join("Droplet2D_Def.xml")).unwrap();
+    assert!(text.contains(from), "{from}");
+    let dir = std::env::temp_dir().join(format!("sphyrna-mp-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(format!("{name}_Def.xml"));
+    std::fs::write(&p, text.replacen(from, to, 1)).unwrap();
+    p
+}
+
+#[test]
+fn bad_phase_input_is_an_error_naming_the_problem() {
+    let p = write_variant(
+        "UnknownProp",
+        r#"<link mkfluid="1" property="drop" />"#,
+        r#"<link mkfluid="1" property="dorp" />"#,
+    );
+    let e = case::load(&p, &Overrides::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("unknown property 'dorp'"), "{e}");
+    let p = write_variant("Unlinked", r#"<link mkfluid="1" property="drop" />"#, "");
+    let e = case::load(&p, &Overrides::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("mkfluid=1 is linked to no property"), "{e}");
+    let p = write_variant("NoCs0", r#"<cs0 value="2" />"#, "");
+    let e = case::load(&p, &Overrides::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("has no <cs0>"), "{e}");
+}
+
+#[test]
+fn gencase_output_of_a_two_phase_case_runs_unchanged() {
+    let (c, src) = case::def::load_def(&cases().join("Droplet2D_Def.xml"), Some(0.001)).unwrap();
+    let dir = std::env::temp_dir().join(format!("sphyrna-mp-gencase-{}", std::process::id()));
+    let base = dir.join("Droplet2D");
+    case::def::write_gencase(&c, &src, &base).unwrap();
+    let g = case::load(&base, &Overrides::default()).unwrap();
+    assert_eq!(g.phases, c.phases);
+    assert_eq!(g.particles.pos, c.particles.pos);
+    assert_eq!(MpConsts::new(&g), MpConsts::new(&c));
+}
+
+fn water_air() -> (PhaseConsts, PhaseConsts) {
+    let w = PhaseConsts {
+        rho0: 1000.0,
+        b: 50.0 * 50.0 * 1000.0 / 7.0,
+        gamma: 7.0,
+        cs0: 50.0,
+        ..Default::default()
+    };
+    let a = PhaseConsts {
+        rho0: 1.18,
+        b: 400.0 * 400.0 * 1.18 / 1.4,
+        gamma: 1.4,
+        cs0: 400.0,
+        cohesion_a: 0.2,
+        ..Default::default()
+    };
+    (w, a)
+}
+
+#[test]
+fn phase_eos_hand_values() {
+    let (w, a) = water_air();
+    assert_eq!(phase_pressure(1000.0, &w, 0.0), 0.0);
+    let p = phase_pressure(1010.0, &w, 0.0) as f64;
+    let exact = w.b as f64 * (1.01f64.powi(7) - 1.0);
+    assert!((p - exact).abs() < 1e-4 * exact, "{p} {exact}");
+    // Gas: gamma 1.4, background pressure, cohesion -a rho^2.
+    let p = phase_pressure(1.18 * 1.02, &a, 100.0) as f64;
+    let r = 1.18f64 * 1.02;
+    let exact = a.b as f64 * (1.02f64.powf(1.4) - 1.0) + 100.0 - 0.2 * r * r;
+    assert!((p - exact).abs() < 1e-4 * exact.abs(), "{p} {exact}");
+}
+
+#[test]
+fn laminar_term_between_equal_phases_is_lo_and_shao() {
+    // mu = nu rho0 for both, rho_i = rho_j = rho0: m (2 mu) / rho^2 = 4 nu m / (2 rho).
+    let (nu, rho, m) = (1e-6f32, 1000.0f32, 0.1f32);
+    let mu = nu * rho;
+    let a = multiphase_laminar_factor(
+        m,
+        pair_viscosity_sum(mu, mu, false),
+        -3.0,
+        2.0,
+        1.0 / rho,
+        1.0 / rho,
+    );
+    let b = laminar_viscosity_factor(m, nu, -3.0, 2.0, rho, rho);
+    assert!((a - b).abs() < 1e-6 * b.abs(), "{a} {b}");
+    // The harmonic mean equals the arithmetic one for equal viscosities and follows the
+    // smaller one otherwise.
+    assert_eq!(pair_viscosity_sum(2.0, 2.0, true), 4.0);
+    assert!(pair_viscosity_sum(1e-3, 1.8e-5, true) < 4.0 * 1.8e-5);
+    assert_eq!(pair_viscosity_sum(0.0, 0.0, true), 0.0);
+}
+
+#[test]
+fn colour_gradient_vanishes_in_a_uniform_field_and_normals_need_the_threshold() {
+    assert_eq!(colour_gradient_term(1e-4, 0.3, 0.3, -5.0), 0.0);
+    assert_eq!(smoothed_colour(1.0, 2.0, 3.0, 3.0), 1.0);
+    assert_eq!(smoothed_colour(0.0, 2.0, 0.0, 3.0), 0.0);
+    let (n, ok) = interface_normal([3.0, 0.0, 4.0], 1.0);
+    assert!(ok && (n[0] - 0.6).abs() < 1e-7 && (n[2] - 0.8).abs() < 1e-7);
+    let (n, ok) = interface_normal([0.3, 0.0, 0.4], 1.0);
+    assert!(!ok && n == [0.0; 3]);
+    assert!(capillary_dt(1000.0, 0.013, 0.0).is_infinite());
+    // numerics.md C4: about 0.017 s for air-water at dp = 0.01 m.
+    let dt = capillary_dt(1000.0, 0.013, 0.0728);
+    assert!((dt - 0.0175).abs() < 0.001, "{dt}");
+}
+
+/// The CSF chain on an exact circle: particles on a lattice of spacing dp, C-hat = 1 inside
+/// R, the colour smoothed and differentiated with the model's pair functions; the curvature
+/// of interface particles is close to 1/R and the force points inwards.
+#[test]
+fn curvature_of_a_lattice_circle_is_one_over_r() {
+    let dp = 0.01f32;
+    let h = 1.5 * dp;
+    let k = KernelConsts::new(KernelKind::Wendland, h as f64, dp as f64, 2);
+    let radius = 0.2f32;
+    let n = 40i32;
+    let pts: Vec<[f32; 2]> = (-n..=n)
+        .flat_map(|i| (-n..=n).map(move |j| [i as f32 * dp, j as f32 * dp]))
+        .collect();
+    let hat: Vec<f32> = pts
+        .iter()
+        .map(|p| ((p[0] * p[0] + p[1] * p[1]).sqrt() < radius) as u8 as f32)
+        .collect();
+    let vol = dp * dp;
+    let w0 = wendland_w(0.0, &k);
+    let pts = &pts;
+    let nb = |i: usize| -> Vec<usize> {
+        let pi = pts[i];
+        (0..pts.len())
+            .filter(|&j| {
+                let d = [pi[0] - pts[j][0], pi[1] - pts[j][1]];
+                let r2 = d[0] * d[0] + d[1] * d[1];
+                j != i && r2 < 4.0 * h * h
+            })
+            .collect()
+    };
+    let near = |i: usize| {
+        let r = (pts[i][0].powi(2) + pts[i][1].powi(2)).sqrt();
+        (r - radius).abs() < 3.0 * h
+    };
+    let cand: Vec<usize> = (0..pts.len()).filter(|&i| near(i)).collect();
+    let mut c = vec![f32::NAN; pts.len()];
+    for (i, ci) in c.iter_mut().enumerate() {
+        let r = (pts[i][0].powi(2) + pts[i][1].powi(2)).sqrt();
+        if (r - radius).abs() > 6.0 * h {
+            *ci = hat[i];
+            continue;
+        }
+        let (mut scw, mut sw) = (0.0, 0.0);
+        for j in nb(i) {
+            let rr = ((pts[i][0] - pts[j][0]).powi(2) + (pts[i][1] - pts[j][1]).powi(2)).sqrt();
+            let w = wendland_w(rr, &k);
+            scw += hat[j] * w;
+            sw += w;
+        }
+        *ci = smoothed_colour(hat[i], w0, scw, sw);
+    }
+    let mut g = vec![[0.0f32; 3]; pts.len()];
+    for i in (0..pts.len()).filter(|&i| {
+        let r = (pts[i][0].powi(2) + pts[i][1].powi(2)).sqrt();
+        (r - radius).abs() < 4.5 * h
+    }) {
+        for j in nb(i) {
+            let d = [pts[i][0] - pts[j][0], 0.0, pts[i][1] - pts[j][1]];
+            let rr = (d[0] * d[0] + d[2] * d[2]).sqrt();
+            let t = colour_gradient_term(vol, c[i], c[j], wendland_fac(rr, &k));
+            g[i][0] += t * d[0];
+            g[i][2] += t * d[2];
+        }
+    }
+    let eps_h = 0.01 / h;
+    let mut kappas = Vec::new();
+    let mut radial_force = 0.0f32;
+    for &i in &cand {
+        let (ni, ok) = interface_normal(g[i], eps_h);
+        let r = (pts[i][0].powi(2) + pts[i][1].powi(2)).sqrt();
+        if !ok || (r - radius).abs() > 0.5 * dp {
+            continue;
+        }
+        let (mut num, mut den) = (0.0, vol * w0);
+        for j in nb(i) {
+            let (nj, okj) = interface_normal(g[j], eps_h);
+            if !okj {
+                continue;
+            }
+            let d = [pts[i][0] - pts[j][0], 0.0, pts[i][1] - pts[j][1]];
+            let rr = (d[0] * d[0] + d[2] * d[2]).sqrt();
+            let (a, b) = curvature_terms(vol, ni, nj, wendland_fac(rr, &k), d, wendland_w(rr, &k));
+            num += a;
+            den += b;
+        }
+        let kappa = -num / den;
+        kappas.push(kappa);
+        // The force sigma kappa grad C points to the centre.
+        let f = csf_acceleration(1.0, kappa, g[i], 1.0);
+        radial_force += f[0] * pts[i][0] + f[2] * pts[i][1];
+    }
+    assert!(radial_force < 0.0, "the net force points outwards");
+    assert!(!kappas.is_empty());
+    let mean = kappas.iter().sum::<f32>() / kappas.len() as f32;
+    eprintln!("{} interface particles, mean kappa {mean}", kappas.len());
+    assert!(
+        (mean * radius - 1.0).abs() < 0.05,
+        "mean curvature {mean} against 1/R = {}",
+        1.0 / radius
+    );
+}
+
+/// Static droplet at R/dp = 20 (test budget): the Laplace jump within 10 % of sigma/R
+/// (issue 4 bar), small spurious currents, the drop stays round, no particle lost.
+#[test]
+fn static_droplet_laplace_jump_at_r_over_dp_20() {
+    let out = tmp_out("droplet20");
+    let case = cases().join("Droplet2D_Def.xml");
+    run_ok(&[
+        "run",
+        case.to_str().unwrap(),
+        out.to_str().unwrap(),
+        "--cpu",
+        "-q",
+    ]);
+    let c = load("Droplet2D_Def.xml", None);
+    let m = sphyrna::validation::droplet::droplet_metrics(&c, &out, None).unwrap();
+    assert!(
+        m.rel_error().abs() < 0.10,
+        "Laplace jump {} Pa against {} Pa",
+        m.jump,
+        m.jump_exact
+    );
+    // Spurious currents well below the capillary velocity sqrt(sigma/(rho R)) = 0.085 m/s.
+    assert!(m.vmax < 0.01, "spurious currents {} m/s", m.vmax);
+    assert!((m.axes.0 / m.axes.1 - 1.0).abs() < 0.02, "{:?}", m.axes);
+    let last = sphyrna::post::part_files(&out).unwrap().pop().unwrap();
+    let pd = sphyrna::post::PartData::read(&last).unwrap();
+    assert_eq!(pd.snap.idp.len(), c.np());
+}
