@@ -5,8 +5,12 @@
   The outer phase is a gas: rho0 = 1, gamma = 1.4, c0 = 10 m/s (B = 71 Pa, ten times the
   jump), same kinematic viscosity. The CSF force is density-scaled (MPSurfaceForce 1):
   divided by the mean reference density instead of each particle's own, so the force sits
-  on the heavy side. The viscosities are averaged harmonically (MPViscoMean 1). Everything
-  else as below.
+  on the heavy side, and the pair pressure between phases is density-weighted
+  (MPInterfacePressure 1, Hu and Adams 2006), so the light side of the interface sees its
+  own pressure. The viscosities are averaged harmonically (MPViscoMean 1). Measured with
+  the paper's plain form instead: jump -29 % and spurious currents of 0.5 m/s (R/dp 20);
+  with the density-scaled force alone: -61 % (R/dp 20), -44 % (R/dp 40). Everything else
+  as below.
 
   Droplet2D: static droplet, Laplace pressure jump (validation.md §6; numerics.md Part C).
   A circular drop of radius R = 0.01 m (phase "drop") at rest in a second fluid (phase
@@ -114,6 +118,7 @@
             <parameter key="MPBackgroundPressure" value="0" />
             <parameter key="MPCoefficient" value="0" comment="No gas cohesion" />
             <parameter key="MPViscoMean" value="1" comment="Harmonic mean of mu: with the arithmetic mean the gas next to the drop feels mu_drop / rho_gas, 1000 times its own viscosity, and the viscous step limit collapses" />
+            <parameter key="MPInterfacePressure" value="1" comment="Density-weighted pair pressure between phases (Hu and Adams 2006): with p_i + p_j the gas next to the drop feels the drop's pressure and the jump comes out at about half" />
             <parameter key="MPSurfaceForce" value="1" comment="Density-scaled CSF: with the paper's sigma kappa grad C / rho_i the gas side is accelerated 1000 times more and the drop blows apart" />
             <parameter key="TimeMax" value="0.15" />
             <parameter key="TimeOut" value="0.002" />

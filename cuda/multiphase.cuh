@@ -7,6 +7,9 @@
 PHYS float phase_pressure(float rho, const PhaseConsts& ph, float p_background) {
     return tait_pressure(rho, ph.rho0, ph.b, ph.gamma) + p_background - ph.cohesion_a * rho * rho;
 }
+PHYS float interface_pair_pressure(float p_i, float p_j, float rho_i, float rho_j) {
+    return 2.f * (rho_i * p_j + rho_j * p_i) / (rho_i + rho_j);
+}
 PHYS float gas_cohesion_term(float a, float rho0, float inv_rho_i, float inv_rho_j) {
     return -2.f * a * rho0 * rho0 * inv_rho_i * inv_rho_j;
 }
@@ -44,13 +47,13 @@ PHYS void csf_acceleration(float sigma, float kappa, float gx, float gy, float g
     ax = s * gx; ay = s * gy; az = s * gz;
 }
 
-// Pair-term check of the two-phase twins: one thread per random row of 8 inputs, 12 outputs
+// Pair-term check of the two-phase twins: one thread per random row of 8 inputs, 13 outputs
 // (layout in src/gpucheck.rs).
 extern "C" __global__ void mp_pair_terms_check(const MpParams m, unsigned n, const float* in, float* out) {
     unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
     if (i >= n) return;
     const float* a = in + 8 * i;
-    float* o = out + 12 * i;
+    float* o = out + 13 * i;
     o[0] = phase_pressure(a[0] * m.phases[0].rho0, m.phases[0], m.p_background);
     o[1] = phase_pressure(a[0] * m.phases[1].rho0, m.phases[1], m.p_background);
     o[2] = gas_cohesion_term(a[1], 1.2f, 1.f / (a[0] * 1.2f), 1.f / (a[2] * 1.2f));
@@ -60,7 +63,9 @@ extern "C" __global__ void mp_pair_terms_check(const MpParams m, unsigned n, con
     o[6] = smoothed_colour(a[1] > 0.5f ? 1.f : 0.f, m.w0, a[3] * a[5], a[5]);
     o[7] = colour_gradient_term(a[5], a[1], a[2] - 0.5f, a[6]);
     float nx, ny, nz;
-    o[8] = interface_normal(a[1] - 0.5f, a[2] - 0.5f, a[3] - 0.5f, a[4] * 10.f, nx, ny, nz) ? nx + 2.f * ny + 3.f * nz : -9.f;
+    o[8] = interface_normal(a[1] - 0.5f, a[2] - 0.5f, a[3] - 0.5f, a[4] * 10.f, nx, ny, nz)
+               ? (nx + 2.f) + 10.f * (ny + 2.f) + 100.f * (nz + 2.f)
+               : -9.f;
     float num, den;
     curvature_terms(a[5], nx, ny, nz, a[1], a[2], a[3], a[6], a[7], a[4], a[0], a[3], num, den);
     o[9] = num;
@@ -68,6 +73,16 @@ extern "C" __global__ void mp_pair_terms_check(const MpParams m, unsigned n, con
     float ax, ay, az;
     csf_acceleration(0.0728f, a[1] * 100.f, a[2], a[3], a[4], 1.f / (a[0] * 1000.f), ax, ay, az);
     o[11] = ax + 2.f * ay + 3.f * az;
+    o[12] = interface_pair_pressure(1e4f * a[1], 10.f * a[2], 1000.f * a[0], 1.2f * a[3] + 0.1f);
+}
+
+// Pressure of every particle from its phase EOS (gamma 1.4 needs powf: computed once per
+// particle instead of once per pair).
+extern "C" __global__ void phase_pressures(const SphParams p, const MpParams m, const float4* velrho,
+                                           const unsigned char* phase, float* press) {
+    unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i >= p.np) return;
+    press[i] = phase_pressure(velrho[i].w, m.phases[phase[i]], m.p_background);
 }
 
 // ---------------------------------------------------------------- colour passes
@@ -83,6 +98,14 @@ __device__ void colour_smooth(const SphParams& p, const MpParams& m, const float
     int cx, cy, cz;
     unpack_cell(p, pi.w, cx, cy, cz);
     const float ci_hat = m.phases[phase[i]].colour;
+    // Bulk particles (one colour in all candidate cells) have C = C-hat exactly and no mark:
+    // only the phase bytes are read.
+    bool other = false;
+    for_rows(p, begin_f, cx, cy, cz, [&](unsigned j) { other |= m.phases[phase[j]].colour != ci_hat; });
+    if (!other) {
+        colour[i] = make_float2(ci_hat, 0.f);
+        return;
+    }
     float scw = 0.f, sw = 0.f;
     bool mixed = false;
     for_rows(p, begin_f, cx, cy, cz, [&](unsigned j) {
@@ -98,8 +121,9 @@ __device__ void colour_smooth(const SphParams& p, const MpParams& m, const float
     colour[i] = make_float2(smoothed_colour(ci_hat, m.w0, scw, sw), mixed ? 1.f : 0.f);
 }
 
-// Pass 2 (fluid i): grad C (Morris 2000 difference form) and the interface zone (a mixed
-// particle in the support, where grad C can be non-zero); gradc[i] = (grad C, zone).
+// Pass 2 (fluid i): grad C (Morris 2000 difference form) and the interface zone;
+// gradc[i] = (grad C, zone). grad C can be non-zero only where the support holds a mixed
+// particle (pass 1's mark), so the zone is the set where grad C != 0.
 template <int KERNEL, bool D3>
 __device__ void colour_gradient(const SphParams& p, const MpParams& m, const float4* __restrict__ posc,
                                 const float4* __restrict__ velrho, const unsigned char* __restrict__ phase,
@@ -112,19 +136,19 @@ __device__ void colour_gradient(const SphParams& p, const MpParams& m, const flo
     unpack_cell(p, pi.w, cx, cy, cz);
     const float2 ci = colour[i];
     float gx = 0.f, gy = 0.f, gz = 0.f;
-    bool zone = ci.y > 0.f;
     for_rows(p, begin_f, cx, cy, cz, [&](unsigned j) {
+        const float cj = colour[j].x;
+        if (cj == ci.x) return;  // the term is exactly zero: skip the loads and arithmetic
         float dx, dy, dz;
         float r2 = rel_pos<D3>(p, pi, cx, cy, cz, posc[j], dx, dy, dz);
         if (r2 > p.fourh2 || r2 < ALMOST_ZERO) return;
         float fac = kfac<KERNEL>(sqrtf(r2), p.kernel);
         float vol_j = m.phases[phase[j]].mass / velrho[j].w;
-        const float2 cj = colour[j];
-        float t = colour_gradient_term(vol_j, ci.x, cj.x, fac);
+        float t = colour_gradient_term(vol_j, ci.x, cj, fac);
         gx += t * dx; gy += t * dy; gz += t * dz;
-        zone |= cj.y > 0.f;
     });
-    gradc[i] = make_float4(gx, D3 ? gy : 0.f, gz, zone ? 1.f : 0.f);
+    // Interface zone: grad C != 0 (which needs a mixed particle in the support).
+    gradc[i] = make_float4(gx, D3 ? gy : 0.f, gz, (gx != 0.f || gy != 0.f || gz != 0.f) ? 1.f : 0.f);
 }
 
 // ---------------------------------------------------------------- two-phase forces
@@ -135,8 +159,8 @@ template <int KERNEL, int VISCO, bool D3, bool CSF>
 __device__ void fluid_forces_mp(const SphParams& p, const MpParams& m, const float4* __restrict__ posc,
                                 const float4* __restrict__ velrho, const unsigned char* __restrict__ phase,
                                 const unsigned* __restrict__ begin_b, const unsigned* __restrict__ begin_f,
-                                const float4* __restrict__ gradc, float4* __restrict__ acear,
-                                float* __restrict__ viscdt) {
+                                const float* __restrict__ press, const float4* __restrict__ gradc,
+                                float4* __restrict__ acear, float* __restrict__ viscdt) {
     unsigned i = p.npb + blockIdx.x * blockDim.x + threadIdx.x;
     if (i >= p.np) return;
     const float4 pi = posc[i], vi = velrho[i];
@@ -144,7 +168,7 @@ __device__ void fluid_forces_mp(const SphParams& p, const MpParams& m, const flo
     unpack_cell(p, pi.w, cx, cy, cz);
     const int a_ph = phase[i];
     const PhaseConsts& pa = m.phases[a_ph];
-    const float press_i = phase_pressure(vi.w, pa, m.p_background);
+    const float press_i = press[i];
     const float inv_rho_i = 1.f / vi.w;
     const bool ddt_on = m.ddt != 0, ddt_hydro = m.ddt >= 2, ddt_off_nb = m.ddt == 1 || m.ddt == 2;
     float nix = 0.f, niy = 0.f, niz = 0.f;
@@ -174,8 +198,10 @@ __device__ void fluid_forces_mp(const SphParams& p, const MpParams& m, const flo
         float inv_rho_j = 1.f / vj.w;
         float vol_j = mass_j * inv_rho_j;
         cont += vol_j * fac * vdotr;
-        float press_j = phase_pressure(vj.w, pb, m.p_background);
-        float pfac = (press_i + press_j) * inv_rho_i * inv_rho_j;
+        float press_j = press[j];
+        float psum = (!bound && a_ph != b_ph && m.weighted_pressure) ? interface_pair_pressure(press_i, press_j, vi.w, vj.w)
+                                                                      : press_i + press_j;
+        float pfac = psum * inv_rho_i * inv_rho_j;
         if (KERNEL == K_CUBIC)
             pfac += cubic_spline_tensile_correction(kw<KERNEL>(r, p.kernel), p.kernel.w_dp, press_i, vi.w, press_j, vj.w);
         if (!bound && a_ph == b_ph && pa.cohesion_a > 0.f) pfac += gas_cohesion_term(pa.cohesion_a, pa.rho0, inv_rho_i, inv_rho_j);
@@ -259,8 +285,9 @@ MP_COLOUR_VARIANTS(cubic, K_CUBIC, 3d, true)
 #define MP_FLUID_VARIANT(NAME, K, V, D3, CSF)                                                                     \
     extern "C" __global__ void __launch_bounds__(128) NAME(                                                       \
         const SphParams p, const MpParams m, const float4* posc, const float4* velrho, const unsigned char* phase, \
-        const unsigned* begin_b, const unsigned* begin_f, const float4* gradc, float4* acear, float* viscdt) {     \
-        fluid_forces_mp<K, V, D3, CSF>(p, m, posc, velrho, phase, begin_b, begin_f, gradc, acear, viscdt);        \
+        const unsigned* begin_b, const unsigned* begin_f, const float* press, const float4* gradc, float4* acear,  \
+        float* viscdt) {                                                                                          \
+        fluid_forces_mp<K, V, D3, CSF>(p, m, posc, velrho, phase, begin_b, begin_f, press, gradc, acear, viscdt); \
     }
 #define MP_FLUID_CSF(KN, K, VN, V, DN, D3)                              \
     MP_FLUID_VARIANT(fluid_forces_mp_##KN##_##VN##_##DN, K, V, D3, false) \

@@ -47,6 +47,7 @@ typedef struct MpParams {
     int harmonic;       /* 1: harmonic mean of mu */
     int nphases;
     float csf_inv_rho_mean; /* 0: CSF divided by rho_i; else 1/rho_mean (density-scaled) */
+    int weighted_pressure; /* 1: density-weighted pair pressure between phases */
     int bound_phase;    /* phase of the boundary particles */
     int ddt;            /* DensityDT 0-3 */
 } MpParams;

@@ -67,8 +67,8 @@ pub fn mp_check_consts() -> crate::physics::multiphase::MpConsts {
     m
 }
 
-/// CPU values of the 12 outputs of `mp_pair_terms_check` (cuda/multiphase.cuh).
-pub fn cpu_mp_pair_terms(m: &crate::physics::multiphase::MpConsts, a: &[f32]) -> [f32; 12] {
+/// CPU values of the 13 outputs of `mp_pair_terms_check` (cuda/multiphase.cuh).
+pub fn cpu_mp_pair_terms(m: &crate::physics::multiphase::MpConsts, a: &[f32]) -> [f32; 13] {
     use crate::physics::multiphase::*;
     let (n, ok) = interface_normal([a[1] - 0.5, a[2] - 0.5, a[3] - 0.5], a[4] * 10.0);
     let (num, den) = curvature_terms(a[5], n, [a[1], a[2], a[3]], a[6], [a[7], a[4], a[0]], a[3]);
@@ -102,6 +102,7 @@ pub fn cpu_mp_pair_terms(m: &crate::physics::multiphase::MpConsts, a: &[f32]) ->
         num,
         den,
         f[0] + 2.0 * f[1] + 3.0 * f[2],
+        interface_pair_pressure(1e4 * a[1], 10.0 * a[2], 1000.0 * a[0], 1.2 * a[3] + 0.1),
     ]
 }
 
@@ -208,21 +209,27 @@ fn mp_pair_check() -> Result<bool> {
     let n = 100_000;
     let input = random_mp_inputs(n);
     let gpu = crate::backend::cuda::gpu_mp_pair_terms(m, &input, 0)?;
-    let mut scale = [0f32; 12];
-    let cpu: Vec<[f32; 12]> = (0..n)
+    let mut scale = [0f32; 13];
+    let cpu: Vec<[f32; 13]> = (0..n)
         .map(|i| cpu_mp_pair_terms(&m, &input[8 * i..8 * i + 8]))
         .collect();
     for c in &cpu {
-        for t in 0..12 {
+        for t in 0..13 {
             scale[t] = scale[t].max(c[t].abs());
         }
     }
-    // The EOS subtracts nearly equal numbers (see pair_check): compared to its scale.
-    let floor = |t: usize| if t < 2 { 1.0 } else { 1e-6 };
-    let mut worst = [0f32; 12];
+    // The EOS subtracts nearly equal numbers (see pair_check): compared to its scale; the
+    // curvature numerator takes differences of normals (floor 1e-4 of its scale, as the
+    // density diffusion).
+    let floor = |t: usize| match t {
+        0 | 1 => 1.0,
+        9 => 1e-4,
+        _ => 1e-6,
+    };
+    let mut worst = [0f32; 13];
     for (i, c) in cpu.iter().enumerate() {
-        for t in 0..12 {
-            worst[t] = worst[t].max(rel(c[t], gpu[12 * i + t], floor(t) * scale[t]));
+        for t in 0..13 {
+            worst[t] = worst[t].max(rel(c[t], gpu[13 * i + t], floor(t) * scale[t]));
         }
     }
     let names = [
@@ -238,9 +245,10 @@ fn mp_pair_check() -> Result<bool> {
         "curvature_terms (numerator)",
         "curvature_terms (denominator)",
         "csf_acceleration",
+        "interface_pair_pressure",
     ];
     let mut ok = true;
-    for t in 0..12 {
+    for t in 0..13 {
         ok &= line(
             worst[t] < 1e-5,
             &format!("two-phase pair term {} ({n} random rows)", names[t]),

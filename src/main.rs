@@ -91,6 +91,9 @@ enum Cmd {
         /// Print the drop semi-axes per PART instead (CSV).
         #[arg(long)]
         series: bool,
+        /// Print the radial pressure profile of the last PART per phase instead (CSV).
+        #[arg(long)]
+        profile: bool,
         /// --dp the run used (case definitions only).
         #[arg(long)]
         dp: Option<f64>,
@@ -103,6 +106,16 @@ enum Cmd {
         #[arg(long, default_value_t = 0.1)]
         zlim: f64,
         /// --dp the run used (case definitions only).
+        #[arg(long)]
+        dp: Option<f64>,
+    },
+    /// Rayleigh-Taylor amplitude per PART and the early growth rate (fit of A0 cosh(n t)).
+    Rtgrowth {
+        case: PathBuf,
+        outdir: PathBuf,
+        /// Fit over 0 < t <= TFIT.
+        #[arg(long, default_value_t = 1.0)]
+        tfit: f64,
         #[arg(long)]
         dp: Option<f64>,
     },
@@ -248,6 +261,7 @@ fn real_main(cli: Cli) -> sphyrna::Result<()> {
             outdir,
             from,
             series,
+            profile,
             dp,
         } => {
             let ov = Overrides {
@@ -255,15 +269,24 @@ fn real_main(cli: Cli) -> sphyrna::Result<()> {
                 ..Default::default()
             };
             let c = sphyrna::case::load(&case, &ov)?;
-            if series {
+            if profile {
+                println!("r [m];phase;press [Pa];particles");
+                for (r, ph, p, n) in sphyrna::validation::droplet::radial_profile(&c, &outdir)? {
+                    println!("{r};{ph};{p};{n}");
+                }
+            } else if series {
                 println!("time [s];ax [m];az [m];jump [Pa]");
-                for [t, ax, az, j] in sphyrna::validation::droplet::drop_series(&c, &outdir)? {
+                let s = sphyrna::validation::droplet::drop_series(&c, &outdir)?;
+                for [t, ax, az, j] in &s {
                     println!("{t};{ax};{az};{j}");
+                }
+                if let Some(p) = sphyrna::validation::droplet::oscillation_period(&s) {
+                    println!("# period of ax - az: {p:.5} s");
                 }
             } else {
                 let m = sphyrna::validation::droplet::droplet_metrics(&c, &outdir, from)?;
                 println!(
-                    "R={:.6e} m  jump={:.6e} Pa  sigma/R={:.6e} Pa  error={:+.2}%  vmax={:.3e} m/s  Ca={:.3e}  axes=({:.5e},{:.5e}) m  parts={} from t={:.4} s",
+                    "R={:.6e} m  jump={:.6e} Pa  sigma/R={:.6e} Pa  error={:+.2}%  vmax={:.3e} m/s  Ca={:.3e}  axes=({:.5e},{:.5e}) m  rmax={:.5e} m  parts={} from t={:.4} s",
                     m.radius,
                     m.jump,
                     m.jump_exact,
@@ -272,6 +295,7 @@ fn real_main(cli: Cli) -> sphyrna::Result<()> {
                     m.capillary_number,
                     m.axes.0,
                     m.axes.1,
+                    m.rmax,
                     m.nparts,
                     m.time_from
                 );
@@ -291,6 +315,26 @@ fn real_main(cli: Cli) -> sphyrna::Result<()> {
             println!("time [s];front [m];isolated;fluid");
             for r in sphyrna::validation::twophase::phase_series(&c, &outdir, zlim)? {
                 println!("{};{};{};{}", r.time, r.front, r.isolated, r.nfluid);
+            }
+        }
+        Cmd::Rtgrowth {
+            case,
+            outdir,
+            tfit,
+            dp,
+        } => {
+            let ov = Overrides {
+                dp,
+                ..Default::default()
+            };
+            let c = sphyrna::case::load(&case, &ov)?;
+            let s = sphyrna::validation::twophase::rt_amplitude(&c, &outdir)?;
+            println!("time [s];amplitude [m]");
+            for (t, a) in &s {
+                println!("{t};{a}");
+            }
+            if let Some(n) = sphyrna::validation::twophase::rt_growth_rate(&s, tfit) {
+                println!("# growth rate n (A0 cosh(n t), t <= {tfit}): {n:.4} 1/s");
             }
         }
         Cmd::Front { outdir, zlim } => {

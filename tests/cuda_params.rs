@@ -45,9 +45,9 @@ fn params_match_the_c_header() {
 fn two_phase_params_match_the_c_header() {
     assert_eq!(header_fields("MpParams"), MP_FIELDS);
     assert_eq!(header_fields("PhaseConsts"), PHASE_FIELDS);
-    // 16 floats per phase; 4 phases and 9 scalars of 4 bytes.
+    // 16 floats per phase; 4 phases and 10 scalars of 4 bytes.
     assert_eq!(std::mem::size_of::<PhaseConsts>(), 64);
-    assert_eq!(std::mem::size_of::<MpConsts>(), 4 * 64 + 36);
+    assert_eq!(std::mem::size_of::<MpConsts>(), 4 * 64 + 40);
 }
 
 #[test]

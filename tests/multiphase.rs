@@ -314,6 +314,119 @@ fn static_droplet_laplace_jump_at_r_over_dp_20() {
     assert!(m.vmax < 0.01, "spurious currents {} m/s", m.vmax);
     assert!((m.axes.0 / m.axes.1 - 1.0).abs() < 0.02, "{:?}", m.axes);
     let last = sphyrna::post::part_files(&out).unwrap().pop().unwrap();
-    let pd = sphyrna::post::PartData::read(&last).unwrap();
+    let mut pd = sphyrna::post::PartData::read(&last).unwrap();
     assert_eq!(pd.snap.idp.len(), c.np());
+    // Post-processing (vtk, measure) takes the phases from the run's GenCase copy: the
+    // pressure at the centre is the drop's (about sigma/R above the outer fluid).
+    pd.phases = sphyrna::post::PhaseEos::from_outdir(&out).unwrap();
+    assert!(pd.phases.is_some());
+    let s = sphyrna::post::measure::interpolate(&pd, &[[0.0, 0.0, 0.0], [0.017, 0.0, 0.0]]);
+    let jump = s[0].press - s[1].press;
+    assert!(
+        (jump / m.jump_exact - 1.0).abs() < 0.25,
+        "measured jump {jump}"
+    );
+}
+
+fn run_case(name: &str, out: &Path, extra: &[&str]) {
+    let case = cases().join(format!("{name}_Def.xml"));
+    let mut args = vec![
+        "run",
+        case.to_str().unwrap(),
+        out.to_str().unwrap(),
+        "--cpu",
+        "-q",
+    ];
+    args.extend_from_slice(extra);
+    run_ok(&args);
+}
+
+/// Square droplet at dp = 0.02 (R/dp = 8.5, test budget): it becomes round (its farthest
+/// particle moves from the corner, a/sqrt 2 = 0.212, to about R_inf) and the jump is within
+/// 15 % of sigma / R_inf = 5.908 (validation.md §6).
+#[test]
+fn square_droplet_relaxes_to_a_circle() {
+    let out = tmp_out("square");
+    run_case("SquareDroplet2D", &out, &["--dp", "0.02", "--tmax", "0.3"]);
+    let c = load("SquareDroplet2D_Def.xml", Some(0.02));
+    let m = sphyrna::validation::droplet::droplet_metrics(&c, &out, None).unwrap();
+    assert!((m.radius - 0.1693).abs() < 0.002, "R_inf {}", m.radius);
+    assert!(m.rmax < m.radius + 0.5 * 0.02, "not round: rmax {}", m.rmax);
+    assert!(
+        m.rel_error().abs() < 0.15,
+        "jump {} against {}",
+        m.jump,
+        m.jump_exact
+    );
+}
+
+/// Oscillating droplet at R/dp = 10 (test budget): the mode-2 period within 20 % of Lamb's
+/// 0.3245 s (the bar, 5 % at R/dp = 40, is a benchmark: BENCHMARKS.md).
+#[test]
+fn oscillating_droplet_period_near_lamb() {
+    use sphyrna::validation::droplet::{drop_series, lamb_period_2d, oscillation_period};
+    let out = tmp_out("oscillating");
+    run_case(
+        "OscillatingDroplet2D",
+        &out,
+        &["--dp", "0.02", "--tmax", "0.6"],
+    );
+    let c = load("OscillatingDroplet2D_Def.xml", Some(0.02));
+    let lamb = lamb_period_2d(2.0, 1.0, 1.0, 1.0, 0.2);
+    assert!((lamb - 0.3245).abs() < 1e-3);
+    let t = oscillation_period(&drop_series(&c, &out).unwrap()).expect("it oscillates");
+    assert!((t / lamb - 1.0).abs() < 0.20, "period {t} against {lamb}");
+}
+
+/// Rayleigh-Taylor at dp = 0.04 (25 particles across): the interface amplitude grows, with
+/// an early growth rate within 35 % of linear theory (1.2491 1/s with Re = 420).
+#[test]
+fn rayleigh_taylor_grows() {
+    use sphyrna::validation::twophase::{rt_amplitude, rt_growth_rate};
+    let out = tmp_out("rt");
+    run_case("RayleighTaylor2D", &out, &["--dp", "0.04", "--tmax", "1.0"]);
+    let c = load("RayleighTaylor2D_Def.xml", Some(0.04));
+    let s = rt_amplitude(&c, &out).unwrap();
+    assert!(s.last().unwrap().1 > 1.3 * s[0].1, "{s:?}");
+    let n = rt_growth_rate(&s, 1.0).unwrap();
+    assert!((n / 1.2491 - 1.0).abs() < 0.35, "growth rate {n}");
+}
+
+/// Air-water dam break at dp = 0.1 (test budget): no particle lost, almost no particle
+/// surrounded by the other phase, and the water front close behind the single-phase one
+/// (the air slows it a little).
+#[test]
+fn air_water_dam_break_is_stable() {
+    let air = tmp_out("dbair");
+    let single = tmp_out("dbsingle");
+    let args = ["--dp", "0.1", "--tmax", "0.7", "--tout", "0.05"];
+    run_case("DamBreakAir2D", &air, &args);
+    run_case("DamBreak2D", &single, &args);
+    let c = load("DamBreakAir2D_Def.xml", Some(0.1));
+    let rows = sphyrna::validation::twophase::phase_series(&c, &air, 0.25).unwrap();
+    let nfluid = c.np() - c.nbound();
+    for r in &rows {
+        assert_eq!(r.nfluid, nfluid, "particles lost at t = {}", r.time);
+        assert!(
+            r.isolated * 100 <= nfluid,
+            "{} isolated at t = {}",
+            r.isolated,
+            r.time
+        );
+    }
+    let front1 = sphyrna::validation::front_series(&single, 0.25).unwrap();
+    for (r, f) in rows
+        .iter()
+        .zip(&front1)
+        .filter(|(r, _)| (0.3..0.6).contains(&r.time))
+    {
+        let rel = r.front / f.1 - 1.0;
+        assert!(
+            (-0.10..0.02).contains(&rel),
+            "front {} against single-phase {} at t = {}",
+            r.front,
+            f.1,
+            r.time
+        );
+    }
 }

@@ -52,11 +52,31 @@ impl Setup {
         let (map_min, map_max) = case.domain.resolve(lo, hi, h, c.data2d);
         let cell = 2.0 * h;
         let grid = CellGrid::new(map_min, map_max, cell, CELL_REACH, c.data2d);
-        let dt_ini = if p.dt_ini > 0.0 { p.dt_ini } else { h / cs0 };
+        let dt_ini_default = h / cs0;
         let dt_min = if p.dt_min > 0.0 {
             p.dt_min
         } else {
             p.coef_dt_min * h / cs0
+        };
+        let dt_capillary = mp.map_or(f64::INFINITY, |m| {
+            // The largest effective kinematic viscosity of a pair: the laminar term
+            // gives particle i of phase a the viscosity (mu_a + mu_b)/2 / rho_a.
+            let n = m.nphases as usize;
+            let mut nu_max = 0.0f64;
+            for a in &m.phases[..n] {
+                for b in &m.phases[..n] {
+                    let s = pair_viscosity_sum(a.mu, b.mu, m.harmonic != 0) as f64;
+                    nu_max = nu_max.max(0.5 * s / a.rho0 as f64);
+                }
+            }
+            (c.cfl * capillary_dt(m.rho0_max() as f64, h, m.sigma as f64))
+                .min(viscous_dt(h, nu_max))
+        });
+        // DtIni defaults to h / c0; the two-phase limits bound the first step too.
+        let dt_ini = if p.dt_ini > 0.0 {
+            p.dt_ini
+        } else {
+            dt_ini_default.min(dt_capillary)
         };
         Setup {
             pair: PairConsts::new(case),
@@ -82,20 +102,7 @@ impl Setup {
             dt_fixed: p.dt_fixed,
             data2d: c.data2d,
             rho0: mp.map_or(c.rhop0 as f32, |m| m.phases[m.bound_phase as usize].rho0),
-            dt_capillary: mp.map_or(f64::INFINITY, |m| {
-                // The largest effective kinematic viscosity of a pair: the laminar term
-                // gives particle i of phase a the viscosity (mu_a + mu_b)/2 / rho_a.
-                let n = m.nphases as usize;
-                let mut nu_max = 0.0f64;
-                for a in &m.phases[..n] {
-                    for b in &m.phases[..n] {
-                        let s = pair_viscosity_sum(a.mu, b.mu, m.harmonic != 0) as f64;
-                        nu_max = nu_max.max(0.5 * s / a.rho0 as f64);
-                    }
-                }
-                (c.cfl * capillary_dt(m.rho0_max() as f64, h, m.sigma as f64))
-                    .min(viscous_dt(h, nu_max))
-            }),
+            dt_capillary,
             phase_of_id: match (&mp, case.multiphase()) {
                 (Some(_), Some(t)) => t.particle_phase(&case.blocks, case.np()),
                 _ => Vec::new(),

@@ -224,6 +224,14 @@ fn hydrostatic_density(
     let table = phases.filter(|t| t.is_multiphase(blocks));
     let phase = table.map(|t| t.particle_phase(blocks, p.len()));
     let ph = |i: usize| phase.as_ref().map_or(0, |v| v[i]);
+    // Boundary particles start at their own phase's rho0.
+    if let Some(t) = table {
+        for b in blocks.iter().filter(|b| b.kind.is_bound()) {
+            for i in b.begin as usize..(b.begin + b.count) as usize {
+                p.rho[i] = t.phases[ph(i) as usize].rho0 as f32;
+            }
+        }
+    }
     if mode == 1 {
         if let Some(t) = table {
             for i in fluid_range(blocks) {

@@ -81,6 +81,10 @@ pub struct MultiphaseParams {
     /// 1 density-scaled, sigma kappa grad C / rho_mean (rho_mean the mean of the phases'
     /// rho0), which puts the force on the heavy side and keeps large density ratios stable.
     pub density_scaled_csf: bool,
+    /// `MPInterfacePressure` (0): 0 the Colagrossi-Landrini p_i + p_j for every pair;
+    /// 1 the density-weighted inter-particle pressure (Hu & Adams 2006) between fluid
+    /// particles of different phases.
+    pub weighted_pressure: bool,
 }
 
 impl Default for MultiphaseParams {
@@ -91,6 +95,7 @@ impl Default for MultiphaseParams {
             cohesion: 0.0,
             harmonic_viscosity: false,
             density_scaled_csf: false,
+            weighted_pressure: false,
         }
     }
 }
@@ -216,6 +221,17 @@ impl Params {
                         0 => false,
                         1 => true,
                         k => return Err(ctx.err(n, format!("MPViscoMean={k} is not 0 or 1"))),
+                    }
+                }
+                "MPInterfacePressure" => {
+                    p.multiphase.weighted_pressure = match iv()? {
+                        0 => false,
+                        1 => true,
+                        k => {
+                            return Err(
+                                ctx.err(n, format!("MPInterfacePressure={k} is not 0 or 1"))
+                            );
+                        }
                     }
                 }
                 "MPSurfaceForce" => {

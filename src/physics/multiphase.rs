@@ -57,6 +57,9 @@ pub struct MpConsts {
     /// 1/rho the CSF force is divided by: 0 for the paper's 1/rho_i; otherwise 1/rho_mean
     /// (`MPSurfaceForce` 1, density-scaled: the same acceleration on both sides).
     pub csf_inv_rho_mean: f32,
+    /// 1: density-weighted pair pressure between fluid particles of different phases
+    /// (`MPInterfacePressure` 1); 0: the Colagrossi-Landrini sum p_i + p_j everywhere.
+    pub weighted_pressure: i32,
     /// Phase of the boundary particles.
     pub bound_phase: i32,
     /// `DensityDT` 0-3 (a runtime switch inside the two-phase kernels).
@@ -127,6 +130,7 @@ impl MpConsts {
                 0.0
             },
             phases,
+            weighted_pressure: mp.weighted_pressure as i32,
             p_background: mp.background_pressure as f32,
             eps_over_h: (mp.interface_eps / h) as f32,
             sigma: t.sigma() as f32,
@@ -167,6 +171,17 @@ impl MpConsts {
 #[inline(always)]
 pub fn phase_pressure(rho: f32, ph: &PhaseConsts, p_background: f32) -> f32 {
     tait_pressure(rho, ph.rho0, ph.b, ph.gamma) + p_background - ph.cohesion_a * rho * rho
+}
+
+/// Pressure sum of a pair of different phases with the inter-particle density-weighted
+/// pressure of Hu & Adams 2006 (J. Comput. Phys. 213:844-861; Adami et al. 2010),
+/// 2 p~_ij, p~_ij = (rho_i p_j + rho_j p_i) / (rho_i + rho_j), which replaces p_i + p_j in
+/// the Colagrossi-Landrini term: a light particle next to a heavy one then sees about its
+/// own pressure, so the jump across the interface lives on the heavy side. Equal to
+/// p_i + p_j when rho_i = rho_j; symmetric in i and j, so momentum is conserved.
+#[inline(always)]
+pub fn interface_pair_pressure(p_i: f32, p_j: f32, rho_i: f32, rho_j: f32) -> f32 {
+    2.0 * (rho_i * p_j + rho_j * p_i) / (rho_i + rho_j)
 }
 
 /// Gas-gas cohesion pair term of Mokos et al. 2015 (numerics.md C3), added to the pressure

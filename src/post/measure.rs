@@ -101,7 +101,7 @@ pub fn interpolate(pd: &PartData, points: &[[f64; 3]]) -> Vec<Sample> {
                             }
                             let w = wendland_w(r2.sqrt() as f32, &k) as f64;
                             let rho = pd.snap.rho[j] as f64;
-                            let vw = pd.mass_fluid / rho * w;
+                            let vw = pd.mass(j) / rho * w;
                             sum[0] += vw;
                             sum[1] += vw * press[j] as f64;
                             sum[2] += vw * rho;
@@ -132,9 +132,11 @@ pub fn measure_command(
 ) -> Result<Vec<std::path::PathBuf>> {
     let pts = super::points::read_points(points_file)?;
     let files = part_files(out)?;
+    let eos = super::PhaseEos::from_outdir(out)?;
     let mut rows: Vec<(u32, f64, Vec<Sample>)> = Vec::with_capacity(files.len());
     for f in &files {
-        let pd = PartData::read(f)?;
+        let mut pd = PartData::read(f)?;
+        pd.phases = eos.clone();
         rows.push((pd.cpart, pd.time, interpolate(&pd, &pts)));
     }
     if let Some(d) = prefix.parent()

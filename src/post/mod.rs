@@ -24,6 +24,47 @@ pub struct PartData {
     pub data2d: bool,
     /// First fluid id (CaseNp - CaseNfluid) and the fixed/moving/floating id limits.
     pub id_limits: [u64; 3],
+    /// Phase EOS of a two-phase run (see [`PhaseEos::from_outdir`]); `None`: one fluid.
+    pub phases: Option<std::sync::Arc<PhaseEos>>,
+}
+
+/// What post-processing needs of a two-phase run: each particle's phase (by id) and the
+/// phase constants, for pressure (per-phase EOS) and volume (per-phase mass).
+#[derive(Debug)]
+pub struct PhaseEos {
+    pub phase_of_id: Vec<u8>,
+    pub consts: crate::physics::multiphase::MpConsts,
+}
+
+impl PhaseEos {
+    /// Reads the GenCase copy `OUTDIR/Name.xml` + `Name.bi4` that `sphyrna run` writes;
+    /// `None` when there is none or the case has one fluid phase.
+    pub fn from_outdir(out: &Path) -> Result<Option<std::sync::Arc<PhaseEos>>> {
+        let Ok(rd) = std::fs::read_dir(out) else {
+            return Ok(None);
+        };
+        for e in rd.flatten() {
+            let p = e.path();
+            if p.extension().is_some_and(|x| x == "xml") && p.with_extension("bi4").is_file() {
+                let text = std::fs::read_to_string(&p).map_err(|e| Error::io(&p, e))?;
+                if !text.contains("<properties") {
+                    continue;
+                }
+                let case = crate::case::gencase_out::load_gencase(&p.with_extension(""))?;
+                let (Some(t), Some(m)) = (
+                    case.multiphase(),
+                    crate::physics::multiphase::MpConsts::new(&case),
+                ) else {
+                    continue;
+                };
+                return Ok(Some(std::sync::Arc::new(PhaseEos {
+                    phase_of_id: t.particle_phase(&case.blocks, case.np()),
+                    consts: m,
+                })));
+            }
+        }
+        Ok(None)
+    }
 }
 
 impl PartData {
@@ -56,6 +97,7 @@ impl PartData {
             mass_fluid: r.get_f64("MassFluid").map_err(e)?,
             data2d: r.get_bool("Data2d").map_err(e)?,
             id_limits: [nfixed, nfixed + nmoving, nfixed + nmoving + nfloat],
+            phases: None,
         })
     }
     /// PartVTK's Type: 0 fixed, 1 moving, 2 floating, 3 fluid, from the id ranges.
@@ -63,12 +105,35 @@ impl PartData {
         let i = idp as u64;
         self.id_limits.iter().position(|&l| i < l).unwrap_or(3) as u8
     }
+    /// Pressure of every particle: the Tait EOS of the run header, or each particle's phase
+    /// EOS in a two-phase run.
     pub fn press(&self) -> Vec<f32> {
+        if let Some(e) = &self.phases {
+            return self
+                .snap
+                .rho
+                .iter()
+                .zip(&self.snap.idp)
+                .map(|(&r, &id)| {
+                    let ph = &e.consts.phases[e.phase_of_id[id as usize] as usize];
+                    crate::physics::multiphase::phase_pressure(r, ph, e.consts.p_background)
+                })
+                .collect();
+        }
         self.snap
             .rho
             .iter()
             .map(|&r| tait_pressure(r, self.rho0 as f32, self.b as f32, self.gamma as f32))
             .collect()
+    }
+    /// Mass of particle `i` (per phase in a two-phase run).
+    pub fn mass(&self, i: usize) -> f64 {
+        match &self.phases {
+            Some(e) => {
+                e.consts.phases[e.phase_of_id[self.snap.idp[i] as usize] as usize].mass as f64
+            }
+            None => self.mass_fluid,
+        }
     }
 }
 
@@ -107,8 +172,10 @@ pub fn vtk_command(out: &Path, prefix: Option<&Path>) -> Result<usize> {
     if let Some(d) = prefix.parent() {
         std::fs::create_dir_all(d).map_err(|e| Error::io(d, e))?;
     }
+    let eos = PhaseEos::from_outdir(out)?;
     for f in &files {
-        let pd = PartData::read(f)?;
+        let mut pd = PartData::read(f)?;
+        pd.phases = eos.clone();
         let kind: Vec<u8> = pd.snap.idp.iter().map(|&i| pd.kind(i)).collect();
         let press = pd.press();
         let path = PathBuf::from(format!("{}_{:04}.vtk", prefix.display(), pd.cpart));

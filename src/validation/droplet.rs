@@ -25,6 +25,9 @@ pub struct DropletMetrics {
     pub capillary_number: f64,
     /// Semi-axes of the drop in x and z (from the second moments) in the last Part file.
     pub axes: (f64, f64),
+    /// Largest distance of a drop particle from the centroid in the last Part file (a
+    /// square of side a has a / sqrt 2; the circle it relaxes to, R - dp/2 or so).
+    pub rmax: f64,
 }
 
 impl DropletMetrics {
@@ -187,7 +190,15 @@ pub fn droplet_metrics(case: &Case, out: &Path, from: Option<f64>) -> Result<Dro
         .map(|(v, _)| ((v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) as f64).sqrt())
         .fold(0.0, f64::max);
     let mu = m.phases[drop as usize].mu as f64;
-    let (_, axes) = ds.geometry(&last);
+    let (centre, axes) = ds.geometry(&last);
+    let rmax = last
+        .snap
+        .pos
+        .iter()
+        .zip(&last.snap.idp)
+        .filter(|(_, id)| **id as u64 >= last.id_limits[2] && ds.phase_of_id[**id as usize] == drop)
+        .map(|(p, _)| ((p[0] - centre[0]).powi(2) + (p[2] - centre[2]).powi(2)).sqrt())
+        .fold(0.0, f64::max);
     Ok(DropletMetrics {
         nparts,
         time_from: from,
@@ -197,6 +208,7 @@ pub fn droplet_metrics(case: &Case, out: &Path, from: Option<f64>) -> Result<Dro
         vmax,
         capillary_number: mu * vmax / sigma,
         axes,
+        rmax,
     })
 }
 
@@ -213,4 +225,63 @@ pub fn drop_series(case: &Case, out: &Path) -> Result<Vec<[f64; 4]>> {
             Ok([pd.time, ax, az, j])
         })
         .collect()
+}
+
+/// Radial profile of the last Part file: rows (r, phase, mean pressure, particles) in bins
+/// of dp around the drop's centroid.
+pub fn radial_profile(case: &Case, out: &Path) -> Result<Vec<(f64, u8, f64, usize)>> {
+    let ds = DropSetup::new(case)?;
+    let last = PartData::read(part_files(out)?.last().expect("non-empty"))?;
+    let (centre, _) = ds.geometry(&last);
+    let dp = case.constants.dp;
+    let mut bins: std::collections::BTreeMap<(i64, u8), (f64, usize)> = Default::default();
+    for ((p, &id), &rho) in last.snap.pos.iter().zip(&last.snap.idp).zip(&last.snap.rho) {
+        if (id as u64) < last.id_limits[2] {
+            continue;
+        }
+        let r = ((p[0] - centre[0]).powi(2) + (p[2] - centre[2]).powi(2)).sqrt();
+        let ph = ds.phase_of_id[id as usize];
+        let press = phase_pressure(rho, &ds.m.phases[ph as usize], ds.m.p_background) as f64;
+        let e = bins.entry(((r / dp) as i64, ph)).or_insert((0.0, 0));
+        e.0 += press;
+        e.1 += 1;
+    }
+    Ok(bins
+        .into_iter()
+        .map(|((k, ph), (s, n))| ((k as f64 + 0.5) * dp, ph, s / n as f64, n))
+        .collect())
+}
+
+/// Period of the mode-2 oscillation from a [`drop_series`]: s(t) = ax - az crosses zero
+/// twice per period; the period is twice the mean spacing of the crossings while |s| still
+/// exceeds half its initial value (linear interpolation between Part files). `None`
+/// with fewer than two crossings.
+pub fn oscillation_period(series: &[[f64; 4]]) -> Option<f64> {
+    let s: Vec<(f64, f64)> = series.iter().map(|r| (r[0], r[1] - r[2])).collect();
+    let s0 = s.first()?.1.abs();
+    let mut crossings = Vec::new();
+    let mut peak = s0;
+    for w in s.windows(2) {
+        let ((t0, a), (t1, b)) = (w[0], w[1]);
+        if a.signum() != b.signum() && a != 0.0 {
+            if peak < 0.5 * s0 {
+                break;
+            }
+            crossings.push(t0 + (t1 - t0) * a / (a - b));
+            peak = 0.0;
+        }
+        peak = peak.max(b.abs());
+    }
+    if crossings.len() < 2 {
+        return None;
+    }
+    let n = crossings.len() - 1;
+    Some(2.0 * (crossings[n] - crossings[0]) / n as f64)
+}
+
+/// Lamb's period of mode n of a 2-D drop (validation.md §7):
+/// omega^2 = (n^3 - n) sigma / ((rho_in + rho_out) R^3).
+pub fn lamb_period_2d(n: f64, sigma: f64, rho_in: f64, rho_out: f64, radius: f64) -> f64 {
+    let w2 = (n * n * n - n) * sigma / ((rho_in + rho_out) * radius.powi(3));
+    2.0 * std::f64::consts::PI / w2.sqrt()
 }

@@ -99,3 +99,44 @@ fn row(pd: &PartData, phase_of_id: &[u8], liquid: u8, h: f64, zlim: f64) -> Phas
         nfluid: fluid.len(),
     }
 }
+
+/// Rayleigh-Taylor amplitude per Part file: A(t) = (top of the light phase - bottom of the
+/// heavy phase) / 2 (bubble tip and spike tip), with the heavy phase the densest.
+pub fn rt_amplitude(case: &Case, out: &Path) -> Result<Vec<(f64, f64)>> {
+    let t = case
+        .multiphase()
+        .ok_or_else(|| Error::case(&case.source, "not a two-phase case (one fluid phase)"))?;
+    let phase_of_id = t.particle_phase(&case.blocks, case.np());
+    let heavy = t.densest() as u8;
+    part_files(out)?
+        .iter()
+        .map(|f| {
+            let pd = PartData::read(f)?;
+            let (mut spike, mut bubble) = (f64::INFINITY, f64::NEG_INFINITY);
+            for (p, &id) in pd.snap.pos.iter().zip(&pd.snap.idp) {
+                if (id as u64) < pd.id_limits[2] {
+                    continue;
+                }
+                if phase_of_id[id as usize] == heavy {
+                    spike = spike.min(p[2]);
+                } else {
+                    bubble = bubble.max(p[2]);
+                }
+            }
+            Ok((pd.time, 0.5 * (bubble - spike)))
+        })
+        .collect()
+}
+
+/// Growth rate n of A(t) = A0 cosh(n t) (linear theory from rest), least squares of
+/// acosh(A/A0) = n t over the points with 0 < t <= `tmax`.
+pub fn rt_growth_rate(series: &[(f64, f64)], tmax: f64) -> Option<f64> {
+    let a0 = series.first()?.1;
+    let (mut stt, mut sty) = (0.0, 0.0);
+    for &(t, a) in series.iter().filter(|(t, _)| *t > 0.0 && *t <= tmax) {
+        let y = (a / a0).max(1.0).acosh();
+        stt += t * t;
+        sty += t * y;
+    }
+    (stt > 0.0).then(|| sty / stt)
+}

@@ -11,8 +11,8 @@ use crate::physics::ddt::{density_diffusion, fourtakas_hydrostatic_density};
 use crate::physics::kernel::{Kernel, cubic_spline_tensile_correction};
 use crate::physics::multiphase::{
     MpConsts, colour_gradient_term, csf_acceleration, curvature_terms, gas_cohesion_term,
-    interface_normal, multiphase_laminar_factor, pair_viscosity_sum, phase_pressure,
-    smoothed_colour,
+    interface_normal, interface_pair_pressure, multiphase_laminar_factor, pair_viscosity_sum,
+    phase_pressure, smoothed_colour,
 };
 use crate::physics::viscosity::artificial_viscosity_pi;
 use rayon::prelude::*;
@@ -20,9 +20,9 @@ use rayon::prelude::*;
 /// Per-particle data of the two-phase model, in the backend's sorted order.
 ///
 /// The interface zone: pass 1 marks the mixed particles (both colours in the support, so
-/// 0 < C < 1) while smoothing; pass 2 extends the mark to every particle with a mixed
-/// neighbour, which is exactly where grad C can be non-zero. The CSF force is applied in
-/// that zone where |grad C| > eps/h. Marking only the mixed particles loses the force of
+/// 0 < C < 1) while smoothing. grad C can be non-zero only where the support holds a mixed
+/// particle, so pass 2 marks the zone as grad C != 0, and the CSF force is applied in that
+/// zone where |grad C| > eps/h. Applying it to the mixed particles only loses the force of
 /// the outer rim of the gradient (about 1.5 % of the Laplace jump at R/dp = 20).
 #[derive(Default)]
 pub struct MpState {
@@ -89,6 +89,17 @@ pub fn colour_passes<K: Kernel, const D3: bool>(st: &mut MpState, sc: &Scene) {
                 let i = npb + ci * CHUNK + k;
                 let pi = &p[i];
                 let ci_hat = m.phases[phase[i] as usize].colour;
+                // Bulk particles (one colour in all candidates) have C = C-hat exactly.
+                let mut other = false;
+                neighbours::<D3>(&pi.pos, p, s, fc, &mut buf, |nb| {
+                    other |= nb.j[..nb.n]
+                        .iter()
+                        .any(|&j| m.phases[phase[j as usize] as usize].colour != ci_hat);
+                });
+                if !other {
+                    *out = [ci_hat, 0.0];
+                    continue;
+                }
                 let (mut scw, mut sw, mut mixed) = (0.0f32, 0.0f32, false);
                 neighbours::<D3>(&pi.pos, p, s, fc, &mut buf, |nb| {
                     for &j in &nb.j[..nb.n] {
@@ -119,10 +130,12 @@ pub fn colour_passes<K: Kernel, const D3: bool>(st: &mut MpState, sc: &Scene) {
                 let pi = &p[i];
                 let c_i = colour[i][0];
                 let mut g = [0.0f32; 3];
-                let mut zone = colour[i][1] > 0.0;
                 neighbours::<D3>(&pi.pos, p, s, fc, &mut buf, |nb| {
                     for &j in &nb.j[..nb.n] {
                         let j = j as usize;
+                        if colour[j][0] == c_i {
+                            continue; // an exact zero
+                        }
                         let (dx, dy, dz, r2) = rel::<D3>(&pi.pos, &p[j].pos);
                         let fac = K::fac(r2.sqrt(), &c.kernel);
                         let vol_j = m.phases[phase[j] as usize].mass * p[j].inv_rho;
@@ -130,9 +143,9 @@ pub fn colour_passes<K: Kernel, const D3: bool>(st: &mut MpState, sc: &Scene) {
                         g[0] += t * dx;
                         g[1] += t * dy;
                         g[2] += t * dz;
-                        zone |= colour[j][1] > 0.0;
                     }
                 });
+                let zone = g != [0.0; 3];
                 *out = [g[0], g[1], g[2], if zone { 1.0 } else { 0.0 }];
             }
         });
@@ -258,7 +271,12 @@ fn fluid_forces<K: Kernel, const D3: bool, const CSF: bool>(
         let mass_j = pb.mass;
         let vol_j = mass_j * pj.inv_rho;
         cont += vol_j * fac * vdotr;
-        let mut pfac = (pi.press + pj.press) * pi.inv_rho * pj.inv_rho;
+        let psum = if !bound && a_ph != b_ph && m.weighted_pressure != 0 {
+            interface_pair_pressure(pi.press, pj.press, pi.rho, pj.rho)
+        } else {
+            pi.press + pj.press
+        };
+        let mut pfac = psum * pi.inv_rho * pj.inv_rho;
         if K::TENSILE {
             let w = K::w(r, &c.kernel);
             pfac += cubic_spline_tensile_correction(

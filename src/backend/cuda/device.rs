@@ -54,6 +54,7 @@ struct Funcs {
 
 /// The two-phase kernels (cuda/multiphase.cuh), loaded only for two-phase cases.
 struct MpFuncs {
+    press: CudaFunction,
     colour: CudaFunction,
     gradient: CudaFunction,
     bound: CudaFunction,
@@ -66,6 +67,7 @@ struct MpArrays {
     consts: crate::physics::multiphase::MpConsts,
     csf: bool,
     phase: CudaSlice<u8>,
+    press: CudaSlice<f32>,
     colour: CudaSlice<f32>,
     gradc: CudaSlice<f32>,
 }
@@ -180,7 +182,7 @@ impl CudaBackend {
         let p = SphParams::new(&s, npb, np)?;
         let nc = p.ncells as usize;
         // Bytes the run will hold on the device.
-        let mp_bytes = s.mp.map_or(0, |m| 1 + if m.csf() { 24 } else { 0 });
+        let mp_bytes = s.mp.map_or(0, |m| 5 + if m.csf() { 24 } else { 0 });
         let per_particle = 24 * 2 + 16 * 4 + 4 * 4 + 2 + mp_bytes;
         let need = np * per_particle + (nc * 3 + 16) * 4;
         let (free, total) = cudarc::driver::result::mem_get_info().map_err(cu)?;
@@ -222,11 +224,12 @@ impl CudaBackend {
                 Some(m) => {
                     let [c, g, b, fl] = mp_variant_names(&s, m.csf());
                     kernels = if m.csf() {
-                        format!("{c}, {g}, {b}, {fl}")
+                        format!("phase_pressures, {c}, {g}, {b}, {fl}")
                     } else {
-                        format!("{b}, {fl}")
+                        format!("phase_pressures, {b}, {fl}")
                     };
                     Some(MpFuncs {
+                        press: lf("phase_pressures")?,
                         colour: lf(&c)?,
                         gradient: lf(&g)?,
                         bound: lf(&b)?,
@@ -258,6 +261,7 @@ impl CudaBackend {
                     consts: *m,
                     csf,
                     phase: st.clone_htod(&ph).map_err(cu)?,
+                    press: af(np)?,
                     colour: af(2 * n_csf)?,
                     gradc: af(4 * n_csf)?,
                 })
@@ -513,6 +517,13 @@ impl CudaBackend {
             return Ok(());
         };
         let c = m.consts;
+        let mut l = st.launch_builder(&f.press);
+        l.arg(&self.p)
+            .arg(&c)
+            .arg(&self.velrho)
+            .arg(&m.phase)
+            .arg(&mut m.press);
+        unsafe { l.launch(cfg(npb + nf, BS)) }.map_err(cu)?;
         if m.csf && nf > 0 {
             let mut l = st.launch_builder(&f.colour);
             l.arg(&self.p)
@@ -554,6 +565,7 @@ impl CudaBackend {
                 .arg(&m.phase)
                 .arg(&self.begin_b)
                 .arg(&self.begin_f)
+                .arg(&m.press)
                 .arg(&m.gradc)
                 .arg(&mut self.acear)
                 .arg(&mut self.viscdt);
@@ -748,7 +760,7 @@ impl Backend for CudaBackend {
         let mp = self
             .mp
             .as_ref()
-            .map_or(0, |m| 1 + if m.csf { 8 + 16 } else { 0 });
+            .map_or(0, |m| 5 + if m.csf { 8 + 16 } else { 0 });
         n * (24 * 2 + 16 * 4 + 4 * 4 + 2 + mp) + (self.p.ncells as usize) * 16
     }
     fn ncells(&self) -> usize {
@@ -807,11 +819,11 @@ pub fn gpu_pair_terms(k: KernelConsts, input: &[f32], device: usize) -> Result<V
 }
 
 /// Evaluates the two-phase CUDA twins on random rows (8 floats each, layout of
-/// `mp_pair_terms_check` in cuda/multiphase.cuh); returns 12 outputs per row.
+/// `mp_pair_terms_check` in cuda/multiphase.cuh); returns 13 outputs per row.
 pub fn gpu_mp_pair_terms(
     m: crate::physics::multiphase::MpConsts,
     input: &[f32],
     device: usize,
 ) -> Result<Vec<f32>> {
-    run_check_kernel("mp_pair_terms_check", m, input, 12, device)
+    run_check_kernel("mp_pair_terms_check", m, input, 13, device)
 }

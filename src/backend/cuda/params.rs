@@ -87,6 +87,7 @@ pub const MP_FIELDS: &[&str] = &[
     "harmonic",
     "nphases",
     "csf_inv_rho_mean",
+    "weighted_pressure",
     "bound_phase",
     "ddt",
 ];
