@@ -67,7 +67,7 @@ extern "C" __global__ void mp_pair_terms_check(const MpParams m, unsigned n, con
                ? (nx + 2.f) + 10.f * (ny + 2.f) + 100.f * (nz + 2.f)
                : -9.f;
     float num, den;
-    curvature_terms(a[5], nx, ny, nz, a[1], a[2], a[3], a[6], a[7], a[4], a[0], a[3], num, den);
+    curvature_terms(a[5], a[4], a[7], a[6], a[1], a[2], a[3], a[6], a[7], a[4], a[0], a[3], num, den);
     o[9] = num;
     o[10] = den;
     float ax, ay, az;

@@ -71,7 +71,14 @@ pub fn mp_check_consts() -> crate::physics::multiphase::MpConsts {
 pub fn cpu_mp_pair_terms(m: &crate::physics::multiphase::MpConsts, a: &[f32]) -> [f32; 13] {
     use crate::physics::multiphase::*;
     let (n, ok) = interface_normal([a[1] - 0.5, a[2] - 0.5, a[3] - 0.5], a[4] * 10.0);
-    let (num, den) = curvature_terms(a[5], n, [a[1], a[2], a[3]], a[6], [a[7], a[4], a[0]], a[3]);
+    let (num, den) = curvature_terms(
+        a[5],
+        [a[4], a[7], a[6]],
+        [a[1], a[2], a[3]],
+        a[6],
+        [a[7], a[4], a[0]],
+        a[3],
+    );
     let f = csf_acceleration(
         0.0728,
         a[1] * 100.0,
@@ -95,7 +102,7 @@ pub fn cpu_mp_pair_terms(m: &crate::physics::multiphase::MpConsts, a: &[f32]) ->
         smoothed_colour(if a[1] > 0.5 { 1.0 } else { 0.0 }, m.w0, a[3] * a[5], a[5]),
         colour_gradient_term(a[5], a[1], a[2] - 0.5, a[6]),
         if ok {
-            n[0] + 2.0 * n[1] + 3.0 * n[2]
+            (n[0] + 2.0) + 10.0 * (n[1] + 2.0) + 100.0 * (n[2] + 2.0)
         } else {
             -9.0
         },
@@ -218,18 +225,37 @@ fn mp_pair_check() -> Result<bool> {
             scale[t] = scale[t].max(c[t].abs());
         }
     }
-    // The EOS subtracts nearly equal numbers (see pair_check): compared to its scale; the
-    // curvature numerator takes differences of normals (floor 1e-4 of its scale, as the
-    // density diffusion).
+    // The EOS subtracts nearly equal numbers (see pair_check) and the curvature numerator
+    // is a dot product of differences of normals: both are compared to their scale.
     let floor = |t: usize| match t {
-        0 | 1 => 1.0,
-        9 => 1e-4,
+        0 | 1 | 9 => 1.0,
         _ => 1e-6,
     };
+    // interface_normal is discontinuous at |grad C| = eps/h: rows within 1e-4 of the threshold
+    // may fall on either side (one rounding of |grad C|^2) and are left out of its check.
+    let near_threshold = |a: &[f32]| {
+        let g2: f32 = [a[1] - 0.5, a[2] - 0.5, a[3] - 0.5]
+            .iter()
+            .map(|x| x * x)
+            .sum();
+        let e2 = (a[4] * 10.0) * (a[4] * 10.0);
+        (g2 - e2).abs() < 1e-4 * e2
+    };
+    let mut skipped = 0;
     let mut worst = [0f32; 13];
+    let mut worst_row = [0usize; 13];
     for (i, c) in cpu.iter().enumerate() {
+        let skip8 = near_threshold(&input[8 * i..8 * i + 8]);
+        skipped += skip8 as usize;
         for t in 0..13 {
-            worst[t] = worst[t].max(rel(c[t], gpu[13 * i + t], floor(t) * scale[t]));
+            if t == 8 && skip8 {
+                continue;
+            }
+            let r = rel(c[t], gpu[13 * i + t], floor(t) * scale[t]);
+            if r > worst[t] {
+                worst[t] = r;
+                worst_row[t] = i;
+            }
         }
     }
     let names = [
@@ -249,10 +275,22 @@ fn mp_pair_check() -> Result<bool> {
     ];
     let mut ok = true;
     for t in 0..13 {
+        let rows = if t == 8 { n - skipped } else { n };
+        let i = worst_row[t];
+        let detail = if worst[t] < 1e-5 {
+            String::new()
+        } else {
+            format!(
+                " (row {:?}: CPU {} GPU {})",
+                &input[8 * i..8 * i + 8],
+                cpu[i][t],
+                gpu[13 * i + t]
+            )
+        };
         ok &= line(
             worst[t] < 1e-5,
-            &format!("two-phase pair term {} ({n} random rows)", names[t]),
-            format!("max relative difference {:.2e}", worst[t]),
+            &format!("two-phase pair term {} ({rows} random rows)", names[t]),
+            format!("max relative difference {:.2e}{detail}", worst[t]),
         );
     }
     Ok(ok)
