@@ -10,6 +10,10 @@
   damping rate 2 n (n-1) nu / R^2 = 5 1/s would lengthen the period by 3.5 %; with 0.01 the
   shift is 0.1 %), c0 = 20 (ten times the capillary velocity sqrt(sigma/(rho R)) = 2.2),
   Wendland with h = 1.5 dp, dp = 0.005 gives R/dp = 40 (option dp 0.02 for R/dp = 10).
+  Background pressure 20 Pa (MPBackgroundPressure; Colagrossi and Landrini 2003), about four
+  times sigma/R: without it the particles of the deforming interface lock and the period comes
+  out 35-76 % long at R/dp 20-40; with it 12 %, 6.6 % and 5.3 % long at R/dp 10, 20, 40
+  (BENCHMARKS.md). The static droplet does not need it.
   Metric: the period of ax - az (drop semi-axes from second moments) from its zero crossings.
   Run: sphyrna run cases/OscillatingDroplet2D_Def.xml out/OscillatingDroplet2D
   then: sphyrna droplet cases/OscillatingDroplet2D_Def.xml out/OscillatingDroplet2D (option series)
@@ -95,6 +99,7 @@
             <parameter key="DensityDT" value="1" comment="Molteni, within each phase" />
             <parameter key="DensityDTvalue" value="0.1" />
             <parameter key="MPInterfaceEps" value="0.01" />
+            <parameter key="MPBackgroundPressure" value="20" comment="Background pressure (Colagrossi and Landrini 2003), about 4 sigma/R: keeps the particle distribution regular as the drop deforms" />
             <parameter key="TimeMax" value="1.0" />
             <parameter key="TimeOut" value="0.005" />
             <parameter key="RhopOutMin" value="0" />

@@ -381,8 +381,11 @@ BOUND_VARIANT(bound_continuity_cubic_3d, K_CUBIC, true)
 // One pass: max |a|^2 and max |v|^2 over the fluid, max viscous-dt term over all particles;
 // warp shuffles, then one partial per block. A second launch with nblocks = 1 over the
 // partials gives the three numbers.
+// max that keeps NaN (fmaxf drops it): a non-finite acceleration makes dt non-finite and the
+// run stops with a diagnosis instead of losing particles silently.
+__device__ __forceinline__ float nan_max(float a, float b) { return (a > b || a != a) ? a : b; }
 __device__ __forceinline__ float warp_max(float v) {
-    for (int o = 16; o > 0; o >>= 1) v = fmaxf(v, __shfl_down_sync(0xffffffffu, v, o));
+    for (int o = 16; o > 0; o >>= 1) v = nan_max(v, __shfl_down_sync(0xffffffffu, v, o));
     return v;
 }
 extern "C" __global__ void reduce_dt(const SphParams p, const float4* acear, const float4* velrho, const float* viscdt,
@@ -393,7 +396,7 @@ extern "C" __global__ void reduce_dt(const SphParams p, const float4* acear, con
         c = fmaxf(c, viscdt[i]);
         if (i >= p.npb) {
             float4 q = acear[i], w = velrho[i];
-            a = fmaxf(a, q.x * q.x + q.y * q.y + q.z * q.z);
+            a = nan_max(a, q.x * q.x + q.y * q.y + q.z * q.z);
             v = fmaxf(v, w.x * w.x + w.y * w.y + w.z * w.z);
         }
     }
@@ -412,7 +415,7 @@ extern "C" __global__ void reduce_partials(unsigned n, const float* partial, flo
     __shared__ float s[3][32];
     float a = 0.f, v = 0.f, c = 0.f;
     for (unsigned i = threadIdx.x; i < n; i += blockDim.x) {
-        a = fmaxf(a, partial[3 * i]); v = fmaxf(v, partial[3 * i + 1]); c = fmaxf(c, partial[3 * i + 2]);
+        a = nan_max(a, partial[3 * i]); v = nan_max(v, partial[3 * i + 1]); c = nan_max(c, partial[3 * i + 2]);
     }
     a = warp_max(a); v = warp_max(v); c = warp_max(c);
     unsigned lane = threadIdx.x & 31, wid = threadIdx.x >> 5;

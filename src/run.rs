@@ -288,7 +288,13 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
     let mut t_part = Instant::now();
     while be.time() < tmax - 1e-12 * tmax.max(1.0) {
         let np = be.np();
-        let dt = be.step()?;
+        let dt = be.step().map_err(|e| match e {
+            Error::Run(m) => Error::Run(format!(
+                "step {}: {m}; the last good Part file is Part_{cpart:04}.bi4",
+                steps + 1
+            )),
+            other => other,
+        })?;
         steps += 1;
         steps_in_part += 1;
         particle_steps += np as f64;

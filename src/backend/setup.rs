@@ -117,6 +117,11 @@ impl Setup {
     /// [`variable_dt`](crate::physics::timestep::variable_dt) raised to `DtMin` when below it
     /// (the `bool` says so). `Err` carries a description when dt is not finite.
     pub fn choose_dt(&self, amax: f64, vmax: f64, visc: f64) -> Result<(f64, bool), String> {
+        if !(amax.is_finite() && vmax.is_finite()) {
+            return Err(format!(
+                "the accelerations or velocities are not finite (max |a| = {amax}, max |v| = {vmax})"
+            ));
+        }
         if self.dt_fixed > 0.0 {
             return Ok((self.dt_fixed, false));
         }

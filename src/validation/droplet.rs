@@ -253,9 +253,10 @@ pub fn radial_profile(case: &Case, out: &Path) -> Result<Vec<(f64, u8, f64, usiz
 }
 
 /// Period of the mode-2 oscillation from a [`drop_series`]: s(t) = ax - az crosses zero
-/// twice per period; the period is twice the mean spacing of the crossings while |s| still
-/// exceeds half its initial value (linear interpolation between Part files). `None`
-/// with fewer than two crossings.
+/// twice per period. The period is the mean time between crossings two apart (same
+/// direction), which a small offset of the equilibrium shape (lattice anisotropy) does not
+/// bias, over the crossings while |s| between them still exceeds 5 % of its initial value
+/// (linear interpolation between Part files). `None` with fewer than three crossings.
 pub fn oscillation_period(series: &[[f64; 4]]) -> Option<f64> {
     let s: Vec<(f64, f64)> = series.iter().map(|r| (r[0], r[1] - r[2])).collect();
     let s0 = s.first()?.1.abs();
@@ -264,7 +265,7 @@ pub fn oscillation_period(series: &[[f64; 4]]) -> Option<f64> {
     for w in s.windows(2) {
         let ((t0, a), (t1, b)) = (w[0], w[1]);
         if a.signum() != b.signum() && a != 0.0 {
-            if peak < 0.5 * s0 {
+            if peak < 0.05 * s0 {
                 break;
             }
             crossings.push(t0 + (t1 - t0) * a / (a - b));
@@ -272,11 +273,11 @@ pub fn oscillation_period(series: &[[f64; 4]]) -> Option<f64> {
         }
         peak = peak.max(b.abs());
     }
-    if crossings.len() < 2 {
+    if crossings.len() < 3 {
         return None;
     }
-    let n = crossings.len() - 1;
-    Some(2.0 * (crossings[n] - crossings[0]) / n as f64)
+    let periods: Vec<f64> = crossings.windows(3).map(|w| w[2] - w[0]).collect();
+    Some(periods.iter().sum::<f64>() / periods.len() as f64)
 }
 
 /// Lamb's period of mode n of a 2-D drop (validation.md §7):

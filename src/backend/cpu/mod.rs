@@ -411,13 +411,13 @@ impl CpuBackend {
                         let (a, d, v) = fluid_forces::<K, V, D, D3>(i, p, s, bc, fc, buf);
                         ach[k] = a;
                         arch[k] = d;
-                        amax = amax.max(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+                        amax = nan_max(amax, a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
                         vmax = vmax.max(v);
                     }
                 }
                 (amax, vmax)
             })
-            .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1.max(b.1)));
+            .reduce(|| (0.0, 0.0), |a, b| (nan_max(a.0, b.0), a.1.max(b.1)));
         Forces {
             amax: amax.sqrt(),
             visc,
@@ -590,6 +590,14 @@ impl CpuBackend {
         self.sort_fluid();
         Ok(dt)
     }
+}
+
+/// The larger of two numbers, NaN if either is NaN (`f32::max` drops NaN): a particle whose
+/// acceleration is not finite makes the time step not finite, and the run stops with a
+/// diagnosis instead of losing the particle silently.
+#[inline(always)]
+pub(crate) fn nan_max(a: f32, b: f32) -> f32 {
+    if a > b || a.is_nan() { a } else { b }
 }
 
 /// Reorders `v[base..]` by `perm` (absolute indices) through `scratch`.

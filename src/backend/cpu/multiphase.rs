@@ -3,7 +3,7 @@
 //! pass: (1) the smoothed colour C and the interface mark, (2) the colour gradient; the
 //! curvature and the CSF force are accumulated in the force pass itself.
 
-use super::{CHUNK, NbBuf, Particle, neighbours, rel};
+use super::{CHUNK, NbBuf, Particle, nan_max, neighbours, rel};
 use crate::backend::Setup;
 use crate::case::params::{DensityDiffusion, ViscoKind};
 use crate::neighbour::cells::CellList;
@@ -179,13 +179,13 @@ pub fn forces<K: Kernel, const D3: bool, const CSF: bool>(
                 ach[k] = a;
                 arch[k] = d;
                 if i >= npb {
-                    amax = amax.max(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+                    amax = nan_max(amax, a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
                 }
                 vmax = vmax.max(v);
             }
             (amax, vmax)
         })
-        .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1.max(b.1)))
+        .reduce(|| (0.0, 0.0), |a, b| (nan_max(a.0, b.0), a.1.max(b.1)))
 }
 
 /// DBC boundary continuity with the volumes of each fluid neighbour's phase.
