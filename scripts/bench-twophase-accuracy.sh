@@ -15,7 +15,22 @@ mkdir -p "$out"
 csv=${OUT:-bench-out}/twophase-accuracy.csv
 [[ -f $csv ]] || echo "case;dp;device;wall_s;steps;particles;metric;value;reference" > "$csv"
 card=$([[ $dev == --gpu ]] && nvidia-smi --query-gpu=name --format=csv,noheader | head -1 || echo "CPU $(nproc) cores")
-row() { echo "$1;$2;$card;$3;$4;$5;$6;$7;$8" | tee -a "$csv"; }
+core=${OUT:-bench-out}/accuracy.csv
+[[ -f $core ]] || echo "case;dp;particles;steps;wall_s;particle_steps_per_s;error;metric" > "$core"
+# One row here, and (when there is a reference) one row of relative error in the run-time
+# against error CSV of `sphyrna bench` (bench-out/accuracy.csv).
+row() {
+  echo "$1;$2;$card;$3;$4;$5;$6;$7;$8" | tee -a "$csv"
+  python3 - "$@" >> "$core" <<'PY'
+import sys
+name, dp, wall, steps, np_, metric, value, ref = sys.argv[1:9]
+ref = float(ref)
+if ref != 0.0:
+    v = float(value) if value not in ("", "nan") else float("nan")
+    w = float(wall); n = int(np_) * int(steps)
+    print(f"{name};{dp};{np_};{steps};{w:.3f};{n / w:.4e};{abs(v - ref) / ref:.5f};{metric}_relerr")
+PY
+}
 run() { # name casefile dp [extra run args...]; sets wall steps np
   local name=$1 case=$2 dp=$3; shift 3
   "$bin" run "$case" "$out/$name" $dev --dp "$dp" -q "$@"
