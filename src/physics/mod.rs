@@ -7,6 +7,7 @@ pub mod kernel;
 pub mod multiphase;
 pub mod timestep;
 pub mod viscosity;
+pub mod waves;
 
 use crate::case::Case;
 pub use kernel::KernelConsts;
