@@ -430,3 +430,20 @@ fn air_water_dam_break_is_stable() {
         );
     }
 }
+
+/// The two-phase CPU path is gather-only too: Part files are bitwise the same with one and
+/// two threads.
+#[test]
+fn two_phase_results_do_not_depend_on_the_thread_count() {
+    let mut parts = Vec::new();
+    for t in ["1", "2"] {
+        let out = tmp_out(&format!("threads{t}"));
+        run_case(
+            "Droplet2D",
+            &out,
+            &["--dp", "0.001", "--tmax", "0.01", "--tout", "0.01", "--threads", t],
+        );
+        parts.push(std::fs::read(out.join("data/Part_0001.bi4")).unwrap());
+    }
+    assert!(parts[0] == parts[1], "Part files differ between 1 and 2 threads");
+}
