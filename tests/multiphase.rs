@@ -441,9 +441,21 @@ fn two_phase_results_do_not_depend_on_the_thread_count() {
         run_case(
             "Droplet2D",
             &out,
-            &["--dp", "0.001", "--tmax", "0.01", "--tout", "0.01", "--threads", t],
+            &[
+                "--dp",
+                "0.001",
+                "--tmax",
+                "0.01",
+                "--tout",
+                "0.01",
+                "--threads",
+                t,
+            ],
         );
         parts.push(std::fs::read(out.join("data/Part_0001.bi4")).unwrap());
     }
-    assert!(parts[0] == parts[1], "Part files differ between 1 and 2 threads");
+    assert!(
+        parts[0] == parts[1],
+        "Part files differ between 1 and 2 threads"
+    );
 }

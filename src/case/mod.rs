@@ -182,5 +182,19 @@ pub fn load(case: &Path, ov: &Overrides) -> Result<Case> {
         c.params.time_out = t;
     }
     c.params.validate(&c.source)?;
+    if let Some(t) = c.multiphase() {
+        let (lo, hi) = (c.params.rhop_out_min, c.params.rhop_out_max);
+        for f in &t.phases {
+            if !(lo..=hi).contains(&f.rho0) {
+                return Err(Error::case(
+                    &c.source,
+                    format!(
+                        "RhopOutMin={lo} / RhopOutMax={hi} would exclude every particle of phase '{}' (rhop0 {}): set them to cover all phases",
+                        f.name, f.rho0
+                    ),
+                ));
+            }
+        }
+    }
     Ok(c)
 }
