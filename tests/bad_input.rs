@@ -203,3 +203,22 @@ fn gpu_without_a_driver() {
     assert_ne!(code, 0);
     assert!(err.contains("CUDA"), "{err}");
 }
+
+/// An unstable step names the first particle with a non-finite quantity.
+#[test]
+fn unstable_step_names_particle_and_quantity() {
+    use sphyrna::backend::{Snapshot, diagnose_unstable};
+    let snap = Snapshot {
+        idp: vec![7, 8, 9],
+        pos: vec![[0.0; 3], [1.0, 0.0, 2.0], [f64::NAN, 0.0, 0.0]],
+        vel: vec![[0.0; 3]; 3],
+        rho: vec![1000.0, 1000.0, 1000.0],
+    };
+    let ace = [[0.0; 4], [0.0, 0.0, 0.0, f32::INFINITY], [0.0; 4]];
+    let e = diagnose_unstable("dt not finite", 0.25, &snap, &ace).to_string();
+    assert!(e.contains("particle id 8 has a non-finite density"), "{e}");
+    assert!(e.contains("t=0.250000"), "{e}");
+    let ace = [[0.0; 4], [0.0; 4], [0.0; 4]];
+    let e = diagnose_unstable("dt not finite", 0.25, &snap, &ace).to_string();
+    assert!(e.contains("particle id 9 has a non-finite position"), "{e}");
+}

@@ -5,7 +5,7 @@ pub mod cpu;
 pub mod cuda;
 pub mod setup;
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::integrator::OutMotive;
 pub use setup::Setup;
 
@@ -26,6 +26,32 @@ pub struct Excluded {
     pub vel: [f32; 3],
     pub rho: f32,
     pub motive: OutMotive,
+}
+
+/// The error of an unstable step: names the first particle (in `idp` order of the arrays)
+/// with a non-finite acceleration, density rate, density or position, as far as the arrays
+/// tell. `ace` holds (ax, ay, az, drho/dt) per particle.
+pub fn diagnose_unstable(what: &str, time: f64, snap: &Snapshot, ace: &[[f32; 4]]) -> Error {
+    let bad = |x: f32| !x.is_finite();
+    for i in 0..snap.idp.len() {
+        let a = ace.get(i).copied().unwrap_or_default();
+        let quantity = if a[..3].iter().any(|&x| bad(x)) {
+            Some("acceleration")
+        } else if bad(a[3]) || bad(snap.rho[i]) {
+            Some("density")
+        } else if snap.pos[i].iter().any(|x| !x.is_finite()) {
+            Some("position")
+        } else {
+            None
+        };
+        if let Some(qn) = quantity {
+            return crate::error::Error::Run(format!(
+                "{what} at t={time:.6} s: particle id {} has a non-finite {qn} (pos {:?}, rho {})",
+                snap.idp[i], snap.pos[i], snap.rho[i]
+            ));
+        }
+    }
+    crate::error::Error::Run(format!("{what} at t={time:.6} s"))
 }
 
 pub trait Backend {

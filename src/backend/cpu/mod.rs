@@ -436,27 +436,13 @@ impl CpuBackend {
 
     /// Names the first particle with a non-finite acceleration, density or position.
     fn diagnose(&self, what: &str) -> Error {
-        for i in 0..self.p.len() {
-            let q = &self.p[i];
-            let a = self.ace[i];
-            let bad = |x: f32| !x.is_finite();
-            let quantity = if a.iter().any(|&x| bad(x)) {
-                Some("acceleration")
-            } else if bad(self.ar[i]) || bad(q.rho) {
-                Some("density")
-            } else if q.pos.iter().any(|x| !x.is_finite()) {
-                Some("position")
-            } else {
-                None
-            };
-            if let Some(qn) = quantity {
-                return Error::Run(format!(
-                    "{what} at t={:.6} s: particle id {} has a non-finite {qn} (pos {:?}, rho {})",
-                    self.time, self.idp[i], q.pos, q.rho
-                ));
-            }
-        }
-        Error::Run(format!("{what} at t={:.6} s", self.time))
+        let ace: Vec<[f32; 4]> = self
+            .ace
+            .iter()
+            .zip(&self.ar)
+            .map(|(a, &d)| [a[0], a[1], a[2], d])
+            .collect();
+        super::diagnose_unstable(what, self.time, &self.snapshot(), &ace)
     }
 
     fn step_verlet(&mut self, nsteps: u32) -> Result<f64> {

@@ -636,12 +636,27 @@ impl CudaBackend {
     }
 
     fn compute_dt(&mut self, amax: f64, vmax: f64, visc: f64) -> Result<f64> {
-        let (dt, modified) = self
-            .s
-            .choose_dt(amax, vmax, visc)
-            .map_err(|m| Error::Run(format!("{m} at t={:.6} s on the GPU", self.time)))?;
+        let (dt, modified) = match self.s.choose_dt(amax, vmax, visc) {
+            Ok(r) => r,
+            Err(m) => return Err(self.diagnose(&format!("{m} on the GPU"))),
+        };
         self.dt_modif += modified as u64;
         Ok(dt)
+    }
+
+    /// Copies the particles and accelerations back and names the first non-finite particle.
+    fn diagnose(&self, what: &str) -> Error {
+        let np = self.np();
+        let ace: Vec<[f32; 4]> = self
+            .stream
+            .clone_dtoh(&self.acear.slice(0..4 * np))
+            .map(|v| {
+                v.chunks_exact(4)
+                    .map(|c| [c[0], c[1], c[2], c[3]])
+                    .collect()
+            })
+            .unwrap_or_default();
+        crate::backend::diagnose_unstable(what, self.time, &Backend::snapshot(self), &ace)
     }
 
     fn step_verlet(&mut self, nsteps: u32) -> Result<f64> {
