@@ -169,6 +169,17 @@ fn main() -> ExitCode {
     }
 }
 
+/// Loads CASE as the run did it (`--dp` for case definitions), for post-processing.
+fn load_with_dp(case: &std::path::Path, dp: Option<f64>) -> sphyrna::Result<sphyrna::case::Case> {
+    sphyrna::case::load(
+        case,
+        &Overrides {
+            dp,
+            ..Default::default()
+        },
+    )
+}
+
 fn real_main(cli: Cli) -> sphyrna::Result<()> {
     match cli.cmd {
         Cmd::Run {
@@ -264,11 +275,7 @@ fn real_main(cli: Cli) -> sphyrna::Result<()> {
             profile,
             dp,
         } => {
-            let ov = Overrides {
-                dp,
-                ..Default::default()
-            };
-            let c = sphyrna::case::load(&case, &ov)?;
+            let c = load_with_dp(&case, dp)?;
             if profile {
                 println!("r [m];phase;press [Pa];particles");
                 for (r, ph, p, n) in sphyrna::validation::droplet::radial_profile(&c, &outdir)? {
@@ -307,11 +314,7 @@ fn real_main(cli: Cli) -> sphyrna::Result<()> {
             zlim,
             dp,
         } => {
-            let ov = Overrides {
-                dp,
-                ..Default::default()
-            };
-            let c = sphyrna::case::load(&case, &ov)?;
+            let c = load_with_dp(&case, dp)?;
             println!("time [s];front [m];isolated;fluid");
             for r in sphyrna::validation::twophase::phase_series(&c, &outdir, zlim)? {
                 println!("{};{};{};{}", r.time, r.front, r.isolated, r.nfluid);
@@ -323,11 +326,7 @@ fn real_main(cli: Cli) -> sphyrna::Result<()> {
             tfit,
             dp,
         } => {
-            let ov = Overrides {
-                dp,
-                ..Default::default()
-            };
-            let c = sphyrna::case::load(&case, &ov)?;
+            let c = load_with_dp(&case, dp)?;
             let s = sphyrna::validation::twophase::rt_amplitude(&c, &outdir)?;
             println!("time [s];amplitude [m]");
             for (t, a) in &s {

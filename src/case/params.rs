@@ -167,6 +167,14 @@ impl Params {
             };
             let v = || ctx.num(n, "value");
             let iv = || -> Result<i64> { Ok(v()?.round() as i64) };
+            // A switch that takes only 0 or 1.
+            let switch01 = || -> Result<bool> {
+                match iv()? {
+                    0 => Ok(false),
+                    1 => Ok(true),
+                    k => Err(ctx.err(n, format!("{key}={k} is not 0 or 1"))),
+                }
+            };
             match key {
                 "StepAlgorithm" => algo = iv()?,
                 "VerletSteps" => verlet_steps = iv()?.max(1) as u32,
@@ -216,31 +224,9 @@ impl Params {
                 "MPInterfaceEps" => p.multiphase.interface_eps = v()?,
                 "MPBackgroundPressure" => p.multiphase.background_pressure = v()?,
                 "MPCoefficient" => p.multiphase.cohesion = v()?,
-                "MPViscoMean" => {
-                    p.multiphase.harmonic_viscosity = match iv()? {
-                        0 => false,
-                        1 => true,
-                        k => return Err(ctx.err(n, format!("MPViscoMean={k} is not 0 or 1"))),
-                    }
-                }
-                "MPInterfacePressure" => {
-                    p.multiphase.weighted_pressure = match iv()? {
-                        0 => false,
-                        1 => true,
-                        k => {
-                            return Err(
-                                ctx.err(n, format!("MPInterfacePressure={k} is not 0 or 1"))
-                            );
-                        }
-                    }
-                }
-                "MPSurfaceForce" => {
-                    p.multiphase.density_scaled_csf = match iv()? {
-                        0 => false,
-                        1 => true,
-                        k => return Err(ctx.err(n, format!("MPSurfaceForce={k} is not 0 or 1"))),
-                    }
-                }
+                "MPViscoMean" => p.multiphase.harmonic_viscosity = switch01()?,
+                "MPInterfacePressure" => p.multiphase.weighted_pressure = switch01()?,
+                "MPSurfaceForce" => p.multiphase.density_scaled_csf = switch01()?,
                 "Boundary" => {
                     if iv()? != 1 {
                         return Err(ctx.err(n, "only Boundary=1 (DBC) is supported; mDBC is not"));

@@ -58,11 +58,12 @@ fn drop_phase(phase_of_id: &[u8], nphases: usize, first_fluid: usize) -> u8 {
 }
 
 /// Centroid, second-moment semi-axes (x, z) and particles of the drop in one Part file.
-fn drop_geometry(pd: &PartData, phase_of_id: &[u8], drop: u8, d3: bool) -> ([f64; 3], (f64, f64)) {
+fn drop_geometry(pd: &PartData, phase_of_id: &[u8], drop: u8) -> ([f64; 3], (f64, f64)) {
+    let is_drop = |id: u32| phase_of_id[id as usize] == drop && id as u64 >= pd.id_limits[2];
     let mut c = [0.0; 3];
     let mut n = 0.0f64;
     for (p, &id) in pd.snap.pos.iter().zip(&pd.snap.idp) {
-        if phase_of_id[id as usize] == drop && (id as u64) >= pd.id_limits[2] {
+        if is_drop(id) {
             for k in 0..3 {
                 c[k] += p[k];
             }
@@ -72,12 +73,11 @@ fn drop_geometry(pd: &PartData, phase_of_id: &[u8], drop: u8, d3: bool) -> ([f64
     c.iter_mut().for_each(|x| *x /= n.max(1.0));
     let (mut sxx, mut szz) = (0.0, 0.0);
     for (p, &id) in pd.snap.pos.iter().zip(&pd.snap.idp) {
-        if phase_of_id[id as usize] == drop && (id as u64) >= pd.id_limits[2] {
+        if is_drop(id) {
             sxx += (p[0] - c[0]).powi(2);
             szz += (p[2] - c[2]).powi(2);
         }
     }
-    let _ = d3;
     // A uniform ellipse with semi-axes a, b has <x^2> = a^2/4.
     (c, (2.0 * (sxx / n).sqrt(), 2.0 * (szz / n).sqrt()))
 }
@@ -94,10 +94,8 @@ struct DropSetup {
 
 impl DropSetup {
     fn new(case: &Case) -> Result<Self> {
-        let m = MpConsts::new(case)
-            .ok_or_else(|| Error::case(&case.source, "not a two-phase case (one fluid phase)"))?;
-        let t = case.multiphase().expect("two-phase table");
-        let phase_of_id = t.particle_phase(&case.blocks, case.np());
+        let (t, phase_of_id) = super::two_phase(case)?;
+        let m = MpConsts::new(case).expect("constants of a two-phase case");
         let first_fluid = case.nbound();
         let drop = drop_phase(&phase_of_id, t.phases.len(), first_fluid);
         let c = &case.constants;
@@ -116,25 +114,32 @@ impl DropSetup {
         })
     }
     fn geometry(&self, pd: &PartData) -> ([f64; 3], (f64, f64)) {
-        drop_geometry(pd, &self.phase_of_id, self.drop, self.d3)
+        drop_geometry(pd, &self.phase_of_id, self.drop)
+    }
+    /// Distance of `p` from `centre` (in the x-z plane of a 2-D case).
+    fn distance(&self, p: &[f64; 3], centre: &[f64; 3]) -> f64 {
+        ((p[0] - centre[0]).powi(2)
+            + if self.d3 {
+                (p[1] - centre[1]).powi(2)
+            } else {
+                0.0
+            }
+            + (p[2] - centre[2]).powi(2))
+        .sqrt()
     }
 }
 
 /// p_in - p_out of one Part file (see [`droplet_metrics`]); `None` without particles in
 /// either region.
 fn part_jump(pd: &PartData, ds: &DropSetup) -> Option<f64> {
-    let (m, phase_of_id, drop, radius, h, d3) =
-        (&ds.m, &ds.phase_of_id, ds.drop, ds.radius, ds.h, ds.d3);
+    let (m, phase_of_id, drop, radius, h) = (&ds.m, &ds.phase_of_id, ds.drop, ds.radius, ds.h);
     let (centre, _) = ds.geometry(pd);
     let (mut pin, mut nin, mut pout, mut nout) = (0.0, 0.0, 0.0, 0.0);
     for ((p, &id), &rho) in pd.snap.pos.iter().zip(&pd.snap.idp).zip(&pd.snap.rho) {
         if (id as u64) < pd.id_limits[2] {
             continue;
         }
-        let r = ((p[0] - centre[0]).powi(2)
-            + if d3 { (p[1] - centre[1]).powi(2) } else { 0.0 }
-            + (p[2] - centre[2]).powi(2))
-        .sqrt();
+        let r = ds.distance(p, &centre);
         let ph = phase_of_id[id as usize];
         let press = phase_pressure(rho, &m.phases[ph as usize], m.p_background) as f64;
         if ph == drop && r < 0.5 * radius {
@@ -197,7 +202,7 @@ pub fn droplet_metrics(case: &Case, out: &Path, from: Option<f64>) -> Result<Dro
         .iter()
         .zip(&last.snap.idp)
         .filter(|(_, id)| **id as u64 >= last.id_limits[2] && ds.phase_of_id[**id as usize] == drop)
-        .map(|(p, _)| ((p[0] - centre[0]).powi(2) + (p[2] - centre[2]).powi(2)).sqrt())
+        .map(|(p, _)| ds.distance(p, &centre))
         .fold(0.0, f64::max);
     Ok(DropletMetrics {
         nparts,
@@ -239,7 +244,7 @@ pub fn radial_profile(case: &Case, out: &Path) -> Result<Vec<(f64, u8, f64, usiz
         if (id as u64) < last.id_limits[2] {
             continue;
         }
-        let r = ((p[0] - centre[0]).powi(2) + (p[2] - centre[2]).powi(2)).sqrt();
+        let r = ds.distance(p, &centre);
         let ph = ds.phase_of_id[id as usize];
         let press = phase_pressure(rho, &ds.m.phases[ph as usize], ds.m.p_background) as f64;
         let e = bins.entry(((r / dp) as i64, ph)).or_insert((0.0, 0));

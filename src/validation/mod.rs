@@ -7,6 +7,15 @@ use crate::post::measure::interpolate;
 
 pub mod droplet;
 pub mod twophase;
+
+/// The phase table of a two-phase case and the phase of each particle by id; an error
+/// naming the case when it has one fluid phase.
+pub fn two_phase(case: &crate::case::Case) -> Result<(&crate::case::phases::PhaseTable, Vec<u8>)> {
+    let t = case
+        .multiphase()
+        .ok_or_else(|| Error::case(&case.source, "not a two-phase case (one fluid phase)"))?;
+    Ok((t, t.particle_phase(&case.blocks, case.np())))
+}
 use std::path::Path;
 
 /// Front of the dam break: the largest x of fluid particles with z below `zlim`

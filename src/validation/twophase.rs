@@ -2,7 +2,7 @@
 //! interpenetration of the phases.
 
 use crate::case::Case;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::post::{PartData, part_files};
 use std::collections::HashMap;
 use std::path::Path;
@@ -22,10 +22,7 @@ pub struct PhaseRow {
 
 /// Front and interpenetration per Part file of a two-phase run.
 pub fn phase_series(case: &Case, out: &Path, zlim: f64) -> Result<Vec<PhaseRow>> {
-    let t = case
-        .multiphase()
-        .ok_or_else(|| Error::case(&case.source, "not a two-phase case (one fluid phase)"))?;
-    let phase_of_id = t.particle_phase(&case.blocks, case.np());
+    let (t, phase_of_id) = super::two_phase(case)?;
     let liquid = t.densest() as u8;
     let h = case.constants.h;
     part_files(out)?
@@ -103,10 +100,7 @@ fn row(pd: &PartData, phase_of_id: &[u8], liquid: u8, h: f64, zlim: f64) -> Phas
 /// Rayleigh-Taylor amplitude per Part file: A(t) = (top of the light phase - bottom of the
 /// heavy phase) / 2 (bubble tip and spike tip), with the heavy phase the densest.
 pub fn rt_amplitude(case: &Case, out: &Path) -> Result<Vec<(f64, f64)>> {
-    let t = case
-        .multiphase()
-        .ok_or_else(|| Error::case(&case.source, "not a two-phase case (one fluid phase)"))?;
-    let phase_of_id = t.particle_phase(&case.blocks, case.np());
+    let (t, phase_of_id) = super::two_phase(case)?;
     let heavy = t.densest() as u8;
     part_files(out)?
         .iter()

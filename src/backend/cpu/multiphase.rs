@@ -71,6 +71,17 @@ pub fn pressures(p: &mut [Particle], phase: &[u8], m: &MpConsts) {
         });
 }
 
+/// `out[i - npb] = f(i, buf)` for every fluid particle i, in parallel chunks with one
+/// neighbour buffer per chunk.
+fn for_each_fluid<T: Send>(out: &mut [T], npb: usize, f: impl Fn(usize, &mut NbBuf) -> T + Sync) {
+    out.par_chunks_mut(CHUNK).enumerate().for_each(|(ci, ch)| {
+        let mut buf = NbBuf::new();
+        for (k, o) in ch.iter_mut().enumerate() {
+            *o = f(npb + ci * CHUNK + k, &mut buf);
+        }
+    });
+}
+
 /// Passes 1 and 2 of the CSF model for the fluid particles (boundary entries stay zero):
 /// smoothed colour with the interface mark (eq. 11), then grad C (Morris 2000).
 pub fn colour_passes<K: Kernel, const D3: bool>(st: &mut MpState, sc: &Scene) {
@@ -80,75 +91,60 @@ pub fn colour_passes<K: Kernel, const D3: bool>(st: &mut MpState, sc: &Scene) {
     let np = p.len();
     let phase = &st.phase;
     st.colour.resize(np, [0.0; 2]);
-    st.colour[npb..]
-        .par_chunks_mut(CHUNK)
-        .enumerate()
-        .for_each(|(ci, ch)| {
-            let mut buf = NbBuf::new();
-            for (k, out) in ch.iter_mut().enumerate() {
-                let i = npb + ci * CHUNK + k;
-                let pi = &p[i];
-                let ci_hat = m.phases[phase[i] as usize].colour;
-                // Bulk particles (one colour in all candidates) have C = C-hat exactly.
-                let mut other = false;
-                neighbours::<D3>(&pi.pos, p, s, fc, &mut buf, |nb| {
-                    other |= nb.j[..nb.n]
-                        .iter()
-                        .any(|&j| m.phases[phase[j as usize] as usize].colour != ci_hat);
-                });
-                if !other {
-                    *out = [ci_hat, 0.0];
-                    continue;
-                }
-                let (mut scw, mut sw, mut mixed) = (0.0f32, 0.0f32, false);
-                neighbours::<D3>(&pi.pos, p, s, fc, &mut buf, |nb| {
-                    for &j in &nb.j[..nb.n] {
-                        let j = j as usize;
-                        let (_, _, _, r2) = rel::<D3>(&pi.pos, &p[j].pos);
-                        let w = K::w(r2.sqrt(), &c.kernel);
-                        let cj = m.phases[phase[j] as usize].colour;
-                        scw += cj * w;
-                        sw += w;
-                        mixed |= cj != ci_hat;
-                    }
-                });
-                *out = [
-                    smoothed_colour(ci_hat, m.w0, scw, sw),
-                    if mixed { 1.0 } else { 0.0 },
-                ];
+    for_each_fluid(&mut st.colour[npb..], npb, |i, buf| {
+        let pi = &p[i];
+        let ci_hat = m.phases[phase[i] as usize].colour;
+        // Bulk particles (one colour in all candidates) have C = C-hat exactly.
+        let mut other = false;
+        neighbours::<D3>(&pi.pos, p, s, fc, buf, |nb| {
+            other |= nb.j[..nb.n]
+                .iter()
+                .any(|&j| m.phases[phase[j as usize] as usize].colour != ci_hat);
+        });
+        if !other {
+            return [ci_hat, 0.0];
+        }
+        let (mut scw, mut sw, mut mixed) = (0.0f32, 0.0f32, false);
+        neighbours::<D3>(&pi.pos, p, s, fc, buf, |nb| {
+            for &j in &nb.j[..nb.n] {
+                let j = j as usize;
+                let (_, _, _, r2) = rel::<D3>(&pi.pos, &p[j].pos);
+                let w = K::w(r2.sqrt(), &c.kernel);
+                let cj = m.phases[phase[j] as usize].colour;
+                scw += cj * w;
+                sw += w;
+                mixed |= cj != ci_hat;
             }
         });
+        [
+            smoothed_colour(ci_hat, m.w0, scw, sw),
+            if mixed { 1.0 } else { 0.0 },
+        ]
+    });
     let colour = &st.colour;
     st.gradc.resize(np, [0.0; 4]);
-    st.gradc[npb..]
-        .par_chunks_mut(CHUNK)
-        .enumerate()
-        .for_each(|(ci, ch)| {
-            let mut buf = NbBuf::new();
-            for (k, out) in ch.iter_mut().enumerate() {
-                let i = npb + ci * CHUNK + k;
-                let pi = &p[i];
-                let c_i = colour[i][0];
-                let mut g = [0.0f32; 3];
-                neighbours::<D3>(&pi.pos, p, s, fc, &mut buf, |nb| {
-                    for &j in &nb.j[..nb.n] {
-                        let j = j as usize;
-                        if colour[j][0] == c_i {
-                            continue; // an exact zero
-                        }
-                        let (dx, dy, dz, r2) = rel::<D3>(&pi.pos, &p[j].pos);
-                        let fac = K::fac(r2.sqrt(), &c.kernel);
-                        let vol_j = m.phases[phase[j] as usize].mass * p[j].inv_rho;
-                        let t = colour_gradient_term(vol_j, c_i, colour[j][0], fac);
-                        g[0] += t * dx;
-                        g[1] += t * dy;
-                        g[2] += t * dz;
-                    }
-                });
-                let zone = g != [0.0; 3];
-                *out = [g[0], g[1], g[2], if zone { 1.0 } else { 0.0 }];
+    for_each_fluid(&mut st.gradc[npb..], npb, |i, buf| {
+        let pi = &p[i];
+        let c_i = colour[i][0];
+        let mut g = [0.0f32; 3];
+        neighbours::<D3>(&pi.pos, p, s, fc, buf, |nb| {
+            for &j in &nb.j[..nb.n] {
+                let j = j as usize;
+                if colour[j][0] == c_i {
+                    continue; // an exact zero
+                }
+                let (dx, dy, dz, r2) = rel::<D3>(&pi.pos, &p[j].pos);
+                let fac = K::fac(r2.sqrt(), &c.kernel);
+                let vol_j = m.phases[phase[j] as usize].mass * p[j].inv_rho;
+                let t = colour_gradient_term(vol_j, c_i, colour[j][0], fac);
+                g[0] += t * dx;
+                g[1] += t * dy;
+                g[2] += t * dz;
             }
         });
+        let zone = g != [0.0; 3];
+        [g[0], g[1], g[2], if zone { 1.0 } else { 0.0 }]
+    });
 }
 
 /// The two-phase force pass for every particle: boundary continuity, and for the fluid the
