@@ -52,4 +52,25 @@ typedef struct MpParams {
     int ddt;            /* DensityDT 0-3 */
 } MpParams;
 
+/* Wave flume (cuda/flume.cuh): moving bodies of one step (src/motion/mod.rs BodyStep) and
+ * damping zones (src/physics/damping.rs DampingZone), passed by value. */
+#define MAX_BODIES 8
+typedef struct BodySteps {
+    double delta[MAX_BODIES][3]; /* displacement of this step */
+    float vel[MAX_BODIES][3];    /* imposed velocity at the new time */
+    unsigned int begin[MAX_BODIES], end[MAX_BODIES]; /* id range of each body */
+    int n;
+    int _pad;
+} BodySteps;
+
+#define MAX_ZONES 4
+typedef struct DampingZones {
+    double limitmin[MAX_ZONES][3];
+    double normal[MAX_ZONES][3];
+    double length[MAX_ZONES], overlimit[MAX_ZONES], redumax[MAX_ZONES];
+    double factor[MAX_ZONES][3];
+    int n;
+    int _pad;
+} DampingZones;
+
 #endif

@@ -150,6 +150,7 @@ fn line(ok: bool, what: &str, detail: String) -> bool {
 }
 
 /// Relative difference with an absolute floor relative to the row's scale.
+#[cfg(sphyrna_cuda)]
 fn rel(a: f32, b: f32, scale: f32) -> f32 {
     (a - b).abs() / a.abs().max(b.abs()).max(scale)
 }
@@ -296,6 +297,49 @@ fn mp_pair_check() -> Result<bool> {
     Ok(ok)
 }
 
+/// The damping-zone twin on random distances and steps (zone 4 m + 1 m, redumax 10,
+/// factor (1, 0.5, 0)).
+#[cfg(sphyrna_cuda)]
+fn damping_check() -> Result<bool> {
+    use crate::physics::damping::{DampingZone, damping_factor};
+    let z = DampingZone::new(
+        [10.0, 0.0, 0.0],
+        [14.0, 0.0, 0.0],
+        1.0,
+        10.0,
+        [1.0, 0.5, 0.0],
+    );
+    let mut r = Rng(0x9E37_79B9_7F4A_7C15);
+    let n = 100_000;
+    let mut input = vec![0f32; 8 * n];
+    for i in 0..n {
+        input[8 * i] = -1.0 + 7.0 * r.next();
+        input[8 * i + 1] = 1e-3 * r.next();
+    }
+    let gpu = crate::backend::cuda::gpu_damping_factors(
+        crate::backend::cuda::params::DampingZones::new(&[z]),
+        &input,
+        0,
+    )?;
+    let mut worst = 0f32;
+    for i in 0..n {
+        let c = damping_factor(input[8 * i] as f64, &z, input[8 * i + 1] as f64);
+        for k in 0..3 {
+            worst = worst.max((c[k] as f32 - gpu[3 * i + k]).abs());
+        }
+    }
+    Ok(line(
+        worst < 1e-6,
+        &format!("damping_factor ({n} random rows)"),
+        format!("max difference {worst:.2e}"),
+    ))
+}
+
+#[cfg(not(sphyrna_cuda))]
+fn damping_check() -> Result<bool> {
+    pair_check()
+}
+
 #[cfg(not(sphyrna_cuda))]
 fn mp_pair_check() -> Result<bool> {
     pair_check()
@@ -356,6 +400,37 @@ fn run_steps(
     Ok((be.snapshot(), be.time()))
 }
 
+/// Gauge sums at the points of every gauge of the case, and the MaxZ of vertical lines at
+/// the same x, after `steps` steps.
+fn run_gauges(
+    device: Device,
+    setup: &Setup,
+    case: &case::Case,
+    steps: usize,
+) -> Result<(Vec<crate::backend::PointSums>, Vec<f64>)> {
+    let mut be = make_backend(device, setup, snapshot_of(case), case.nbound(), 0.0, None)?;
+    for _ in 0..steps {
+        be.step()?;
+    }
+    let pts: Vec<[f64; 3]> = case
+        .special
+        .gauges
+        .iter()
+        .flat_map(|g| g.points())
+        .collect();
+    let lines: Vec<crate::backend::MaxZLine> = pts
+        .iter()
+        .map(|p| crate::backend::MaxZLine {
+            x: p[0],
+            y: p[1],
+            z0: 0.0,
+            z1: 2.0,
+            dist: case.constants.h,
+        })
+        .collect();
+    Ok((be.sample_points(&pts)?, be.max_z(&lines)?))
+}
+
 /// Runs the whole check; returns whether everything passed.
 pub fn gpu_check(cases: &Path) -> Result<bool> {
     if !crate::backend::cuda::driver_present() {
@@ -365,11 +440,14 @@ pub fn gpu_check(cases: &Path) -> Result<bool> {
     }
     let mut ok = pair_check()?;
     ok &= mp_pair_check()?;
+    ok &= damping_check()?;
     for (file, dp, steps) in [
         ("DamBreak2D_Def.xml", 0.01, 100),
         ("Spheric2_Def.xml", 0.04, 100),
         ("Droplet2D_Def.xml", 0.0005, 100),
         ("DamBreakAir2D_Def.xml", 0.02, 100),
+        ("WaveFlume2D_Def.xml", 0.04, 300),
+        ("DeckImpact2D_Air_Def.xml", 0.04, 100),
     ] {
         let c = case::load(
             &cases.join(file),
@@ -409,6 +487,35 @@ pub fn gpu_check(cases: &Path) -> Result<bool> {
             && gpu.pos == gpu2.pos
             && gpu.vel == gpu2.vel
             && gpu.rho == gpu2.rho;
+        if !c.special.gauges.is_empty() {
+            let (sc, zc) = run_gauges(Device::Cpu, &setup, &c, steps)?;
+            let (sg, zg) = run_gauges(Device::Gpu(0), &setup, &c, steps)?;
+            let scale = sc.iter().map(|s| s.press.abs()).fold(1e-30, f64::max);
+            let mut dp_ = 0f64;
+            let mut dk = 0f64;
+            for (a, b) in sc.iter().zip(&sg) {
+                dp_ = dp_.max((a.press - b.press).abs() / scale);
+                dk = dk
+                    .max((a.kcorr - b.kcorr).abs())
+                    .max((a.liquid_vol - b.liquid_vol).abs());
+            }
+            let dz = zc
+                .iter()
+                .zip(&zg)
+                .map(|(a, b)| if a == b { 0.0 } else { (a - b).abs() })
+                .fold(0f64, f64::max);
+            ok &= line(
+                dp_ < 1e-4 && dk < 1e-4 && dz < dp / 100.0,
+                &format!(
+                    "{name} gauges CPU vs GPU ({} points, {} lines)",
+                    sc.len(),
+                    zc.len()
+                ),
+                format!(
+                    "max pressure-sum difference {dp_:.2e} of scale, kernel sums {dk:.2e}, MaxZ {dz:.2e} m"
+                ),
+            );
+        }
         ok &= line(
             same,
             &format!("{name} GPU run twice"),

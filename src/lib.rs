@@ -14,10 +14,12 @@ pub mod case;
 pub mod error;
 pub mod gpucheck;
 pub mod integrator;
+pub mod motion;
 pub mod neighbour;
 pub mod output;
 pub mod physics;
 pub mod post;
+pub mod probes;
 pub mod run;
 pub mod validation;
 

@@ -2,7 +2,7 @@ use clap::{Parser, Subcommand};
 use sphyrna::case::Overrides;
 use sphyrna::run::{Device, RunOptions, run};
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// sphyrna: weakly-compressible SPH that reads and writes DualSPHysics files.
@@ -118,6 +118,39 @@ enum Cmd {
         tfit: f64,
         #[arg(long)]
         dp: Option<f64>,
+    },
+    /// Wave height and period (zero up-crossing) at every SWL gauge of a run, against the
+    /// target wave; with --reflection X1,X2 also the incident and reflected amplitudes from
+    /// the gauges named xX1 and xX2 (Goda & Suzuki 1976).
+    Waves {
+        outdir: PathBuf,
+        /// Analyse from this time [s].
+        #[arg(long, default_value_t = 8.0)]
+        from: f64,
+        /// ... to this time [s] (default: end of the record).
+        #[arg(long)]
+        to: Option<f64>,
+        /// Target wave height [m] and period [s], and the depth [m].
+        #[arg(long, default_value_t = 0.15)]
+        height: f64,
+        #[arg(long, default_value_t = 1.2)]
+        period: f64,
+        #[arg(long, default_value_t = 0.6)]
+        depth: f64,
+        #[arg(long, value_delimiter = ',')]
+        reflection: Option<Vec<f64>>,
+    },
+    /// Deck pressures of one or more runs: per transducer the largest and the median per-wave
+    /// peak, the median suction and (two-phase) the pre-impact air pressure; Markdown table.
+    Deck {
+        outdirs: Vec<PathBuf>,
+        /// Probe set name (GaugesPress_<NAME>.csv).
+        #[arg(long, default_value = "Deck")]
+        name: String,
+        #[arg(long, default_value_t = 6.0)]
+        from: f64,
+        #[arg(long, default_value_t = 1.2)]
+        period: f64,
     },
     /// CPU against GPU: pair terms on random pairs and whole runs; PASS/FAIL lines.
     GpuCheck {
@@ -336,6 +369,21 @@ fn real_main(cli: Cli) -> sphyrna::Result<()> {
                 println!("# growth rate n (A0 cosh(n t), t <= {tfit}): {n:.4} 1/s");
             }
         }
+        Cmd::Waves {
+            outdir,
+            from,
+            to,
+            height,
+            period,
+            depth,
+            reflection,
+        } => waves_command(&outdir, from, to, height, period, depth, reflection)?,
+        Cmd::Deck {
+            outdirs,
+            name,
+            from,
+            period,
+        } => deck_command(&outdirs, &name, from, period)?,
         Cmd::Front { outdir, zlim } => {
             println!("time [s];front [m]");
             for (t, x) in sphyrna::validation::front_series(&outdir, zlim)? {
@@ -386,5 +434,136 @@ fn real_main(cli: Cli) -> sphyrna::Result<()> {
             }
         }
     }
+    Ok(())
+}
+
+/// `sphyrna waves`: H and T at every SWL gauge; optionally the reflection coefficient.
+fn waves_command(
+    outdir: &Path,
+    from: f64,
+    to: Option<f64>,
+    height: f64,
+    period: f64,
+    depth: f64,
+    reflection: Option<Vec<f64>>,
+) -> sphyrna::Result<()> {
+    use sphyrna::validation::waves::{incident_reflected, read_swl, wave_stats};
+    let mut files: Vec<PathBuf> = std::fs::read_dir(outdir)
+        .map_err(|e| sphyrna::Error::io(outdir, e))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("GaugesSWL_") && n.ends_with(".csv"))
+        })
+        .collect();
+    files.sort();
+    println!("gauge;x [m];H [m];H error [%];T [s];T error [%];crest [m];trough [m];waves");
+    for f in &files {
+        let (t, z) = read_swl(f)?;
+        let x = std::fs::read_to_string(f)
+            .ok()
+            .and_then(|s| {
+                s.lines()
+                    .nth(1)
+                    .and_then(|l| l.split(';').nth(1).and_then(|v| v.parse::<f64>().ok()))
+            })
+            .unwrap_or(f64::NAN);
+        let name = f
+            .file_stem()
+            .and_then(|n| n.to_str())
+            .unwrap_or("")
+            .trim_start_matches("GaugesSWL_")
+            .to_string();
+        match wave_stats(&t, &z, from, to.unwrap_or(f64::INFINITY)) {
+            Some(s) => println!(
+                "{name};{x};{:.4};{:+.1};{:.4};{:+.2};{:.4};{:.4};{}",
+                s.height,
+                100.0 * (s.height / height - 1.0),
+                s.period,
+                100.0 * (s.period / period - 1.0),
+                s.crest,
+                s.trough,
+                s.waves
+            ),
+            None => println!("{name};{x};;;;;;;0"),
+        }
+    }
+    if let Some(r) = reflection {
+        if r.len() != 2 {
+            return Err(sphyrna::Error::Run(
+                "--reflection takes two gauge positions X1,X2".into(),
+            ));
+        }
+        let read = |x: f64| read_swl(&outdir.join(format!("GaugesSWL_x{x}.csv")));
+        let (g1, g2) = (read(r[0])?, read(r[1])?);
+        let k = sphyrna::physics::waves::dispersion_wavenumber(period, depth, 9.81);
+        let t1 = to.unwrap_or_else(|| g1.0.last().copied().unwrap_or(from));
+        let (ai, ar) = incident_reflected(
+            (&g1.0, &g1.1),
+            (&g2.0, &g2.1),
+            r[0],
+            r[1],
+            k,
+            period,
+            from,
+            t1,
+        );
+        println!(
+            "# incident amplitude {ai:.4} m, reflected {ar:.4} m, reflection coefficient {:.3}",
+            ar / ai
+        );
+    }
+    Ok(())
+}
+
+/// `sphyrna deck`: peak pressures per transducer, runs side by side.
+fn deck_command(outdirs: &[PathBuf], name: &str, from: f64, period: f64) -> sphyrna::Result<()> {
+    use sphyrna::validation::deck::{peaks, pre_impact, read_probe_csv};
+    let mut cols = Vec::new();
+    for d in outdirs {
+        let p = read_probe_csv(&d.join(format!("GaugesPress_{name}.csv")))?;
+        let k = read_probe_csv(&d.join(format!("GaugesKcorr_{name}.csv"))).ok();
+        cols.push((
+            d.file_name()
+                .and_then(|n| n.to_str())
+                .unwrap_or("run")
+                .to_string(),
+            p,
+            k,
+        ));
+    }
+    let Some(first) = cols.first() else {
+        return Err(sphyrna::Error::Run(
+            "deck: give at least one run folder".into(),
+        ));
+    };
+    let mut head = "| transducer | x [m] |".to_string();
+    let mut rule = "| --- | --- |".to_string();
+    for (n, _, _) in &cols {
+        head += &format!(
+            " {n} max [Pa] | {n} median peak [Pa] | {n} median suction [Pa] | {n} pre-impact [Pa] |"
+        );
+        rule += " --- | --- | --- | --- |";
+    }
+    println!("{head}\n{rule}");
+    for k in 0..first.1.points.len() {
+        let mut row = format!("| {} | {:.2} |", k + 1, first.1.points[k][0]);
+        for (_, p, kc) in &cols {
+            let pk = peaks(p, k, period, from);
+            let pre = kc
+                .as_ref()
+                .map_or(f64::NAN, |c| pre_impact(p, c, k, period, from));
+            row += &format!(
+                " {:.0} | {:.0} | {:.0} | {:.0} |",
+                pk.max, pk.median, pk.min_median, pre
+            );
+        }
+        println!("{row}");
+    }
+    println!(
+        "(waves of T = {period} s from t = {from} s: {})",
+        peaks(&first.1, 0, period, from).waves
+    );
     Ok(())
 }

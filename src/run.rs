@@ -211,14 +211,34 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
     ))?;
     log.line(format!("Case: {} ({})", case.name, case.source.display()))?;
     log.line(format!(
-        "Particles: {} ({} fixed, {} fluid), {}",
+        "Particles: {} ({} fixed, {} moving, {} fluid), {}",
         thousands(case.np() as u64),
         thousands(case.count(BlockKind::Fixed) as u64),
+        thousands(case.count(BlockKind::Moving) as u64),
         thousands(case.count(BlockKind::Fluid) as u64),
         if case.constants.data2d { "2-D" } else { "3-D" }
     ))?;
     for l in formulation_lines(&case, &setup) {
         log.line(l)?;
+    }
+    for b in &case.motion {
+        log.line(format!(
+            "Moving body mkbound {} ({} particles): {}",
+            b.mkbound,
+            b.count,
+            b.law.describe()
+        ))?;
+        if let crate::motion::Law::Piston(p) = &b.law {
+            p.write_savemotion(&opts.out)?;
+        }
+    }
+    for z in &case.special.damping {
+        log.line(format!(
+            "Damping zone (Altomare et al. 2017): from ({}, {}, {}) over {} m + {} m, redumax={} factorxyz=({}, {}, {})",
+            fmt_g(z.limitmin[0]), fmt_g(z.limitmin[1]), fmt_g(z.limitmin[2]),
+            fmt_g(z.length), fmt_g(z.overlimit), fmt_g(z.redumax),
+            fmt_g(z.factor[0]), fmt_g(z.factor[1]), fmt_g(z.factor[2])
+        ))?;
     }
 
     let npb = case.nbound();
@@ -257,6 +277,16 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
         symplectic: matches!(case.params.step, StepAlgorithm::Symplectic),
     };
     let writer = PartWriter::create(&case, &opts.out, header, cpart0, opts.restart)?;
+    let mut gauges =
+        crate::probes::GaugeSystem::new(&case.special.gauges, &opts.out, t0, opts.restart)?;
+    if let Some(g) = &mut gauges {
+        for n in g.names() {
+            log.line(format!("Gauge: {n}"))?;
+        }
+        if !opts.restart {
+            g.update(&mut *be, t0, cpart0)?;
+        }
+    }
     let mut stats = PartAcc::default();
     let mut excluded: Vec<Excluded> = be.drain_excluded();
     let mut nout_total = excluded.len();
@@ -297,6 +327,10 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
         })?;
         steps += 1;
         steps_in_part += 1;
+        if let Some(g) = &mut gauges {
+            let t = be.time();
+            g.update(&mut *be, t, cpart)?;
+        }
         particle_steps += np as f64;
         stats.add(dt);
         if let Some(b) = &bar
@@ -326,6 +360,9 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
                 &mut excluded,
                 t_start,
             )?;
+            if let Some(g) = &mut gauges {
+                g.flush()?;
+            }
             let el = t_part.elapsed().as_secs_f64();
             t_part = Instant::now();
             let rate = el / tout;
@@ -365,6 +402,10 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
     }
     if let Some(b) = bar {
         b.finish_and_clear();
+    }
+    if let Some(g) = &mut gauges {
+        g.flush()?;
+        log.line(format!("Gauge rows written: {}", g.rows))?;
     }
     let wall = t_loop.elapsed().as_secs_f64();
     let summary = RunSummary {

@@ -58,3 +58,17 @@ fn cell_code_bits() {
     assert_eq!(bits_for(1024), 10);
     assert_eq!(bits_for(1025), 11);
 }
+
+#[test]
+fn flume_params_match_the_c_header() {
+    use sphyrna::backend::cuda::params::{BODY_FIELDS, BodySteps, DAMPING_FIELDS, DampingZones};
+    assert_eq!(header_fields("BodySteps"), BODY_FIELDS);
+    assert_eq!(header_fields("DampingZones"), DAMPING_FIELDS);
+    // 8 bodies: 24 doubles of displacement, 24 floats of velocity, 16 ids, 2 ints.
+    assert_eq!(
+        std::mem::size_of::<BodySteps>(),
+        8 * 24 + 8 * 12 + 8 * 8 + 8
+    );
+    // 4 zones: 12 doubles each (limitmin, normal, factor, length, overlimit, redumax), 2 ints.
+    assert_eq!(std::mem::size_of::<DampingZones>(), 4 * 12 * 8 + 8);
+}

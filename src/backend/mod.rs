@@ -54,6 +54,36 @@ pub fn diagnose_unstable(what: &str, time: f64, snap: &Snapshot, ace: &[[f32; 4]
     crate::error::Error::Run(format!("{what} at t={time:.6} s"))
 }
 
+/// Kernel sums at one sampling point over the fluid particles j (Wendland kernel, as
+/// MeasureTool): kcorr = sum V_j W, press/rho/vel = sum V_j W (p_j, rho_j, v_j), and over the
+/// liquid phases only liquid_vol = sum V_j W and liquid_mass = sum m_j W (V_j = m_j / rho_j).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PointSums {
+    pub kcorr: f64,
+    pub press: f64,
+    pub rho: f64,
+    pub vel: [f64; 3],
+    pub liquid_vol: f64,
+    pub liquid_mass: f64,
+}
+
+/// A vertical segment for the MaxZ gauge: liquid particles with horizontal distance to
+/// (x, y) below `dist` (only x counts in 2-D) and z0 <= z <= z1.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MaxZLine {
+    pub x: f64,
+    pub y: f64,
+    pub z0: f64,
+    pub z1: f64,
+    pub dist: f64,
+}
+
+/// Liquid phases for the surface gauges: rest density at least half the densest phase's
+/// (a single-phase fluid is liquid).
+pub fn is_liquid(rho0: f32, rho0_max: f32) -> bool {
+    rho0 >= 0.5 * rho0_max
+}
+
 pub trait Backend {
     /// One line naming the device.
     fn describe(&self) -> String;
@@ -71,6 +101,10 @@ pub trait Backend {
     fn ncells(&self) -> usize;
     /// Number of times dt fell below DtMin and was raised to it.
     fn dt_modified(&self) -> u64;
+    /// Kernel sums at `points` from the current particles (gauges, probes).
+    fn sample_points(&mut self, points: &[[f64; 3]]) -> Result<Vec<PointSums>>;
+    /// Highest liquid particle on each line (-inf where none).
+    fn max_z(&mut self, lines: &[MaxZLine]) -> Result<Vec<f64>>;
     /// Time per phase of a step, when profiling was asked for (`SPHYRNA_PROFILE=1`).
     fn profile(&self) -> Option<String> {
         None

@@ -38,6 +38,10 @@ pub struct Setup {
     pub dt_capillary: f64,
     /// Phase of each particle by id (empty for a single-phase case).
     pub phase_of_id: Vec<u8>,
+    /// Moving bodies (empty: the boundary never moves and is sorted once).
+    pub bodies: Vec<crate::motion::MovingBody>,
+    /// Damping zones (empty: no damping pass).
+    pub damping: Vec<crate::physics::damping::DampingZone>,
 }
 
 impl Setup {
@@ -108,6 +112,8 @@ impl Setup {
                 _ => Vec::new(),
             },
             mp,
+            bodies: case.motion.clone(),
+            damping: case.special.damping.clone(),
         }
     }
 }

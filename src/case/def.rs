@@ -67,11 +67,19 @@ pub fn load_def(path: &Path, dp_override: Option<f64>) -> Result<(Case, DefSourc
     let data2d = pmin[1] == pmax[1];
     let posy = pmin[1];
 
-    if let Some(m) = child(casedef, "motion")
-        && elements(m).next().is_some()
-    {
-        return Err(ctx.err(m, "moving boundaries (<motion>) are not supported yet"));
+    // Moving bodies: <motion> programs (ref = mkbound) and wave paddles.
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let execution = child(root, "execution");
+    let mut programs = Vec::new();
+    let mut motion_text = Vec::new();
+    if let Some(m) = child(casedef, "motion") {
+        programs = crate::motion::program::read_motion(&ctx, m, dir)?;
+        for o in elements(m).filter(|o| o.tag_name().name() == "objreal") {
+            motion_text.push(super::special::inner_xml(doc.text.as_str(), o));
+        }
     }
+    let mut moving: Vec<u32> = programs.iter().map(|(r, _)| *r).collect();
+    moving.extend(super::special::paddle_mkbounds(&ctx, execution)?);
     if let Some(f) = child(casedef, "floatings")
         && elements(f).next().is_some()
     {
@@ -97,6 +105,7 @@ pub fn load_def(path: &Path, dp_override: Option<f64>) -> Result<(Case, DefSourc
         mkboundfirst,
         mkfluidfirst,
         rhop0 as f32,
+        &moving,
     )?;
     let mut particles = g.particles;
     let blocks = g.blocks;
@@ -171,10 +180,41 @@ pub fn load_def(path: &Path, dp_override: Option<f64>) -> Result<(Case, DefSourc
         gmag,
     );
 
-    let execution = child(root, "execution");
     let params_node = execution.and_then(|e| child(e, "parameters"));
     let (params, ignored) = Params::read(&ctx, params_node)?;
     let domain = DomainDef::read(&ctx, params_node)?;
+    let special = super::special::read(
+        &ctx,
+        execution,
+        &super::special::GaugeContext {
+            time_out: params.time_out,
+            time_max: params.time_max,
+            dp,
+            h,
+            data2d,
+            gravity: gmag,
+        },
+        dir,
+    )?;
+    // Programs are keyed by mkbound here; the bodies by moving-block index.
+    let moving_blocks: Vec<u32> = blocks
+        .iter()
+        .filter(|b| b.kind == BlockKind::Moving)
+        .map(|b| b.mktype)
+        .collect();
+    let mut keyed = Vec::new();
+    let mut motion_xml = vec![String::new(); moving_blocks.len()];
+    for (k, (r, p)) in programs.into_iter().enumerate() {
+        let Some(i) = moving_blocks.iter().position(|&m| m == r) else {
+            return Err(Error::case(
+                path,
+                format!("<objreal ref=\"{r}\">: no boundary particles have mkbound {r}"),
+            ));
+        };
+        motion_xml[i] = motion_text[k].clone();
+        keyed.push((i, p));
+    }
+    let motion = super::special::bodies(path, &blocks, keyed, &special.pistons)?;
     let name = path
         .file_name()
         .and_then(|f| f.to_str())
@@ -196,6 +236,9 @@ pub fn load_def(path: &Path, dp_override: Option<f64>) -> Result<(Case, DefSourc
             domain,
             ignored,
             phases,
+            motion,
+            motion_xml,
+            special,
         },
         DefSource { text },
     ))
@@ -296,6 +339,21 @@ pub fn write_gencase(case: &Case, src: &DefSource, base: &Path) -> Result<()> {
         return Err(Error::case(&case.source, "no </case> element"));
     };
     crate::output::bi4::write_atomic(&xml_path, out.as_bytes())?;
+    // Motion files go next to Name.xml, where the case refers to them.
+    let dir = xml_path.parent().unwrap_or(Path::new("."));
+    for b in &case.motion {
+        if let crate::motion::Law::Program(p) = &b.law {
+            for f in p.files() {
+                let dst = dir.join(&f.name);
+                if dst.canonicalize().ok() != f.path.canonicalize().ok() {
+                    if let Some(d) = dst.parent() {
+                        std::fs::create_dir_all(d).map_err(|e| Error::io(d, e))?;
+                    }
+                    std::fs::copy(&f.path, &dst).map_err(|e| Error::io(&dst, e))?;
+                }
+            }
+        }
+    }
     let bi4 = crate::output::part::case_bi4(case);
     crate::output::bi4::write_atomic(&base.with_extension("bi4"), &bi4)
 }

@@ -135,6 +135,8 @@ struct State {
     mode: DrawMode,
     shift: [f64; 3],
     depth: usize,
+    /// `<shiftmk>` offsets of whole blocks, by lattice mark (kind | mk).
+    block_shift: HashMap<u32, [f64; 3]>,
 }
 
 pub struct Generated {
@@ -142,8 +144,10 @@ pub struct Generated {
     pub blocks: Vec<MkBlock>,
 }
 
-/// Runs the geometry commands and returns the particles in id order (fixed, then fluid; each
-/// by mk, nodes in x-fastest order) with their blocks.
+/// Runs the geometry commands and returns the particles in id order (fixed, then moving, then
+/// fluid; each by mk, nodes in x-fastest order) with their blocks. `moving` lists the
+/// mkbound values of the moving bodies.
+#[allow(clippy::too_many_arguments)]
 pub fn generate(
     ctx: &Ctx,
     geometry: Node,
@@ -152,6 +156,7 @@ pub fn generate(
     mkboundfirst: u32,
     mkfluidfirst: u32,
     rho0: f32,
+    moving: &[u32],
 ) -> Result<Generated> {
     let commands =
         child(geometry, "commands").ok_or_else(|| ctx.err(geometry, "missing <commands>"))?;
@@ -168,6 +173,7 @@ pub fn generate(
         mode: DrawMode::Full,
         shift: [0.0; 3],
         depth: 0,
+        block_shift: HashMap::new(),
     };
     run_list(ctx, main, lat, &mut st, &lists)?;
 
@@ -179,8 +185,17 @@ pub fn generate(
         }
     }
     let mut keys: Vec<u32> = groups.keys().copied().collect();
-    // Boundary (kind 2) before fluid (kind 1), then by mk.
-    keys.sort_by_key(|&k| (if k & KIND_MASK == BOUND { 0 } else { 1 }, k & MK_MASK));
+    let kind_of = |k: u32| {
+        if k & KIND_MASK != BOUND {
+            BlockKind::Fluid
+        } else if moving.contains(&(k & MK_MASK)) {
+            BlockKind::Moving
+        } else {
+            BlockKind::Fixed
+        }
+    };
+    // Fixed, moving, fluid (formats.md §2.1), then by mk.
+    keys.sort_by_key(|&k| (kind_of(k), k & MK_MASK));
     let mut p = Particles::default();
     let mut blocks = Vec::new();
     for k in keys {
@@ -188,19 +203,17 @@ pub fn generate(
         let bound = k & KIND_MASK == BOUND;
         let mktype = k & MK_MASK;
         blocks.push(MkBlock {
-            kind: if bound {
-                BlockKind::Fixed
-            } else {
-                BlockKind::Fluid
-            },
+            kind: kind_of(k),
             mktype,
             mk: mktype + if bound { mkboundfirst } else { mkfluidfirst },
             begin: p.len() as u32,
             count: nodes.len() as u32,
         });
+        let off = st.block_shift.get(&k).copied().unwrap_or([0.0; 3]);
         for &j in nodes {
             p.idp.push(p.idp.len() as u32);
-            p.pos.push(lat.pos(lat.index_of(j), posy));
+            let q = lat.pos(lat.index_of(j), posy);
+            p.pos.push([q[0] + off[0], q[1] + off[1], q[2] + off[2]]);
             p.vel.push([0.0; 3]);
             p.rho.push(rho0);
         }
@@ -241,6 +254,18 @@ fn run_list(
                 }
             }
             "matrixreset" => st.shift = [0.0; 3],
+            // sphyrna extension: offsets every particle of a block after the lattice is
+            // filled (a wall that must sit between lattice nodes, e.g. a deck whose underside
+            // is half a spacing off the still-water level). DualSPHysics's GenCase ignores it.
+            "shiftmk" => {
+                let mk = ctx.num(n, "mk")? as u32;
+                let kind = match n.attribute("kind").map(str::trim) {
+                    Some("bound") | None => BOUND,
+                    Some("fluid") => FLUID,
+                    Some(o) => return Err(ctx.err(n, format!("kind '{o}' is not bound or fluid"))),
+                };
+                st.block_shift.insert(kind | mk, ctx.xyz(n)?);
+            }
             "runlist" => {
                 let name = n.attribute("name").unwrap_or("");
                 let l = lists

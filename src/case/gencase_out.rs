@@ -21,7 +21,14 @@ pub fn generated_sections(c: &Case) -> String {
         c.mkboundfirst,
         c.mkfluidfirst
     );
+    let mut nmoving = 0;
     for b in &c.blocks {
+        let refmotion = if b.kind == BlockKind::Moving {
+            nmoving += 1;
+            format!(" refmotion=\"{}\"", nmoving - 1)
+        } else {
+            String::new()
+        };
         let (tag, mkattr) = match b.kind {
             BlockKind::Fixed => ("fixed", "mkbound"),
             BlockKind::Moving => ("moving", "mkbound"),
@@ -29,7 +36,7 @@ pub fn generated_sections(c: &Case) -> String {
             BlockKind::Fluid => ("fluid", "mkfluid"),
         };
         s += &format!(
-            "            <{tag} {mkattr}=\"{}\" mk=\"{}\" begin=\"{}\" count=\"{}\" />\n",
+            "            <{tag} {mkattr}=\"{}\" mk=\"{}\" begin=\"{}\" count=\"{}\"{refmotion} />\n",
             b.mktype, b.mk, b.begin, b.count
         );
     }
@@ -54,7 +61,26 @@ pub fn generated_sections(c: &Case) -> String {
     ] {
         s += &format!("            <{tag} value=\"{v:.12}\" />\n");
     }
-    s += "        </constants>\n        <motion />\n";
+    s += "        </constants>\n";
+    if c.motion.is_empty() {
+        s += "        <motion />\n";
+    } else {
+        // GenCase's form: objects numbered 0, 1, ... in moving-block order (formats.md §4.9).
+        s += "        <motion>\n";
+        for (k, body) in c.motion.iter().enumerate() {
+            let inner = c.motion_xml.get(k).map(|x| x.trim()).unwrap_or("");
+            let inner = if inner.is_empty() {
+                "<begin mov=\"1\" start=\"0\" /><mvnull id=\"1\" />"
+            } else {
+                inner
+            };
+            s += &format!(
+                "            <objreal ref=\"{k}\"><!-- mkbound {} -->\n                {inner}\n            </objreal>\n",
+                body.mkbound
+            );
+        }
+        s += "        </motion>\n";
+    }
     s += &format!(
         "        <vtkout mkboundfirst=\"{}\" mkfluidfirst=\"{}\" />\n",
         c.mkboundfirst, c.mkfluidfirst
@@ -109,6 +135,7 @@ pub fn load_gencase(base: &Path) -> Result<Case> {
     let mkfluidfirst = ctx.num_or(pn, "mkfluidfirst", 1.0)? as u32;
     let mut blocks = Vec::new();
     let mut block_props = Vec::new();
+    let mut refmotion = Vec::new();
     for n in elements(pn) {
         let kind = match n.tag_name().name() {
             "fixed" => BlockKind::Fixed,
@@ -117,8 +144,11 @@ pub fn load_gencase(base: &Path) -> Result<Case> {
             "fluid" => BlockKind::Fluid,
             _ => continue,
         };
-        if matches!(kind, BlockKind::Moving | BlockKind::Floating) {
-            return Err(ctx.err(n, "moving and floating blocks are not supported yet"));
+        if kind == BlockKind::Floating {
+            return Err(ctx.err(n, "floating blocks are not supported"));
+        }
+        if kind == BlockKind::Moving {
+            refmotion.push(ctx.num(n, "refmotion")? as u32);
         }
         let mkattr = if kind == BlockKind::Fluid {
             "mkfluid"
@@ -154,6 +184,40 @@ pub fn load_gencase(base: &Path) -> Result<Case> {
     let (params, ignored) = Params::read(&ctx, params_node)?;
     let domain = DomainDef::read(&ctx, params_node)?;
     let particles = read_case_bi4(&bi4_path, np)?;
+    // The execution section may use the definition's spacing in expressions.
+    ctx.vars.set("Dp", constants.dp);
+    let dir = xml_path.parent().unwrap_or(Path::new("."));
+    let gmag = constants.gravity.iter().map(|g| g * g).sum::<f64>().sqrt();
+    let special = super::special::read(
+        &ctx,
+        Some(exe),
+        &super::special::GaugeContext {
+            time_out: params.time_out,
+            time_max: params.time_max,
+            dp: constants.dp,
+            h: constants.h,
+            data2d: constants.data2d,
+            gravity: gmag,
+        },
+        dir,
+    )?;
+    let mut keyed = Vec::new();
+    let mut motion_xml = vec![String::new(); refmotion.len()];
+    if let Some(m) = child(exe, "motion") {
+        let objs: Vec<_> = elements(m)
+            .filter(|o| o.tag_name().name() == "objreal")
+            .collect();
+        for (k, (r, p)) in crate::motion::program::read_motion(&ctx, m, dir)?
+            .into_iter()
+            .enumerate()
+        {
+            if let Some(i) = refmotion.iter().position(|&x| x == r) {
+                motion_xml[i] = super::special::inner_xml(doc.text.as_str(), objs[k]);
+                keyed.push((i, p));
+            }
+        }
+    }
+    let motion = super::special::bodies(&xml_path, &blocks, keyed, &special.pistons)?;
     let name = base
         .file_name()
         .and_then(|f| f.to_str())
@@ -171,6 +235,9 @@ pub fn load_gencase(base: &Path) -> Result<Case> {
         domain,
         ignored,
         phases,
+        motion,
+        motion_xml,
+        special,
     })
 }
 

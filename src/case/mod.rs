@@ -8,6 +8,7 @@ pub mod gencase;
 pub mod gencase_out;
 pub mod params;
 pub mod phases;
+pub mod special;
 pub mod xml;
 
 pub use params::Params;
@@ -111,6 +112,13 @@ pub struct Case {
     pub ignored: Vec<String>,
     /// Phases declared in `<properties>` (numerics.md C3); `None` for a plain case.
     pub phases: Option<phases::PhaseTable>,
+    /// Moving bodies (formats.md §4.9, §5.1), one per moving block, in block order.
+    pub motion: Vec<crate::motion::MovingBody>,
+    /// The inner XML of each moving block's `<objreal>` (written back into GenCase's
+    /// `<motion>` section).
+    pub motion_xml: Vec<String>,
+    /// Damping zones and gauges of `<special>`.
+    pub special: special::Special,
 }
 
 impl Case {

@@ -1,6 +1,7 @@
 //! Physics terms of the WCSPH formulation of DualSPHysics v5.4 (numerics.md Part A). Each
 //! term is one pure function, documented with its formula and reference.
 
+pub mod damping;
 pub mod ddt;
 pub mod eos;
 pub mod kernel;

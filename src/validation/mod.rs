@@ -5,8 +5,10 @@ use crate::error::{Error, Result};
 use crate::post::PartData;
 use crate::post::measure::interpolate;
 
+pub mod deck;
 pub mod droplet;
 pub mod twophase;
+pub mod waves;
 
 /// The phase table of a two-phase case and the phase of each particle by id; an error
 /// naming the case when it has one fluid phase.

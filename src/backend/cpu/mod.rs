@@ -1,7 +1,7 @@
 //! The CPU backend: rayon over particles, one gather loop per target particle (no atomics,
 //! no symmetric updates), so results do not depend on the thread count.
 
-use super::{Backend, Excluded, Setup, Snapshot};
+use super::{Backend, Excluded, MaxZLine, PointSums, Setup, Snapshot};
 use crate::case::params::{DensityDiffusion, KernelKind, StepAlgorithm, ViscoKind};
 use crate::error::{Error, Result};
 use crate::integrator::OutMotive;
@@ -16,6 +16,7 @@ use crate::physics::{ALMOST_ZERO, PairConsts};
 use rayon::prelude::*;
 
 mod multiphase;
+mod probes;
 
 /// What the pair loop reads of a neighbour: 48 bytes.
 #[derive(Debug, Clone, Copy, Default)]
@@ -71,6 +72,8 @@ pub struct CpuBackend {
     dt_modif: u64,
     /// Two-phase model data; `None` for single-phase cases (no array, no pass).
     mp: Option<multiphase::MpState>,
+    /// Moving bodies and the displacement applied so far.
+    motion: crate::motion::Motion,
 }
 
 struct Forces {
@@ -130,6 +133,7 @@ impl CpuBackend {
             excluded: Vec::new(),
             dt_modif: 0,
             mp: None,
+            motion: crate::motion::Motion::new(s.bodies.clone(), time),
             s,
         };
         if b.s.mp.is_some() {
@@ -191,7 +195,50 @@ impl CpuBackend {
         if let Some(m) = &mut self.mp {
             gather(&mut m.phase, &perm, 0, &mut m.scratch);
         }
+        // Bodies move between the Symplectic predictor and corrector: state n follows.
+        if !self.pre.is_empty() {
+            gather(&mut self.pre, &perm, 0, &mut self.scratch_s);
+        }
         self.perm = perm;
+    }
+
+    /// Moves the bodies to their positions at time `t` (numerics.md A14): particles of a body
+    /// shift by the change of its displacement and take its velocity; the boundary is then
+    /// re-sorted. Nothing happens for a case without moving bodies.
+    fn move_bodies(&mut self, t: f64) {
+        if self.motion.is_empty() {
+            return;
+        }
+        let steps = self.motion.steps_to(t);
+        let npb = self.npb;
+        self.p[..npb]
+            .par_iter_mut()
+            .zip(self.idp[..npb].par_iter())
+            .for_each(|(q, &id)| {
+                if let Some(st) = crate::motion::step_of(&steps, id) {
+                    for k in 0..3 {
+                        q.pos[k] += st.delta[k];
+                    }
+                    q.vel = st.vel;
+                }
+            });
+        self.sort_bound();
+    }
+
+    /// Damping zones (numerics.md A16) on the fluid velocities after the update of a step.
+    fn damp(&mut self, dt: f64) {
+        if self.s.damping.is_empty() {
+            return;
+        }
+        let zones = &self.s.damping;
+        self.p[self.npb..].par_iter_mut().for_each(|q| {
+            for z in zones {
+                let f = crate::physics::damping::damping_factor(z.distance(&q.pos), z, dt);
+                for k in 0..3 {
+                    q.vel[k] = (q.vel[k] as f64 * f[k]) as f32;
+                }
+            }
+        });
     }
 
     /// Re-sorts the fluid by cell, moving excluded particles out of the arrays first.
@@ -494,6 +541,8 @@ impl CpuBackend {
                     *o = mo as u8;
                 }
             });
+        self.damp(dt);
+        self.move_bodies(self.time + dt);
         self.time += dt;
         self.sort_fluid();
         Ok(dt)
@@ -537,6 +586,7 @@ impl CpuBackend {
                     q.rho = r;
                 });
         }
+        self.move_bodies(self.time + 0.5 * dt);
         self.sort_fluid();
         // Corrector.
         let vmax = self.pre_interaction();
@@ -567,6 +617,8 @@ impl CpuBackend {
                     }
                 });
         }
+        self.damp(dt);
+        self.move_bodies(self.time + dt);
         self.time += dt;
         self.dt_next = if self.s.dt_fixed > 0.0 {
             self.s.dt_fixed
@@ -1012,5 +1064,11 @@ impl Backend for CpuBackend {
     }
     fn dt_modified(&self) -> u64 {
         self.dt_modif
+    }
+    fn sample_points(&mut self, points: &[[f64; 3]]) -> Result<Vec<PointSums>> {
+        Ok(self.sample_points_cpu(points))
+    }
+    fn max_z(&mut self, lines: &[MaxZLine]) -> Result<Vec<f64>> {
+        Ok(self.max_z_cpu(lines))
     }
 }

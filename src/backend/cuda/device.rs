@@ -1,7 +1,7 @@
 //! Device state and the step sequence of the CUDA backend (numerics.md A18, Part B).
 
-use super::params::SphParams;
-use crate::backend::{Backend, Excluded, Setup, Snapshot};
+use super::params::{BodySteps, DampingZones, SphParams};
+use crate::backend::{Backend, Excluded, MaxZLine, PointSums, Setup, Snapshot};
 use crate::case::params::{DensityDiffusion, KernelKind, StepAlgorithm, ViscoKind};
 use crate::error::{Error, Result};
 use crate::integrator::OutMotive;
@@ -50,6 +50,11 @@ struct Funcs {
     update_sym_pre: CudaFunction,
     update_sym_cor: CudaFunction,
     mp: Option<MpFuncs>,
+    /// Wave-flume kernels (cuda/flume.cuh), loaded when the case uses them.
+    move_bodies: Option<CudaFunction>,
+    damping: Option<CudaFunction>,
+    sample: CudaFunction,
+    max_z: CudaFunction,
 }
 
 /// The two-phase kernels (cuda/multiphase.cuh), loaded only for two-phase cases.
@@ -156,6 +161,12 @@ pub struct CudaBackend {
     mp: Option<MpArrays>,
     /// Interaction kernels this run launches (logged at start-up).
     kernels: String,
+    /// Moving bodies and the displacement applied so far; the boundary is re-sorted after
+    /// each move.
+    motion: crate::motion::Motion,
+    /// 0, 1, ..., np0 - 1: resets `perm` outside the range a sort permutes.
+    ident: CudaSlice<u32>,
+    damping_zones: Option<DampingZones>,
     /// Seconds in interaction, reduction + dt copy, update, sort (`SPHYRNA_PROFILE=1`: the
     /// stream is synchronised after each phase, which costs a little throughput).
     prof: Option<[f64; 4]>,
@@ -238,7 +249,33 @@ impl CudaBackend {
                 }
                 None => None,
             },
+            move_bodies: if s.bodies.is_empty() {
+                None
+            } else {
+                Some(lf("move_bodies")?)
+            },
+            damping: if s.damping.is_empty() {
+                None
+            } else {
+                Some(lf("damping")?)
+            },
+            sample: lf(&format!(
+                "sample_points{}_{}",
+                if s.mp.is_some() { "_mp" } else { "" },
+                if s.data2d { "2d" } else { "3d" }
+            ))?,
+            max_z: lf(if s.mp.is_some() {
+                "max_z_lines_mp"
+            } else {
+                "max_z_lines"
+            })?,
         };
+        if !s.bodies.is_empty() {
+            kernels += ", move_bodies";
+        }
+        if !s.damping.is_empty() {
+            kernels += ", damping";
+        }
         let pos_h: Vec<f64> = snap.pos.iter().flatten().copied().collect();
         let vr_h: Vec<f32> = (0..np)
             .flat_map(|i| [snap.vel[i][0], snap.vel[i][1], snap.vel[i][2], snap.rho[i]])
@@ -271,6 +308,9 @@ impl CudaBackend {
         let mut b = CudaBackend {
             mp,
             kernels,
+            motion: crate::motion::Motion::new(s.bodies.clone(), time),
+            ident: st.clone_htod(&perm_h).map_err(cu)?,
+            damping_zones: (!s.damping.is_empty()).then(|| DampingZones::new(&s.damping)),
             pos: st.clone_htod(&pos_h).map_err(cu)?,
             velrho: st.clone_htod(&vr_h).map_err(cu)?,
             prev: st.clone_htod(&vr_h).map_err(cu)?,
@@ -434,13 +474,22 @@ impl CudaBackend {
         Ok(())
     }
 
-    /// Sort (boundary too when `init`), drop excluded particles, cell-relative positions.
+    /// `perm` = identity over [0, np): a sort permutes only its own range.
+    fn reset_perm(&mut self) -> Result<()> {
+        let np = self.np();
+        self.stream
+            .memcpy_dtod(&self.ident.slice(0..np), &mut self.perm.slice_mut(0..np))
+            .map_err(cu)
+    }
+
+    /// Sort (boundary too at start-up and whenever bodies move), drop excluded particles,
+    /// cell-relative positions.
     fn sort(&mut self, init: bool) -> Result<()> {
         let mut t = std::time::Instant::now();
-        if init {
+        if init || !self.motion.is_empty() {
+            self.reset_perm()?;
             self.sort_range(0, true)?;
-            let id: Vec<u32> = (0..self.np0 as u32).collect();
-            self.stream.memcpy_htod(&id, &mut self.perm).map_err(cu)?;
+            self.reset_perm()?;
         }
         let npb = self.p.npb as usize;
         self.sort_range(npb, false)?;
@@ -460,6 +509,39 @@ impl CudaBackend {
         l.arg(&self.p).arg(&0u32).arg(&self.pos).arg(&mut self.posc);
         unsafe { l.launch(cfg(np_now, BS)) }.map_err(cu)?;
         self.mark(3, &mut t)?;
+        Ok(())
+    }
+
+    /// Moves the bodies to time `t` (numerics.md A14); the next sort re-sorts the boundary.
+    fn move_bodies(&mut self, t: f64) -> Result<()> {
+        let Some(f) = &self.f.move_bodies else {
+            return Ok(());
+        };
+        let b = BodySteps::new(&self.motion.steps_to(t));
+        let npb = self.p.npb as usize;
+        let mut l = self.stream.launch_builder(f);
+        l.arg(&self.p)
+            .arg(&b)
+            .arg(&self.idp)
+            .arg(&mut self.pos)
+            .arg(&mut self.velrho);
+        unsafe { l.launch(cfg(npb, BS)) }.map_err(cu)?;
+        Ok(())
+    }
+
+    /// Damping zones on the fluid velocities after the update (numerics.md A16).
+    fn damp(&mut self, dt: f64) -> Result<()> {
+        let (Some(f), Some(z)) = (&self.f.damping, &self.damping_zones) else {
+            return Ok(());
+        };
+        let nf = self.np() - self.p.npb as usize;
+        let mut l = self.stream.launch_builder(f);
+        l.arg(&self.p)
+            .arg(z)
+            .arg(&dt)
+            .arg(&self.pos)
+            .arg(&mut self.velrho);
+        unsafe { l.launch(cfg(nf, BS)) }.map_err(cu)?;
         Ok(())
     }
 
@@ -679,6 +761,8 @@ impl CudaBackend {
             .arg(&mut self.prev)
             .arg(&mut self.out);
         unsafe { l.launch(cfg(np_now, BS)) }.map_err(cu)?;
+        self.damp(dt)?;
+        self.move_bodies(self.time + dt)?;
         self.mark(2, &mut std::time::Instant::now())?;
         self.time += dt;
         self.sort(false)?;
@@ -698,6 +782,7 @@ impl CudaBackend {
             .arg(&mut self.velrho)
             .arg(&mut self.prev);
         unsafe { l.launch(cfg(np_now, BS)) }.map_err(cu)?;
+        self.move_bodies(self.time + 0.5 * dt)?;
         self.sort(false)?;
         let (a, v, c) = self.interaction()?;
         let dt_cor = self.compute_dt(a, v, c)?;
@@ -711,6 +796,8 @@ impl CudaBackend {
             .arg(&self.prev)
             .arg(&mut self.out);
         unsafe { l.launch(cfg(np_now, BS)) }.map_err(cu)?;
+        self.damp(dt)?;
+        self.move_bodies(self.time + dt)?;
         self.time += dt;
         self.dt_next = if self.s.dt_fixed > 0.0 {
             self.s.dt_fixed
@@ -784,6 +871,83 @@ impl Backend for CudaBackend {
     fn dt_modified(&self) -> u64 {
         self.dt_modif
     }
+    fn sample_points(&mut self, points: &[[f64; 3]]) -> Result<Vec<PointSums>> {
+        let n = points.len();
+        if n == 0 {
+            return Ok(Vec::new());
+        }
+        let st = self.stream.clone();
+        let flat: Vec<f64> = points.iter().flatten().copied().collect();
+        let pts = st.clone_htod(&flat).map_err(cu)?;
+        let mut out = st.alloc_zeros::<f32>(8 * n).map_err(cu)?;
+        let dim = if self.s.data2d { 2 } else { 3 };
+        let kw = crate::physics::KernelConsts::new(KernelKind::Wendland, self.s.h, self.s.h, dim);
+        let n_u = n as u32;
+        let mut l = st.launch_builder(&self.f.sample);
+        l.arg(&self.p);
+        if let Some(m) = &self.mp {
+            l.arg(&m.consts);
+        }
+        l.arg(&kw)
+            .arg(&n_u)
+            .arg(&pts)
+            .arg(&self.pos)
+            .arg(&self.velrho);
+        if let Some(m) = &self.mp {
+            l.arg(&m.phase);
+        }
+        l.arg(&self.begin_f).arg(&mut out);
+        unsafe { l.launch(cfg(n, BS_FORCES)) }.map_err(cu)?;
+        let h = st.clone_dtoh(&out).map_err(cu)?;
+        Ok(h.chunks_exact(8)
+            .map(|c| PointSums {
+                kcorr: c[0] as f64,
+                press: c[1] as f64,
+                rho: c[2] as f64,
+                vel: [c[3] as f64, c[4] as f64, c[5] as f64],
+                liquid_vol: c[6] as f64,
+                liquid_mass: c[7] as f64,
+            })
+            .collect())
+    }
+    fn max_z(&mut self, lines: &[MaxZLine]) -> Result<Vec<f64>> {
+        let n = lines.len();
+        if n == 0 {
+            return Ok(Vec::new());
+        }
+        let st = self.stream.clone();
+        let flat: Vec<f64> = lines
+            .iter()
+            .flat_map(|l| [l.x, l.y, l.z0, l.z1, l.dist])
+            .collect();
+        let dl = st.clone_htod(&flat).map_err(cu)?;
+        let mut out = st.alloc_zeros::<u64>(n).map_err(cu)?;
+        let n_u = n as u32;
+        let nf = self.np() - self.p.npb as usize;
+        let mut l = st.launch_builder(&self.f.max_z);
+        l.arg(&self.p);
+        if let Some(m) = &self.mp {
+            l.arg(&m.consts);
+        }
+        l.arg(&n_u).arg(&dl).arg(&self.pos);
+        if let Some(m) = &self.mp {
+            l.arg(&m.phase);
+        }
+        l.arg(&mut out);
+        unsafe { l.launch(cfg(nf, BS)) }.map_err(cu)?;
+        let h = st.clone_dtoh(&out).map_err(cu)?;
+        Ok(h.into_iter()
+            .map(|b| {
+                if b == 0 {
+                    f64::NEG_INFINITY
+                } else if b >> 63 == 1 {
+                    f64::from_bits(b & !(1u64 << 63))
+                } else {
+                    f64::from_bits(!b)
+                }
+            })
+            .collect())
+    }
     fn profile(&self) -> Option<String> {
         let p = self.prof?;
         let tot: f64 = p.iter().sum::<f64>().max(1e-12);
@@ -841,4 +1005,10 @@ pub fn gpu_mp_pair_terms(
     device: usize,
 ) -> Result<Vec<f32>> {
     run_check_kernel("mp_pair_terms_check", m, input, 13, device)
+}
+
+/// Evaluates the CUDA `damping_factor` twin for zone 0 of `z` on rows of 8 floats
+/// (x, dt, unused...); returns the 3 component factors per row.
+pub fn gpu_damping_factors(z: DampingZones, input: &[f32], device: usize) -> Result<Vec<f32>> {
+    run_check_kernel("damping_check", z, input, 3, device)
 }

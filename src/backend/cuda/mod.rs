@@ -7,7 +7,7 @@ pub mod params;
 #[cfg(sphyrna_cuda)]
 mod device;
 #[cfg(sphyrna_cuda)]
-pub use device::{CudaBackend, gpu_mp_pair_terms, gpu_pair_terms};
+pub use device::{CudaBackend, gpu_damping_factors, gpu_mp_pair_terms, gpu_pair_terms};
 
 /// Whether this binary carries the PTX kernels.
 pub const BUILT_WITH_CUDA: bool = cfg!(sphyrna_cuda);

@@ -171,3 +171,85 @@ impl SphParams {
         })
     }
 }
+
+/// Mirror of `BodySteps` (cuda/sph_params.h): the moves of one step, by value.
+#[derive(Debug, Clone, Copy, Default)]
+#[repr(C)]
+pub struct BodySteps {
+    pub delta: [[f64; 3]; crate::motion::MAX_BODIES],
+    pub vel: [[f32; 3]; crate::motion::MAX_BODIES],
+    pub begin: [u32; crate::motion::MAX_BODIES],
+    pub end: [u32; crate::motion::MAX_BODIES],
+    pub n: i32,
+    pub _pad: i32,
+}
+
+pub const BODY_FIELDS: &[&str] = &["delta", "vel", "begin", "end", "n", "_pad"];
+
+impl BodySteps {
+    pub fn new(steps: &[crate::motion::BodyStep]) -> Self {
+        let mut b = BodySteps {
+            n: steps.len().min(crate::motion::MAX_BODIES) as i32,
+            ..Default::default()
+        };
+        for (k, s) in steps.iter().take(crate::motion::MAX_BODIES).enumerate() {
+            b.delta[k] = s.delta;
+            b.vel[k] = s.vel;
+            b.begin[k] = s.begin;
+            b.end[k] = s.end;
+        }
+        b
+    }
+}
+
+/// Mirror of `DampingZones` (cuda/sph_params.h).
+#[derive(Debug, Clone, Copy, Default)]
+#[repr(C)]
+pub struct DampingZones {
+    pub limitmin: [[f64; 3]; crate::physics::damping::MAX_ZONES],
+    pub normal: [[f64; 3]; crate::physics::damping::MAX_ZONES],
+    pub length: [f64; crate::physics::damping::MAX_ZONES],
+    pub overlimit: [f64; crate::physics::damping::MAX_ZONES],
+    pub redumax: [f64; crate::physics::damping::MAX_ZONES],
+    pub factor: [[f64; 3]; crate::physics::damping::MAX_ZONES],
+    pub n: i32,
+    pub _pad: i32,
+}
+
+pub const DAMPING_FIELDS: &[&str] = &[
+    "limitmin",
+    "normal",
+    "length",
+    "overlimit",
+    "redumax",
+    "factor",
+    "n",
+    "_pad",
+];
+
+impl DampingZones {
+    pub fn new(zones: &[crate::physics::damping::DampingZone]) -> Self {
+        let mut d = DampingZones {
+            n: zones.len().min(crate::physics::damping::MAX_ZONES) as i32,
+            ..Default::default()
+        };
+        for (k, z) in zones
+            .iter()
+            .take(crate::physics::damping::MAX_ZONES)
+            .enumerate()
+        {
+            d.limitmin[k] = z.limitmin;
+            d.normal[k] = z.normal;
+            d.length[k] = z.length;
+            d.overlimit[k] = z.overlimit;
+            d.redumax[k] = z.redumax;
+            d.factor[k] = z.factor;
+        }
+        d
+    }
+}
+
+#[cfg(sphyrna_cuda)]
+unsafe impl cudarc::driver::DeviceRepr for BodySteps {}
+#[cfg(sphyrna_cuda)]
+unsafe impl cudarc::driver::DeviceRepr for DampingZones {}

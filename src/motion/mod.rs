@@ -1,0 +1,104 @@
+//! Moving boundaries (numerics.md A14, formats.md §4.9) and the piston wave paddle (A15): the
+//! displacement of each moving body as an exact function of time. The backends move the
+//! body's particles by the change of that displacement over a step (never by integrating a
+//! velocity), so positions stay pos0 + D(t) to rounding.
+
+pub mod file;
+pub mod piston;
+pub mod program;
+
+/// Displacement of a body from its initial position and its velocity at one instant.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Kinematics {
+    pub disp: [f64; 3],
+    pub vel: [f64; 3],
+}
+
+/// What drives a moving body.
+#[derive(Debug, Clone)]
+pub enum Law {
+    /// A chain of movements from `<motion>` (mvrect, mvrectace, mvrectsinu, mvfile, wait).
+    Program(program::Program),
+    /// A regular-wave piston from `<wavepaddles><piston>`.
+    Piston(piston::Piston),
+}
+
+impl Law {
+    pub fn at(&self, t: f64) -> Kinematics {
+        match self {
+            Law::Program(p) => p.at(t),
+            Law::Piston(p) => p.at(t),
+        }
+    }
+    pub fn describe(&self) -> String {
+        match self {
+            Law::Program(p) => p.describe(),
+            Law::Piston(p) => p.describe(),
+        }
+    }
+}
+
+/// A moving block: its particles are the ids [begin, begin + count).
+#[derive(Debug, Clone)]
+pub struct MovingBody {
+    pub mkbound: u32,
+    pub begin: u32,
+    pub count: u32,
+    pub law: Law,
+}
+
+/// Most moving bodies a case may have (the GPU passes them by value in one parameter block).
+pub const MAX_BODIES: usize = 8;
+
+/// One step of the bodies, handed to the backends: particles with ids in [begin, end) move by
+/// `delta` and take the velocity `vel`.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct BodyStep {
+    pub begin: u32,
+    pub end: u32,
+    pub delta: [f64; 3],
+    pub vel: [f32; 3],
+}
+
+/// The bodies of a case with the displacement already applied to their particles.
+#[derive(Debug, Clone, Default)]
+pub struct Motion {
+    pub bodies: Vec<MovingBody>,
+    applied: Vec<[f64; 3]>,
+}
+
+impl Motion {
+    /// Bodies starting at time `t0` (a restart resumes from the displacement at `t0`: the
+    /// particles read from the Part file are already there).
+    pub fn new(bodies: Vec<MovingBody>, t0: f64) -> Self {
+        let applied = bodies.iter().map(|b| b.law.at(t0).disp).collect();
+        Motion { bodies, applied }
+    }
+    pub fn is_empty(&self) -> bool {
+        self.bodies.is_empty()
+    }
+    /// The moves that bring every body to its position at time `t`.
+    pub fn steps_to(&mut self, t: f64) -> Vec<BodyStep> {
+        self.bodies
+            .iter()
+            .zip(self.applied.iter_mut())
+            .map(|(b, a)| {
+                let k = b.law.at(t);
+                let delta = std::array::from_fn(|c| k.disp[c] - a[c]);
+                *a = k.disp;
+                BodyStep {
+                    begin: b.begin,
+                    end: b.begin + b.count,
+                    delta,
+                    vel: k.vel.map(|v| v as f32),
+                }
+            })
+            .collect()
+    }
+}
+
+/// The body step that moves particle `idp`, if any (bodies are few: a linear scan).
+#[inline]
+pub fn step_of(steps: &[BodyStep], idp: u32) -> Option<&BodyStep> {
+    steps.iter().find(|s| idp >= s.begin && idp < s.end)
+}

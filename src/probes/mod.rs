@@ -1,0 +1,328 @@
+//! Gauges and probes computed during the run (formats.md §5.3): definitions, schedules and
+//! their CSV files. All gauges due at one instant share one point-sampling call and one
+//! MaxZ call to the backend, which reads its own (device) arrays; a case without gauges
+//! builds nothing here and costs nothing per step.
+
+pub mod defs;
+
+use crate::backend::{Backend, MaxZLine, PointSums};
+use crate::error::{Error, Result};
+use crate::output::csvfmt::{fmt_f, fmt_g};
+use defs::{Gauge, GaugeKind, MassLimit};
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+struct Item {
+    g: Gauge,
+    points: Vec<[f64; 3]>,
+    path: PathBuf,
+    file: BufWriter<File>,
+    /// Pressure probes also write the liquid kernel sum (`GaugesKcorr_<name>.csv`): where it
+    /// is below 0.5 the point is in air (two-phase) or dry (single-phase).
+    kcorr: Option<(PathBuf, BufWriter<File>)>,
+    next_compute: f64,
+    next_output: f64,
+}
+
+/// The run-time gauges of a case.
+pub struct GaugeSystem {
+    items: Vec<Item>,
+    /// Lines written since the start (for the log).
+    pub rows: u64,
+}
+
+/// MeasureTool's scalar layout (formats.md §6.3) for variable `var` with unit `unit`.
+fn scalar_header(points: &[[f64; 3]], var: &str, unit: &str) -> String {
+    let mut s = String::new();
+    for (a, label) in ["PosX", "PosY", "PosZ"].iter().enumerate() {
+        s += &format!(" ;{label} [m]:");
+        for p in points {
+            s += &format!(";{}", fmt_g(p[a]));
+        }
+        s += "\n";
+    }
+    s += "Part;Time [s]";
+    for i in 0..points.len() {
+        s += &format!(";{var}_{i}{unit}");
+    }
+    s + "\n"
+}
+
+/// Opens `path` for appending after writing `head` (and, on a restart, the earlier rows).
+fn open_csv(path: &Path, head: &str, tcol: usize, t0: Option<f64>) -> Result<BufWriter<File>> {
+    let text = resume_text(path, head, tcol, t0);
+    std::fs::write(path, text).map_err(|e| Error::io(path, e))?;
+    let f = std::fs::OpenOptions::new()
+        .append(true)
+        .open(path)
+        .map_err(|e| Error::io(path, e))?;
+    Ok(BufWriter::new(f))
+}
+
+/// Header lines of a gauge file and the column holding the time.
+fn header(g: &Gauge, points: &[[f64; 3]]) -> (String, usize) {
+    match &g.kind {
+        GaugeKind::Velocity { .. } => (
+            "time [s];velx [m/s];vely [m/s];velz [m/s];posx [m];posy [m];posz [m]\n".into(),
+            0,
+        ),
+        GaugeKind::Swl { .. } => (
+            "time [s];swlx [m];swly [m];swlz [m];pos0x [m];pos0y [m];pos0z [m];pos2x [m];pos2y [m];pos2z [m]\n".into(),
+            0,
+        ),
+        GaugeKind::MaxZ { .. } => ("time [s];zmax [m];posx [m];posy [m];posz [m]\n".into(), 0),
+        GaugeKind::Pressure { .. } => (scalar_header(points, "Press", " [Pa]"), 1),
+    }
+}
+
+/// On a restart, the rows of an earlier run up to time `t0`; else only the header.
+fn resume_text(path: &Path, head: &str, tcol: usize, t0: Option<f64>) -> String {
+    let Some(t0) = t0 else {
+        return head.to_string();
+    };
+    let Ok(old) = std::fs::read_to_string(path) else {
+        return head.to_string();
+    };
+    let nhead = head.lines().count();
+    let mut s = head.to_string();
+    for l in old.lines().skip(nhead) {
+        let t: Option<f64> = l.split(';').nth(tcol).and_then(|v| v.trim().parse().ok());
+        if t.is_some_and(|t| t <= t0 + 1e-9) {
+            s += l;
+            s += "\n";
+        }
+    }
+    s
+}
+
+impl GaugeSystem {
+    /// Opens one CSV per gauge with `output` on (formats.md §5.3 names); `None` when the case
+    /// has none. On a restart from `t0` the earlier rows up to `t0` are kept.
+    pub fn new(gauges: &[Gauge], out: &Path, t0: f64, restart: bool) -> Result<Option<Self>> {
+        let mut items = Vec::new();
+        for g in gauges.iter().filter(|g| g.sched.output) {
+            let points = g.points();
+            let path = out.join(format!("Gauges{}_{}.csv", g.kind.file_type(), g.name));
+            let (head, tcol) = header(g, &points);
+            let t_resume = restart.then_some(t0);
+            let file = open_csv(&path, &head, tcol, t_resume)?;
+            let kcorr = match g.kind {
+                GaugeKind::Pressure { .. } => {
+                    let kp = out.join(format!("GaugesKcorr_{}.csv", g.name));
+                    let kf = open_csv(&kp, &scalar_header(&points, "Kcorr", ""), 1, t_resume)?;
+                    Some((kp, kf))
+                }
+                _ => None,
+            };
+            let first = if restart { t0 + 1e-12 } else { t0 };
+            items.push(Item {
+                points,
+                path,
+                file,
+                kcorr,
+                next_compute: first.max(g.sched.compute_window.0),
+                next_output: first.max(g.sched.output_window.0),
+                g: g.clone(),
+            });
+        }
+        Ok((!items.is_empty()).then_some(GaugeSystem { items, rows: 0 }))
+    }
+
+    pub fn names(&self) -> Vec<String> {
+        self.items
+            .iter()
+            .map(|i| {
+                format!(
+                    "{} ({}, {} points, every {} s)",
+                    i.path.file_name().unwrap_or_default().to_string_lossy(),
+                    i.g.kind.file_type(),
+                    i.points.len().max(1),
+                    if i.g.sched.compute_dt > 0.0 {
+                        fmt_g(i.g.sched.compute_dt)
+                    } else {
+                        "step".into()
+                    }
+                )
+            })
+            .collect()
+    }
+
+    fn due(it: &Item, t: f64) -> bool {
+        it.g.sched.in_compute(t) && (it.g.sched.compute_dt <= 0.0 || t >= it.next_compute - 1e-9)
+    }
+
+    /// Computes the gauges due at time `t` (PART number `cpart`) and appends their rows.
+    pub fn update(&mut self, be: &mut dyn Backend, t: f64, cpart: u32) -> Result<()> {
+        let due: Vec<usize> = (0..self.items.len())
+            .filter(|&k| Self::due(&self.items[k], t))
+            .collect();
+        if due.is_empty() {
+            return Ok(());
+        }
+        // One sampling call for the points of every gauge due, one for the MaxZ lines.
+        let mut pts = Vec::new();
+        let mut lines = Vec::new();
+        for &k in &due {
+            let g = &self.items[k].g;
+            pts.extend_from_slice(&self.items[k].points);
+            if let GaugeKind::MaxZ {
+                point0,
+                height,
+                distlimit,
+            } = g.kind
+            {
+                lines.push(MaxZLine {
+                    x: point0[0],
+                    y: point0[1],
+                    z0: point0[2],
+                    z1: point0[2] + height,
+                    dist: distlimit,
+                });
+            }
+        }
+        let sums = be.sample_points(&pts)?;
+        let zmax = be.max_z(&lines)?;
+        let (mut off, mut li) = (0, 0);
+        for &k in &due {
+            let it = &mut self.items[k];
+            let n = it.points.len();
+            let s = &sums[off..off + n];
+            off += n;
+            let row = match &it.g.kind {
+                GaugeKind::MaxZ { point0, .. } => {
+                    let z = zmax[li];
+                    li += 1;
+                    let z = if z.is_finite() { z } else { point0[2] };
+                    format!(
+                        "{};{};{};{};{}\n",
+                        fmt_f(t),
+                        fmt_g(z),
+                        fmt_g(point0[0]),
+                        fmt_g(point0[1]),
+                        fmt_g(z)
+                    )
+                }
+                kind => gauge_row(kind, &it.points, s, t, cpart),
+            };
+            let sched = it.g.sched;
+            if sched.compute_dt > 0.0 {
+                while it.next_compute <= t + 1e-9 {
+                    it.next_compute += sched.compute_dt;
+                }
+            }
+            if sched.in_output(t) && (sched.output_dt <= 0.0 || t >= it.next_output - 1e-9) {
+                it.file
+                    .write_all(row.as_bytes())
+                    .map_err(|e| Error::io(&it.path, e))?;
+                if let Some((kp, kf)) = &mut it.kcorr {
+                    let mut r = format!("{cpart};{}", fmt_f(t));
+                    for x in s {
+                        r += ";";
+                        r += &fmt_g(x.liquid_vol);
+                    }
+                    r += "\n";
+                    kf.write_all(r.as_bytes()).map_err(|e| Error::io(kp, e))?;
+                }
+                self.rows += 1;
+                if sched.output_dt > 0.0 {
+                    while it.next_output <= t + 1e-9 {
+                        it.next_output += sched.output_dt;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    pub fn flush(&mut self) -> Result<()> {
+        for it in &mut self.items {
+            it.file.flush().map_err(|e| Error::io(&it.path, e))?;
+            if let Some((kp, kf)) = &mut it.kcorr {
+                kf.flush().map_err(|e| Error::io(kp, e))?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Shepard-normalised value sum / kcorr, 0 where the kernel sum is below `limit`.
+fn shepard(sum: f64, kcorr: f64, limit: f64) -> f64 {
+    if kcorr > limit && kcorr > 0.0 {
+        sum / kcorr
+    } else {
+        0.0
+    }
+}
+
+/// The free surface on a sampled segment: the first sample below the limit, linearly
+/// interpolated with the sample before it (formats.md §5.3).
+pub fn swl_position(points: &[[f64; 3]], s: &[PointSums], limit: MassLimit) -> [f64; 3] {
+    let metric = |x: &PointSums| match limit {
+        MassLimit::Coef(_) => x.liquid_vol,
+        MassLimit::Value(_) => x.liquid_mass,
+    };
+    let lim = match limit {
+        MassLimit::Coef(c) | MassLimit::Value(c) => c,
+    };
+    match s.iter().position(|x| metric(x) < lim) {
+        None => *points.last().expect("an SWL gauge has points"),
+        Some(0) => points[0],
+        Some(i) => {
+            let (a, b) = (metric(&s[i - 1]), metric(&s[i]));
+            let f = if a > b { (a - lim) / (a - b) } else { 0.0 };
+            std::array::from_fn(|k| points[i - 1][k] + f * (points[i][k] - points[i - 1][k]))
+        }
+    }
+}
+
+fn gauge_row(kind: &GaugeKind, points: &[[f64; 3]], s: &[PointSums], t: f64, cpart: u32) -> String {
+    let g = |v: f64| fmt_g(v);
+    match kind {
+        GaugeKind::Velocity { point } => {
+            let v: Vec<f64> = (0..3)
+                .map(|a| shepard(s[0].vel[a], s[0].kcorr, 0.0))
+                .collect();
+            format!(
+                "{};{};{};{};{};{};{}\n",
+                fmt_f(t),
+                g(v[0]),
+                g(v[1]),
+                g(v[2]),
+                g(point[0]),
+                g(point[1]),
+                g(point[2])
+            )
+        }
+        GaugeKind::Swl {
+            point0,
+            point2,
+            masslimit,
+            ..
+        } => {
+            let p = swl_position(points, s, *masslimit);
+            format!(
+                "{};{};{};{};{};{};{};{};{};{}\n",
+                fmt_f(t),
+                g(p[0]),
+                g(p[1]),
+                g(p[2]),
+                g(point0[0]),
+                g(point0[1]),
+                g(point0[2]),
+                g(point2[0]),
+                g(point2[1]),
+                g(point2[2])
+            )
+        }
+        GaugeKind::Pressure { .. } => {
+            let mut r = format!("{cpart};{}", fmt_f(t));
+            for x in s {
+                r += ";";
+                r += &g(shepard(x.press, x.kcorr, crate::post::measure::KC_LIMIT));
+            }
+            r + "\n"
+        }
+        GaugeKind::MaxZ { .. } => unreachable!("MaxZ rows are written by update"),
+    }
+}

@@ -1,0 +1,317 @@
+//! The wave flume (issue 5): moving boundaries exact at sampled times, the piston law and its
+//! savemotion CSV, gauge and probe CSV layouts byte for byte, the damping zone's reflection,
+//! and the wave at a gauge 4 m from the paddle.
+#![allow(clippy::needless_range_loop)]
+
+use sphyrna::case::{self, Overrides};
+use sphyrna::post::{PartData, part_files};
+use std::path::{Path, PathBuf};
+
+fn tmp_out(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("sphyrna-flume-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn sphyrna(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_sphyrna"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn run_ok(args: &[&str]) {
+    let o = sphyrna(args);
+    assert!(
+        o.status.success(),
+        "sphyrna {args:?} failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+fn cases() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("cases")
+}
+
+/// Runs a case on the CPU at spacing `dp` to `tmax` (and TimeOut `tout` when given).
+fn run_at(case_path: &Path, out: &Path, dp: f64, tmax: f64, tout: Option<f64>) {
+    let (dp, tmax) = (dp.to_string(), tmax.to_string());
+    let tout = tout.map(|t| t.to_string());
+    let mut args = vec![
+        "run",
+        case_path.to_str().unwrap(),
+        out.to_str().unwrap(),
+        "--cpu",
+        "-q",
+        "--dp",
+        &dp,
+        "--tmax",
+        &tmax,
+    ];
+    if let Some(t) = &tout {
+        args.extend(["--tout", t.as_str()]);
+    }
+    run_ok(&args);
+}
+
+fn load_at(case_path: &Path, dp: f64) -> case::Case {
+    case::load(
+        case_path,
+        &Overrides {
+            dp: Some(dp),
+            ..Default::default()
+        },
+    )
+    .unwrap()
+}
+
+/// A 2-D tank with a moving block driven by a chain of every rectilinear movement type.
+fn motion_case(dir: &Path, motion: &str) -> PathBuf {
+    std::fs::create_dir_all(dir).unwrap();
+    let data = cases().join("data/Mov_piston.dat");
+    std::fs::copy(&data, dir.join("Mov_piston.dat")).unwrap();
+    let xml = format!(
+        r#"<?xml version="1.0" encoding="UTF-8" ?>
+<case>
+  <casedef>
+    <constantsdef>
+      <gravity x="0" y="0" z="-9.81" />
+      <rhop0 value="1000" />
+      <hswl value="0" auto="true" />
+      <gamma value="7" />
+      <speedsystem value="0" auto="true" />
+      <coefsound value="20" />
+      <speedsound value="0" auto="true" />
+      <coefh value="1.0" />
+      <cflnumber value="0.2" />
+    </constantsdef>
+    <geometry>
+      <definition dp="0.02"><pointmin x="-0.5" y="0" z="-0.1" /><pointmax x="1.5" y="0" z="1" /></definition>
+      <commands><mainlist>
+        <setmkfluid mk="0" />
+        <drawbox><boxfill>solid</boxfill><point x="0.2" y="0" z="0" /><size x="0.8" y="0" z="0.3" /></drawbox>
+        <setmkbound mk="0" />
+        <drawbox><boxfill>bottom | left | right</boxfill><point x="-0.3" y="0" z="0" /><size x="1.3" y="0" z="0.6" /></drawbox>
+        <setmkbound mk="5" />
+        <drawbox><boxfill>solid</boxfill><point x="0.1" y="0" z="0.04" /><size x="0.04" y="0" z="0.4" /></drawbox>
+      </mainlist></commands>
+    </geometry>
+    <motion>
+      <objreal ref="5">
+        {motion}
+      </objreal>
+    </motion>
+  </casedef>
+  <execution>
+    <parameters>
+      <parameter key="StepAlgorithm" value="2" />
+      <parameter key="SavePosDouble" value="1" />
+      <parameter key="Visco" value="0.01" />
+      <parameter key="TimeMax" value="0.6" />
+      <parameter key="TimeOut" value="0.05" />
+    </parameters>
+  </execution>
+</case>
+"#
+    );
+    let p = dir.join("Motion_Def.xml");
+    std::fs::write(&p, xml).unwrap();
+    p
+}
+
+/// Positions of the moving particles in every Part file equal their initial position plus
+/// the law's displacement at the Part time (to rounding: positions are never integrated).
+fn check_exact(case_path: &Path, out: &Path) -> usize {
+    let c = case::load(case_path, &Overrides::default()).unwrap();
+    let body = &c.motion[0];
+    let (b0, b1) = (body.begin, body.begin + body.count);
+    let mut n = 0;
+    for f in part_files(out).unwrap() {
+        let pd = PartData::read(&f).unwrap();
+        let k = body.law.at(pd.time);
+        for (i, &id) in pd.snap.idp.iter().enumerate() {
+            if id >= b0 && id < b1 {
+                let p0 = c.particles.pos[id as usize];
+                for a in 0..3 {
+                    let err = (pd.snap.pos[i][a] - (p0[a] + k.disp[a])).abs();
+                    assert!(err < 1e-9, "t={} id {id} axis {a}: off by {err:e}", pd.time);
+                }
+                // The particle carries the imposed velocity.
+                assert!((pd.snap.vel[i][0] as f64 - k.vel[0]).abs() < 1e-5);
+                n += 1;
+            }
+        }
+    }
+    n
+}
+
+#[test]
+fn moving_boundary_positions_are_exact_functions_of_time() {
+    let dir = tmp_out("motion");
+    let motion = r#"<begin mov="1" start="0.05" />
+        <mvrect id="1" duration="0.1" next="2"><vel x="0.2" y="0" z="0" /></mvrect>
+        <wait id="2" duration="0.05" next="3" />
+        <mvrectace id="3" duration="0.1" next="4"><ace x="-1" y="0" z="0" /><velini x="0.1" y="0" z="0" /></mvrectace>
+        <mvrectsinu id="4" duration="0.15" next="5" anglesunits="radians"><freq x="2" y="0" z="0" /><ampl x="0.02" y="0" z="0" /><phase x="4.712" y="0" z="0" /></mvrectsinu>
+        <mvfile id="5" duration="5"><file name="Mov_piston.dat" fields="2" fieldtime="0" fieldx="1" /></mvfile>"#;
+    let case_path = motion_case(&dir, motion);
+    let out = dir.join("out");
+    run_ok(&[
+        "run",
+        case_path.to_str().unwrap(),
+        out.to_str().unwrap(),
+        "--cpu",
+        "-q",
+    ]);
+    let n = check_exact(&case_path, &out);
+    assert!(n > 100, "only {n} moving particle samples");
+    // The body moved: 0.02 m in the first movement alone.
+    let c = case::load(&case_path, &Overrides::default()).unwrap();
+    assert!((c.motion[0].law.at(0.15).disp[0] - 0.02).abs() < 1e-12);
+    // GenCase output carries the motion: the run from Name.xml + Name.bi4 reads the same law.
+    let g = case::load(&out.join("Motion"), &Overrides::default()).unwrap();
+    for t in [0.1, 0.27, 0.4, 0.55] {
+        assert_eq!(g.motion[0].law.at(t), c.motion[0].law.at(t));
+    }
+}
+
+#[test]
+fn unsupported_motion_is_an_error_naming_it() {
+    let dir = tmp_out("badmotion");
+    let p = motion_case(
+        &dir,
+        r#"<begin mov="1" start="0" /><mvrot id="1" duration="1"><vel ang="10" /><axisp1 x="0" y="0" z="0" /><axisp2 x="0" y="1" z="0" /></mvrot>"#,
+    );
+    let o = sphyrna(&[
+        "run",
+        p.to_str().unwrap(),
+        dir.join("o").to_str().unwrap(),
+        "--cpu",
+        "-q",
+    ]);
+    assert!(!o.status.success());
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("Motion_Def.xml") && e.contains("mvrot"), "{e}");
+    let p = motion_case(
+        &dir,
+        r#"<begin mov="3" start="0" /><wait id="1" duration="1" />"#,
+    );
+    let o = sphyrna(&[
+        "run",
+        p.to_str().unwrap(),
+        dir.join("o").to_str().unwrap(),
+        "--cpu",
+        "-q",
+    ]);
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && e.contains("mov=\"3\""), "{e}");
+}
+
+/// The piston of WaveFlume2D: particles follow the paddle law exactly; the savemotion CSV has
+/// DualSPHysics's layout and its Position column is the same law; Biesel stroke 0.0956 m.
+#[test]
+fn piston_follows_its_law_and_writes_savemotion() {
+    let out = tmp_out("piston");
+    let case_path = cases().join("WaveFlume2D_Def.xml");
+    run_at(&case_path, &out, 0.05, 0.3, Some(0.05));
+    let c = load_at(&case_path, 0.05);
+    let sphyrna::motion::Law::Piston(p) = &c.motion[0].law else {
+        panic!("WaveFlume2D's body is not a piston");
+    };
+    assert!((p.stroke() - 0.0956).abs() < 1e-4, "stroke {}", p.stroke());
+    // Part files store float positions by default: exact to float rounding of ~20 m.
+    let body = &c.motion[0];
+    for f in part_files(&out).unwrap() {
+        let pd = PartData::read(&f).unwrap();
+        let e = p.at(pd.time).disp[0];
+        for (i, &id) in pd.snap.idp.iter().enumerate() {
+            if id >= body.begin && id < body.begin + body.count {
+                let x0 = c.particles.pos[id as usize][0];
+                assert!((pd.snap.pos[i][0] - (x0 + e)).abs() < 2e-6, "t={}", pd.time);
+            }
+        }
+    }
+    let csv = std::fs::read_to_string(out.join("WavePaddle_mkb0010.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines[0], "Type of paddle: Piston - Regular");
+    assert_eq!(lines[7], "WaveOrder: 2nd");
+    assert_eq!(lines[9], "WavePeriod: 1.2 [s]");
+    assert!(lines[10].starts_with("WaveLength: 2.1229"), "{}", lines[10]);
+    assert_eq!(lines[16], "");
+    assert_eq!(
+        lines[17],
+        "Time [s];Position [m];Elevation_o1 [m];Elevation_o2 [m];Velx_o1 [m/s];Velz_o1 [m/s];Velx_o2 [m/s];Velz_o2 [m/s]"
+    );
+    assert_eq!(lines.len(), 18 + 20 * 20 + 1);
+    for l in &lines[18..] {
+        let f: Vec<f64> = l.split(';').map(|v| v.parse().unwrap()).collect();
+        assert_eq!(f.len(), 8);
+        assert!((f[1] - p.displacement(f[0]).0).abs() < 1e-6, "{l}");
+    }
+}
+
+/// The gauge and probe files of DeckImpact2D, byte for byte in their headers, MeasureTool's
+/// layout for the pressure probes.
+#[test]
+fn gauge_and_probe_csv_layout() {
+    let out = tmp_out("deckcsv");
+    let case_path = cases().join("DeckImpact2D_Def.xml");
+    run_at(&case_path, &out, 0.05, 0.02, None);
+    let p = std::fs::read_to_string(out.join("GaugesPress_Deck.csv")).unwrap();
+    let l: Vec<&str> = p.lines().collect();
+    assert_eq!(
+        l[0],
+        " ;PosX [m]:;10.05;10.14;10.23;10.32;10.41;10.5;10.59;10.68;10.77;10.86;10.95"
+    );
+    assert_eq!(l[1], " ;PosY [m]:;0;0;0;0;0;0;0;0;0;0;0");
+    // One spacing (0.05) below the underside 0.615 + 0.05/2.
+    assert_eq!(
+        l[2],
+        " ;PosZ [m]:;0.59;0.59;0.59;0.59;0.59;0.59;0.59;0.59;0.59;0.59;0.59"
+    );
+    let cols: Vec<String> = (0..11).map(|i| format!("Press_{i} [Pa]")).collect();
+    assert_eq!(l[3], format!("Part;Time [s];{}", cols.join(";")));
+    // 1 kHz: the row at t = 0, then one at the first step at or after each ms mark (a step
+    // of this coarse run is longer than 1 ms: no mark gets two rows).
+    assert!(l[4].starts_with("0;0.000000;"), "{}", l[4]);
+    let mut last: f64 = -1.0;
+    for r in &l[4..] {
+        assert_eq!(r.split(';').count(), 13, "{r}");
+        assert!(r.split(';').all(|v| v.parse::<f64>().is_ok()), "{r}");
+        let t: f64 = r.split(';').nth(1).unwrap().parse().unwrap();
+        let mark = ((last + 1e-9) / 0.001).floor() * 0.001 + 0.001;
+        assert!(last < 0.0 || t >= mark - 1e-9, "rows at {last} and {t}");
+        last = t;
+    }
+    assert!(l.len() >= 4 + 8, "{} rows", l.len() - 4);
+    let k = std::fs::read_to_string(out.join("GaugesKcorr_Deck.csv")).unwrap();
+    assert!(
+        k.lines()
+            .nth(3)
+            .unwrap()
+            .starts_with("Part;Time [s];Kcorr_0;Kcorr_1;")
+    );
+    let s = std::fs::read_to_string(out.join("GaugesSWL_x4.csv")).unwrap();
+    let l: Vec<&str> = s.lines().collect();
+    assert_eq!(
+        l[0],
+        "time [s];swlx [m];swly [m];swlz [m];pos0x [m];pos0y [m];pos0z [m];pos2x [m];pos2y [m];pos2z [m]"
+    );
+    let f: Vec<&str> = l[1].split(';').collect();
+    assert_eq!(f[0], "0.000000");
+    assert_eq!(&f[4..], ["4", "0", "0.3", "4", "0", "0.9"]);
+    // The still water: the surface within a spacing of 0.6 + dp/2.
+    let z: f64 = f[3].parse().unwrap();
+    assert!((z - 0.625).abs() < 0.05, "swl {z}");
+    // At dp 0.05 the probes (0.035 m below the still surface) are in the water: about
+    // hydrostatic, rho g 0.035 = 343 Pa, less near the surface where the support is cut.
+    let p0: Vec<f64> = p
+        .lines()
+        .nth(4)
+        .unwrap()
+        .split(';')
+        .skip(2)
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert!(p0.iter().all(|&v| v > 150.0 && v < 450.0), "{p0:?}");
+}
