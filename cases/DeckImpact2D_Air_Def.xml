@@ -193,7 +193,8 @@
             </gauges>
         </special>
         <parameters>
-            <parameter key="StepAlgorithm" value="2" comment="Step Algorithm 1:Verlet, 2:Symplectic (default=1)" />
+            <parameter key="StepAlgorithm" value="1" comment="Verlet (DualSPHysics default): one interaction per step" />
+            <parameter key="VerletSteps" value="40" />
             <parameter key="Kernel" value="1" comment="Cubic spline, as the paper" />
             <parameter key="ViscoTreatment" value="3" comment="Laminar (Lo &amp; Shao 2002), as the seed paper" />
             <parameter key="Visco" value="1e-6" comment="Kinematic viscosity of water [m^2/s]" />

@@ -19,7 +19,8 @@
     layers of dp/2.
   * Laminar viscosity with water's nu = 1e-6 m^2/s, as the seed paper (not DualSPHysics's
     artificial alpha 0.01 of example 09: at dp 0.04 it damps the wave by a further 4 % of H
-    over 2 m, BENCHMARKS.md). Wendland kernel, Symplectic, density diffusion Fourtakas
+    over 2 m, BENCHMARKS.md). Wendland kernel, Verlet (VerletSteps 40, DualSPHysics's default: one interaction per
+    step, half the cost of Symplectic's two), density diffusion Fourtakas
     (DensityDT 2, 0.1), coefh 1.2, CFL 0.2 as DualSPHysics's piston example 09; coefsound 10,
     i.e. c0 = 10 sqrt(g d) = 24.3 m/s, 48 times the largest orbital velocity (0.5 m/s): half
     the artificial viscosity and twice the time step of coefsound 20.
@@ -146,7 +147,8 @@
             </gauges>
         </special>
         <parameters>
-            <parameter key="StepAlgorithm" value="2" comment="Step Algorithm 1:Verlet, 2:Symplectic (default=1)" />
+            <parameter key="StepAlgorithm" value="1" comment="Verlet (DualSPHysics default): one interaction per step" />
+            <parameter key="VerletSteps" value="40" />
             <parameter key="Kernel" value="2" comment="Interaction Kernel 1:Cubic Spline, 2:Wendland (default=2)" />
             <parameter key="ViscoTreatment" value="3" comment="Laminar (Lo &amp; Shao 2002), as the seed paper" />
             <parameter key="Visco" value="1e-6" comment="Kinematic viscosity of water [m^2/s]" />

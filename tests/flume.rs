@@ -178,33 +178,25 @@ fn moving_boundary_positions_are_exact_functions_of_time() {
 #[test]
 fn unsupported_motion_is_an_error_naming_it() {
     let dir = tmp_out("badmotion");
-    let p = motion_case(
-        &dir,
+    // The run's error message for a motion section.
+    let error_of = |motion: &str| {
+        let p = motion_case(&dir, motion);
+        let o = sphyrna(&[
+            "run",
+            p.to_str().unwrap(),
+            dir.join("o").to_str().unwrap(),
+            "--cpu",
+            "-q",
+        ]);
+        assert!(!o.status.success(), "{motion} was accepted");
+        String::from_utf8_lossy(&o.stderr).to_string()
+    };
+    let e = error_of(
         r#"<begin mov="1" start="0" /><mvrot id="1" duration="1"><vel ang="10" /><axisp1 x="0" y="0" z="0" /><axisp2 x="0" y="1" z="0" /></mvrot>"#,
     );
-    let o = sphyrna(&[
-        "run",
-        p.to_str().unwrap(),
-        dir.join("o").to_str().unwrap(),
-        "--cpu",
-        "-q",
-    ]);
-    assert!(!o.status.success());
-    let e = String::from_utf8_lossy(&o.stderr);
     assert!(e.contains("Motion_Def.xml") && e.contains("mvrot"), "{e}");
-    let p = motion_case(
-        &dir,
-        r#"<begin mov="3" start="0" /><wait id="1" duration="1" />"#,
-    );
-    let o = sphyrna(&[
-        "run",
-        p.to_str().unwrap(),
-        dir.join("o").to_str().unwrap(),
-        "--cpu",
-        "-q",
-    ]);
-    let e = String::from_utf8_lossy(&o.stderr);
-    assert!(!o.status.success() && e.contains("mov=\"3\""), "{e}");
+    let e = error_of(r#"<begin mov="3" start="0" /><wait id="1" duration="1" />"#);
+    assert!(e.contains("mov=\"3\""), "{e}");
 }
 
 /// The piston of WaveFlume2D: particles follow the paddle law exactly; the savemotion CSV has
@@ -314,4 +306,57 @@ fn gauge_and_probe_csv_layout() {
         .map(|v| v.parse().unwrap())
         .collect();
     assert!(p0.iter().all(|&v| v > 150.0 && v < 450.0), "{p0:?}");
+}
+
+/// WaveFlume2D shortened to 10 m (damping zone 2 L from 5.75 m to the end wall), with SWL
+/// gauges added at x = 1.5 m, at spacing `dp`, run to `tmax`.
+fn short_flume(out: &Path, dp: f64, tmax: f64) {
+    let src = std::fs::read_to_string(cases().join("WaveFlume2D_Def.xml")).unwrap();
+    let mut s = src
+        .replace(
+            r#"<size x="20" y="0" z="0.6" />"#,
+            r#"<size x="10" y="0" z="0.6" />"#,
+        )
+        .replace(
+            r#"<size x="20.3" y="0" z="1.1" />"#,
+            r#"<size x="10.3" y="0" z="1.1" />"#,
+        )
+        .replace(r#"<limitmin x="15.75""#, r#"<limitmin x="5.75""#)
+        .replace(r#"<limitmax x="20""#, r#"<limitmax x="10""#)
+        .replace(r#"<pointmax x="20.2""#, r#"<pointmax x="10.2""#);
+    s = s.replace(
+        r#"                <swl name="x2">"#,
+        r#"                <swl name="x1.5"><point0 x="1.5" y="0" z="0.3" /><point2 x="1.5" y="0" z="0.9" /><pointdp coefdp="0.25" /></swl>
+                <swl name="x2">"#,
+    );
+    assert_ne!(s, src);
+    std::fs::create_dir_all(out).unwrap();
+    let p = out.join("Flume10_Def.xml");
+    std::fs::write(&p, s).unwrap();
+    run_at(&p, &out.join("run"), dp, tmax, Some(2.0));
+}
+
+/// The wave 4 m from the paddle and the damping zone's reflection, at the coarse resolution
+/// dp = 0.02 m (H/dp = 7.5, L/dp = 106; 4.5 minutes on two cores). The period is exact to
+/// 1 %; the reflected amplitude (Goda & Suzuki 1976, gauges at 1.5 and 2 m, over the last
+/// four periods, after the reflection from the zone is back) is below 10 % of the incident
+/// one. The height is 10 % low at this resolution (the issue's bar of 5 % is met only at finer
+/// spacing, BENCHMARKS.md "Wave flume"); the test holds it within 12 %.
+#[test]
+fn wave_at_4_m_and_damping_reflection() {
+    use sphyrna::validation::waves::{incident_reflected, read_swl, wave_stats};
+    let out = tmp_out("flume10");
+    short_flume(&out, 0.02, 12.0);
+    let run = out.join("run");
+    let (t, z) = read_swl(&run.join("GaugesSWL_x4.csv")).unwrap();
+    let s = wave_stats(&t, &z, 8.0, 12.0).expect("waves at x = 4 m");
+    assert!(s.waves >= 2, "{s:?}");
+    assert!((s.period - 1.2).abs() < 0.012, "period {s:?}");
+    assert!((s.height - 0.15).abs() < 0.12 * 0.15, "height {s:?}");
+    let g1 = read_swl(&run.join("GaugesSWL_x1.5.csv")).unwrap();
+    let g2 = read_swl(&run.join("GaugesSWL_x2.csv")).unwrap();
+    let k = sphyrna::physics::waves::dispersion_wavenumber(1.2, 0.6, 9.81);
+    let (ai, ar) = incident_reflected((&g1.0, &g1.1), (&g2.0, &g2.1), 1.5, 2.0, k, 1.2, 7.2, 12.0);
+    assert!(ai > 0.5 * 0.075, "incident amplitude {ai}");
+    assert!(ar < 0.1 * ai, "reflected {ar} of incident {ai}");
 }
