@@ -4,11 +4,11 @@
 # Usage: scripts/bench-gpu-flume.sh BIN OUTDIR [quick|full|all] [SECONDS]
 #   quick: WaveFlume2D dp 0.02 / 0.01 to 10 s, decks 0.5 s (throughput and dt)
 #   full:  both decks 20 s at dp 0.01 (the paper's resolution)
-#   all:   WaveFlume2D dp 0.02 and 0.01 to 12 s, DeckImpact2D 20 s, then DeckImpact2D_Air
+#   all:   WaveFlume2D dp 0.01 to 20 s, DeckImpact2D 20 s, then DeckImpact2D_Air
 #          20 s stopped at SECONDS (default 570) of the script's time (its Run.out and gauges
 #          up to there still come back)
 # Writes OUTDIR/<run>/{Run.out,Run.csv,Gauges*.csv,WavePaddle_*.csv}; Part files go to
-# OUTDIR/parts/ (large; not needed for the figures).
+# $PARTS_DIR (default /tmp/sphyrna-flume-parts; large, not needed for the figures).
 set -euo pipefail
 bin=${1:?binary}
 out=${2:?outdir}
@@ -18,9 +18,13 @@ nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader ||
 limit=${4:-570}
 run() { # name case dp tmax tout [time limit s]
   local name=$1 case=$2 dp=$3 tmax=$4 tout=$5 lim=${6:-100000}
-  local dir=$out/parts/$name
-  timeout "$lim" "$bin" run "cases/$case" "$dir" --dp "$dp" --tmax "$tmax" --tout "$tout" --quiet || echo "$name FAILED or stopped (rc $?)"
+  local dir=${PARTS_DIR:-/tmp/sphyrna-flume-parts}/$name
   mkdir -p "$out/$name"
+  # Copy the log and gauges every 20 s too, so that a run stopped from outside leaves them.
+  (while sleep 20; do cp "$dir"/Run.out "$dir"/Gauges*.csv "$out/$name/" 2>/dev/null; done) &
+  local copier=$!
+  timeout "$lim" "$bin" run "cases/$case" "$dir" --dp "$dp" --tmax "$tmax" --tout "$tout" --quiet || echo "$name FAILED or stopped (rc $?)"
+  kill "$copier" 2>/dev/null || true
   cp "$dir"/Run.out "$dir"/Run.csv "$dir"/Gauges*.csv "$dir"/WavePaddle_*.csv "$out/$name/" 2>/dev/null || true
   grep -E "Backend|Steps:|excluded|Total runtime" "$dir/Run.out" || true
 }
@@ -32,10 +36,9 @@ case $mode in
     run deckair_dp0.01_short DeckImpact2D_Air_Def.xml 0.01 0.5 0.5
     ;;
   all)
-    run flume_dp0.02 WaveFlume2D_Def.xml 0.02 12 1
-    run flume_dp0.01 WaveFlume2D_Def.xml 0.01 12 1
-    run deck_dp0.01 DeckImpact2D_Def.xml 0.01 20 1
-    run deckair_dp0.01 DeckImpact2D_Air_Def.xml 0.01 20 1 $((limit - SECONDS))
+    run flume_dp0.01 WaveFlume2D_Def.xml 0.01 20 2 $((limit - SECONDS))
+    run deck_dp0.01 DeckImpact2D_Def.xml 0.01 20 2 $((limit - SECONDS))
+    run deckair_dp0.01 DeckImpact2D_Air_Def.xml 0.01 20 2 $((limit - SECONDS))
     ;;
   full)
     run deck_dp0.01 DeckImpact2D_Def.xml 0.01 20 1
