@@ -188,7 +188,6 @@ pub fn load_def(path: &Path, dp_override: Option<f64>) -> Result<(Case, DefSourc
         execution,
         &super::special::GaugeContext {
             time_out: params.time_out,
-            time_max: params.time_max,
             dp,
             h,
             data2d,

@@ -193,7 +193,6 @@ pub fn load_gencase(base: &Path) -> Result<Case> {
         Some(exe),
         &super::special::GaugeContext {
             time_out: params.time_out,
-            time_max: params.time_max,
             dp: constants.dp,
             h: constants.h,
             data2d: constants.data2d,

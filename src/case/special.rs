@@ -18,7 +18,6 @@ pub struct Special {
 /// What the gauge defaults depend on.
 pub struct GaugeContext {
     pub time_out: f64,
-    pub time_max: f64,
     pub dp: f64,
     pub h: f64,
     pub data2d: bool,
@@ -289,7 +288,6 @@ fn read_gauges(ctx: &Ctx, g: Node, gc: &GaugeContext, dir: &Path, sp: &mut Speci
             }
             other => return Err(ctx.err(n, format!("unknown gauge type <{other}>"))),
         };
-        let _ = gc.time_max;
         sp.gauges.push(Gauge {
             name,
             kind,
