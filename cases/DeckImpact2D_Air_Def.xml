@@ -19,7 +19,8 @@
     extension; DualSPHysics's GenCase would ignore it and leave the deck 5 mm lower).
     The expressions keep the clearance at any dp (the run option dp included).
   * Transducers: the paper's Fig. 1(b) is not in its text; 11 points evenly from 0.05 to
-    0.95 m from the seaward edge (x = 10.05 ... 10.95 m), one spacing below the underside.
+    0.95 m from the seaward edge (x = 10.05 ... 10.95 m), 7.5 mm (half the clearance) below
+    the underside: above the still water at any dp.
     The paper's "pressure estimating method from Sun (2010)" is not described: pressure is
     the Shepard-normalised kernel interpolation of MeasureTool (0 where the kernel sum is
     below 0.5, i.e. no water under the deck).
@@ -176,19 +177,19 @@
                     <point2 x="9.5" y="0" z="0.9" />
                     <pointdp coefdp="0.25" />
                 </swl>
-                <pressure name="Deck" comment="11 transducers on the deck underside, numbered from the seaward edge, evenly from 0.05 to 0.95 m (Fig. 1(b) of the paper is not in its text); sampled one spacing below the underside, where the fluid support is about full">
+                <pressure name="Deck" comment="11 transducers on the deck underside, numbered from the seaward edge, evenly from 0.05 to 0.95 m (Fig. 1(b) of the paper is not in its text); sampled 7.5 mm (half the clearance) below the underside, between the still water and the deck at any dp">
                     <computedt value="0.001" comment="1 kHz: impact peaks last milliseconds" />
-                    <point x="10.05" y="0" z="#0.615+Dp/2-Dp" />
-                    <point x="10.14" y="0" z="#0.615+Dp/2-Dp" />
-                    <point x="10.23" y="0" z="#0.615+Dp/2-Dp" />
-                    <point x="10.32" y="0" z="#0.615+Dp/2-Dp" />
-                    <point x="10.41" y="0" z="#0.615+Dp/2-Dp" />
-                    <point x="10.50" y="0" z="#0.615+Dp/2-Dp" />
-                    <point x="10.59" y="0" z="#0.615+Dp/2-Dp" />
-                    <point x="10.68" y="0" z="#0.615+Dp/2-Dp" />
-                    <point x="10.77" y="0" z="#0.615+Dp/2-Dp" />
-                    <point x="10.86" y="0" z="#0.615+Dp/2-Dp" />
-                    <point x="10.95" y="0" z="#0.615+Dp/2-Dp" />
+                    <point x="10.05" y="0" z="#0.615+Dp/2-0.0075" />
+                    <point x="10.14" y="0" z="#0.615+Dp/2-0.0075" />
+                    <point x="10.23" y="0" z="#0.615+Dp/2-0.0075" />
+                    <point x="10.32" y="0" z="#0.615+Dp/2-0.0075" />
+                    <point x="10.41" y="0" z="#0.615+Dp/2-0.0075" />
+                    <point x="10.50" y="0" z="#0.615+Dp/2-0.0075" />
+                    <point x="10.59" y="0" z="#0.615+Dp/2-0.0075" />
+                    <point x="10.68" y="0" z="#0.615+Dp/2-0.0075" />
+                    <point x="10.77" y="0" z="#0.615+Dp/2-0.0075" />
+                    <point x="10.86" y="0" z="#0.615+Dp/2-0.0075" />
+                    <point x="10.95" y="0" z="#0.615+Dp/2-0.0075" />
                 </pressure>
             </gauges>
         </special>

@@ -3,6 +3,7 @@
 # study), and the two deck cases for throughput, dt and the deck pressures.
 # Usage: scripts/bench-gpu-flume.sh BIN OUTDIR [quick|full|all] [SECONDS]
 #   quick: WaveFlume2D dp 0.02 / 0.01 to 10 s, decks 0.5 s (throughput and dt)
+#   short: WaveFlume2D dp 0.01 to 20 s, then DeckImpact2D_Air until SECONDS
 #   full:  both decks 20 s at dp 0.01 (the paper's resolution)
 #   all:   WaveFlume2D dp 0.01 to 20 s, DeckImpact2D 20 s, then DeckImpact2D_Air
 #          20 s stopped at SECONDS (default 570) of the script's time (its Run.out and gauges
@@ -38,6 +39,12 @@ case $mode in
   all)
     run flume_dp0.01 WaveFlume2D_Def.xml 0.01 20 2 $((limit - SECONDS))
     run deck_dp0.01 DeckImpact2D_Def.xml 0.01 20 2 $((limit - SECONDS))
+    run deckair_dp0.01 DeckImpact2D_Air_Def.xml 0.01 20 2 $((limit - SECONDS))
+    ;;
+  short)
+    # The budget-limited order: the wave at the deck's position, then the two-phase deck
+    # until the time runs out, then the single-phase deck.
+    run flume_dp0.01 WaveFlume2D_Def.xml 0.01 20 2 $((limit - SECONDS))
     run deckair_dp0.01 DeckImpact2D_Air_Def.xml 0.01 20 2 $((limit - SECONDS))
     ;;
   full)

@@ -256,10 +256,10 @@ fn gauge_and_probe_csv_layout() {
         " ;PosX [m]:;10.05;10.14;10.23;10.32;10.41;10.5;10.59;10.68;10.77;10.86;10.95"
     );
     assert_eq!(l[1], " ;PosY [m]:;0;0;0;0;0;0;0;0;0;0;0");
-    // One spacing (0.05) below the underside 0.615 + 0.05/2.
+    // Half the clearance (7.5 mm) below the underside 0.615 + 0.05/2.
     assert_eq!(
         l[2],
-        " ;PosZ [m]:;0.59;0.59;0.59;0.59;0.59;0.59;0.59;0.59;0.59;0.59;0.59"
+        " ;PosZ [m]:;0.6325;0.6325;0.6325;0.6325;0.6325;0.6325;0.6325;0.6325;0.6325;0.6325;0.6325"
     );
     let cols: Vec<String> = (0..11).map(|i| format!("Press_{i} [Pa]")).collect();
     assert_eq!(l[3], format!("Part;Time [s];{}", cols.join(";")));
@@ -295,8 +295,7 @@ fn gauge_and_probe_csv_layout() {
     // The still water: the surface within a spacing of 0.6 + dp/2.
     let z: f64 = f[3].parse().unwrap();
     assert!((z - 0.625).abs() < 0.05, "swl {z}");
-    // At dp 0.05 the probes (0.035 m below the still surface) are in the water: about
-    // hydrostatic, rho g 0.035 = 343 Pa, less near the surface where the support is cut.
+    // The probes are above the still water: no pressure at rest (kernel sum below 0.5).
     let p0: Vec<f64> = p
         .lines()
         .nth(4)
@@ -305,7 +304,7 @@ fn gauge_and_probe_csv_layout() {
         .skip(2)
         .map(|v| v.parse().unwrap())
         .collect();
-    assert!(p0.iter().all(|&v| v > 150.0 && v < 450.0), "{p0:?}");
+    assert!(p0.iter().all(|&v| v == 0.0), "{p0:?}");
 }
 
 /// WaveFlume2D shortened to 10 m (damping zone 2 L from 5.75 m to the end wall), with SWL
