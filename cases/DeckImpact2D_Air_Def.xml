@@ -19,8 +19,12 @@
     extension; DualSPHysics's GenCase would ignore it and leave the deck 5 mm lower).
     The expressions keep the clearance at any dp (the run option dp included).
   * Transducers: the paper's Fig. 1(b) is not in its text; 11 points evenly from 0.05 to
-    0.95 m from the seaward edge (x = 10.05 ... 10.95 m), 7.5 mm (half the clearance) below
-    the underside: above the still water at any dp.
+    0.95 m from the seaward edge (x = 10.05 ... 10.95 m), 1.5 h below the underside (h = 1.697
+    dp: 2.5 cm at dp 0.01, 1 cm below the still water): DBC keeps the water about h from the
+    wall, so a point closer to it has a cut kernel support and reads nothing (MeasureTool's
+    practice, formats.md §6.2: the dam-break points sit 1.5 h in front of the wall). The
+    probes read the hydrostatic pressure at rest (about 100 Pa at dp 0.01) and the impact
+    pressure transmitted through the water right under the deck.
     The paper's "pressure estimating method from Sun (2010)" is not described: pressure is
     the Shepard-normalised kernel interpolation of MeasureTool (0 where the kernel sum is
     below 0.5, i.e. no water under the deck).
@@ -177,19 +181,19 @@
                     <point2 x="9.5" y="0" z="0.9" />
                     <pointdp coefdp="0.25" />
                 </swl>
-                <pressure name="Deck" comment="11 transducers on the deck underside, numbered from the seaward edge, evenly from 0.05 to 0.95 m (Fig. 1(b) of the paper is not in its text); sampled 7.5 mm (half the clearance) below the underside, between the still water and the deck at any dp">
+                <pressure name="Deck" comment="11 transducers on the deck underside, numbered from the seaward edge, evenly from 0.05 to 0.95 m (Fig. 1(b) of the paper is not in its text); sampled 1.5 h (2.546 dp) below the underside, where DBC leaves the fluid support whole (on the wall itself DBC gives no fluid pressure: MeasureTool practice, formats.md 6.2)">
                     <computedt value="0.001" comment="1 kHz: impact peaks last milliseconds" />
-                    <point x="10.05" y="0" z="#0.615+Dp/2-0.0075" />
-                    <point x="10.14" y="0" z="#0.615+Dp/2-0.0075" />
-                    <point x="10.23" y="0" z="#0.615+Dp/2-0.0075" />
-                    <point x="10.32" y="0" z="#0.615+Dp/2-0.0075" />
-                    <point x="10.41" y="0" z="#0.615+Dp/2-0.0075" />
-                    <point x="10.50" y="0" z="#0.615+Dp/2-0.0075" />
-                    <point x="10.59" y="0" z="#0.615+Dp/2-0.0075" />
-                    <point x="10.68" y="0" z="#0.615+Dp/2-0.0075" />
-                    <point x="10.77" y="0" z="#0.615+Dp/2-0.0075" />
-                    <point x="10.86" y="0" z="#0.615+Dp/2-0.0075" />
-                    <point x="10.95" y="0" z="#0.615+Dp/2-0.0075" />
+                    <point x="10.05" y="0" z="#0.615+Dp/2-2.546*Dp" />
+                    <point x="10.14" y="0" z="#0.615+Dp/2-2.546*Dp" />
+                    <point x="10.23" y="0" z="#0.615+Dp/2-2.546*Dp" />
+                    <point x="10.32" y="0" z="#0.615+Dp/2-2.546*Dp" />
+                    <point x="10.41" y="0" z="#0.615+Dp/2-2.546*Dp" />
+                    <point x="10.50" y="0" z="#0.615+Dp/2-2.546*Dp" />
+                    <point x="10.59" y="0" z="#0.615+Dp/2-2.546*Dp" />
+                    <point x="10.68" y="0" z="#0.615+Dp/2-2.546*Dp" />
+                    <point x="10.77" y="0" z="#0.615+Dp/2-2.546*Dp" />
+                    <point x="10.86" y="0" z="#0.615+Dp/2-2.546*Dp" />
+                    <point x="10.95" y="0" z="#0.615+Dp/2-2.546*Dp" />
                 </pressure>
             </gauges>
         </special>

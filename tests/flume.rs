@@ -256,10 +256,10 @@ fn gauge_and_probe_csv_layout() {
         " ;PosX [m]:;10.05;10.14;10.23;10.32;10.41;10.5;10.59;10.68;10.77;10.86;10.95"
     );
     assert_eq!(l[1], " ;PosY [m]:;0;0;0;0;0;0;0;0;0;0;0");
-    // Half the clearance (7.5 mm) below the underside 0.615 + 0.05/2.
+    // 1.5 h = 2.546 dp below the underside 0.615 + 0.05/2.
     assert_eq!(
         l[2],
-        " ;PosZ [m]:;0.6325;0.6325;0.6325;0.6325;0.6325;0.6325;0.6325;0.6325;0.6325;0.6325;0.6325"
+        " ;PosZ [m]:;0.5127;0.5127;0.5127;0.5127;0.5127;0.5127;0.5127;0.5127;0.5127;0.5127;0.5127"
     );
     let cols: Vec<String> = (0..11).map(|i| format!("Press_{i} [Pa]")).collect();
     assert_eq!(l[3], format!("Part;Time [s];{}", cols.join(";")));
@@ -295,7 +295,8 @@ fn gauge_and_probe_csv_layout() {
     // The still water: the surface within a spacing of 0.6 + dp/2.
     let z: f64 = f[3].parse().unwrap();
     assert!((z - 0.625).abs() < 0.05, "swl {z}");
-    // The probes are above the still water: no pressure at rest (kernel sum below 0.5).
+    // At rest the probes are 0.112 m under the still surface (0.6 + dp/2): about hydrostatic,
+    // rho g 0.112 = 1.1 kPa.
     let p0: Vec<f64> = p
         .lines()
         .nth(4)
@@ -304,7 +305,11 @@ fn gauge_and_probe_csv_layout() {
         .skip(2)
         .map(|v| v.parse().unwrap())
         .collect();
-    assert!(p0.iter().all(|&v| v == 0.0), "{p0:?}");
+    let hydro = 1000.0 * 9.81 * (0.625 - 0.5127);
+    assert!(
+        p0.iter().all(|&v| v > 0.6 * hydro && v < 1.1 * hydro),
+        "{p0:?} against {hydro}"
+    );
 }
 
 /// WaveFlume2D shortened to 10 m (damping zone 2 L from 5.75 m to the end wall), with SWL
