@@ -123,6 +123,24 @@ pub fn interpolate(pd: &PartData, points: &[[f64; 3]]) -> Vec<Sample> {
         .collect()
 }
 
+/// MeasureTool's header of a scalar variable (formats.md §6.3): three position lines (the
+/// first field a single space), then `Part;Time [s];VAR_0UNIT;...`, each line ending in LF.
+pub fn scalar_header(points: &[[f64; 3]], var: &str, unit: &str) -> String {
+    let mut s = String::new();
+    for (a, label) in ["PosX", "PosY", "PosZ"].iter().enumerate() {
+        s += &format!(" ;{label} [m]:");
+        for p in points {
+            s += &format!(";{}", fmt_g(p[a]));
+        }
+        s += "\n";
+    }
+    s += "Part;Time [s]";
+    for i in 0..points.len() {
+        s += &format!(";{var}_{i}{unit}");
+    }
+    s + "\n"
+}
+
 /// Runs the measurement over every PART of `out` and writes `<prefix>_<Var>.csv`.
 pub fn measure_command(
     out: &Path,
@@ -158,20 +176,10 @@ pub fn measure_command(
                     s += &format!(";Vel_{i}.{c} [m/s]");
                 }
             }
+            s += "\n";
         } else {
-            for (a, label) in ["PosX", "PosY", "PosZ"].iter().enumerate() {
-                s += &format!(" ;{label} [m]:");
-                for p in &pts {
-                    s += &format!(";{}", fmt_g(p[a]));
-                }
-                s += "\n";
-            }
-            s += "Part;Time [s]";
-            for i in 0..pts.len() {
-                s += &format!(";{}_{i}{}", v.name(), v.unit());
-            }
+            s += &scalar_header(&pts, v.name(), v.unit());
         }
-        s += "\n";
         for (cpart, time, samples) in &rows {
             s += &format!("{cpart};{}", fmt_g(*time));
             for x in samples {

@@ -8,6 +8,7 @@ pub mod defs;
 use crate::backend::{Backend, MaxZLine, PointSums};
 use crate::error::{Error, Result};
 use crate::output::csvfmt::{fmt_f, fmt_g};
+use crate::post::measure::scalar_header;
 use defs::{Gauge, GaugeKind, MassLimit};
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -30,23 +31,6 @@ pub struct GaugeSystem {
     items: Vec<Item>,
     /// Lines written since the start (for the log).
     pub rows: u64,
-}
-
-/// MeasureTool's scalar layout (formats.md §6.3) for variable `var` with unit `unit`.
-fn scalar_header(points: &[[f64; 3]], var: &str, unit: &str) -> String {
-    let mut s = String::new();
-    for (a, label) in ["PosX", "PosY", "PosZ"].iter().enumerate() {
-        s += &format!(" ;{label} [m]:");
-        for p in points {
-            s += &format!(";{}", fmt_g(p[a]));
-        }
-        s += "\n";
-    }
-    s += "Part;Time [s]";
-    for i in 0..points.len() {
-        s += &format!(";{var}_{i}{unit}");
-    }
-    s + "\n"
 }
 
 /// Opens `path` for appending after writing `head` (and, on a restart, the earlier rows).
