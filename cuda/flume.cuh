@@ -53,6 +53,8 @@ struct SingleState {
         liquid = true;
     }
 };
+// Twin of src/backend/mod.rs is_liquid: the surface gauges' liquid phases.
+PHYS bool is_liquid(float rho0, float rho0_max) { return rho0 >= 0.5f * rho0_max; }
 struct PhaseState {
     const MpParams* m;
     const unsigned char* phase;
@@ -61,7 +63,7 @@ struct PhaseState {
         const PhaseConsts& ph = m->phases[phase[j]];
         press = phase_pressure(rho, ph, m->p_background);
         mass = ph.mass;
-        liquid = ph.rho0 >= 0.5f * rho0_max;
+        liquid = is_liquid(ph.rho0, rho0_max);
     }
 };
 
@@ -141,7 +143,7 @@ extern "C" __global__ void max_z_lines(const SphParams p, unsigned n, const doub
 extern "C" __global__ void max_z_lines_mp(const SphParams p, const MpParams m, unsigned n, const double* lines,
                                           const double* pos, const unsigned char* phase, unsigned long long* out) {
     float r0 = rho0_max_of(m);
-    max_z_with(p, n, lines, pos, out, [&](unsigned i) { return m.phases[phase[i]].rho0 >= 0.5f * r0; });
+    max_z_with(p, n, lines, pos, out, [&](unsigned i) { return is_liquid(m.phases[phase[i]].rho0, r0); });
 }
 
 // Twin check: rows of 8 floats (x, dt, ...), zone 0 of z; out = the 3 component factors.

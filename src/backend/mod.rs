@@ -79,7 +79,7 @@ pub struct MaxZLine {
 }
 
 /// Liquid phases for the surface gauges: rest density at least half the densest phase's
-/// (a single-phase fluid is liquid).
+/// (a single-phase fluid is liquid). CUDA twin in cuda/flume.cuh.
 pub fn is_liquid(rho0: f32, rho0_max: f32) -> bool {
     rho0 >= 0.5 * rho0_max
 }
