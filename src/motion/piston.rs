@@ -58,12 +58,11 @@ pub fn paddle_ramp(x: f64) -> (f64, f64) {
     if x >= 1.0 {
         return (1.0, 0.0);
     }
-    let n = RAMP_X.len();
-    let sec: Vec<f64> = (0..n - 1)
-        .map(|i| (RAMP_Y[i + 1] - RAMP_Y[i]) / (RAMP_X[i + 1] - RAMP_X[i]))
-        .collect();
-    let mut m = vec![0.0; n];
-    for i in 1..n - 1 {
+    const N: usize = RAMP_X.len();
+    let sec: [f64; N - 1] =
+        std::array::from_fn(|i| (RAMP_Y[i + 1] - RAMP_Y[i]) / (RAMP_X[i + 1] - RAMP_X[i]));
+    let mut m = [0.0; N];
+    for i in 1..N - 1 {
         // Weighted harmonic mean of the secants (Fritsch-Butland form): monotone.
         let (h0, h1) = (RAMP_X[i] - RAMP_X[i - 1], RAMP_X[i + 1] - RAMP_X[i]);
         let (d0, d1) = (sec[i - 1], sec[i]);
