@@ -70,15 +70,11 @@ pub fn load_def(path: &Path, dp_override: Option<f64>) -> Result<(Case, DefSourc
     // Moving bodies: <motion> programs (ref = mkbound) and wave paddles.
     let dir = path.parent().unwrap_or(Path::new("."));
     let execution = child(root, "execution");
-    let mut programs = Vec::new();
-    let mut motion_text = Vec::new();
-    if let Some(m) = child(casedef, "motion") {
-        programs = crate::motion::program::read_motion(&ctx, m, dir)?;
-        for o in elements(m).filter(|o| o.tag_name().name() == "objreal") {
-            motion_text.push(super::special::inner_xml(doc.text.as_str(), o));
-        }
-    }
-    let mut moving: Vec<u32> = programs.iter().map(|(r, _)| *r).collect();
+    let objects = match child(casedef, "motion") {
+        Some(m) => crate::motion::program::read_motion(&ctx, m, dir)?,
+        None => Vec::new(),
+    };
+    let mut moving: Vec<u32> = objects.iter().map(|o| o.reference).collect();
     moving.extend(super::special::paddle_mkbounds(&ctx, execution)?);
     if let Some(f) = child(casedef, "floatings")
         && elements(f).next().is_some()
@@ -201,17 +197,12 @@ pub fn load_def(path: &Path, dp_override: Option<f64>) -> Result<(Case, DefSourc
         .filter(|b| b.kind == BlockKind::Moving)
         .map(|b| b.mktype)
         .collect();
-    let mut keyed = Vec::new();
-    let mut motion_xml = vec![String::new(); moving_blocks.len()];
-    for (k, (r, p)) in programs.into_iter().enumerate() {
-        let Some(i) = moving_blocks.iter().position(|&m| m == r) else {
-            return Err(Error::case(
-                path,
-                format!("<objreal ref=\"{r}\">: no boundary particles have mkbound {r}"),
-            ));
-        };
-        motion_xml[i] = motion_text[k].clone();
-        keyed.push((i, p));
+    let (keyed, motion_xml, unplaced) = super::special::place_motion(&moving_blocks, objects);
+    if let Some(r) = unplaced.first() {
+        return Err(Error::case(
+            path,
+            format!("<objreal ref=\"{r}\">: no boundary particles have mkbound {r}"),
+        ));
     }
     let motion = super::special::bodies(path, &blocks, keyed, &special.pistons)?;
     let name = path

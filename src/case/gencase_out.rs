@@ -200,22 +200,12 @@ pub fn load_gencase(base: &Path) -> Result<Case> {
         },
         dir,
     )?;
-    let mut keyed = Vec::new();
-    let mut motion_xml = vec![String::new(); refmotion.len()];
-    if let Some(m) = child(exe, "motion") {
-        let objs: Vec<_> = elements(m)
-            .filter(|o| o.tag_name().name() == "objreal")
-            .collect();
-        for (k, (r, p)) in crate::motion::program::read_motion(&ctx, m, dir)?
-            .into_iter()
-            .enumerate()
-        {
-            if let Some(i) = refmotion.iter().position(|&x| x == r) {
-                motion_xml[i] = super::special::inner_xml(doc.text.as_str(), objs[k]);
-                keyed.push((i, p));
-            }
-        }
-    }
+    let objects = match child(exe, "motion") {
+        Some(m) => crate::motion::program::read_motion(&ctx, m, dir)?,
+        None => Vec::new(),
+    };
+    // Objects no moving block refers to move nothing (GenCase keeps them).
+    let (keyed, motion_xml, _) = super::special::place_motion(&refmotion, objects);
     let motion = super::special::bodies(&xml_path, &blocks, keyed, &special.pistons)?;
     let name = base
         .file_name()

@@ -363,6 +363,33 @@ pub fn bodies(
     Ok(out)
 }
 
+/// Places the motion objects on the moving blocks: `block_refs[i]` is the reference that names
+/// moving block i (its mkbound in a `_Def.xml`, its `refmotion` in GenCase's `Case.xml`).
+/// Returns the (block index, program) pairs, each block's inner XML, and the references that
+/// name no moving block.
+pub fn place_motion(
+    block_refs: &[u32],
+    objects: Vec<crate::motion::program::MotionObject>,
+) -> (
+    Vec<(usize, crate::motion::program::Program)>,
+    Vec<String>,
+    Vec<u32>,
+) {
+    let mut keyed = Vec::new();
+    let mut xml = vec![String::new(); block_refs.len()];
+    let mut unplaced = Vec::new();
+    for o in objects {
+        match block_refs.iter().position(|&r| r == o.reference) {
+            Some(i) => {
+                xml[i] = o.xml;
+                keyed.push((i, o.program));
+            }
+            None => unplaced.push(o.reference),
+        }
+    }
+    (keyed, xml, unplaced)
+}
+
 /// The mkbound values the wave paddles of `<special>` drive (needed before the particles are
 /// generated, to order the moving blocks).
 pub fn paddle_mkbounds(ctx: &Ctx, execution: Option<Node>) -> Result<Vec<u32>> {

@@ -180,10 +180,16 @@ fn eval(m: &Movement, c: &Carry, tau: f64) -> (Kinematics, Carry) {
     (k, next)
 }
 
-/// Reads the `<objreal>` elements of a `<motion>` section: (ref, program) pairs. `ref` is the
-/// mkbound in a `_Def.xml` and the object number in GenCase's `Case.xml`. File names are
-/// relative to `dir`.
-pub fn read_motion(ctx: &Ctx, motion: Node, dir: &Path) -> Result<Vec<(u32, Program)>> {
+/// One `<objreal>` of a `<motion>` section: its `ref` (the mkbound in a `_Def.xml`, the object
+/// number in GenCase's `Case.xml`), its program and its inner XML (written back by GenCase).
+pub struct MotionObject {
+    pub reference: u32,
+    pub program: Program,
+    pub xml: String,
+}
+
+/// Reads the `<objreal>` elements of a `<motion>` section. File names are relative to `dir`.
+pub fn read_motion(ctx: &Ctx, motion: Node, dir: &Path) -> Result<Vec<MotionObject>> {
     let mut out = Vec::new();
     for o in elements(motion) {
         match o.tag_name().name() {
@@ -297,7 +303,11 @@ pub fn read_motion(ctx: &Ctx, motion: Node, dir: &Path) -> Result<Vec<(u32, Prog
                 ));
             }
         }
-        out.push((r, p));
+        out.push(MotionObject {
+            reference: r,
+            program: p,
+            xml: crate::case::special::inner_xml(ctx.doc.input_text(), o),
+        });
     }
     Ok(out)
 }
