@@ -152,6 +152,10 @@
                     <point x="10.86" y="0" z="#0.615+Dp/2-2.546*Dp" />
                     <point x="10.95" y="0" z="#0.615+Dp/2-2.546*Dp" />
                 </pressure>
+                <force name="Deck" comment="Fluid pressure force on the deck (mkbound 1) per metre of width, the wave load that the transducers resolve locally">
+                    <target mkbound="1" />
+                    <computedt value="0.001" comment="1 kHz, as the transducers" />
+                </force>
             </gauges>
         </special>
         <parameters>

@@ -52,6 +52,11 @@ struct SingleState {
         mass = p->mass_fluid;
         liquid = true;
     }
+    // Boundary particle of density rho: pressure and mass.
+    __device__ void bound(float rho, float& press, float& mass) const {
+        press = tait_pressure(rho, p->rho0, p->b, p->gamma);
+        mass = p->mass_bound;
+    }
 };
 // Twin of src/backend/mod.rs is_liquid: the surface gauges' liquid phases.
 PHYS bool is_liquid(float rho0, float rho0_max) { return rho0 >= 0.5f * rho0_max; }
@@ -64,6 +69,11 @@ struct PhaseState {
         press = phase_pressure(rho, ph, m->p_background);
         mass = ph.mass;
         liquid = is_liquid(ph.rho0, rho0_max);
+    }
+    __device__ void bound(float rho, float& press, float& mass) const {
+        const PhaseConsts& ph = m->phases[m->bound_phase];
+        press = phase_pressure(rho, ph, m->p_background);
+        mass = ph.mass;
     }
 };
 
@@ -152,3 +162,61 @@ extern "C" __global__ void damping_check(const DampingZones z, unsigned n, const
     if (i >= n) return;
     for (int c = 0; c < 3; c++) out[3 * i + c] = (float)damping_factor((double)in[8 * i], z, 0, c, (double)in[8 * i + 1]);
 }
+
+// Force gauges: fluid pressure force on the boundary particles with ids in each of n ranges
+// [lo, hi) (ranges[2k], ranges[2k+1]). One thread per boundary particle gathers its fluid
+// neighbours (boundary_pressure_force, the twin of src/physics/force.rs); a warp sum per range
+// and one double atomicAdd per warp into out[3k..3k+3].
+template <int KERNEL, bool D3, typename State>
+__device__ void boundary_forces_with(const SphParams& p, unsigned n, const unsigned* ranges, const unsigned* idp,
+                                     const double* pos, const float4* velrho, const unsigned* begin_f, double* out,
+                                     State st) {
+    unsigned b = blockIdx.x * blockDim.x + threadIdx.x;
+    bool mine = false;
+    unsigned id = 0;
+    if (b < p.npb) {
+        id = idp[b];
+        for (unsigned k = 0; k < n; k++) mine |= id >= ranges[2 * k] && id < ranges[2 * k + 1];
+    }
+    float f[3] = {0.f, 0.f, 0.f};
+    if (mine) {
+        double x = pos[3 * b], y = pos[3 * b + 1], z = pos[3 * b + 2];
+        float rho_b = velrho[b].w, press_b, mass_b;
+        st.bound(rho_b, press_b, mass_b);
+        int cx, cy, cz;
+        cell_of(p, x, y, z, cx, cy, cz);
+        for_rows(p, begin_f, cx, cy, cz, [&](unsigned j) {
+            float dx = (float)(x - pos[3 * j]), dy = D3 ? (float)(y - pos[3 * j + 1]) : 0.f, dz = (float)(z - pos[3 * j + 2]);
+            float r2 = dx * dx + dy * dy + dz * dz;
+            if (r2 > p.fourh2 || r2 < ALMOST_ZERO) return;
+            float rho_j = velrho[j].w, press_j, mass_j;
+            bool liquid;
+            st(j, rho_j, press_j, mass_j, liquid);
+            float s = boundary_pressure_force(mass_b, mass_j, press_b, press_j, rho_b, rho_j, kfac<KERNEL>(sqrtf(r2), p.kernel));
+            f[0] += s * dx; f[1] += s * dy; f[2] += s * dz;
+        });
+    }
+    for (unsigned k = 0; k < n; k++) {
+        bool in = mine && id >= ranges[2 * k] && id < ranges[2 * k + 1];
+        for (int c = 0; c < 3; c++) {
+            double v = in ? (double)f[c] : 0.0;
+            for (int o = 16; o > 0; o >>= 1) v += __shfl_down_sync(0xffffffffu, v, o);
+            if ((threadIdx.x & 31) == 0 && v != 0.0) atomicAdd(&out[3 * k + c], v);
+        }
+    }
+}
+#define BOUNDARY_FORCES(KN, K, DN, D3)                                                                              \
+    extern "C" __global__ void boundary_forces_##KN##_##DN(const SphParams p, unsigned n, const unsigned* ranges,   \
+                                                          const unsigned* idp, const double* pos,                   \
+                                                          const float4* velrho, const unsigned* begin_f, double* out) { \
+        boundary_forces_with<K, D3>(p, n, ranges, idp, pos, velrho, begin_f, out, SingleState{&p});                 \
+    }                                                                                                               \
+    extern "C" __global__ void boundary_forces_mp_##KN##_##DN(                                                      \
+        const SphParams p, const MpParams m, unsigned n, const unsigned* ranges, const unsigned* idp,                \
+        const double* pos, const float4* velrho, const unsigned char* phase, const unsigned* begin_f, double* out) { \
+        boundary_forces_with<K, D3>(p, n, ranges, idp, pos, velrho, begin_f, out, PhaseState{&m, phase, 0.f});      \
+    }
+BOUNDARY_FORCES(wendland, K_WENDLAND, 2d, false)
+BOUNDARY_FORCES(wendland, K_WENDLAND, 3d, true)
+BOUNDARY_FORCES(cubic, K_CUBIC, 2d, false)
+BOUNDARY_FORCES(cubic, K_CUBIC, 3d, true)

@@ -60,12 +60,17 @@ PHYS float density_diffusion(float ddt_kh_cs0, float vol_j, float rho_i, float r
     return ddt_kh_cs0 * vol_j * ((rho_i - rho_j) + rho_h) * r2fac * inv_r2eta2;
 }
 
+// Twin of src/physics/force.rs: pressure force of fluid j on boundary b, F = s r_bj.
+PHYS float boundary_pressure_force(float mass_b, float mass_j, float p_b, float p_j, float rho_b, float rho_j, float fac) {
+    return -mass_b * mass_j * (p_b + p_j) / (rho_b * rho_j) * fac;
+}
+
 // Pair-term check: one thread per random pair, every term (see src/backend/cuda/check.rs).
 extern "C" __global__ void pair_terms_check(const KernelConsts k, unsigned n, const float* in, float* out) {
     unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
     if (i >= n) return;
     const float* a = in + 8 * i;
-    float* o = out + 10 * i;
+    float* o = out + 11 * i;
     float r = a[0];
     o[0] = wendland_w(r, k);
     o[1] = wendland_fac(r, k);
@@ -77,6 +82,7 @@ extern "C" __global__ void pair_terms_check(const KernelConsts k, unsigned n, co
     o[7] = laminar_viscosity_factor(0.1f, 1e-6f, a[1], a[7], a[3], a[5]);
     o[8] = fourtakas_hydrostatic_density(a[4] * 1e-7f, 1000.f, 1.f / 7.f);
     o[9] = density_diffusion(0.2f, 1e-4f, a[3], a[5], a[6] * 1e-6f, a[1], a[7]);
+    o[10] = boundary_pressure_force(0.1f, 0.09f, a[2], a[4], a[3], a[5], wendland_fac(r, k));
 }
 
 // ---------------------------------------------------------------- cells and positions

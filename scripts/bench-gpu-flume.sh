@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Wave-flume runs on a GPU (issue 5): WaveFlume2D for the wave at the gauges (resolution
 # study), and the two deck cases for throughput, dt and the deck pressures.
-# Usage: scripts/bench-gpu-flume.sh BIN OUTDIR [quick|full|all] [SECONDS]
+# Usage: scripts/bench-gpu-flume.sh BIN OUTDIR [quick|short|full|all|flume|deck|deckair] [SECONDS]
+#   flume:   WaveFlume2D at dp 0.01 to 20 s, shipped and with coefh 1.5 + DensityDT 3
+#   deck, deckair: that deck case alone at dp 0.01 to 20 s
 #   quick: WaveFlume2D dp 0.02 / 0.01 to 10 s, decks 0.5 s (throughput and dt)
 #   short: WaveFlume2D dp 0.01 to 20 s, then DeckImpact2D_Air until SECONDS
 #   full:  both decks 20 s at dp 0.01 (the paper's resolution)
@@ -19,6 +21,7 @@ nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader ||
 limit=${4:-570}
 run() { # name case dp tmax tout [time limit s]
   local name=$1 case=$2 dp=$3 tmax=$4 tout=$5 lim=${6:-100000}
+  if (( lim < 5 )); then echo "$name skipped: no time left"; return; fi
   local dir=${PARTS_DIR:-/tmp/sphyrna-flume-parts}/$name
   mkdir -p "$out/$name"
   # Copy the log and gauges every 20 s too, so that a run stopped from outside leaves them.
@@ -39,6 +42,21 @@ case $mode in
   all)
     run flume_dp0.01 WaveFlume2D_Def.xml 0.01 20 2 $((limit - SECONDS))
     run deck_dp0.01 DeckImpact2D_Def.xml 0.01 20 2 $((limit - SECONDS))
+    run deckair_dp0.01 DeckImpact2D_Air_Def.xml 0.01 20 2 $((limit - SECONDS))
+    ;;
+  flume)
+    # The wave at the deck's position: the shipped flume, and the variant with h = 1.5 sqrt(2) dp
+    # and Fourtakas full DDT (less wave decay in the CPU study at dp 0.04 and 0.02).
+    sed -e 's|<coefh value="1.2" />|<coefh value="1.5" />|' \
+        -e 's|key="DensityDT" value="2"|key="DensityDT" value="3"|' \
+        cases/WaveFlume2D_Def.xml > cases/WaveFlume2D_h15ddt3_Def.xml
+    run flume_dp0.01 WaveFlume2D_Def.xml 0.01 20 2 $((limit - SECONDS))
+    run flume_h15ddt3_dp0.01 WaveFlume2D_h15ddt3_Def.xml 0.01 20 2 $((limit - SECONDS))
+    ;;
+  deck)
+    run deck_dp0.01 DeckImpact2D_Def.xml 0.01 20 2 $((limit - SECONDS))
+    ;;
+  deckair)
     run deckair_dp0.01 DeckImpact2D_Air_Def.xml 0.01 20 2 $((limit - SECONDS))
     ;;
   short)

@@ -18,10 +18,11 @@ impl Rng {
     }
 }
 
-/// CPU values of the 10 outputs of `pair_terms_check` (cuda/sph.cu) for one input row.
-pub fn cpu_pair_terms(k: &crate::physics::KernelConsts, a: &[f32]) -> [f32; 10] {
+/// CPU values of the 11 outputs of `pair_terms_check` (cuda/sph.cu) for one input row.
+pub fn cpu_pair_terms(k: &crate::physics::KernelConsts, a: &[f32]) -> [f32; 11] {
     use crate::physics::ddt::{density_diffusion, fourtakas_hydrostatic_density};
     use crate::physics::eos::tait_pressure;
+    use crate::physics::force::boundary_pressure_force;
     use crate::physics::kernel::*;
     use crate::physics::viscosity::{artificial_viscosity_pi, laminar_viscosity_factor};
     let r = a[0];
@@ -36,6 +37,7 @@ pub fn cpu_pair_terms(k: &crate::physics::KernelConsts, a: &[f32]) -> [f32; 10] 
         laminar_viscosity_factor(0.1, 1e-6, a[1], a[7], a[3], a[5]),
         fourtakas_hydrostatic_density(a[4] * 1e-7, 1000.0, 1.0 / 7.0),
         density_diffusion(0.2, 1e-4, a[3], a[5], a[6] * 1e-6, a[1], a[7]),
+        boundary_pressure_force(0.1, 0.09, a[2], a[4], a[3], a[5], wendland_fac(r, k)),
     ]
 }
 
@@ -158,17 +160,18 @@ fn rel(a: f32, b: f32, scale: f32) -> f32 {
 #[cfg(sphyrna_cuda)]
 fn pair_check() -> Result<bool> {
     use crate::case::params::KernelKind;
+    const N: usize = 11;
     let mut ok = true;
     for (dim, h) in [(2usize, 0.0141f64), (3, 0.04)] {
         let k = crate::physics::KernelConsts::new(KernelKind::Wendland, h, h / 1.41, dim);
         let n = 100_000;
         let input = random_pair_inputs(&k, n);
         let gpu = crate::backend::cuda::gpu_pair_terms(k, &input, 0)?;
-        let mut worst = [0f32; 10];
-        let mut scale = [0f32; 10];
+        let mut worst = [0f32; N];
+        let mut scale = [0f32; N];
         for i in 0..n {
             let c = cpu_pair_terms(&k, &input[8 * i..8 * i + 8]);
-            for t in 0..10 {
+            for t in 0..N {
                 scale[t] = scale[t].max(c[t].abs());
             }
         }
@@ -184,8 +187,8 @@ fn pair_check() -> Result<bool> {
         };
         for i in 0..n {
             let c = cpu_pair_terms(&k, &input[8 * i..8 * i + 8]);
-            for t in 0..10 {
-                worst[t] = worst[t].max(rel(c[t], gpu[10 * i + t], floor(t) * scale[t]));
+            for t in 0..N {
+                worst[t] = worst[t].max(rel(c[t], gpu[N * i + t], floor(t) * scale[t]));
             }
         }
         let names = [
@@ -199,8 +202,9 @@ fn pair_check() -> Result<bool> {
             "laminar_viscosity_factor",
             "fourtakas_hydrostatic_density",
             "density_diffusion",
+            "boundary_pressure_force",
         ];
-        for t in 0..10 {
+        for t in 0..N {
             ok &= line(
                 worst[t] < 1e-5,
                 &format!("pair term {} ({dim}-D, {n} random pairs)", names[t]),
@@ -407,7 +411,7 @@ fn run_gauges(
     setup: &Setup,
     case: &case::Case,
     steps: usize,
-) -> Result<(Vec<crate::backend::PointSums>, Vec<f64>)> {
+) -> Result<GaugeValues> {
     let mut be = make_backend(device, setup, snapshot_of(case), case.nbound(), 0.0, None)?;
     for _ in 0..steps {
         be.step()?;
@@ -428,8 +432,22 @@ fn run_gauges(
             dist: case.constants.h,
         })
         .collect();
-    Ok((be.sample_points(&pts)?, be.max_z(&lines)?))
+    // The force on every boundary block.
+    let ranges: Vec<(u32, u32)> = case
+        .blocks
+        .iter()
+        .filter(|b| b.kind != case::BlockKind::Fluid)
+        .map(|b| (b.begin, b.begin + b.count))
+        .collect();
+    Ok((
+        be.sample_points(&pts)?,
+        be.max_z(&lines)?,
+        be.boundary_forces(&ranges)?,
+    ))
 }
+
+/// Point sums, MaxZ heights and boundary-block forces of one run.
+type GaugeValues = (Vec<crate::backend::PointSums>, Vec<f64>, Vec<[f64; 3]>);
 
 /// Runs the whole check; returns whether everything passed.
 pub fn gpu_check(cases: &Path) -> Result<bool> {
@@ -488,8 +506,15 @@ pub fn gpu_check(cases: &Path) -> Result<bool> {
             && gpu.vel == gpu2.vel
             && gpu.rho == gpu2.rho;
         if !c.special.gauges.is_empty() {
-            let (sc, zc) = run_gauges(Device::Cpu, &setup, &c, steps)?;
-            let (sg, zg) = run_gauges(Device::Gpu(0), &setup, &c, steps)?;
+            let (sc, zc, fc) = run_gauges(Device::Cpu, &setup, &c, steps)?;
+            let (sg, zg, fg) = run_gauges(Device::Gpu(0), &setup, &c, steps)?;
+            let fscale = fc.iter().flatten().fold(1e-30f64, |m, v| m.max(v.abs()));
+            let df = fc
+                .iter()
+                .flatten()
+                .zip(fg.iter().flatten())
+                .map(|(a, b)| (a - b).abs() / fscale)
+                .fold(0f64, f64::max);
             let scale = sc.iter().map(|s| s.press.abs()).fold(1e-30, f64::max);
             let mut dp_ = 0f64;
             let mut dk = 0f64;
@@ -505,14 +530,15 @@ pub fn gpu_check(cases: &Path) -> Result<bool> {
                 .map(|(a, b)| if a == b { 0.0 } else { (a - b).abs() })
                 .fold(0f64, f64::max);
             ok &= line(
-                dp_ < 1e-4 && dk < 1e-4 && dz < dp / 100.0,
+                dp_ < 1e-4 && dk < 1e-4 && dz < dp / 100.0 && df < 1e-4,
                 &format!(
-                    "{name} gauges CPU vs GPU ({} points, {} lines)",
+                    "{name} gauges CPU vs GPU ({} points, {} lines, {} block forces)",
                     sc.len(),
-                    zc.len()
+                    zc.len(),
+                    fc.len()
                 ),
                 format!(
-                    "max pressure-sum difference {dp_:.2e} of scale, kernel sums {dk:.2e}, MaxZ {dz:.2e} m"
+                    "max pressure-sum difference {dp_:.2e} of scale, kernel sums {dk:.2e}, MaxZ {dz:.2e} m, block forces {df:.2e} of the largest ({fscale:.3e} N)"
                 ),
             );
         }

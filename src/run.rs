@@ -277,8 +277,13 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
         symplectic: matches!(case.params.step, StepAlgorithm::Symplectic),
     };
     let writer = PartWriter::create(&case, &opts.out, header, cpart0, opts.restart)?;
-    let mut gauges =
-        crate::probes::GaugeSystem::new(&case.special.gauges, &opts.out, t0, opts.restart)?;
+    let mut gauges = crate::probes::GaugeSystem::new(
+        &case.special.gauges,
+        &case.blocks,
+        &opts.out,
+        t0,
+        opts.restart,
+    )?;
     if let Some(g) = &mut gauges {
         for n in g.names() {
             log.line(format!("Gauge: {n}"))?;

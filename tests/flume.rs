@@ -364,3 +364,63 @@ fn wave_at_4_m_and_damping_reflection() {
     assert!(ai > 0.5 * 0.075, "incident amplitude {ai}");
     assert!(ar < 0.1 * ai, "reflected {ar} of incident {ai}");
 }
+
+/// The `<force>` gauge: on the still tank after settling, the fluid's pressure force on the
+/// walls and bed is the water's weight (a fluid at rest is held up by its boundary alone:
+/// the fluid-fluid pressure forces cancel pairwise), to 2 %, with no net horizontal force;
+/// the CSV has DualSPHysics's header. A target that is not a boundary block is an error.
+#[test]
+fn force_gauge_carries_the_weight_of_still_water() {
+    let dir = tmp_out("force_gauge");
+    std::fs::create_dir_all(&dir).unwrap();
+    let src = std::fs::read_to_string(cases().join("StillTank2D_Def.xml")).unwrap();
+    let gauges = |mk: u32| {
+        format!(
+            r#"    <execution>
+        <special><gauges>
+            <force name="tank"><target mkbound="{mk}" /><computedt value="0.01" /><output value="true" /></force>
+        </gauges></special>"#
+        )
+    };
+    let bad = dir.join("Bad_Def.xml");
+    std::fs::write(&bad, src.replacen("    <execution>", &gauges(7), 1)).unwrap();
+    let out = sphyrna(&[
+        "run",
+        bad.to_str().unwrap(),
+        dir.join("bad").to_str().unwrap(),
+        "--cpu",
+        "-q",
+    ]);
+    assert!(!out.status.success());
+    let msg = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        msg.contains("Bad_Def.xml") && msg.contains("mkbound 7"),
+        "{msg}"
+    );
+
+    let p = dir.join("Tank_Def.xml");
+    std::fs::write(&p, src.replacen("    <execution>", &gauges(0), 1)).unwrap();
+    let dp = 0.02;
+    run_at(&p, &dir.join("run"), dp, 2.0, Some(1.0));
+    let text = std::fs::read_to_string(dir.join("run/GaugesForce_tank.csv")).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "time [s];force [N];forcex [N];forcey [N];forcez [N]"
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(';').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert!(rows.len() > 50, "{} rows", rows.len());
+    let late: Vec<&Vec<f64>> = rows.iter().filter(|r| r[0] >= 1.0).collect();
+    let mean = |k: usize| late.iter().map(|r| r[k]).sum::<f64>() / late.len() as f64;
+    let c = load_at(&p, dp);
+    let weight = c.constants.mass_fluid * (c.np() - c.nbound()) as f64 * 9.81;
+    let (fx, fz) = (mean(2), mean(4));
+    assert!(
+        (fz + weight).abs() < 0.02 * weight,
+        "Fz {fz} against -{weight}"
+    );
+    assert!(fx.abs() < 0.01 * weight, "Fx {fx}");
+    assert_eq!(mean(3), 0.0);
+}

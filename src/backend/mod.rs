@@ -105,6 +105,9 @@ pub trait Backend {
     fn sample_points(&mut self, points: &[[f64; 3]]) -> Result<Vec<PointSums>>;
     /// Highest liquid particle on each line (-inf where none).
     fn max_z(&mut self, lines: &[MaxZLine]) -> Result<Vec<f64>>;
+    /// Fluid pressure force [N] on the boundary particles with ids in each [begin, end)
+    /// (the `<force>` gauge; `physics::force::boundary_pressure_force`).
+    fn boundary_forces(&mut self, ranges: &[(u32, u32)]) -> Result<Vec<[f64; 3]>>;
     /// Time per phase of a step, when profiling was asked for (`SPHYRNA_PROFILE=1`).
     fn profile(&self) -> Option<String> {
         None

@@ -205,6 +205,7 @@ pub fn load_def(path: &Path, dp_override: Option<f64>) -> Result<(Case, DefSourc
         ));
     }
     let motion = super::special::bodies(path, &blocks, keyed, &special.pistons)?;
+    super::special::check_force_targets(path, &blocks, &special)?;
     let name = path
         .file_name()
         .and_then(|f| f.to_str())

@@ -207,6 +207,7 @@ pub fn load_gencase(base: &Path) -> Result<Case> {
     // Objects no moving block refers to move nothing (GenCase keeps them).
     let (keyed, motion_xml, _) = super::special::place_motion(&refmotion, objects);
     let motion = super::special::bodies(&xml_path, &blocks, keyed, &special.pistons)?;
+    super::special::check_force_targets(&xml_path, &blocks, &special)?;
     let name = base
         .file_name()
         .and_then(|f| f.to_str())

@@ -283,8 +283,23 @@ fn read_gauges(ctx: &Ctx, g: Node, gc: &GaugeContext, dir: &Path, sp: &mut Speci
                 }
                 GaugeKind::Pressure { points }
             }
-            "force" | "mesh" => {
-                return Err(ctx.err(n, format!("<{tag}> gauges are not supported yet")));
+            "force" => {
+                let t = child(n, "target").ok_or_else(|| {
+                    ctx.err(n, "a <force> gauge needs <target mkbound=\"...\" />")
+                })?;
+                let mk = match ctx.num_opt(t, "mkbound")? {
+                    Some(v) => v,
+                    None => ctx
+                        .num_opt(t, "value")?
+                        .ok_or_else(|| ctx.err(t, "<target> needs mkbound=\"...\""))?,
+                };
+                if mk < 0.0 || mk.fract() != 0.0 {
+                    return Err(ctx.err(t, format!("mkbound {mk} is not a non-negative integer")));
+                }
+                GaugeKind::Force { mkbound: mk as u32 }
+            }
+            "mesh" => {
+                return Err(ctx.err(n, "<mesh> gauges are not supported yet"));
             }
             other => return Err(ctx.err(n, format!("unknown gauge type <{other}>"))),
         };
@@ -293,6 +308,31 @@ fn read_gauges(ctx: &Ctx, g: Node, gc: &GaugeContext, dir: &Path, sp: &mut Speci
             kind,
             sched: schedule(ctx, n, base)?,
         });
+    }
+    Ok(())
+}
+
+/// The boundary block a force gauge targets, by its mkbound.
+pub fn force_target(blocks: &[super::MkBlock], mkbound: u32) -> Option<&super::MkBlock> {
+    blocks
+        .iter()
+        .find(|b| b.kind != super::BlockKind::Fluid && b.mktype == mkbound)
+}
+
+/// Every force gauge must name a boundary block of the case.
+pub fn check_force_targets(path: &Path, blocks: &[super::MkBlock], sp: &Special) -> Result<()> {
+    for g in &sp.gauges {
+        if let GaugeKind::Force { mkbound } = g.kind
+            && force_target(blocks, mkbound).is_none()
+        {
+            return Err(crate::error::Error::case(
+                path,
+                format!(
+                    "force gauge '{}': mkbound {mkbound} is not a boundary block of the case",
+                    g.name
+                ),
+            ));
+        }
     }
     Ok(())
 }

@@ -4,6 +4,7 @@
 pub mod damping;
 pub mod ddt;
 pub mod eos;
+pub mod force;
 pub mod kernel;
 pub mod multiphase;
 pub mod timestep;

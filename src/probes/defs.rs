@@ -52,6 +52,8 @@ pub enum GaugeKind {
     },
     /// Pressure at a list of points (sphyrna's run-time MeasureTool probe; one CSV per set).
     Pressure { points: Vec<[f64; 3]> },
+    /// Fluid pressure force on the boundary block `mkbound` (fixed or moving).
+    Force { mkbound: u32 },
 }
 
 impl GaugeKind {
@@ -62,6 +64,7 @@ impl GaugeKind {
             GaugeKind::Swl { .. } => "SWL",
             GaugeKind::MaxZ { .. } => "MaxZ",
             GaugeKind::Pressure { .. } => "Press",
+            GaugeKind::Force { .. } => "Force",
         }
     }
 }
@@ -94,7 +97,7 @@ impl Gauge {
                     })
                     .collect()
             }
-            GaugeKind::MaxZ { .. } => Vec::new(),
+            GaugeKind::MaxZ { .. } | GaugeKind::Force { .. } => Vec::new(),
             GaugeKind::Pressure { points } => points.clone(),
         }
     }

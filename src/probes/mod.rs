@@ -6,6 +6,7 @@
 pub mod defs;
 
 use crate::backend::{Backend, MaxZLine, PointSums};
+use crate::case::MkBlock;
 use crate::error::{Error, Result};
 use crate::output::csvfmt::{fmt_f, fmt_g};
 use crate::post::measure::scalar_header;
@@ -22,6 +23,8 @@ struct Item {
     /// Pressure probes also write the liquid kernel sum (`GaugesKcorr_<name>.csv`): where it
     /// is below 0.5 the point is in air (two-phase) or dry (single-phase).
     kcorr: Option<(PathBuf, BufWriter<File>)>,
+    /// Force gauges: the target block's particle ids [begin, end).
+    ids: Option<(u32, u32)>,
     next_compute: f64,
     next_output: f64,
 }
@@ -57,6 +60,10 @@ fn header(g: &Gauge, points: &[[f64; 3]]) -> (String, usize) {
         ),
         GaugeKind::MaxZ { .. } => ("time [s];zmax [m];posx [m];posy [m];posz [m]\n".into(), 0),
         GaugeKind::Pressure { .. } => (scalar_header(points, "Press", " [Pa]"), 1),
+        GaugeKind::Force { .. } => (
+            "time [s];force [N];forcex [N];forcey [N];forcez [N]\n".into(),
+            0,
+        ),
     }
 }
 
@@ -82,10 +89,29 @@ fn resume_text(path: &Path, head: &str, tcol: usize, t0: Option<f64>) -> String 
 
 impl GaugeSystem {
     /// Opens one CSV per gauge with `output` on (formats.md §5.3 names); `None` when the case
-    /// has none. On a restart from `t0` the earlier rows up to `t0` are kept.
-    pub fn new(gauges: &[Gauge], out: &Path, t0: f64, restart: bool) -> Result<Option<Self>> {
+    /// has none. On a restart from `t0` the earlier rows up to `t0` are kept. `blocks` are the
+    /// case's mk blocks (the targets of force gauges).
+    pub fn new(
+        gauges: &[Gauge],
+        blocks: &[MkBlock],
+        out: &Path,
+        t0: f64,
+        restart: bool,
+    ) -> Result<Option<Self>> {
         let mut items = Vec::new();
         for g in gauges.iter().filter(|g| g.sched.output) {
+            let ids = match g.kind {
+                GaugeKind::Force { mkbound } => {
+                    let b = crate::case::special::force_target(blocks, mkbound).ok_or_else(|| {
+                        Error::Run(format!(
+                            "force gauge '{}': mkbound {mkbound} is not a boundary block of the case",
+                            g.name
+                        ))
+                    })?;
+                    Some((b.begin, b.begin + b.count))
+                }
+                _ => None,
+            };
             let points = g.points();
             let path = out.join(format!("Gauges{}_{}.csv", g.kind.file_type(), g.name));
             let (head, tcol) = header(g, &points);
@@ -105,6 +131,7 @@ impl GaugeSystem {
                 path,
                 file,
                 kcorr,
+                ids,
                 next_compute: first.max(g.sched.compute_window.0),
                 next_output: first.max(g.sched.output_window.0),
                 g: g.clone(),
@@ -147,9 +174,11 @@ impl GaugeSystem {
         // One sampling call for the points of every gauge due, one for the MaxZ lines.
         let mut pts = Vec::new();
         let mut lines = Vec::new();
+        let mut ranges = Vec::new();
         for &k in &due {
             let g = &self.items[k].g;
             pts.extend_from_slice(&self.items[k].points);
+            ranges.extend(self.items[k].ids);
             if let GaugeKind::MaxZ {
                 point0,
                 height,
@@ -167,7 +196,12 @@ impl GaugeSystem {
         }
         let sums = be.sample_points(&pts)?;
         let zmax = be.max_z(&lines)?;
-        let (mut off, mut li) = (0, 0);
+        let forces = if ranges.is_empty() {
+            Vec::new()
+        } else {
+            be.boundary_forces(&ranges)?
+        };
+        let (mut off, mut li, mut fi) = (0, 0, 0);
         for &k in &due {
             let it = &mut self.items[k];
             let n = it.points.len();
@@ -185,6 +219,19 @@ impl GaugeSystem {
                         fmt_g(point0[0]),
                         fmt_g(point0[1]),
                         fmt_g(z)
+                    )
+                }
+                GaugeKind::Force { .. } => {
+                    let f = forces[fi];
+                    fi += 1;
+                    let norm = (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt();
+                    format!(
+                        "{};{};{};{};{}\n",
+                        fmt_f(t),
+                        fmt_g(norm),
+                        fmt_g(f[0]),
+                        fmt_g(f[1]),
+                        fmt_g(f[2])
                     )
                 }
                 kind => gauge_row(kind, &it.points, s, t, cpart),
@@ -307,6 +354,8 @@ fn gauge_row(kind: &GaugeKind, points: &[[f64; 3]], s: &[PointSums], t: f64, cpa
             }
             r + "\n"
         }
-        GaugeKind::MaxZ { .. } => unreachable!("MaxZ rows are written by update"),
+        GaugeKind::MaxZ { .. } | GaugeKind::Force { .. } => {
+            unreachable!("MaxZ and force rows are written by update")
+        }
     }
 }

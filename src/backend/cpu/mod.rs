@@ -1071,4 +1071,7 @@ impl Backend for CpuBackend {
     fn max_z(&mut self, lines: &[MaxZLine]) -> Result<Vec<f64>> {
         Ok(self.max_z_cpu(lines))
     }
+    fn boundary_forces(&mut self, ranges: &[(u32, u32)]) -> Result<Vec<[f64; 3]>> {
+        Ok(self.boundary_forces_cpu(ranges))
+    }
 }

@@ -55,6 +55,8 @@ struct Funcs {
     damping: Option<CudaFunction>,
     sample: CudaFunction,
     max_z: CudaFunction,
+    /// Force gauges (launched only when a case has them).
+    forces: CudaFunction,
 }
 
 /// The two-phase kernels (cuda/multiphase.cuh), loaded only for two-phase cases.
@@ -269,6 +271,15 @@ impl CudaBackend {
             } else {
                 "max_z_lines"
             })?,
+            forces: lf(&format!(
+                "boundary_forces{}_{}_{}",
+                if s.mp.is_some() { "_mp" } else { "" },
+                match s.kernel {
+                    KernelKind::Wendland => "wendland",
+                    KernelKind::CubicSpline => "cubic",
+                },
+                if s.data2d { "2d" } else { "3d" }
+            ))?,
         };
         if !s.bodies.is_empty() {
             kernels += ", move_bodies";
@@ -948,6 +959,35 @@ impl Backend for CudaBackend {
             })
             .collect())
     }
+    fn boundary_forces(&mut self, ranges: &[(u32, u32)]) -> Result<Vec<[f64; 3]>> {
+        let n = ranges.len();
+        if n == 0 {
+            return Ok(Vec::new());
+        }
+        let st = self.stream.clone();
+        let flat: Vec<u32> = ranges.iter().flat_map(|&(a, b)| [a, b]).collect();
+        let dr = st.clone_htod(&flat).map_err(cu)?;
+        let mut out = st.alloc_zeros::<f64>(3 * n).map_err(cu)?;
+        let n_u = n as u32;
+        let npb = self.p.npb as usize;
+        let mut l = st.launch_builder(&self.f.forces);
+        l.arg(&self.p);
+        if let Some(m) = &self.mp {
+            l.arg(&m.consts);
+        }
+        l.arg(&n_u)
+            .arg(&dr)
+            .arg(&self.idp)
+            .arg(&self.pos)
+            .arg(&self.velrho);
+        if let Some(m) = &self.mp {
+            l.arg(&m.phase);
+        }
+        l.arg(&self.begin_f).arg(&mut out);
+        unsafe { l.launch(cfg(npb, BS)) }.map_err(cu)?;
+        let h = st.clone_dtoh(&out).map_err(cu)?;
+        Ok(h.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect())
+    }
     fn profile(&self) -> Option<String> {
         let p = self.prof?;
         let tot: f64 = p.iter().sum::<f64>().max(1e-12);
@@ -992,9 +1032,9 @@ fn run_check_kernel<T: cudarc::driver::DeviceRepr>(
 }
 
 /// Evaluates every CUDA pair-term twin on `n` random input rows (8 floats each, layout of
-/// `pair_terms_check` in cuda/sph.cu); returns 10 outputs per row.
+/// `pair_terms_check` in cuda/sph.cu); returns 11 outputs per row.
 pub fn gpu_pair_terms(k: KernelConsts, input: &[f32], device: usize) -> Result<Vec<f32>> {
-    run_check_kernel("pair_terms_check", k, input, 10, device)
+    run_check_kernel("pair_terms_check", k, input, 11, device)
 }
 
 /// Evaluates the two-phase CUDA twins on random rows (8 floats each, layout of
