@@ -11,19 +11,22 @@
   Choices the paper leaves open (validation.md §10.4), with the reason for each:
   * Everything of the flume as in WaveFlume2D (see there), so that the measured wave at the
     deck's position (WaveFlume2D's x10 gauge) is the incident wave of this case.
-  * Kernel: cubic spline and laminar viscosity (water nu = 1e-6 m^2/s), as the paper.
-    Density diffusion Fourtakas 0.1 (DualSPHysics's wave examples).
+  * Kernel: Wendland C2 with h = 1.5 sqrt(2) dp and density diffusion Fourtakas full (0.1), as
+    WaveFlume2D, not the paper's cubic spline: on the 10 m flume at dp 0.04 the cubic spline
+    leaves the wave 4 m from the paddle 32 % low against 16 % for Wendland (BENCHMARKS.md
+    "Wave decay"), so the wave would reach the deck far below H. Laminar viscosity (water
+    nu = 1e-6 m^2/s) as the paper.
   * Deck placement: sphyrna's GenCase (like DualSPHysics's) puts every block on one lattice
     of spacing dp; the deck must sit half a spacing off that lattice for its underside to be
     0.015 m above the still-water level, so its block is shifted by <shiftmk> (a sphyrna
     extension; DualSPHysics's GenCase would ignore it and leave the deck 5 mm lower).
     The expressions keep the clearance at any dp (the run option dp included).
   * Transducers: the paper's Fig. 1(b) is not in its text; 11 points evenly from 0.05 to
-    0.95 m from the seaward edge (x = 10.05 ... 10.95 m), 1.5 h below the underside (h = 1.697
-    dp: 2.5 cm at dp 0.01, 1 cm below the still water): DBC keeps the water about h from the
+    0.95 m from the seaward edge (x = 10.05 ... 10.95 m), 1.5 h below the underside (h = 2.121
+    dp: 3.2 cm at dp 0.01, 1.7 cm below the still water): DBC keeps the water about h from the
     wall, so a point closer to it has a cut kernel support and reads nothing (MeasureTool's
     practice, formats.md §6.2: the dam-break points sit 1.5 h in front of the wall). The
-    probes read the hydrostatic pressure at rest (about 100 Pa at dp 0.01) and the impact
+    probes read the hydrostatic pressure at rest (about 170 Pa at dp 0.01) and the impact
     pressure transmitted through the water right under the deck.
     The paper's "pressure estimating method from Sun (2010)" is not described: pressure is
     the Shepard-normalised kernel interpolation of MeasureTool (0 where the kernel sum is
@@ -42,7 +45,7 @@
             <speedsystem value="0" auto="true" />
             <coefsound value="10" comment="c0 = 10 sqrt(g d) = 24.3 m/s, as WaveFlume2D" />
             <speedsound value="0" auto="true" />
-            <coefh value="1.2" />
+            <coefh value="1.5" comment="as WaveFlume2D" />
             <cflnumber value="0.2" />
         </constantsdef>
         <mkconfig boundcount="240" fluidcount="9" />
@@ -138,19 +141,19 @@
                     <point2 x="9.5" y="0" z="0.9" />
                     <pointdp coefdp="0.25" />
                 </swl>
-                <pressure name="Deck" comment="11 transducers on the deck underside, numbered from the seaward edge, evenly from 0.05 to 0.95 m (Fig. 1(b) of the paper is not in its text); sampled 1.5 h (2.546 dp) below the underside, where DBC leaves the fluid support whole (on the wall itself DBC gives no fluid pressure: MeasureTool practice, formats.md 6.2)">
+                <pressure name="Deck" comment="11 transducers on the deck underside, numbered from the seaward edge, evenly from 0.05 to 0.95 m (Fig. 1(b) of the paper is not in its text); sampled 1.5 h (3.182 dp) below the underside, where DBC leaves the fluid support whole (on the wall itself DBC gives no fluid pressure: MeasureTool practice, formats.md 6.2)">
                     <computedt value="0.001" comment="1 kHz: impact peaks last milliseconds" />
-                    <point x="10.05" y="0" z="#0.615+Dp/2-2.546*Dp" />
-                    <point x="10.14" y="0" z="#0.615+Dp/2-2.546*Dp" />
-                    <point x="10.23" y="0" z="#0.615+Dp/2-2.546*Dp" />
-                    <point x="10.32" y="0" z="#0.615+Dp/2-2.546*Dp" />
-                    <point x="10.41" y="0" z="#0.615+Dp/2-2.546*Dp" />
-                    <point x="10.50" y="0" z="#0.615+Dp/2-2.546*Dp" />
-                    <point x="10.59" y="0" z="#0.615+Dp/2-2.546*Dp" />
-                    <point x="10.68" y="0" z="#0.615+Dp/2-2.546*Dp" />
-                    <point x="10.77" y="0" z="#0.615+Dp/2-2.546*Dp" />
-                    <point x="10.86" y="0" z="#0.615+Dp/2-2.546*Dp" />
-                    <point x="10.95" y="0" z="#0.615+Dp/2-2.546*Dp" />
+                    <point x="10.05" y="0" z="#0.615+Dp/2-3.182*Dp" />
+                    <point x="10.14" y="0" z="#0.615+Dp/2-3.182*Dp" />
+                    <point x="10.23" y="0" z="#0.615+Dp/2-3.182*Dp" />
+                    <point x="10.32" y="0" z="#0.615+Dp/2-3.182*Dp" />
+                    <point x="10.41" y="0" z="#0.615+Dp/2-3.182*Dp" />
+                    <point x="10.50" y="0" z="#0.615+Dp/2-3.182*Dp" />
+                    <point x="10.59" y="0" z="#0.615+Dp/2-3.182*Dp" />
+                    <point x="10.68" y="0" z="#0.615+Dp/2-3.182*Dp" />
+                    <point x="10.77" y="0" z="#0.615+Dp/2-3.182*Dp" />
+                    <point x="10.86" y="0" z="#0.615+Dp/2-3.182*Dp" />
+                    <point x="10.95" y="0" z="#0.615+Dp/2-3.182*Dp" />
                 </pressure>
                 <force name="Deck" comment="Fluid pressure force on the deck (mkbound 1) per metre of width, the wave load that the transducers resolve locally">
                     <target mkbound="1" />
@@ -161,11 +164,11 @@
         <parameters>
             <parameter key="StepAlgorithm" value="1" comment="Verlet (DualSPHysics default): one interaction per step" />
             <parameter key="VerletSteps" value="40" />
-            <parameter key="Kernel" value="1" comment="Cubic spline, as the paper" />
+            <parameter key="Kernel" value="2" comment="Wendland, as WaveFlume2D (header)" />
             <parameter key="ViscoTreatment" value="3" comment="Laminar (Lo &amp; Shao 2002), as the seed paper" />
             <parameter key="Visco" value="1e-6" comment="Kinematic viscosity of water [m^2/s]" />
             <parameter key="ViscoBoundFactor" value="1" />
-            <parameter key="DensityDT" value="2" comment="Density Diffusion Term 0:None, 1:Molteni, 2:Fourtakas, 3:Fourtakas(full) (default=0)" />
+            <parameter key="DensityDT" value="3" comment="Fourtakas full, as WaveFlume2D" />
             <parameter key="DensityDTvalue" value="0.1" comment="DDT value (default=0.1)" />
             <parameter key="CoefDtMin" value="0.05" />
             <parameter key="TimeMax" value="20" comment="Time of simulation" units_comment="seconds" />

@@ -20,8 +20,13 @@
   * Laminar viscosity with water's nu = 1e-6 m^2/s, as the seed paper (not DualSPHysics's
     artificial alpha 0.01 of example 09: at dp 0.04 it damps the wave by a further 4 % of H
     over 2 m, BENCHMARKS.md). Wendland kernel, Verlet (VerletSteps 40, DualSPHysics's default: one interaction per
-    step, half the cost of Symplectic's two), density diffusion Fourtakas
-    (DensityDT 2, 0.1), coefh 1.2, CFL 0.2 as DualSPHysics's piston example 09; coefsound 10,
+    step, half the cost of Symplectic's two), CFL 0.2 as DualSPHysics's piston example 09.
+  * coefh 1.5 (h = 2.12 dp) and density diffusion Fourtakas full (DensityDT 3, 0.1), not
+    example 09's coefh 1.2 and DensityDT 2: measured on the 10 m flume (BENCHMARKS.md "Wave
+    decay"), the wave 4 m from the paddle is 4.7 % low at dp 0.02 instead of 9.8 %, at 0.65
+    of the run time (a longer dt pays for the larger neighbourhood). The cubic spline, coefh
+    1.0 or 1.8, Symplectic, DDT 0.05 and nu = 0 were no better. Wall blocks keep three layers
+    (2h = 4.2 dp reaches past them; DensityDT 3 sums over fluid neighbours only). coefsound 10,
     i.e. c0 = 10 sqrt(g d) = 24.3 m/s, 48 times the largest orbital velocity (0.5 m/s): half
     the artificial viscosity and twice the time step of coefsound 20.
   * Gauges: SWL (free-surface elevation) at x = 2, 4, 6, 8 and 10 m (10 m = the deck's
@@ -40,7 +45,7 @@
             <speedsystem value="0" auto="true" />
             <coefsound value="10" comment="c0 = max(10 sqrt(g d), coefsound sqrt(g d)) = 24.3 m/s, 48 times the largest orbital velocity (0.5 m/s)" />
             <speedsound value="0" auto="true" />
-            <coefh value="1.2" />
+            <coefh value="1.5" comment="h = 1.5 sqrt(2) dp: less wave decay than 1.2 (header)" />
             <cflnumber value="0.2" />
         </constantsdef>
         <mkconfig boundcount="240" fluidcount="9" />
@@ -153,7 +158,7 @@
             <parameter key="ViscoTreatment" value="3" comment="Laminar (Lo &amp; Shao 2002), as the seed paper" />
             <parameter key="Visco" value="1e-6" comment="Kinematic viscosity of water [m^2/s]" />
             <parameter key="ViscoBoundFactor" value="1" />
-            <parameter key="DensityDT" value="2" comment="Density Diffusion Term 0:None, 1:Molteni, 2:Fourtakas, 3:Fourtakas(full) (default=0)" />
+            <parameter key="DensityDT" value="3" comment="Density Diffusion Term 0:None, 1:Molteni, 2:Fourtakas, 3:Fourtakas(full) (default=0); 3: less wave decay than 2 (header)" />
             <parameter key="DensityDTvalue" value="0.1" comment="DDT value (default=0.1)" />
             <parameter key="CoefDtMin" value="0.05" />
             <parameter key="TimeMax" value="20" comment="Time of simulation" units_comment="seconds" />

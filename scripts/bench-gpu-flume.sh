@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Wave-flume runs on a GPU (issue 5): WaveFlume2D for the wave at the gauges (resolution
 # study), and the two deck cases for throughput, dt and the deck pressures.
-# Usage: scripts/bench-gpu-flume.sh BIN OUTDIR [quick|short|full|all|flume|deck|deckair] [SECONDS]
-#   flume:   WaveFlume2D at dp 0.01 to 20 s, shipped and with coefh 1.5 + DensityDT 3
+# Usage: scripts/bench-gpu-flume.sh BIN OUTDIR [quick|short|full|all|wave|flume|deck|deckair] [SECONDS]
+#   wave:    WaveFlume2D (shipped) at dp 0.01 to 20 s
+#   flume:   WaveFlume2D at dp 0.01 to 20 s, shipped and with the earlier coefh 1.2 + DensityDT 2
 #   deck, deckair: that deck case alone at dp 0.01 to 20 s
 #   quick: WaveFlume2D dp 0.02 / 0.01 to 10 s, decks 0.5 s (throughput and dt)
 #   short: WaveFlume2D dp 0.01 to 20 s, then DeckImpact2D_Air until SECONDS
@@ -45,13 +46,16 @@ case $mode in
     run deckair_dp0.01 DeckImpact2D_Air_Def.xml 0.01 20 2 $((limit - SECONDS))
     ;;
   flume)
-    # The wave at the deck's position: the shipped flume, and the variant with h = 1.5 sqrt(2) dp
-    # and Fourtakas full DDT (less wave decay in the CPU study at dp 0.04 and 0.02).
-    sed -e 's|<coefh value="1.2" />|<coefh value="1.5" />|' \
-        -e 's|key="DensityDT" value="2"|key="DensityDT" value="3"|' \
-        cases/WaveFlume2D_Def.xml > cases/WaveFlume2D_h15ddt3_Def.xml
+    # The wave at the deck's position: the shipped flume (coefh 1.5, DensityDT 3), and the
+    # settings shipped before (coefh 1.2, DensityDT 2) for comparison.
+    sed -e 's|<coefh value="1.5"|<coefh value="1.2"|' \
+        -e 's|key="DensityDT" value="3"|key="DensityDT" value="2"|' \
+        cases/WaveFlume2D_Def.xml > cases/WaveFlume2D_h12ddt2_Def.xml
     run flume_dp0.01 WaveFlume2D_Def.xml 0.01 20 2 $((limit - SECONDS))
-    run flume_h15ddt3_dp0.01 WaveFlume2D_h15ddt3_Def.xml 0.01 20 2 $((limit - SECONDS))
+    run flume_h12ddt2_dp0.01 WaveFlume2D_h12ddt2_Def.xml 0.01 20 2 $((limit - SECONDS))
+    ;;
+  wave)
+    run flume_dp0.01 WaveFlume2D_Def.xml 0.01 20 2 $((limit - SECONDS))
     ;;
   deck)
     run deck_dp0.01 DeckImpact2D_Def.xml 0.01 20 2 $((limit - SECONDS))

@@ -256,10 +256,10 @@ fn gauge_and_probe_csv_layout() {
         " ;PosX [m]:;10.05;10.14;10.23;10.32;10.41;10.5;10.59;10.68;10.77;10.86;10.95"
     );
     assert_eq!(l[1], " ;PosY [m]:;0;0;0;0;0;0;0;0;0;0;0");
-    // 1.5 h = 2.546 dp below the underside 0.615 + 0.05/2.
+    // 1.5 h = 3.182 dp below the underside 0.615 + 0.05/2.
     assert_eq!(
         l[2],
-        " ;PosZ [m]:;0.5127;0.5127;0.5127;0.5127;0.5127;0.5127;0.5127;0.5127;0.5127;0.5127;0.5127"
+        " ;PosZ [m]:;0.4809;0.4809;0.4809;0.4809;0.4809;0.4809;0.4809;0.4809;0.4809;0.4809;0.4809"
     );
     let cols: Vec<String> = (0..11).map(|i| format!("Press_{i} [Pa]")).collect();
     assert_eq!(l[3], format!("Part;Time [s];{}", cols.join(";")));
@@ -295,8 +295,8 @@ fn gauge_and_probe_csv_layout() {
     // The still water: the surface within a spacing of 0.6 + dp/2.
     let z: f64 = f[3].parse().unwrap();
     assert!((z - 0.625).abs() < 0.05, "swl {z}");
-    // At rest the probes are 0.112 m under the still surface (0.6 + dp/2): about hydrostatic,
-    // rho g 0.112 = 1.1 kPa.
+    // At rest the probes are 0.144 m under the still surface (0.6 + dp/2): about hydrostatic,
+    // rho g 0.144 = 1.4 kPa.
     let p0: Vec<f64> = p
         .lines()
         .nth(4)
@@ -305,10 +305,22 @@ fn gauge_and_probe_csv_layout() {
         .skip(2)
         .map(|v| v.parse().unwrap())
         .collect();
-    let hydro = 1000.0 * 9.81 * (0.625 - 0.5127);
+    let hydro = 1000.0 * 9.81 * (0.625 - 0.4809);
     assert!(
         p0.iter().all(|&v| v > 0.6 * hydro && v < 1.1 * hydro),
         "{p0:?} against {hydro}"
+    );
+    // The deck's force gauge: DualSPHysics's header, one row per ms mark; at rest the water
+    // within 2h under the deck can only push it up.
+    let f = std::fs::read_to_string(out.join("GaugesForce_Deck.csv")).unwrap();
+    let l: Vec<&str> = f.lines().collect();
+    assert_eq!(l[0], "time [s];force [N];forcex [N];forcey [N];forcez [N]");
+    assert!(l.len() >= 1 + 8, "{} rows", l.len() - 1);
+    let r: Vec<f64> = l[1].split(';').map(|v| v.parse().unwrap()).collect();
+    assert_eq!(r.len(), 5);
+    assert!(
+        r[4] >= 0.0 && (r[1] - r[4].hypot(r[2])).abs() <= 1e-4 * r[1],
+        "{r:?}"
     );
 }
 
@@ -341,26 +353,27 @@ fn short_flume(out: &Path, dp: f64, tmax: f64) {
 }
 
 /// The wave 4 m from the paddle and the damping zone's reflection, at the coarse resolution
-/// dp = 0.02 m (H/dp = 7.5, L/dp = 106; 4.5 minutes on two cores). The period is exact to
-/// 1 %; the reflected amplitude (Goda & Suzuki 1976, gauges at 1.5 and 2 m, over the last
-/// four periods, after the reflection from the zone is back) is below 10 % of the incident
-/// one. The height is 10 % low at this resolution (the bar of 5 % is met only at finer
-/// spacing, BENCHMARKS.md "Wave flume"); the test holds it within 12 %.
+/// dp = 0.015 m (H/dp = 10, L/dp = 142; about 7 minutes on two cores): height within 5 % of H
+/// and period within 1 % of T over 8-14 s (the bar; with the shipped coefh 1.5 and
+/// DensityDT 3, BENCHMARKS.md "Wave decay"). The reflected amplitude (Goda & Suzuki 1976,
+/// gauges at 1.5 and 2 m, after the reflection from the zone is back) is below 10 % of the
+/// incident one.
 #[test]
 fn wave_at_4_m_and_damping_reflection() {
     use sphyrna::validation::waves::{incident_reflected, read_swl, wave_stats};
     let out = tmp_out("flume10");
-    short_flume(&out, 0.02, 12.0);
+    short_flume(&out, 0.015, 14.0);
     let run = out.join("run");
     let (t, z) = read_swl(&run.join("GaugesSWL_x4.csv")).unwrap();
-    let s = wave_stats(&t, &z, 8.0, 12.0).expect("waves at x = 4 m");
-    assert!(s.waves >= 2, "{s:?}");
+    let s = wave_stats(&t, &z, 8.0, 14.0).expect("waves at x = 4 m");
+    eprintln!("x = 4 m: {s:?}");
+    assert!(s.waves >= 3, "{s:?}");
     assert!((s.period - 1.2).abs() < 0.012, "period {s:?}");
-    assert!((s.height - 0.15).abs() < 0.12 * 0.15, "height {s:?}");
+    assert!((s.height - 0.15).abs() < 0.05 * 0.15, "height {s:?}");
     let g1 = read_swl(&run.join("GaugesSWL_x1.5.csv")).unwrap();
     let g2 = read_swl(&run.join("GaugesSWL_x2.csv")).unwrap();
     let k = sphyrna::physics::waves::dispersion_wavenumber(1.2, 0.6, 9.81);
-    let (ai, ar) = incident_reflected((&g1.0, &g1.1), (&g2.0, &g2.1), 1.5, 2.0, k, 1.2, 7.2, 12.0);
+    let (ai, ar) = incident_reflected((&g1.0, &g1.1), (&g2.0, &g2.1), 1.5, 2.0, k, 1.2, 7.2, 14.0);
     assert!(ai > 0.5 * 0.075, "incident amplitude {ai}");
     assert!(ar < 0.1 * ai, "reflected {ar} of incident {ai}");
 }
