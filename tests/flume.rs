@@ -315,7 +315,7 @@ fn gauge_and_probe_csv_layout() {
     let f = std::fs::read_to_string(out.join("GaugesForce_Deck.csv")).unwrap();
     let l: Vec<&str> = f.lines().collect();
     assert_eq!(l[0], "time [s];force [N];forcex [N];forcey [N];forcez [N]");
-    assert!(l.len() >= 1 + 8, "{} rows", l.len() - 1);
+    assert!(l.len() > 8, "{} rows", l.len() - 1);
     let r: Vec<f64> = l[1].split(';').map(|v| v.parse().unwrap()).collect();
     assert_eq!(r.len(), 5);
     assert!(
