@@ -34,7 +34,13 @@ pub struct GaugeSystem {
     items: Vec<Item>,
     /// Lines written since the start (for the log).
     pub rows: u64,
+    /// The files are flushed at every PART and at least every [`FLUSH_EVERY`] of wall time,
+    /// so that a long run's gauges can be watched while it runs.
+    last_flush: std::time::Instant,
 }
+
+/// Longest wall time between two flushes of the gauge files.
+const FLUSH_EVERY: std::time::Duration = std::time::Duration::from_secs(10);
 
 /// Opens `path` for appending after writing `head` (and, on a restart, the earlier rows).
 fn open_csv(path: &Path, head: &str, tcol: usize, t0: Option<f64>) -> Result<BufWriter<File>> {
@@ -137,7 +143,11 @@ impl GaugeSystem {
                 g: g.clone(),
             });
         }
-        Ok((!items.is_empty()).then_some(GaugeSystem { items, rows: 0 }))
+        Ok((!items.is_empty()).then_some(GaugeSystem {
+            items,
+            rows: 0,
+            last_flush: std::time::Instant::now(),
+        }))
     }
 
     pub fn names(&self) -> Vec<String> {
@@ -263,10 +273,14 @@ impl GaugeSystem {
                 }
             }
         }
+        if self.last_flush.elapsed() >= FLUSH_EVERY {
+            self.flush()?;
+        }
         Ok(())
     }
 
     pub fn flush(&mut self) -> Result<()> {
+        self.last_flush = std::time::Instant::now();
         for it in &mut self.items {
             it.file.flush().map_err(|e| Error::io(&it.path, e))?;
             if let Some((kp, kf)) = &mut it.kcorr {
