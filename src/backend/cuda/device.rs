@@ -79,12 +79,17 @@ struct MpArrays {
     gradc: CudaSlice<f32>,
 }
 
-/// Names of the two-phase kernel variants (kernel, viscosity, dimension, CSF).
-pub fn mp_variant_names(s: &Setup, csf: bool) -> [String; 4] {
-    let k = match s.kernel {
+/// The kernel part of the PTX variant names (`..._wendland_...`, `..._cubic_...`).
+fn kernel_name(k: KernelKind) -> &'static str {
+    match k {
         KernelKind::Wendland => "wendland",
         KernelKind::CubicSpline => "cubic",
-    };
+    }
+}
+
+/// Names of the two-phase kernel variants (kernel, viscosity, dimension, CSF).
+pub fn mp_variant_names(s: &Setup, csf: bool) -> [String; 4] {
+    let k = kernel_name(s.kernel);
     let v = match s.visco {
         ViscoKind::Artificial => "artificial",
         ViscoKind::Laminar => "laminar",
@@ -104,10 +109,7 @@ pub fn mp_variant_names(s: &Setup, csf: bool) -> [String; 4] {
 /// Kernel variant names: one PTX function per (kernel, viscosity, DDT, dimension), so a case
 /// runs only the code it uses (numerics.md B6).
 pub fn variant_names(s: &Setup) -> (String, String) {
-    let k = match s.kernel {
-        KernelKind::Wendland => "wendland",
-        KernelKind::CubicSpline => "cubic",
-    };
+    let k = kernel_name(s.kernel);
     let v = match s.visco {
         ViscoKind::Artificial => "artificial",
         ViscoKind::Laminar => "laminar",
@@ -274,10 +276,7 @@ impl CudaBackend {
             forces: lf(&format!(
                 "boundary_forces{}_{}_{}",
                 if s.mp.is_some() { "_mp" } else { "" },
-                match s.kernel {
-                    KernelKind::Wendland => "wendland",
-                    KernelKind::CubicSpline => "cubic",
-                },
+                kernel_name(s.kernel),
                 if s.data2d { "2d" } else { "3d" }
             ))?,
         };
