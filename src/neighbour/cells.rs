@@ -103,6 +103,16 @@ impl CellList {
     }
 }
 
+/// The first and last cell coordinates of the search around cell `c`, clamped to the grid.
+#[inline(always)]
+fn stencil(grid: &CellGrid, c: [usize; 3]) -> ([usize; 3], [usize; 3]) {
+    let r = grid.reach;
+    (
+        std::array::from_fn(|k| c[k].saturating_sub(r)),
+        std::array::from_fn(|k| (c[k] + r).min(grid.n[k] - 1)),
+    )
+}
+
 /// Calls `f(begin, end)` for each contiguous row range around cell `c` ((2 reach + 1)^2 ranges
 /// in 3-D, 2 reach + 1 in 2-D), clamped to the grid.
 #[inline(always)]
@@ -112,13 +122,7 @@ pub fn for_each_row(
     c: [usize; 3],
     mut f: impl FnMut(usize, usize),
 ) {
-    let r = grid.reach;
-    let x0 = c[0].saturating_sub(r);
-    let x1 = (c[0] + r).min(grid.n[0] - 1);
-    let y0 = c[1].saturating_sub(r);
-    let y1 = (c[1] + r).min(grid.n[1] - 1);
-    let z0 = c[2].saturating_sub(r);
-    let z1 = (c[2] + r).min(grid.n[2] - 1);
+    let ([x0, y0, z0], [x1, y1, z1]) = stencil(grid, c);
     for z in z0..=z1 {
         for y in y0..=y1 {
             let (b, e) = list.row(grid, x0, x1, y, z);
@@ -127,4 +131,39 @@ pub fn for_each_row(
             }
         }
     }
+}
+
+/// Calls `f(begin, end)` for the rows around cell `c` that hold the neighbours `j > i` of
+/// particle `i` (the forward half of the stencil, for pair loops that compute each pair once):
+/// rows after the own row in key order in full, and the own row from `i + 1`. Since particles
+/// are sorted by cell key, every pair within the stencil is visited from exactly one side.
+#[inline(always)]
+pub fn for_each_forward_row(
+    grid: &CellGrid,
+    list: &CellList,
+    c: [usize; 3],
+    i: usize,
+    mut f: impl FnMut(usize, usize),
+) {
+    let ([x0, y0, _], [x1, y1, z1]) = stencil(grid, c);
+    for z in c[2]..=z1 {
+        let ys = if z == c[2] { c[1] } else { y0 };
+        for y in ys..=y1 {
+            let (mut b, e) = list.row(grid, x0, x1, y, z);
+            if z == c[2] && y == c[1] {
+                b = b.max(i + 1);
+            }
+            if b < e {
+                f(b, e);
+            }
+        }
+    }
+}
+
+/// Particle index at which layer `z` (all cells with that z coordinate) starts; `z` may be
+/// `grid.n[2]` (the end).
+#[inline]
+pub fn layer_start(grid: &CellGrid, list: &CellList, z: usize) -> usize {
+    let cell = (grid.n[0] * grid.n[1] * z).min(grid.ncells());
+    list.begin[cell] as usize
 }

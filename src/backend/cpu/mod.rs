@@ -1,5 +1,6 @@
-//! The CPU backend: rayon over particles, one gather loop per target particle (no atomics,
-//! no symmetric updates), so results do not depend on the thread count.
+//! The CPU backend: rayon over particles. Gather loops per target particle, except the
+//! single-phase fluid-fluid pairs, computed once each in slabs that write disjoint ranges
+//! ([`symmetric`]); no atomics, and results do not depend on the thread count.
 
 use super::{Backend, Excluded, MaxZLine, PointSums, Setup, Snapshot};
 use crate::case::params::{DensityDiffusion, KernelKind, StepAlgorithm, ViscoKind};
@@ -7,8 +8,8 @@ use crate::error::{Error, Result};
 use crate::integrator::OutMotive;
 use crate::integrator::symplectic::{symplectic_corrector, symplectic_predictor};
 use crate::integrator::verlet::{verlet_displacement, verlet_velocity_density};
-use crate::neighbour::cells::{CellList, for_each_row};
-use crate::physics::ddt::{self, Diffusion, density_diffusion, fourtakas_hydrostatic_density};
+use crate::neighbour::cells::{CellList, for_each_forward_row, for_each_row};
+use crate::physics::ddt::{self, Diffusion};
 use crate::physics::eos::tait_pressure;
 use crate::physics::kernel::{self, Kernel, cubic_spline_tensile_correction};
 use crate::physics::viscosity::{self, Viscosity};
@@ -17,6 +18,7 @@ use rayon::prelude::*;
 
 mod multiphase;
 mod probes;
+mod symmetric;
 
 /// What the pair loop reads of a neighbour: 48 bytes.
 #[derive(Debug, Clone, Copy, Default)]
@@ -56,6 +58,8 @@ pub struct CpuBackend {
     pre: Vec<PreState>,
     ace: Vec<[f32; 3]>,
     ar: Vec<f32>,
+    /// Fluid particles with a boundary neighbour (density diffusion modes 1 and 2 only).
+    near_bound: Vec<u8>,
     out: Vec<u8>,
     bcells: CellList,
     fcells: CellList,
@@ -116,6 +120,7 @@ impl CpuBackend {
             pre: Vec::new(),
             ace: vec![[0.0; 3]; np],
             ar: vec![0.0; np],
+            near_bound: Vec::new(),
             out: vec![0; np],
             idp: snap.idp,
             p,
@@ -310,6 +315,7 @@ impl CpuBackend {
         }
         self.ace.truncate(n);
         self.ar.truncate(n);
+        self.near_bound.truncate(n);
         self.out.truncate(n);
         self.out.iter_mut().for_each(|o| *o = 0);
         if !self.m1.is_empty() {
@@ -430,44 +436,72 @@ impl CpuBackend {
         }
     }
 
-    /// Fluid forces and boundary continuity for all particles in one parallel pass,
-    /// monomorphised on kernel, viscosity, density diffusion and dimension (numerics.md A4, B6).
+    /// The single-phase interaction, monomorphised on kernel, viscosity, density diffusion
+    /// and dimension (numerics.md A4, B6): boundary continuity and the boundary terms of the
+    /// fluid in one gather pass, then the fluid-fluid pairs once each ([`symmetric`]).
     fn interaction_kvd<K: Kernel, V: Viscosity, D: Diffusion, const D3: bool>(&mut self) -> Forces {
         let npb = self.npb;
         let p = &self.p;
         let s = &self.s;
         let (bc, fc) = (&self.bcells, &self.fcells);
-        let (amax, visc) = self
-            .ace
-            .par_chunks_mut(CHUNK)
-            .zip(self.ar.par_chunks_mut(CHUNK))
-            .enumerate()
-            .map(|(ci, (ach, arch))| {
-                let mut amax = 0.0f32;
+        if D::OFF_NEAR_BOUND {
+            self.near_bound.resize(p.len(), 0);
+        }
+        // One chunk of targets: boundary continuity, or the boundary terms of the fluid.
+        let chunk =
+            |ci: usize, ach: &mut [[f32; 3]], arch: &mut [f32], mut nbch: Option<&mut [u8]>| {
                 let mut vmax = 0.0f32;
                 let mut buf = NbBuf::new();
                 let buf = &mut *buf;
                 for k in 0..ach.len() {
                     let i = ci * CHUNK + k;
-                    if i < npb {
+                    let (a, d, v, near) = if i < npb {
                         let (d, v) = bound_continuity::<K, D3>(i, p, s, fc, buf);
-                        ach[k] = [0.0; 3];
-                        arch[k] = d;
-                        vmax = vmax.max(v);
+                        ([0.0; 3], d, v, false)
                     } else {
-                        let (a, d, v) = fluid_forces::<K, V, D, D3>(i, p, s, bc, fc, buf);
-                        ach[k] = a;
-                        arch[k] = d;
-                        amax = nan_max(amax, a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-                        vmax = vmax.max(v);
+                        fluid_boundary_terms::<K, V, D3>(i, p, s, bc, buf)
+                    };
+                    ach[k] = a;
+                    arch[k] = d;
+                    if let Some(f) = nbch.as_deref_mut() {
+                        f[k] = near as u8;
                     }
+                    vmax = vmax.max(v);
                 }
-                (amax, vmax)
-            })
-            .reduce(|| (0.0, 0.0), |a, b| (nan_max(a.0, b.0), a.1.max(b.1)));
+                vmax
+            };
+        let targets = self
+            .ace
+            .par_chunks_mut(CHUNK)
+            .zip(self.ar.par_chunks_mut(CHUNK));
+        let visc_b = if D::OFF_NEAR_BOUND {
+            targets
+                .zip(self.near_bound.par_chunks_mut(CHUNK))
+                .enumerate()
+                .map(|(ci, ((a, r), f))| chunk(ci, a, r, Some(f)))
+                .reduce(|| 0.0, f32::max)
+        } else {
+            targets
+                .enumerate()
+                .map(|(ci, (a, r))| chunk(ci, a, r, None))
+                .reduce(|| 0.0, f32::max)
+        };
+        let visc_f = symmetric::fluid_fluid::<K, V, D, D3>(
+            p,
+            s,
+            fc,
+            &mut self.ace,
+            &mut self.ar,
+            &self.near_bound,
+        );
+        let amax = self.ace[npb..]
+            .par_iter()
+            .with_min_len(1024)
+            .map(|a| a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
+            .reduce(|| 0.0, nan_max);
         Forces {
             amax: amax.sqrt(),
-            visc,
+            visc: visc_b.max(visc_f),
         }
     }
 
@@ -667,24 +701,28 @@ const NB_CAP: usize = 512;
 /// Lanes of the vectorised pair loop (accumulated per lane, summed in a fixed order).
 const LANES: usize = 8;
 
+/// One value per gathered neighbour, padded for the last group of lanes.
+type Lane = [f32; NB_CAP + LANES];
+const ZERO_LANE: Lane = [0.0; NB_CAP + LANES];
+
 /// Pair data in structure-of-arrays form, padded to a multiple of `LANES` with pairs at
 /// r = 2h, where every kernel and therefore every term is exactly zero.
 struct Lanes {
-    dx: [f32; NB_CAP + LANES],
-    dy: [f32; NB_CAP + LANES],
-    dz: [f32; NB_CAP + LANES],
-    r2: [f32; NB_CAP + LANES],
-    dvx: [f32; NB_CAP + LANES],
-    dvy: [f32; NB_CAP + LANES],
-    dvz: [f32; NB_CAP + LANES],
-    rho: [f32; NB_CAP + LANES],
-    press: [f32; NB_CAP + LANES],
-    inv_rho: [f32; NB_CAP + LANES],
+    dx: Lane,
+    dy: Lane,
+    dz: Lane,
+    r2: Lane,
+    dvx: Lane,
+    dvy: Lane,
+    dvz: Lane,
+    rho: Lane,
+    press: Lane,
+    inv_rho: Lane,
 }
 
 impl NbBuf {
     fn new() -> Box<Self> {
-        const Z: [f32; NB_CAP + LANES] = [0.0; NB_CAP + LANES];
+        const Z: Lane = ZERO_LANE;
         Box::new(NbBuf {
             j: [0; NB_CAP],
             n: 0,
@@ -781,11 +819,27 @@ fn neighbours<const D3: bool>(
     s: &Setup,
     list: &CellList,
     buf: &mut NbBuf,
+    f: impl FnMut(&mut NbBuf),
+) {
+    batched_neighbours::<D3, false>(pi, 0, p, s, list, buf, f)
+}
+
+/// The neighbours of `pi` in batches of at most `NB_CAP`: all of them (`FWD` false), or only
+/// those `j > i` in the forward half of the stencil (`FWD` true, `pi` being particle `i` of
+/// `list`'s range; see [`for_each_forward_row`]).
+#[inline(always)]
+fn batched_neighbours<const D3: bool, const FWD: bool>(
+    pi: &[f64; 3],
+    i: usize,
+    p: &[Particle],
+    s: &Setup,
+    list: &CellList,
+    buf: &mut NbBuf,
     mut f: impl FnMut(&mut NbBuf),
 ) {
     let fourh2 = s.pair.fourh2 as f64;
     let mut n = 0usize;
-    for_each_row(&s.grid, list, s.grid.coords(pi), |b, e| {
+    let mut visit = |b: usize, e: usize| {
         let mut start = b;
         while start < e {
             if e - start > NB_CAP - n && n > 0 {
@@ -797,7 +851,13 @@ fn neighbours<const D3: bool>(
             n = gather_range::<D3>(pi, p, start..end, fourh2, &mut buf.j, n);
             start = end;
         }
-    });
+    };
+    let c = s.grid.coords(pi);
+    if FWD {
+        for_each_forward_row(&s.grid, list, c, i, &mut visit);
+    } else {
+        for_each_row(&s.grid, list, c, &mut visit);
+    }
     if n > 0 {
         buf.n = n;
         f(buf);
@@ -824,9 +884,7 @@ fn bound_continuity<K: Kernel, const D3: bool>(
         let mut bs = [0.0f32; LANES];
         let mut bv = [0.0f32; LANES];
         for c0 in (0..n).step_by(LANES) {
-            let lane = |a: &[f32; NB_CAP + LANES]| -> [f32; LANES] {
-                a[c0..c0 + LANES].try_into().unwrap()
-            };
+            let lane = |a: &Lane| -> [f32; LANES] { a[c0..c0 + LANES].try_into().unwrap() };
             let (ldx, ldy, ldz, lr2) = (lane(&d.dx), lane(&d.dy), lane(&d.dz), lane(&d.r2));
             let (lvx, lvy, lvz, linv) =
                 (lane(&d.dvx), lane(&d.dvy), lane(&d.dvz), lane(&d.inv_rho));
@@ -845,18 +903,18 @@ fn bound_continuity<K: Kernel, const D3: bool>(
     (pi.rho * sum, visc)
 }
 
-/// Forces on fluid particle i: continuity, Colagrossi-Landrini pressure gradient, viscosity,
-/// density diffusion (numerics.md A4, A6, A7). Returns (a without gravity, drho/dt,
-/// max viscous-dt term).
+/// The terms of fluid particle i with its boundary neighbours: continuity, pressure
+/// gradient, viscosity (numerics.md A4, A6; no density diffusion with the boundary).
+/// Returns (a without gravity, drho/dt, max viscous-dt term, whether i has a boundary
+/// neighbour).
 #[inline(always)]
-fn fluid_forces<K: Kernel, V: Viscosity, D: Diffusion, const D3: bool>(
+fn fluid_boundary_terms<K: Kernel, V: Viscosity, const D3: bool>(
     i: usize,
     p: &[Particle],
     s: &Setup,
     bc: &CellList,
-    fc: &CellList,
     buf: &mut NbBuf,
-) -> ([f32; 3], f32, f32) {
+) -> ([f32; 3], f32, f32, bool) {
     let c: &PairConsts = &s.pair;
     let pi = p[i];
     let mut sums = PairSums::default();
@@ -864,19 +922,9 @@ fn fluid_forces<K: Kernel, V: Viscosity, D: Diffusion, const D3: bool>(
     neighbours::<D3>(&pi.pos, p, s, bc, buf, |nb| {
         near_bound |= nb.n > 0;
         let n = nb.fill::<D3>(&pi, p, c.fourh2);
-        sums.add(fluid_pairs::<K, V, D, D3>(&pi, &nb.d, n, c, true, true));
+        sums.add(boundary_pairs::<K, V, D3>(&pi, &nb.d, n, c));
     });
-    neighbours::<D3>(&pi.pos, p, s, fc, buf, |nb| {
-        let n = nb.fill::<D3>(&pi, p, c.fourh2);
-        sums.add(fluid_pairs::<K, V, D, D3>(
-            &pi, &nb.d, n, c, false, near_bound,
-        ));
-    });
-    let mut drho = pi.rho * sums.cont;
-    if D::ON && !(D::OFF_NEAR_BOUND && near_bound) {
-        drho += sums.diff;
-    }
-    (sums.acc, drho, sums.visc)
+    (sums.acc, pi.rho * sums.cont, sums.visc, near_bound)
 }
 
 /// Partial sums of the fluid interaction over a batch of neighbours.
@@ -911,33 +959,26 @@ fn lane_max(v: &[f32; LANES]) -> f32 {
     v.iter().copied().fold(0.0, f32::max)
 }
 
-/// The pair terms of fluid particle `pi` with the neighbours in `d[..n]` (all boundary or all
-/// fluid), accumulated per lane.
+/// The terms of fluid particle `pi` with the boundary neighbours in `d[..n]` (no density
+/// diffusion with the boundary), accumulated per lane; continuity without its factor rho_i.
+/// The same pair arithmetic as [`symmetric`]'s loop, written out in each: a shared inlined
+/// helper stopped the loop from vectorising (measured 1.6x slower).
 #[inline(always)]
-fn fluid_pairs<K: Kernel, V: Viscosity, D: Diffusion, const D3: bool>(
+fn boundary_pairs<K: Kernel, V: Viscosity, const D3: bool>(
     pi: &Particle,
     d: &Lanes,
     n: usize,
     c: &PairConsts,
-    bound: bool,
-    near_bound: bool,
 ) -> PairSums {
-    let (mass_j, vcoef) = if bound {
-        (c.mass_bound, c.visco_bound)
-    } else {
-        (c.mass_fluid, c.visco)
-    };
-    let ddt_on = D::ON && !bound && !(D::OFF_NEAR_BOUND && near_bound);
+    let (mass_j, vcoef) = (c.mass_bound, c.visco_bound);
     let mut ax = [0.0f32; LANES];
     let mut ay = [0.0f32; LANES];
     let mut az = [0.0f32; LANES];
     let mut cont = [0.0f32; LANES];
-    let mut diff = [0.0f32; LANES];
     let mut visc = [0.0f32; LANES];
     for c0 in (0..n).step_by(LANES) {
         // Fixed-size views: no bounds checks inside the lane loop, so it vectorises.
-        let lane =
-            |a: &[f32; NB_CAP + LANES]| -> [f32; LANES] { a[c0..c0 + LANES].try_into().unwrap() };
+        let lane = |a: &Lane| -> [f32; LANES] { a[c0..c0 + LANES].try_into().unwrap() };
         let (ldx, ldy, ldz, lr2) = (lane(&d.dx), lane(&d.dy), lane(&d.dz), lane(&d.r2));
         let (lvx, lvy, lvz) = (lane(&d.dvx), lane(&d.dvy), lane(&d.dvz));
         let (lrho, lpress, linv) = (lane(&d.rho), lane(&d.press), lane(&d.inv_rho));
@@ -986,28 +1027,12 @@ fn fluid_pairs<K: Kernel, V: Viscosity, D: Diffusion, const D3: bool>(
             az[l] += a[2] - sp * dz;
             let vt = vdotr * inv_r2eta2;
             visc[l] = if vt > visc[l] { vt } else { visc[l] };
-            if ddt_on {
-                let rho_h = if D::HYDROSTATIC {
-                    fourtakas_hydrostatic_density(c.ddt_gz * dz, c.rho0, c.inv_gamma)
-                } else {
-                    0.0
-                };
-                diff[l] += density_diffusion(
-                    c.ddt_kh_cs0,
-                    vol_j,
-                    pi.rho,
-                    lrho[l],
-                    rho_h,
-                    fac * r2,
-                    inv_r2eta2,
-                );
-            }
         }
     }
     PairSums {
         acc: [lane_sum(&ax), lane_sum(&ay), lane_sum(&az)],
         cont: lane_sum(&cont),
-        diff: lane_sum(&diff),
+        diff: 0.0,
         visc: lane_max(&visc),
     }
 }
@@ -1050,6 +1075,7 @@ impl Backend for CpuBackend {
             + self.pre.capacity() * size_of::<PreState>()
             + self.ace.capacity() * 12
             + self.ar.capacity() * 4
+            + self.near_bound.capacity()
             + self.out.capacity()
             + (self.bcells.begin.capacity() + self.fcells.begin.capacity()) * 4
             + (self.keys.capacity() + self.perm.capacity()) * 4
