@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# A/B throughput of two builds on the GPU bars' cases of the CUDA issue (about 4 M particles:
+# 2-D dam break dp 0.0007, Verlet; SPHERIC-2 dp 0.006, Symplectic), run alternately on the
+# same card, then the share of each phase of a step for build B (SPHYRNA_PROFILE=1).
+# One CSV row per run: build;case;dp;particles;steps;wall_s;particle_steps_per_s;card.
+# Usage: scripts/bench-gpu-ab.sh BIN_A BIN_B [OUTDIR]
+set -euo pipefail
+a=${1:?binary A}
+b=${2:?binary B}
+out=${3:-bench-out/ab}
+mkdir -p "$out"
+card=$(nvidia-smi --query-gpu=name --format=csv,noheader | head -1 || echo unknown)
+echo "build;case;dp;particles;steps;wall_s;particle_steps_per_s;card"
+run() { # label bin case dp tmax
+  local d="$out/$1_$3_$4"
+  "$2" run "cases/$3_Def.xml" "$d" --gpu --dp "$4" --tmax "$5" --tout "$5" -q >/dev/null
+  local f; IFS=';' read -ra f <<<"$(tail -1 "$d/Run.csv")"
+  local np=${f[3]//,/} steps=${f[10]//,/} wall=${f[4]}
+  echo "$1;$3;$4;$np;$steps;$wall;$(python3 -c "print(f'{$np*$steps/$wall:.4e}')");$card"
+}
+for c in "DamBreak2D 0.0007 0.005" "Spheric2 0.006 0.01"; do
+  set -- $c
+  run A "$a" "$1" "$2" "$3"
+  run B "$b" "$1" "$2" "$3"
+  run A "$a" "$1" "$2" "$3"
+  run B "$b" "$1" "$2" "$3"
+done
+for c in "DamBreak2D 0.0007 0.005" "Spheric2 0.006 0.01"; do
+  set -- $c
+  SPHYRNA_PROFILE=1 "$b" run "cases/$1_Def.xml" "$out/prof_$1" --gpu --dp "$2" --tmax "$3" --tout "$3" -q >/dev/null
+  echo "B $1 dp=$2: $(grep 'GPU phases' "$out/prof_$1/Run.out")"
+done
