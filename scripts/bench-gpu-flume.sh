@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # Wave-flume runs on a GPU (issue 5): WaveFlume2D for the wave at the gauges (resolution
 # study), and the two deck cases for throughput, dt and the deck pressures.
-# Usage: scripts/bench-gpu-flume.sh BIN OUTDIR [quick|short|full|all|wave|flume|deck|deckair] [SECONDS]
+# Usage: scripts/bench-gpu-flume.sh BIN OUTDIR [quick|short|full|all|wave|flume|fine|variants|deck|deckair] [SECONDS]
 #   wave:    WaveFlume2D (shipped) at dp 0.01 to 20 s
 #   flume:   WaveFlume2D at dp 0.01 to 20 s, shipped and with the earlier coefh 1.2 + DensityDT 2
 #   deck, deckair: that deck case alone at dp 0.01 to 20 s
+#   fine:    WaveFlume2D (shipped) at dp 0.005 to 20 s (is the wave's loss resolution?)
+#   variants: WaveFlume2D at dp 0.01 to 20 s with one setting changed each: coefh 2.0,
+#            Symplectic, DensityDTvalue 0.05 (what the wave height at the deck depends on)
 #   quick: WaveFlume2D dp 0.02 / 0.01 to 10 s, decks 0.5 s (throughput and dt)
 #   short: WaveFlume2D dp 0.01 to 20 s, then DeckImpact2D_Air until SECONDS
 #   full:  both decks 20 s at dp 0.01 (the paper's resolution)
@@ -56,6 +59,19 @@ case $mode in
     ;;
   wave)
     run flume_dp0.01 WaveFlume2D_Def.xml 0.01 20 2 $((limit - SECONDS))
+    ;;
+  fine)
+    run flume_dp0.005 WaveFlume2D_Def.xml 0.005 20 2 $((limit - SECONDS))
+    ;;
+  variants)
+    variant() { # name sed-expression
+      sed -e "$2" cases/WaveFlume2D_Def.xml > "cases/WaveFlume2D_$1_Def.xml"
+      run "flume_$1_dp0.01" "WaveFlume2D_$1_Def.xml" 0.01 20 2 $((limit - SECONDS))
+      rm -f "cases/WaveFlume2D_$1_Def.xml"
+    }
+    variant h20 's|<coefh value="1.5"|<coefh value="2.0"|'
+    variant symplectic 's|key="StepAlgorithm" value="1"|key="StepAlgorithm" value="2"|'
+    variant ddt005 's|key="DensityDTvalue" value="0.1"|key="DensityDTvalue" value="0.05"|'
     ;;
   deck)
     run deck_dp0.01 DeckImpact2D_Def.xml 0.01 20 2 $((limit - SECONDS))
