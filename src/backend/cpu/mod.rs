@@ -448,28 +448,31 @@ impl CpuBackend {
             self.near_bound.resize(p.len(), 0);
         }
         // One chunk of targets: boundary continuity, or the boundary terms of the fluid.
-        let chunk =
-            |ci: usize, ach: &mut [[f32; 3]], arch: &mut [f32], mut nbch: Option<&mut [u8]>| {
-                let mut vmax = 0.0f32;
-                let mut buf = NbBuf::new();
-                let buf = &mut *buf;
-                for k in 0..ach.len() {
-                    let i = ci * CHUNK + k;
-                    let (a, d, v, near) = if i < npb {
-                        let (d, v) = bound_continuity::<K, D3>(i, p, s, fc, buf);
-                        ([0.0; 3], d, v, false)
-                    } else {
-                        fluid_boundary_terms::<K, V, D3>(i, p, s, bc, buf)
-                    };
-                    ach[k] = a;
-                    arch[k] = d;
-                    if let Some(f) = nbch.as_deref_mut() {
-                        f[k] = near as u8;
-                    }
-                    vmax = vmax.max(v);
+        // The neighbour buffer is made once per rayon job (`map_init`), not per chunk.
+        let chunk = |buf: &mut Box<NbBuf>,
+                     ci: usize,
+                     ach: &mut [[f32; 3]],
+                     arch: &mut [f32],
+                     mut nbch: Option<&mut [u8]>| {
+            let mut vmax = 0.0f32;
+            let buf = &mut **buf;
+            for k in 0..ach.len() {
+                let i = ci * CHUNK + k;
+                let (a, d, v, near) = if i < npb {
+                    let (d, v) = bound_continuity::<K, D3>(i, p, s, fc, buf);
+                    ([0.0; 3], d, v, false)
+                } else {
+                    fluid_boundary_terms::<K, V, D3>(i, p, s, bc, buf)
+                };
+                ach[k] = a;
+                arch[k] = d;
+                if let Some(f) = nbch.as_deref_mut() {
+                    f[k] = near as u8;
                 }
-                vmax
-            };
+                vmax = vmax.max(v);
+            }
+            vmax
+        };
         let targets = self
             .ace
             .par_chunks_mut(CHUNK)
@@ -478,12 +481,14 @@ impl CpuBackend {
             targets
                 .zip(self.near_bound.par_chunks_mut(CHUNK))
                 .enumerate()
-                .map(|(ci, ((a, r), f))| chunk(ci, a, r, Some(f)))
+                .map_init(NbBuf::new, |b, (ci, ((a, r), f))| {
+                    chunk(b, ci, a, r, Some(f))
+                })
                 .reduce(|| 0.0, f32::max)
         } else {
             targets
                 .enumerate()
-                .map(|(ci, (a, r))| chunk(ci, a, r, None))
+                .map_init(NbBuf::new, |b, (ci, (a, r))| chunk(b, ci, a, r, None))
                 .reduce(|| 0.0, f32::max)
         };
         let visc_f = symmetric::fluid_fluid::<K, V, D, D3>(
@@ -744,16 +749,23 @@ impl NbBuf {
     /// Copies the pair data of the gathered neighbours of `pi` into the lanes; returns the
     /// padded count.
     #[inline(always)]
-    fn fill<const D3: bool>(&mut self, pi: &Particle, p: &[Particle], fourh2: f32) -> usize {
+    fn fill<const D3: bool, const GEOM: bool>(
+        &mut self,
+        pi: &Particle,
+        p: &[Particle],
+        fourh2: f32,
+    ) -> usize {
         let n = self.n;
         let d = &mut self.d;
         for k in 0..n {
             let pj = &p[self.j[k] as usize];
-            let (dx, dy, dz, r2) = rel::<D3>(&pi.pos, &pj.pos);
-            d.dx[k] = dx;
-            d.dy[k] = dy;
-            d.dz[k] = dz;
-            d.r2[k] = r2;
+            if !GEOM {
+                let (dx, dy, dz, r2) = rel::<D3>(&pi.pos, &pj.pos);
+                d.dx[k] = dx;
+                d.dy[k] = dy;
+                d.dz[k] = dz;
+                d.r2[k] = r2;
+            }
             d.dvx[k] = pi.vel[0] - pj.vel[0];
             d.dvy[k] = pi.vel[1] - pj.vel[1];
             d.dvz[k] = pi.vel[2] - pj.vel[2];
@@ -787,15 +799,17 @@ fn rel<const D3: bool>(a: &[f64; 3], b: &[f64; 3]) -> (f32, f32, f32, f32) {
     (dx, dy, dz, dx * dx + dy * dy + dz * dz)
 }
 
-/// Appends to `js[n..]` the indices in `range` within 2h of `pi` (the self pair excluded),
-/// without branches: every candidate is written and the count advances only on a hit.
+/// Appends to `buf.j[n..]` the indices in `range` within 2h of `pi` (the self pair excluded),
+/// without branches: every candidate is written and the count advances only on a hit. With
+/// `GEOM`, r_ij and r^2 (single precision, as [`rel`]) go to the lanes as well, so that
+/// [`NbBuf::fill`] need not read the positions again.
 #[inline(always)]
-fn gather_range<const D3: bool>(
+fn gather_range<const D3: bool, const GEOM: bool>(
     pi: &[f64; 3],
     p: &[Particle],
     range: std::ops::Range<usize>,
     fourh2: f64,
-    js: &mut [u32; NB_CAP],
+    buf: &mut NbBuf,
     mut n: usize,
 ) -> usize {
     let start = range.start;
@@ -804,7 +818,14 @@ fn gather_range<const D3: bool>(
         let dy = if D3 { pi[1] - pj.pos[1] } else { 0.0 };
         let dz = pi[2] - pj.pos[2];
         let r2 = dx * dx + dy * dy + dz * dz;
-        js[n] = (start + k) as u32;
+        buf.j[n] = (start + k) as u32;
+        if GEOM {
+            let (x, y, z) = (dx as f32, dy as f32, dz as f32);
+            buf.d.dx[n] = x;
+            buf.d.dy[n] = y;
+            buf.d.dz[n] = z;
+            buf.d.r2[n] = x * x + y * y + z * z;
+        }
         n += ((r2 <= fourh2) & (r2 >= ALMOST_ZERO as f64)) as usize;
     }
     n
@@ -821,14 +842,15 @@ fn neighbours<const D3: bool>(
     buf: &mut NbBuf,
     f: impl FnMut(&mut NbBuf),
 ) {
-    batched_neighbours::<D3, false>(pi, 0, p, s, list, buf, f)
+    batched_neighbours::<D3, false, false>(pi, 0, p, s, list, buf, f)
 }
 
 /// The neighbours of `pi` in batches of at most `NB_CAP`: all of them (`FWD` false), or only
 /// those `j > i` in the forward half of the stencil (`FWD` true, `pi` being particle `i` of
-/// `list`'s range; see [`for_each_forward_row`]).
+/// `list`'s range; see [`for_each_forward_row`]); with `GEOM`, r_ij and r^2 already in the
+/// lanes (then fill them with `fill::<D3, true>`).
 #[inline(always)]
-fn batched_neighbours<const D3: bool, const FWD: bool>(
+fn batched_neighbours<const D3: bool, const FWD: bool, const GEOM: bool>(
     pi: &[f64; 3],
     i: usize,
     p: &[Particle],
@@ -848,7 +870,7 @@ fn batched_neighbours<const D3: bool, const FWD: bool>(
                 n = 0;
             }
             let end = e.min(start + NB_CAP - n);
-            n = gather_range::<D3>(pi, p, start..end, fourh2, &mut buf.j, n);
+            n = gather_range::<D3, GEOM>(pi, p, start..end, fourh2, buf, n);
             start = end;
         }
     };
@@ -879,7 +901,7 @@ fn bound_continuity<K: Kernel, const D3: bool>(
     let mut sum = 0.0f32;
     let mut visc = 0.0f32;
     neighbours::<D3>(&pi.pos, p, s, fc, buf, |nb| {
-        let n = nb.fill::<D3>(pi, p, c.fourh2);
+        let n = nb.fill::<D3, false>(pi, p, c.fourh2);
         let d = &nb.d;
         let mut bs = [0.0f32; LANES];
         let mut bv = [0.0f32; LANES];
@@ -921,7 +943,7 @@ fn fluid_boundary_terms<K: Kernel, V: Viscosity, const D3: bool>(
     let mut near_bound = false;
     neighbours::<D3>(&pi.pos, p, s, bc, buf, |nb| {
         near_bound |= nb.n > 0;
-        let n = nb.fill::<D3>(&pi, p, c.fourh2);
+        let n = nb.fill::<D3, false>(&pi, p, c.fourh2);
         sums.add(boundary_pairs::<K, V, D3>(&pi, &nb.d, n, c));
     });
     (sums.acc, pi.rho * sums.cont, sums.visc, near_bound)

@@ -84,37 +84,49 @@ pub(super) fn fluid_fluid<K: Kernel, V: Viscosity, D: Diffusion, const D3: bool>
         let v = regions
             .into_par_iter()
             .filter(|(own, ..)| !own.is_empty())
-            .map(|(own, base, a, r)| slab::<K, V, D, D3>(p, s, fc, own, base, a, r, near_bound))
+            .map_init(
+                || (NbBuf::new(), JShare::new()),
+                |(buf, js), (own, base, a, r)| {
+                    let acc = Accumulators { base, a, r };
+                    slab::<K, V, D, D3>(p, s, fc, own, acc, near_bound, buf, js)
+                },
+            )
             .reduce(|| 0.0, f32::max);
         visc = visc.max(v);
     }
     visc
 }
 
-/// The pairs of the particles `own` with their forward neighbours; `a` and `r` are the
-/// accumulators of the particles from `base` on (the slab and the next).
+/// The accumulators (acceleration, drho/dt) of the particles from `base` on: one slab and
+/// the next.
+struct Accumulators<'a> {
+    base: usize,
+    a: &'a mut [[f32; 3]],
+    r: &'a mut [f32],
+}
+
+/// The pairs of the particles `own` with their forward neighbours, added to `acc`.
 #[allow(clippy::too_many_arguments)]
 fn slab<K: Kernel, V: Viscosity, D: Diffusion, const D3: bool>(
     p: &[Particle],
     s: &Setup,
     fc: &CellList,
     own: std::ops::Range<usize>,
-    base: usize,
-    a: &mut [[f32; 3]],
-    r: &mut [f32],
+    acc: Accumulators,
     near_bound: &[u8],
+    buf: &mut NbBuf,
+    js: &mut JShare,
 ) -> f32 {
     let c = &s.pair;
-    let mut buf = NbBuf::new();
-    let mut js = JShare::new();
+    let Accumulators { base, a, r } = acc;
     let mut visc = 0.0f32;
     let off = |i: usize| D::OFF_NEAR_BOUND && near_bound[i] != 0;
     for i in own {
         let pi = p[i];
         let mut sums = PairSums::default();
-        batched_neighbours::<D3, true>(&pi.pos, i, p, s, fc, &mut buf, |nb| {
-            let n = nb.fill::<D3>(&pi, p, c.fourh2);
-            sums.add(pair_shares::<K, V, D, D3>(&pi, &nb.d, n, c, &mut js));
+        batched_neighbours::<D3, true, true>(&pi.pos, i, p, s, fc, buf, |nb| {
+            let n = nb.fill::<D3, true>(&pi, p, c.fourh2);
+            sums.add(pair_shares::<K, V, D, D3>(&pi, &nb.d, n, c, js));
             for k in 0..nb.n {
                 let j = nb.j[k] as usize;
                 let l = j - base;
