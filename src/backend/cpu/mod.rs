@@ -437,8 +437,8 @@ impl CpuBackend {
     }
 
     /// The single-phase interaction, monomorphised on kernel, viscosity, density diffusion
-    /// and dimension (numerics.md A4, B6): boundary continuity and the boundary terms of the
-    /// fluid in one gather pass, then the fluid-fluid pairs once each ([`symmetric`]).
+    /// and dimension (numerics.md A4, B6): boundary continuity in one gather pass, then the
+    /// fluid: its boundary terms and the fluid-fluid pairs once each ([`symmetric`]).
     fn interaction_kvd<K: Kernel, V: Viscosity, D: Diffusion, const D3: bool>(&mut self) -> Forces {
         let npb = self.npb;
         let p = &self.p;
@@ -447,57 +447,30 @@ impl CpuBackend {
         if D::OFF_NEAR_BOUND {
             self.near_bound.resize(p.len(), 0);
         }
-        // One chunk of targets: boundary continuity, or the boundary terms of the fluid.
-        // The neighbour buffer is made once per rayon job (`map_init`), not per chunk.
-        let chunk = |buf: &mut Box<NbBuf>,
-                     ci: usize,
-                     ach: &mut [[f32; 3]],
-                     arch: &mut [f32],
-                     mut nbch: Option<&mut [u8]>| {
-            let mut vmax = 0.0f32;
-            let buf = &mut **buf;
-            for k in 0..ach.len() {
-                let i = ci * CHUNK + k;
-                let (a, d, v, near) = if i < npb {
-                    let (d, v) = bound_continuity::<K, D3>(i, p, s, fc, buf);
-                    ([0.0; 3], d, v, false)
-                } else {
-                    fluid_boundary_terms::<K, V, D3>(i, p, s, bc, buf)
-                };
-                ach[k] = a;
-                arch[k] = d;
-                if let Some(f) = nbch.as_deref_mut() {
-                    f[k] = near as u8;
-                }
-                vmax = vmax.max(v);
-            }
-            vmax
-        };
-        let targets = self
-            .ace
+        // Boundary continuity (the boundary's slice), then the whole fluid interaction.
+        let (ab, rb) = (&mut self.ace[..npb], &mut self.ar[..npb]);
+        let visc_b = ab
             .par_chunks_mut(CHUNK)
-            .zip(self.ar.par_chunks_mut(CHUNK));
-        let visc_b = if D::OFF_NEAR_BOUND {
-            targets
-                .zip(self.near_bound.par_chunks_mut(CHUNK))
-                .enumerate()
-                .map_init(NbBuf::new, |b, (ci, ((a, r), f))| {
-                    chunk(b, ci, a, r, Some(f))
-                })
-                .reduce(|| 0.0, f32::max)
-        } else {
-            targets
-                .enumerate()
-                .map_init(NbBuf::new, |b, (ci, (a, r))| chunk(b, ci, a, r, None))
-                .reduce(|| 0.0, f32::max)
-        };
+            .zip(rb.par_chunks_mut(CHUNK))
+            .enumerate()
+            .map_init(NbBuf::new, |buf, (ci, (ach, arch))| {
+                let mut vmax = 0.0f32;
+                for k in 0..ach.len() {
+                    let (d, v) = bound_continuity::<K, D3>(ci * CHUNK + k, p, s, fc, buf);
+                    ach[k] = [0.0; 3];
+                    arch[k] = d;
+                    vmax = vmax.max(v);
+                }
+                vmax
+            })
+            .reduce(|| 0.0, f32::max);
         let visc_f = symmetric::fluid_fluid::<K, V, D, D3>(
             p,
             s,
-            fc,
+            [bc, fc],
             &mut self.ace,
             &mut self.ar,
-            &self.near_bound,
+            &mut self.near_bound,
         );
         let amax = self.ace[npb..]
             .par_iter()

@@ -1,5 +1,5 @@
-//! The single-phase fluid-fluid interaction with each pair computed once (numerics.md A4,
-//! A6, A7; Newton's third law).
+//! The single-phase fluid interaction: the boundary terms of each fluid particle (gather) and
+//! the fluid-fluid pairs, each pair computed once (numerics.md A4, A6, A7; Newton's third law).
 //!
 //! Every single-phase pair term is antisymmetric or symmetric in (i, j) for fluid particles
 //! of equal mass: the pressure, artificial-viscosity and laminar terms give
@@ -17,7 +17,7 @@
 //! by the particle order alone, so results do not depend on the thread count.
 
 use super::{LANES, Lane, Lanes, NbBuf, PairSums, Particle, ZERO_LANE, batched_neighbours};
-use super::{lane_max, lane_sum};
+use super::{fluid_boundary_terms, lane_max, lane_sum};
 use crate::backend::Setup;
 use crate::neighbour::cells::{CellList, layer_start};
 use crate::physics::PairConsts;
@@ -45,18 +45,23 @@ impl JShare {
     }
 }
 
-/// Adds the fluid-fluid terms to `ace` and `ar` (all particles, absolute indices; the fluid
-/// entries already hold the boundary terms). `near_bound[i]` (absolute, fluid entries) marks
-/// the particles whose density diffusion is off (modes 1 and 2); empty otherwise. Returns the
-/// largest viscous time-step term of the pairs.
+/// The whole fluid interaction: sets `ace` and `ar` of the fluid (absolute indices) to the
+/// boundary terms ([`fluid_boundary_terms`]) and adds the fluid-fluid terms. `near_bound`
+/// (absolute, fluid entries) receives the particles whose density diffusion is off (modes 1
+/// and 2); empty otherwise. Returns the largest viscous time-step term of the pairs.
+///
+/// The boundary terms are computed by the even pass for its region (slabs k and k + 1), before
+/// its pairs: every fluid particle lies in the region of exactly one even slab, and receives
+/// its boundary terms before any pair contribution, as in a separate first pass.
 pub(super) fn fluid_fluid<K: Kernel, V: Viscosity, D: Diffusion, const D3: bool>(
     p: &[Particle],
     s: &Setup,
-    fc: &CellList,
+    cells: [&CellList; 2],
     ace: &mut [[f32; 3]],
     ar: &mut [f32],
-    near_bound: &[u8],
+    near_bound: &mut [u8],
 ) -> f32 {
+    let [bc, fc] = cells;
     let grid = &s.grid;
     let width = grid.reach;
     let nz = grid.n[2];
@@ -64,37 +69,104 @@ pub(super) fn fluid_fluid<K: Kernel, V: Viscosity, D: Diffusion, const D3: bool>
     let starts: Vec<usize> = (0..=nslab)
         .map(|k| layer_start(grid, fc, (k * width).min(nz)))
         .collect();
+    let flagged = D::OFF_NEAR_BOUND;
     let mut visc = 0.0f32;
     for parity in 0..2 {
-        // Region of slab k (k of this parity): slabs k and k + 1, disjoint from the others.
-        let mut regions = Vec::with_capacity(nslab / 2 + 1);
-        let first = starts[parity.min(nslab)];
-        let (_, mut ace_rest) = ace.split_at_mut(first);
-        let (_, mut ar_rest) = ar.split_at_mut(first);
-        let mut base = first;
-        for k in (parity..nslab).step_by(2) {
-            let end = starts[(k + 2).min(nslab)];
-            let (a, a_next) = ace_rest.split_at_mut(end - base);
-            let (r, r_next) = ar_rest.split_at_mut(end - base);
-            regions.push((starts[k]..starts[k + 1], base, a, r));
-            ace_rest = a_next;
-            ar_rest = r_next;
-            base = end;
-        }
-        let v = regions
-            .into_par_iter()
-            .filter(|(own, ..)| !own.is_empty())
-            .map_init(
-                || (NbBuf::new(), JShare::new()),
-                |(buf, js), (own, base, a, r)| {
-                    let acc = Accumulators { base, a, r };
-                    slab::<K, V, D, D3>(p, s, fc, own, acc, near_bound, buf, js)
-                },
-            )
-            .reduce(|| 0.0, f32::max);
+        let v = if parity == 0 {
+            let flags: &mut [u8] = if flagged { near_bound } else { &mut [] };
+            regions(&starts, parity, ace, ar, flags)
+                .into_par_iter()
+                .map_init(
+                    || (NbBuf::new(), JShare::new()),
+                    |(buf, js), (own, mut acc, f)| {
+                        let vb = boundary_terms::<K, V, D3>(p, s, bc, &mut acc, f, buf);
+                        let flags = Flags { base: acc.base, f };
+                        vb.max(slab::<K, V, D, D3>(p, s, fc, own, acc, flags, buf, js))
+                    },
+                )
+                .reduce(|| 0.0, f32::max)
+        } else {
+            let flags = &*near_bound;
+            regions(&starts, parity, ace, ar, &mut [])
+                .into_par_iter()
+                .filter(|(own, ..)| !own.is_empty())
+                .map_init(
+                    || (NbBuf::new(), JShare::new()),
+                    |(buf, js), (own, acc, _)| {
+                        let flags = Flags { base: 0, f: flags };
+                        slab::<K, V, D, D3>(p, s, fc, own, acc, flags, buf, js)
+                    },
+                )
+                .reduce(|| 0.0, f32::max)
+        };
         visc = visc.max(v);
     }
     visc
+}
+
+/// The regions of the slabs k of one parity: slab k's own particles, and the accumulators (and
+/// near-boundary flags, when `flags` is not empty) of slabs k and k + 1, disjoint from the others.
+#[allow(clippy::type_complexity)]
+fn regions<'a>(
+    starts: &[usize],
+    parity: usize,
+    ace: &'a mut [[f32; 3]],
+    ar: &'a mut [f32],
+    flags: &'a mut [u8],
+) -> Vec<(std::ops::Range<usize>, Accumulators<'a>, &'a mut [u8])> {
+    let nslab = starts.len() - 1;
+    let mut out = Vec::with_capacity(nslab / 2 + 1);
+    let first = starts[parity.min(nslab)];
+    let (_, mut ace_rest) = ace.split_at_mut(first);
+    let (_, mut ar_rest) = ar.split_at_mut(first);
+    let mut nb_rest = if flags.is_empty() {
+        flags
+    } else {
+        &mut flags[first..]
+    };
+    let mut base = first;
+    for k in (parity..nslab).step_by(2) {
+        let end = starts[(k + 2).min(nslab)];
+        let (a, a_next) = ace_rest.split_at_mut(end - base);
+        let (r, r_next) = ar_rest.split_at_mut(end - base);
+        let n = if nb_rest.is_empty() { 0 } else { end - base };
+        let (f, f_next) = nb_rest.split_at_mut(n);
+        out.push((starts[k]..starts[k + 1], Accumulators { base, a, r }, f));
+        ace_rest = a_next;
+        ar_rest = r_next;
+        nb_rest = f_next;
+        base = end;
+    }
+    out
+}
+
+/// Sets the accumulators of the region to the boundary terms of its particles, and their
+/// near-boundary flags (`f`, empty when unused). Returns the largest viscous-dt term.
+fn boundary_terms<K: Kernel, V: Viscosity, const D3: bool>(
+    p: &[Particle],
+    s: &Setup,
+    bc: &CellList,
+    acc: &mut Accumulators,
+    f: &mut [u8],
+    buf: &mut NbBuf,
+) -> f32 {
+    let mut vmax = 0.0f32;
+    for l in 0..acc.a.len() {
+        let (a, d, v, near) = fluid_boundary_terms::<K, V, D3>(acc.base + l, p, s, bc, buf);
+        acc.a[l] = a;
+        acc.r[l] = d;
+        if !f.is_empty() {
+            f[l] = near as u8;
+        }
+        vmax = vmax.max(v);
+    }
+    vmax
+}
+
+/// Near-boundary flags of the particles from `base` on (all particles: `base` 0).
+struct Flags<'a> {
+    base: usize,
+    f: &'a [u8],
 }
 
 /// The accumulators (acceleration, drho/dt) of the particles from `base` on: one slab and
@@ -113,14 +185,14 @@ fn slab<K: Kernel, V: Viscosity, D: Diffusion, const D3: bool>(
     fc: &CellList,
     own: std::ops::Range<usize>,
     acc: Accumulators,
-    near_bound: &[u8],
+    flags: Flags,
     buf: &mut NbBuf,
     js: &mut JShare,
 ) -> f32 {
     let c = &s.pair;
     let Accumulators { base, a, r } = acc;
     let mut visc = 0.0f32;
-    let off = |i: usize| D::OFF_NEAR_BOUND && near_bound[i] != 0;
+    let off = |i: usize| D::OFF_NEAR_BOUND && flags.f[i - flags.base] != 0;
     for i in own {
         let pi = p[i];
         let mut sums = PairSums::default();
