@@ -464,7 +464,7 @@ impl CpuBackend {
                 vmax
             })
             .reduce(|| 0.0, f32::max);
-        let visc_f = symmetric::fluid_fluid::<K, V, D, D3>(
+        let visc_f = symmetric::fluid_interaction::<K, V, D, D3>(
             p,
             s,
             [bc, fc],

@@ -53,7 +53,7 @@ impl JShare {
 /// The boundary terms are computed by the even pass for its region (slabs k and k + 1), before
 /// its pairs: every fluid particle lies in the region of exactly one even slab, and receives
 /// its boundary terms before any pair contribution, as in a separate first pass.
-pub(super) fn fluid_fluid<K: Kernel, V: Viscosity, D: Diffusion, const D3: bool>(
+pub(super) fn fluid_interaction<K: Kernel, V: Viscosity, D: Diffusion, const D3: bool>(
     p: &[Particle],
     s: &Setup,
     cells: [&CellList; 2],
@@ -69,39 +69,37 @@ pub(super) fn fluid_fluid<K: Kernel, V: Viscosity, D: Diffusion, const D3: bool>
     let starts: Vec<usize> = (0..=nslab)
         .map(|k| layer_start(grid, fc, (k * width).min(nz)))
         .collect();
-    let flagged = D::OFF_NEAR_BOUND;
-    let mut visc = 0.0f32;
-    for parity in 0..2 {
-        let v = if parity == 0 {
-            let flags: &mut [u8] = if flagged { near_bound } else { &mut [] };
-            regions(&starts, parity, ace, ar, flags)
-                .into_par_iter()
-                .map_init(
-                    || (NbBuf::new(), JShare::new()),
-                    |(buf, js), (own, mut acc, f)| {
-                        let vb = boundary_terms::<K, V, D3>(p, s, bc, &mut acc, f, buf);
-                        let flags = Flags { base: acc.base, f };
-                        vb.max(slab::<K, V, D, D3>(p, s, fc, own, acc, flags, buf, js))
-                    },
-                )
-                .reduce(|| 0.0, f32::max)
-        } else {
-            let flags = &*near_bound;
-            regions(&starts, parity, ace, ar, &mut [])
-                .into_par_iter()
-                .filter(|(own, ..)| !own.is_empty())
-                .map_init(
-                    || (NbBuf::new(), JShare::new()),
-                    |(buf, js), (own, acc, _)| {
-                        let flags = Flags { base: 0, f: flags };
-                        slab::<K, V, D, D3>(p, s, fc, own, acc, flags, buf, js)
-                    },
-                )
-                .reduce(|| 0.0, f32::max)
-        };
-        visc = visc.max(v);
-    }
-    visc
+    // Even slabs: the boundary terms of their regions, then their pairs.
+    let flags: &mut [u8] = if D::OFF_NEAR_BOUND {
+        near_bound
+    } else {
+        &mut []
+    };
+    let even = regions(&starts, 0, ace, ar, flags)
+        .into_par_iter()
+        .map_init(
+            || (NbBuf::new(), JShare::new()),
+            |(buf, js), (own, mut acc, f)| {
+                let vb = boundary_terms::<K, V, D3>(p, s, bc, &mut acc, f, buf);
+                let flags = Flags { base: acc.base, f };
+                vb.max(slab::<K, V, D, D3>(p, s, fc, own, acc, flags, buf, js))
+            },
+        )
+        .reduce(|| 0.0, f32::max);
+    // Odd slabs: their pairs, with every flag set.
+    let flags = &*near_bound;
+    let odd = regions(&starts, 1, ace, ar, &mut [])
+        .into_par_iter()
+        .filter(|(own, ..)| !own.is_empty())
+        .map_init(
+            || (NbBuf::new(), JShare::new()),
+            |(buf, js), (own, acc, _)| {
+                let flags = Flags { base: 0, f: flags };
+                slab::<K, V, D, D3>(p, s, fc, own, acc, flags, buf, js)
+            },
+        )
+        .reduce(|| 0.0, f32::max);
+    even.max(odd)
 }
 
 /// The regions of the slabs k of one parity: slab k's own particles, and the accumulators (and
