@@ -957,7 +957,8 @@ fn lane_max(v: &[f32; LANES]) -> f32 {
 /// The terms of fluid particle `pi` with the boundary neighbours in `d[..n]` (no density
 /// diffusion with the boundary), accumulated per lane; continuity without its factor rho_i.
 /// The same pair arithmetic as [`symmetric`]'s loop, written out in each: a shared inlined
-/// helper stopped the loop from vectorising (measured 1.6x slower).
+/// helper (tried twice: lane groups, then scalar inputs and a struct result) gave bitwise the
+/// same results but stopped the loop from vectorising (1.45-1.6x slower on the dam break).
 #[inline(always)]
 fn boundary_pairs<K: Kernel, V: Viscosity, const D3: bool>(
     pi: &Particle,
