@@ -108,10 +108,7 @@ __device__ void colour_smooth(const SphParams& p, const MpParams& m, const float
     }
     float scw = 0.f, sw = 0.f;
     bool mixed = false;
-    for_rows(p, begin_f, cx, cy, cz, [&](unsigned j) {
-        float dx, dy, dz;
-        float r2 = rel_pos<D3>(p, pi, cx, cy, cz, posc[j], dx, dy, dz);
-        if (r2 > p.fourh2 || r2 < ALMOST_ZERO) return;
+    for_neighbours<D3>(p, begin_f, posc, pi, cx, cy, cz, [&](unsigned j, float dx, float dy, float dz, float r2) {
         float w = kw<KERNEL>(sqrtf(r2), p.kernel);
         float cj = m.phases[phase[j]].colour;
         scw += cj * w;
@@ -136,12 +133,9 @@ __device__ void colour_gradient(const SphParams& p, const MpParams& m, const flo
     unpack_cell(p, pi.w, cx, cy, cz);
     const float2 ci = colour[i];
     float gx = 0.f, gy = 0.f, gz = 0.f;
-    for_rows(p, begin_f, cx, cy, cz, [&](unsigned j) {
+    for_neighbours<D3>(p, begin_f, posc, pi, cx, cy, cz, [&](unsigned j, float dx, float dy, float dz, float r2) {
         const float cj = colour[j].x;
         if (cj == ci.x) return;  // the term is exactly zero: skip the loads and arithmetic
-        float dx, dy, dz;
-        float r2 = rel_pos<D3>(p, pi, cx, cy, cz, posc[j], dx, dy, dz);
-        if (r2 > p.fourh2 || r2 < ALMOST_ZERO) return;
         float fac = kfac<KERNEL>(sqrtf(r2), p.kernel);
         float vol_j = m.phases[phase[j]].mass / velrho[j].w;
         float t = colour_gradient_term(vol_j, ci.x, cj, fac);
@@ -181,10 +175,7 @@ __device__ void fluid_forces_mp(const SphParams& p, const MpParams& m, const flo
     }
     float ax = 0.f, ay = 0.f, az = 0.f, cont = 0.f, diff = 0.f, visc = 0.f, knum = 0.f, kden = 0.f;
     bool near_bound = false;
-    auto pair = [&](unsigned j, bool bound) {
-        float dx, dy, dz;
-        float r2 = rel_pos<D3>(p, pi, cx, cy, cz, posc[j], dx, dy, dz);
-        if (r2 > p.fourh2 || r2 < ALMOST_ZERO) return;
+    auto pair = [&](unsigned j, bool bound, float dx, float dy, float dz, float r2) {
         if (bound) near_bound = true;
         const int b_ph = bound ? m.bound_phase : phase[j];
         const PhaseConsts& pb = m.phases[b_ph];
@@ -234,8 +225,10 @@ __device__ void fluid_forces_mp(const SphParams& p, const MpParams& m, const flo
             }
         }
     };
-    for_rows(p, begin_b, cx, cy, cz, [&](unsigned j) { pair(j, true); });
-    for_rows(p, begin_f, cx, cy, cz, [&](unsigned j) { pair(j, false); });
+    for_neighbours<D3>(p, begin_b, posc, pi, cx, cy, cz,
+                       [&](unsigned j, float dx, float dy, float dz, float r2) { pair(j, true, dx, dy, dz, r2); });
+    for_neighbours<D3>(p, begin_f, posc, pi, cx, cy, cz,
+                       [&](unsigned j, float dx, float dy, float dz, float r2) { pair(j, false, dx, dy, dz, r2); });
     float drho = vi.w * cont;
     if (ddt_on && !(ddt_off_nb && near_bound)) drho += diff;
     if (CSF && rel_i && mark_i) {

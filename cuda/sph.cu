@@ -109,45 +109,51 @@ extern "C" __global__ void cell_keys(const SphParams p, unsigned first, const do
     atomicAdd(&count[k], 1u);
 }
 
-// Exclusive scan, level 1: each block of 1024 scans its counts into begin (plus base) and
-// writes its total.
-extern "C" __global__ void scan_blocks(unsigned n, const unsigned* count, unsigned* begin, unsigned* block_sum) {
-    __shared__ unsigned s[1024];
-    unsigned t = threadIdx.x, i = blockIdx.x * 1024 + t;
-    unsigned v = i < n ? count[i] : 0;
-    s[t] = v;
-    __syncthreads();
-    for (unsigned off = 1; off < 1024; off <<= 1) {
-        unsigned a = t >= off ? s[t - off] : 0;
-        __syncthreads();
-        s[t] += a;
-        __syncthreads();
+// Inclusive scan of v over a block of 1024 threads (warp shuffles, then one warp over the
+// 32 warp totals); total = the block's sum.
+__device__ __forceinline__ unsigned block_inclusive_scan(unsigned v, unsigned& total) {
+    __shared__ unsigned warp_sum[32];
+    const unsigned lane = threadIdx.x & 31, w = threadIdx.x >> 5;
+    unsigned x = v;
+    for (unsigned o = 1; o < 32; o <<= 1) {
+        unsigned y = __shfl_up_sync(0xffffffffu, x, o);
+        if (lane >= o) x += y;
     }
-    if (i < n) begin[i] = s[t] - v;
-    if (t == 1023) block_sum[blockIdx.x] = s[1023];
-}
-// Level 2: one block scans the block totals sequentially in chunks (any number of blocks).
-extern "C" __global__ void scan_sums(unsigned nblocks, unsigned* block_sum) {
-    __shared__ unsigned s[1024];
-    __shared__ unsigned carry;
-    unsigned t = threadIdx.x;
-    if (t == 0) carry = 0;
+    if (lane == 31) warp_sum[w] = x;
     __syncthreads();
-    for (unsigned c0 = 0; c0 < nblocks; c0 += 1024) {
-        unsigned i = c0 + t;
-        unsigned v = i < nblocks ? block_sum[i] : 0;
-        s[t] = v;
-        __syncthreads();
-        for (unsigned off = 1; off < 1024; off <<= 1) {
-            unsigned a = t >= off ? s[t - off] : 0;
-            __syncthreads();
-            s[t] += a;
-            __syncthreads();
+    if (w == 0) {
+        unsigned s = warp_sum[lane];
+        for (unsigned o = 1; o < 32; o <<= 1) {
+            unsigned y = __shfl_up_sync(0xffffffffu, s, o);
+            if (lane >= o) s += y;
         }
-        if (i < nblocks) block_sum[i] = carry + s[t] - v;
-        __syncthreads();
-        if (t == 1023) carry += s[1023];
-        __syncthreads();
+        warp_sum[lane] = s;
+    }
+    __syncthreads();
+    x += w > 0 ? warp_sum[w - 1] : 0u;
+    total = warp_sum[31];
+    __syncthreads();  // warp_sum is reused by the next call
+    return x;
+}
+
+// Exclusive scan, level 1: each block of 1024 scans its counts into begin and writes its
+// total.
+extern "C" __global__ void scan_blocks(unsigned n, const unsigned* count, unsigned* begin, unsigned* block_sum) {
+    unsigned t = threadIdx.x, i = blockIdx.x * 1024 + t;
+    unsigned v = i < n ? count[i] : 0, total;
+    unsigned x = block_inclusive_scan(v, total);
+    if (i < n) begin[i] = x - v;
+    if (t == 0) block_sum[blockIdx.x] = total;
+}
+// Level 2: one block scans the block totals in chunks of 1024 (any number of blocks).
+extern "C" __global__ void scan_sums(unsigned nblocks, unsigned* block_sum) {
+    unsigned carry = 0;
+    for (unsigned c0 = 0; c0 < nblocks; c0 += 1024) {
+        unsigned i = c0 + threadIdx.x;
+        unsigned v = i < nblocks ? block_sum[i] : 0, total;
+        unsigned x = block_inclusive_scan(v, total);
+        if (i < nblocks) block_sum[i] = carry + x - v;
+        carry += total;
     }
 }
 // Level 3: add the block offsets and the absolute base; also the cursor for the scatter.
@@ -190,33 +196,56 @@ extern "C" __global__ void gather_f4(unsigned first, unsigned n, const unsigned*
     unsigned i = first + blockIdx.x * blockDim.x + threadIdx.x;
     if (i < first + n) dst[i] = src[perm[i]];
 }
-extern "C" __global__ void gather_d3(unsigned first, unsigned n, const unsigned* perm, const double* src, double* dst) {
-    unsigned i = first + blockIdx.x * blockDim.x + threadIdx.x;
-    if (i < first + n) {
-        unsigned j = perm[i];
-        dst[3 * i] = src[3 * j]; dst[3 * i + 1] = src[3 * j + 1]; dst[3 * i + 2] = src[3 * j + 2];
-    }
-}
-extern "C" __global__ void gather_u32(unsigned first, unsigned n, const unsigned* perm, const unsigned* src, unsigned* dst) {
-    unsigned i = first + blockIdx.x * blockDim.x + threadIdx.x;
-    if (i < first + n) dst[i] = src[perm[i]];
-}
 extern "C" __global__ void gather_u8(unsigned first, unsigned n, const unsigned* perm, const unsigned char* src, unsigned char* dst) {
     unsigned i = first + blockIdx.x * blockDim.x + threadIdx.x;
     if (i < first + n) dst[i] = src[perm[i]];
 }
+// Ids and exclusion flags in one pass.
+extern "C" __global__ void gather_id_out(unsigned first, unsigned n, const unsigned* perm, const unsigned* idp,
+                                         unsigned* idp_dst, const unsigned char* out, unsigned char* out_dst) {
+    unsigned i = first + blockIdx.x * blockDim.x + threadIdx.x;
+    if (i < first + n) {
+        unsigned j = perm[i];
+        idp_dst[i] = idp[j];
+        out_dst[i] = out[j];
+    }
+}
+// Positions without a scratch array of their own (24 bytes a particle less): the gather puts
+// (x, y) into the dead acceleration buffer (16 bytes a particle) and z into the first half of
+// the dead cell-position buffer; pos_merge_cell then writes them back into pos.
+extern "C" __global__ void gather_pos_split(unsigned first, unsigned n, const unsigned* perm, const double* pos,
+                                            double2* xy, double2* z) {
+    unsigned i = first + blockIdx.x * blockDim.x + threadIdx.x;
+    if (i < first + n) {
+        unsigned j = perm[i];
+        xy[i] = make_double2(pos[3 * j], pos[3 * j + 1]);
+        z[i].x = pos[3 * j + 2];
+    }
+}
 
 // Cell-relative float positions (numerics.md B3): xyz relative to the particle's cell corner,
 // differences taken in double; w carries the packed cell coordinates.
-extern "C" __global__ void pos_cell(const SphParams p, unsigned first, const double* pos, float4* posc) {
-    unsigned i = first + blockIdx.x * blockDim.x + threadIdx.x;
-    if (i >= p.np) return;
-    double x = pos[3 * i], y = pos[3 * i + 1], z = pos[3 * i + 2];
+__device__ __forceinline__ float4 cell_position(const SphParams& p, double x, double y, double z) {
     int cx, cy, cz;
     cell_of(p, x, y, z, cx, cy, cz);
     unsigned code = (unsigned)cx | ((unsigned)cy << p.bits_x) | ((unsigned)cz << (p.bits_x + p.bits_y));
-    posc[i] = make_float4((float)(x - (p.map_min[0] + cx * p.cell_size)), (float)(y - (p.map_min[1] + cy * p.cell_size)),
-                          (float)(z - (p.map_min[2] + cz * p.cell_size)), __uint_as_float(code));
+    return make_float4((float)(x - (p.map_min[0] + cx * p.cell_size)), (float)(y - (p.map_min[1] + cy * p.cell_size)),
+                       (float)(z - (p.map_min[2] + cz * p.cell_size)), __uint_as_float(code));
+}
+// The second half of the position gather: pos[i] = (xy[i], z of posc[i]), then posc[i] =
+// the cell-relative position (the thread reads its z before it overwrites the slot).
+extern "C" __global__ void pos_merge_cell(const SphParams p, const double2* xy, double* pos, float4* posc) {
+    unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i >= p.np) return;
+    double2 a = xy[i];
+    double z = reinterpret_cast<const double2*>(posc)[i].x;
+    pos[3 * i] = a.x; pos[3 * i + 1] = a.y; pos[3 * i + 2] = z;
+    posc[i] = cell_position(p, a.x, a.y, z);
+}
+// perm = 0, 1, ..., n - 1.
+extern "C" __global__ void fill_identity(unsigned n, unsigned* perm) {
+    unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i < n) perm[i] = i;
 }
 
 __device__ __forceinline__ void unpack_cell(const SphParams& p, float w, int& cx, int& cy, int& cz) {
@@ -224,19 +253,6 @@ __device__ __forceinline__ void unpack_cell(const SphParams& p, float w, int& cx
     cx = c & ((1u << p.bits_x) - 1u);
     cy = (c >> p.bits_x) & ((1u << p.bits_y) - 1u);
     cz = c >> (p.bits_x + p.bits_y);
-}
-
-// r_ij from cell-relative positions: (p_i - p_j) + (c_i - c_j) L, all in float (B3).
-template <bool D3>
-__device__ __forceinline__ float rel_pos(const SphParams& p, const float4& pi, int cx, int cy, int cz, const float4& pj,
-                                         float& dx, float& dy, float& dz) {
-    int jx, jy, jz;
-    unpack_cell(p, pj.w, jx, jy, jz);
-    const float L = (float)p.cell_size;
-    dx = (pi.x - pj.x) + (cx - jx) * L;
-    dy = D3 ? (pi.y - pj.y) + (cy - jy) * L : 0.f;
-    dz = (pi.z - pj.z) + (cz - jz) * L;
-    return dx * dx + dy * dy + dz * dz;
 }
 
 // ---------------------------------------------------------------- interaction
@@ -266,6 +282,60 @@ __device__ __forceinline__ void for_rows(const SphParams& p, const unsigned* beg
         }
 }
 
+// Distance along one axis from a particle at c (relative to its cell's corner) to the cell
+// slab a cells away (a < 0: below), cells of edge L; 0 inside the slab.
+__device__ __forceinline__ float slab_gap(float c, int a, float L) {
+    return fmaxf(0.f, fmaxf((float)a * L - c, c - (float)(a + 1) * L));
+}
+
+// Neighbours of the particle at pi (cell-relative position, cell (cx, cy, cz)) in one cell
+// list: f(j, dx, dy, dz, r2) for every j with ALMOST_ZERO <= r2 <= (2h)^2, r_ij = (dx, dy, dz)
+// = (p_i - p_j) + (c_i - c_j) L in float (numerics.md B3). The traversal is the row-range one
+// of B3: one contiguous range of particles per row of cells (fixed y, z). In 3-D the rows are
+// clipped to the support: a row is skipped when its slab lies beyond 2h, and its x range is
+// cut to the cells within sqrt((2h)^2 - gap^2), a third fewer candidates at reach 2. The clip
+// radius carries a margin of 1e-4 in r^2 (far above float rounding), so it drops only
+// candidates that the r^2 test rejects. In 2-D the clip saves 14 % of the candidates and costs
+// more than that per row (measured, BENCHMARKS.md), so 2-D keeps the full rows.
+template <bool D3, typename F>
+__device__ __forceinline__ void for_neighbours(const SphParams& p, const unsigned* __restrict__ begin,
+                                               const float4* __restrict__ posc, const float4& pi, int cx, int cy, int cz,
+                                               F f) {
+    const int r = p.reach;
+    const float L = (float)p.cell_size, inv_l = 1.f / L;
+    const float clip2 = p.fourh2 * 1.0001f;
+    const unsigned mask_x = (1u << p.bits_x) - 1u;
+    const int x0 = max(cx - r, 0), x1 = min(cx + r, p.ncx - 1);
+    const int y0 = D3 ? max(cy - r, 0) : 0, y1 = D3 ? min(cy + r, p.ncy - 1) : 0;
+    const int z0 = max(cz - r, 0), z1 = min(cz + r, p.ncz - 1);
+    for (int z = z0; z <= z1; z++) {
+        const float gz = D3 ? slab_gap(pi.z, z - cz, L) : 0.f;
+        for (int y = y0; y <= y1; y++) {
+            int xa = x0, xb = x1;
+            if (D3) {
+                const float gy = slab_gap(pi.y, y - cy, L);
+                const float g2 = gz * gz + gy * gy;
+                if (g2 > clip2) continue;
+                const float ext = sqrtf(clip2 - g2);
+                xa = max(x0, cx + (int)floorf((pi.x - ext) * inv_l));
+                xb = min(x1, cx + (int)floorf((pi.x + ext) * inv_l));
+            }
+            const unsigned row = p.ncx * (y + p.ncy * z);
+            const unsigned b = begin[row + xa], e = begin[row + xb + 1];
+            for (unsigned j = b; j < e; j++) {
+                const float4 pj = posc[j];
+                const int jx = (int)(__float_as_uint(pj.w) & mask_x);
+                const float dx = (pi.x - pj.x) + (cx - jx) * L;
+                const float dy = D3 ? (pi.y - pj.y) + (cy - y) * L : 0.f;
+                const float dz = (pi.z - pj.z) + (cz - z) * L;
+                const float r2 = dx * dx + dy * dy + dz * dz;
+                if (r2 > p.fourh2 || r2 < ALMOST_ZERO) continue;
+                f(j, dx, dy, dz, r2);
+            }
+        }
+    }
+}
+
 // Fluid particle i: continuity, pressure (Colagrossi-Landrini form), viscosity, density
 // diffusion (numerics.md A4, A6, A7); gather only, no atomics. Output (a, drho/dt) and the
 // particle's largest viscous-dt term.
@@ -282,10 +352,7 @@ __device__ void fluid_forces(const SphParams& p, const float4* __restrict__ posc
     const float inv_rho_i = 1.f / vi.w;
     float ax = 0.f, ay = 0.f, az = 0.f, cont = 0.f, diff = 0.f, visc = 0.f;
     bool near_bound = false;
-    auto pair = [&](unsigned j, bool bound) {
-        float dx, dy, dz;
-        float r2 = rel_pos<D3>(p, pi, cx, cy, cz, posc[j], dx, dy, dz);
-        if (r2 > p.fourh2 || r2 < ALMOST_ZERO) return;
+    auto pair = [&](unsigned j, bool bound, float dx, float dy, float dz, float r2) {
         if (bound) near_bound = true;
         const float4 vj = velrho[j];
         float r = sqrtf(r2);
@@ -318,8 +385,10 @@ __device__ void fluid_forces(const SphParams& p, const float4* __restrict__ posc
             diff += density_diffusion(p.ddt_kh_cs0, vol_j, vi.w, vj.w, rho_h, fac * r2, inv_r2eta2);
         }
     };
-    for_rows(p, begin_b, cx, cy, cz, [&](unsigned j) { pair(j, true); });
-    for_rows(p, begin_f, cx, cy, cz, [&](unsigned j) { pair(j, false); });
+    for_neighbours<D3>(p, begin_b, posc, pi, cx, cy, cz,
+                       [&](unsigned j, float dx, float dy, float dz, float r2) { pair(j, true, dx, dy, dz, r2); });
+    for_neighbours<D3>(p, begin_f, posc, pi, cx, cy, cz,
+                       [&](unsigned j, float dx, float dy, float dz, float r2) { pair(j, false, dx, dy, dz, r2); });
     float drho = vi.w * cont;
     if (DDT != DDT_NONE && !((DDT == DDT_MOLTENI || DDT == DDT_FOURTAKAS) && near_bound)) drho += diff;
     if (!D3) ay = 0.f;
@@ -339,10 +408,7 @@ __device__ __forceinline__ void bound_continuity_with(const SphParams& p, const 
     int cx, cy, cz;
     unpack_cell(p, pi.w, cx, cy, cz);
     float sum = 0.f, visc = 0.f;
-    for_rows(p, begin_f, cx, cy, cz, [&](unsigned j) {
-        float dx, dy, dz;
-        float r2 = rel_pos<D3>(p, pi, cx, cy, cz, posc[j], dx, dy, dz);
-        if (r2 > p.fourh2 || r2 < ALMOST_ZERO) return;
+    for_neighbours<D3>(p, begin_f, posc, pi, cx, cy, cz, [&](unsigned j, float dx, float dy, float dz, float r2) {
         const float4 vj = velrho[j];
         float fac = kfac<KERNEL>(sqrtf(r2), p.kernel);
         float vdotr = (vi.x - vj.x) * dx + (D3 ? (vi.y - vj.y) * dy : 0.f) + (vi.z - vj.z) * dz;

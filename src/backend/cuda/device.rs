@@ -22,6 +22,31 @@ fn cu(e: cudarc::driver::DriverError) -> Error {
     Error::Run(format!("CUDA: {e}"))
 }
 
+/// Device bytes per particle: pos (24), velrho, prev, posc and acear (16 each; acear and posc
+/// are also the scratch of the sort's gathers), viscdt, idp, key (also the ids' scratch) and
+/// perm (4 each), the exclusion flag and its scratch (1 each). Two-phase arrays come on top.
+const PER_PARTICLE: usize = 24 + 16 * 4 + 4 * 4 + 2;
+
+/// Device bytes of the per-cell arrays: counts, begin of the boundary and of the fluid cells,
+/// and the scan's block sums.
+fn per_cell_bytes(nc: usize) -> usize {
+    4 * (3 * (nc + 2) + (nc + 1).div_ceil(1024))
+}
+
+/// `SPHYRNA_GPU_REACH=N` (benchmarks): cells of 2h/N with a (2N + 1)^d search on the GPU
+/// instead of the default of `setup::CELL_REACH`.
+fn gpu_reach_override() -> Result<Option<usize>> {
+    match std::env::var("SPHYRNA_GPU_REACH") {
+        Err(_) => Ok(None),
+        Ok(v) => match v.trim().parse::<usize>() {
+            Ok(r) if (1..=4).contains(&r) => Ok(Some(r)),
+            _ => Err(Error::Run(format!(
+                "SPHYRNA_GPU_REACH={v}: expected 1, 2, 3 or 4 (cells of 2h/N)"
+            ))),
+        },
+    }
+}
+
 fn cfg(n: usize, bs: u32) -> LaunchConfig {
     LaunchConfig {
         grid_dim: ((n as u32).div_ceil(bs).max(1), 1, 1),
@@ -40,10 +65,11 @@ struct Funcs {
     scatter: CudaFunction,
     sort_cells: CudaFunction,
     gather_f4: CudaFunction,
-    gather_d3: CudaFunction,
-    gather_u32: CudaFunction,
+    gather_pos_split: CudaFunction,
+    pos_merge_cell: CudaFunction,
+    gather_id_out: CudaFunction,
+    fill_identity: CudaFunction,
     gather_u8: CudaFunction,
-    pos_cell: CudaFunction,
     reduce_dt: CudaFunction,
     reduce_partials: CudaFunction,
     update_verlet: CudaFunction,
@@ -154,7 +180,6 @@ pub struct CudaBackend {
     block_sum: CudaSlice<u32>,
     partial: CudaSlice<f32>,
     result: CudaSlice<f32>,
-    s_d3: CudaSlice<f64>,
     s_u8: CudaSlice<u8>,
     time: f64,
     verlet_count: u32,
@@ -168,12 +193,10 @@ pub struct CudaBackend {
     /// Moving bodies and the displacement applied so far; the boundary is re-sorted after
     /// each move.
     motion: crate::motion::Motion,
-    /// 0, 1, ..., np0 - 1: resets `perm` outside the range a sort permutes.
-    ident: CudaSlice<u32>,
     damping_zones: Option<DampingZones>,
-    /// Seconds in interaction, reduction + dt copy, update, sort (`SPHYRNA_PROFILE=1`: the
-    /// stream is synchronised after each phase, which costs a little throughput).
-    prof: Option<[f64; 4]>,
+    /// Seconds per phase of a step, in order of first use (`SPHYRNA_PROFILE=1`: the stream
+    /// is synchronised after each phase and each kernel of the sort, which costs throughput).
+    prof: Option<Vec<(&'static str, f64)>>,
 }
 
 impl CudaBackend {
@@ -194,12 +217,21 @@ impl CudaBackend {
         let name = ctx.name().map_err(cu)?;
         let stream = ctx.default_stream();
         let np = snap.idp.len();
+        let mut s = s;
+        if let Some(r) = gpu_reach_override()? {
+            s.grid = crate::neighbour::CellGrid::new(
+                s.limits.map_min,
+                s.limits.map_max,
+                2.0 * s.h,
+                r,
+                s.data2d,
+            );
+        }
         let p = SphParams::new(&s, npb, np)?;
         let nc = p.ncells as usize;
         // Bytes the run will hold on the device.
         let mp_bytes = s.mp.map_or(0, |m| 5 + if m.csf() { 24 } else { 0 });
-        let per_particle = 24 * 2 + 16 * 4 + 4 * 4 + 2 + mp_bytes;
-        let need = np * per_particle + (nc * 3 + 16) * 4;
+        let need = np * (PER_PARTICLE + mp_bytes) + per_cell_bytes(nc);
         let (free, total) = cudarc::driver::result::mem_get_info().map_err(cu)?;
         if need > free {
             return Err(Error::Run(format!(
@@ -226,10 +258,11 @@ impl CudaBackend {
             scatter: lf("scatter")?,
             sort_cells: lf("sort_cells_by_id")?,
             gather_f4: lf("gather_f4")?,
-            gather_d3: lf("gather_d3")?,
-            gather_u32: lf("gather_u32")?,
+            gather_pos_split: lf("gather_pos_split")?,
+            pos_merge_cell: lf("pos_merge_cell")?,
+            gather_id_out: lf("gather_id_out")?,
+            fill_identity: lf("fill_identity")?,
             gather_u8: lf("gather_u8")?,
-            pos_cell: lf("pos_cell")?,
             reduce_dt: lf("reduce_dt")?,
             reduce_partials: lf("reduce_partials")?,
             update_verlet: lf("update_verlet")?,
@@ -319,7 +352,6 @@ impl CudaBackend {
             mp,
             kernels,
             motion: crate::motion::Motion::new(s.bodies.clone(), time),
-            ident: st.clone_htod(&perm_h).map_err(cu)?,
             damping_zones: (!s.damping.is_empty()).then(|| DampingZones::new(&s.damping)),
             pos: st.clone_htod(&pos_h).map_err(cu)?,
             velrho: st.clone_htod(&vr_h).map_err(cu)?,
@@ -337,7 +369,6 @@ impl CudaBackend {
             block_sum: a32(nblocks)?,
             partial: af(3 * REDUCE_BLOCKS as usize)?,
             result: af(4)?,
-            s_d3: st.alloc_zeros::<f64>(3 * np.max(1)).map_err(cu)?,
             s_u8: st.alloc_zeros::<u8>(np.max(1)).map_err(cu)?,
             time,
             verlet_count: 0,
@@ -345,7 +376,7 @@ impl CudaBackend {
             excluded: Vec::new(),
             dt_modif: 0,
             np0: np,
-            prof: std::env::var_os("SPHYRNA_PROFILE").map(|_| [0.0; 4]),
+            prof: std::env::var_os("SPHYRNA_PROFILE").map(|_| Vec::new()),
             name,
             f,
             stream,
@@ -361,12 +392,16 @@ impl CudaBackend {
     }
 
     /// With profiling on, waits for the stream and books the time since `t` to phase `k`.
-    fn mark(&mut self, k: usize, t: &mut std::time::Instant) -> Result<()> {
+    fn mark(&mut self, phase: &'static str, t: &mut std::time::Instant) -> Result<()> {
         if self.prof.is_some() {
             self.stream.synchronize().map_err(cu)?;
             let now = std::time::Instant::now();
+            let dt = (now - *t).as_secs_f64();
             if let Some(p) = self.prof.as_mut() {
-                p[k] += (now - *t).as_secs_f64();
+                match p.iter_mut().find(|(n, _)| *n == phase) {
+                    Some(e) => e.1 += dt,
+                    None => p.push((phase, dt)),
+                }
             }
             *t = now;
         }
@@ -385,6 +420,7 @@ impl CudaBackend {
         p.np = last as u32;
         let (first_u, last_u, n_u, nkeys_u) = (first as u32, last as u32, n as u32, nkeys as u32);
         let st = self.stream.clone();
+        let mut t = std::time::Instant::now();
         st.memset_zeros(&mut self.count).map_err(cu)?;
         if n > 0 {
             let mut l = st.launch_builder(&self.f.cell_keys);
@@ -396,6 +432,7 @@ impl CudaBackend {
                 .arg(&mut self.count);
             unsafe { l.launch(cfg(n, BS)) }.map_err(cu)?;
         }
+        self.mark("sort: cell keys", &mut t)?;
         let begin = if bound {
             &mut self.begin_b
         } else {
@@ -433,6 +470,7 @@ impl CudaBackend {
             .arg(&mut *begin)
             .arg(&mut self.count);
         unsafe { l.launch(cfg(nkeys + 1, BS)) }.map_err(cu)?;
+        self.mark("sort: scan", &mut t)?;
         if n == 0 {
             return Ok(());
         }
@@ -443,6 +481,7 @@ impl CudaBackend {
             .arg(&mut self.count)
             .arg(&mut self.perm);
         unsafe { l.launch(cfg(n, BS)) }.map_err(cu)?;
+        self.mark("sort: scatter", &mut t)?;
         let begin = if bound { &self.begin_b } else { &self.begin_f };
         let mut l = st.launch_builder(&self.f.sort_cells);
         l.arg(&nkeys_u)
@@ -450,15 +489,34 @@ impl CudaBackend {
             .arg(&self.idp)
             .arg(&mut self.perm);
         unsafe { l.launch(cfg(nkeys, BS)) }.map_err(cu)?;
-        self.gather_all()
+        self.mark("sort: order in cells", &mut t)?;
+        self.gather_all()?;
+        self.mark("sort: gathers + cell positions", &mut t)
     }
 
     /// Reorders every per-particle array by `perm` over [0, np) (the identity outside the
-    /// range just sorted), through one scratch buffer per element type.
+    /// range just sorted) and writes the cell-relative positions. The scratch buffers are
+    /// arrays that are dead at this point of a step: the accelerations (written by the next
+    /// interaction) for (x, y) and the float4 arrays, the cell positions (rewritten here) for
+    /// z, the sort keys for the ids; only the flags have a scratch of their own.
     fn gather_all(&mut self) -> Result<()> {
         let st = self.stream.clone();
         let nn = self.p.np;
         let c = cfg(nn as usize, BS);
+        let mut l = st.launch_builder(&self.f.gather_pos_split);
+        l.arg(&0u32)
+            .arg(&nn)
+            .arg(&self.perm)
+            .arg(&self.pos)
+            .arg(&mut self.acear)
+            .arg(&mut self.posc);
+        unsafe { l.launch(c) }.map_err(cu)?;
+        let mut l = st.launch_builder(&self.f.pos_merge_cell);
+        l.arg(&self.p)
+            .arg(&self.acear)
+            .arg(&mut self.pos)
+            .arg(&mut self.posc);
+        unsafe { l.launch(c) }.map_err(cu)?;
         macro_rules! gather {
             ($func:expr, $arr:expr, $scratch:expr) => {{
                 let mut l = st.launch_builder(&$func);
@@ -471,13 +529,19 @@ impl CudaBackend {
                 std::mem::swap(&mut $arr, &mut $scratch);
             }};
         }
-        gather!(self.f.gather_d3, self.pos, self.s_d3);
-        // The accelerations are dead between the update and the next interaction: their buffer
-        // is the scratch of the float4 arrays.
         gather!(self.f.gather_f4, self.velrho, self.acear);
         gather!(self.f.gather_f4, self.prev, self.acear);
-        gather!(self.f.gather_u32, self.idp, self.key);
-        gather!(self.f.gather_u8, self.out, self.s_u8);
+        let mut l = st.launch_builder(&self.f.gather_id_out);
+        l.arg(&0u32)
+            .arg(&nn)
+            .arg(&self.perm)
+            .arg(&self.idp)
+            .arg(&mut self.key)
+            .arg(&self.out)
+            .arg(&mut self.s_u8);
+        unsafe { l.launch(c) }.map_err(cu)?;
+        std::mem::swap(&mut self.idp, &mut self.key);
+        std::mem::swap(&mut self.out, &mut self.s_u8);
         if let Some(m) = self.mp.as_mut() {
             gather!(self.f.gather_u8, m.phase, self.s_u8);
         }
@@ -486,16 +550,16 @@ impl CudaBackend {
 
     /// `perm` = identity over [0, np): a sort permutes only its own range.
     fn reset_perm(&mut self) -> Result<()> {
-        let np = self.np();
-        self.stream
-            .memcpy_dtod(&self.ident.slice(0..np), &mut self.perm.slice_mut(0..np))
-            .map_err(cu)
+        let np = self.p.np;
+        let mut l = self.stream.launch_builder(&self.f.fill_identity);
+        l.arg(&np).arg(&mut self.perm);
+        unsafe { l.launch(cfg(np as usize, BS)) }.map_err(cu)?;
+        Ok(())
     }
 
     /// Sort (boundary too at start-up and whenever bodies move), drop excluded particles,
     /// cell-relative positions.
     fn sort(&mut self, init: bool) -> Result<()> {
-        let mut t = std::time::Instant::now();
         if init || !self.motion.is_empty() {
             self.reset_perm()?;
             self.sort_range(0, true)?;
@@ -503,6 +567,7 @@ impl CudaBackend {
         }
         let npb = self.p.npb as usize;
         self.sort_range(npb, false)?;
+        let mut t = std::time::Instant::now();
         // Excluded particles sit in the last bucket, after begin_f[ncells].
         let nc = self.p.ncells as usize;
         let mut first_out = [0u32; 1];
@@ -514,11 +579,7 @@ impl CudaBackend {
             self.take_excluded(keep)?;
             self.p.np = keep as u32;
         }
-        let np_now = self.np();
-        let mut l = self.stream.launch_builder(&self.f.pos_cell);
-        l.arg(&self.p).arg(&0u32).arg(&self.pos).arg(&mut self.posc);
-        unsafe { l.launch(cfg(np_now, BS)) }.map_err(cu)?;
-        self.mark(3, &mut t)?;
+        self.mark("sort: exclusion", &mut t)?;
         Ok(())
     }
 
@@ -597,7 +658,7 @@ impl CudaBackend {
         } else {
             self.interaction_single(npb, nf)?;
         }
-        self.mark(0, &mut t)?;
+        self.mark("interaction", &mut t)?;
         self.reduce()
     }
 
@@ -723,7 +784,7 @@ impl CudaBackend {
         .map_err(cu)?;
         let mut r = [0f32; 4];
         st.memcpy_dtoh(&self.result, &mut r).map_err(cu)?;
-        self.mark(1, &mut t)?;
+        self.mark("reduction + dt copy", &mut t)?;
         Ok(((r[0] as f64).sqrt(), (r[1] as f64).sqrt(), r[2] as f64))
     }
 
@@ -754,6 +815,7 @@ impl CudaBackend {
     fn step_verlet(&mut self, nsteps: u32) -> Result<f64> {
         let (a, v, c) = self.interaction()?;
         let dt = self.compute_dt(a, v, c)?;
+        let mut t_up = std::time::Instant::now();
         self.verlet_count += 1;
         let euler = self.verlet_count >= nsteps;
         if euler {
@@ -773,7 +835,7 @@ impl CudaBackend {
         unsafe { l.launch(cfg(np_now, BS)) }.map_err(cu)?;
         self.damp(dt)?;
         self.move_bodies(self.time + dt)?;
-        self.mark(2, &mut std::time::Instant::now())?;
+        self.mark("update", &mut t_up)?;
         self.time += dt;
         self.sort(false)?;
         Ok(dt)
@@ -783,6 +845,7 @@ impl CudaBackend {
         let dt = self.dt_next;
         let (a, v, c) = self.interaction()?;
         let dt_pre = self.compute_dt(a, v, c)?;
+        let mut t_up = std::time::Instant::now();
         let np_now = self.np();
         let mut l = self.stream.launch_builder(&self.f.update_sym_pre);
         l.arg(&self.p)
@@ -793,9 +856,11 @@ impl CudaBackend {
             .arg(&mut self.prev);
         unsafe { l.launch(cfg(np_now, BS)) }.map_err(cu)?;
         self.move_bodies(self.time + 0.5 * dt)?;
+        self.mark("update", &mut t_up)?;
         self.sort(false)?;
         let (a, v, c) = self.interaction()?;
         let dt_cor = self.compute_dt(a, v, c)?;
+        let mut t_up = std::time::Instant::now();
         let np_now = self.np();
         let mut l = self.stream.launch_builder(&self.f.update_sym_cor);
         l.arg(&self.p)
@@ -808,6 +873,7 @@ impl CudaBackend {
         unsafe { l.launch(cfg(np_now, BS)) }.map_err(cu)?;
         self.damp(dt)?;
         self.move_bodies(self.time + dt)?;
+        self.mark("update", &mut t_up)?;
         self.time += dt;
         self.dt_next = if self.s.dt_fixed > 0.0 {
             self.s.dt_fixed
@@ -867,13 +933,11 @@ impl Backend for CudaBackend {
     }
     fn memory_bytes(&self) -> usize {
         let n = self.np0;
-        // pos + scratch, velrho, prev, posc, acear (also the float4 scratch), viscdt, idp, key
-        // (also the idp scratch), perm, out + scratch.
         let mp = self
             .mp
             .as_ref()
             .map_or(0, |m| 5 + if m.csf { 8 + 16 } else { 0 });
-        n * (24 * 2 + 16 * 4 + 4 * 4 + 2 + mp) + (self.p.ncells as usize) * 16
+        n * (PER_PARTICLE + mp) + per_cell_bytes(self.p.ncells as usize)
     }
     fn ncells(&self) -> usize {
         self.p.ncells as usize
@@ -988,15 +1052,15 @@ impl Backend for CudaBackend {
         Ok(h.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect())
     }
     fn profile(&self) -> Option<String> {
-        let p = self.prof?;
-        let tot: f64 = p.iter().sum::<f64>().max(1e-12);
-        let pc = |x: f64| 100.0 * x / tot;
+        let p = self.prof.as_ref()?;
+        let tot: f64 = p.iter().map(|e| e.1).sum::<f64>().max(1e-12);
+        let parts: Vec<String> = p
+            .iter()
+            .map(|(n, x)| format!("{n} {:.1} %", 100.0 * x / tot))
+            .collect();
         Some(format!(
-            "GPU phases (synchronised timing): interaction {:.1} %, reduction + dt copy {:.1} %, update {:.1} %, sort + gathers + cell positions {:.1} % of {:.3} s",
-            pc(p[0]),
-            pc(p[1]),
-            pc(p[2]),
-            pc(p[3]),
+            "GPU phases (synchronised timing): {} of {:.3} s",
+            parts.join(", "),
             tot
         ))
     }
