@@ -320,8 +320,18 @@ fn real_main(cli: Cli) -> sphyrna::Result<()> {
                 for [t, ax, az, j] in &s {
                     println!("{t};{ax};{az};{j}");
                 }
+                if let Some(f) = sphyrna::validation::droplet::damped_oscillation_fit(&s) {
+                    println!(
+                        "# period of ax - az: {:.5} s (fit c + A exp(-gamma t) cos(omega t + phi): c = {:.3e} m, A = {:.3e} m, gamma = {:.3} 1/s, rms {:.2e} m)",
+                        f.period(),
+                        f.offset,
+                        f.amplitude,
+                        f.decay,
+                        f.rms
+                    );
+                }
                 if let Some(p) = sphyrna::validation::droplet::oscillation_period(&s) {
-                    println!("# period of ax - az: {p:.5} s");
+                    println!("# period from zero crossings: {p:.5} s");
                 }
             } else {
                 let m = sphyrna::validation::droplet::droplet_metrics(&c, &outdir, from)?;

@@ -257,11 +257,146 @@ pub fn radial_profile(case: &Case, out: &Path) -> Result<Vec<(f64, u8, f64, usiz
         .collect())
 }
 
-/// Period of the mode-2 oscillation from a [`drop_series`]: s(t) = ax - az crosses zero
-/// twice per period. The period is the mean time between crossings two apart (same
-/// direction), which a small offset of the equilibrium shape (lattice anisotropy) does not
-/// bias, over the crossings while |s| between them still exceeds 5 % of its initial value
-/// (linear interpolation between Part files). `None` with fewer than three crossings.
+/// Damped mode-2 oscillation fitted to a [`drop_series`]:
+/// s(t) = ax - az = c + A exp(-gamma t) cos(omega t + phi).
+#[derive(Debug, Clone, Copy)]
+pub struct OscillationFit {
+    /// Equilibrium offset c [m] (the relaxed drop's second moments differ a little on the
+    /// particle lattice).
+    pub offset: f64,
+    /// Initial amplitude A [m].
+    pub amplitude: f64,
+    /// Decay rate gamma [1/s].
+    pub decay: f64,
+    /// Angular frequency omega [rad/s] of the damped oscillation.
+    pub omega: f64,
+    /// RMS residual of the fit [m].
+    pub rms: f64,
+}
+
+impl OscillationFit {
+    /// Period of the damped oscillation, 2 pi / omega: the period of the semi-axis
+    /// oscillation that validation.md §7 compares with Lamb's.
+    pub fn period(&self) -> f64 {
+        2.0 * std::f64::consts::PI / self.omega
+    }
+}
+
+/// Least-squares fit of s(t) = c + exp(-gamma t) (a cos(omega t) + b sin(omega t)) to the
+/// whole series. For fixed (gamma, omega) the model is linear in (c, a, b), solved from its
+/// 3 x 3 normal equations (variable projection); (gamma, omega) minimise the residual by a
+/// grid search, zoomed ten times around the best point, from omega in [0.4, 2.5] times the
+/// zero-crossing estimate (or 2 pi / (half the record)) and gamma in [0, omega].
+///
+/// Why a fit and not the zero crossings alone: the relaxed drop keeps a small offset c
+/// (about 5 % of the initial amplitude on the lattice), and as the amplitude decays the
+/// level s = 0 moves away from the mid-line, so crossings drift in phase and lengthen the
+/// apparent period by several per cent (measured: the crossings stall at +5.3-5.5 % from R/dp
+/// 40 to 80, the fit converges, BENCHMARKS.md). `None` when the series is too short or flat.
+pub fn damped_oscillation_fit(series: &[[f64; 4]]) -> Option<OscillationFit> {
+    let pts: Vec<(f64, f64)> = series.iter().map(|r| (r[0], r[1] - r[2])).collect();
+    if pts.len() < 8 {
+        return None;
+    }
+    let span = pts.last()?.0 - pts[0].0;
+    if span <= 0.0 {
+        return None;
+    }
+    let sse = |gamma: f64, omega: f64| -> Option<(f64, [f64; 3])> {
+        let mut m = [[0.0f64; 3]; 3];
+        let mut v = [0.0f64; 3];
+        for &(t, y) in &pts {
+            let e = (-gamma * t).exp();
+            let f = [1.0, e * (omega * t).cos(), e * (omega * t).sin()];
+            for i in 0..3 {
+                v[i] += f[i] * y;
+                for j in 0..3 {
+                    m[i][j] += f[i] * f[j];
+                }
+            }
+        }
+        let x = solve3(m, v)?;
+        let mut s = 0.0;
+        for &(t, y) in &pts {
+            let e = (-gamma * t).exp();
+            let r = y - x[0] - e * (x[1] * (omega * t).cos() + x[2] * (omega * t).sin());
+            s += r * r;
+        }
+        Some((s, x))
+    };
+    let w0 = oscillation_period(series).map_or(4.0 * std::f64::consts::PI / span, |t| {
+        2.0 * std::f64::consts::PI / t
+    });
+    let (mut wlo, mut whi, mut glo, mut ghi) = (0.4 * w0, 2.5 * w0, 0.0, w0);
+    let mut best: Option<(f64, f64, f64, [f64; 3])> = None;
+    const N: usize = 24;
+    for _ in 0..10 {
+        for i in 0..=N {
+            let w = wlo + (whi - wlo) * i as f64 / N as f64;
+            for k in 0..=N {
+                let g = glo + (ghi - glo) * k as f64 / N as f64;
+                if let Some((s, x)) = sse(g, w)
+                    && best.is_none_or(|b| s < b.0)
+                {
+                    best = Some((s, g, w, x));
+                }
+            }
+        }
+        let (_, g, w, _) = best?;
+        let (dw, dg) = (2.0 * (whi - wlo) / N as f64, 2.0 * (ghi - glo) / N as f64);
+        (wlo, whi) = ((w - dw).max(1e-9), w + dw);
+        (glo, ghi) = ((g - dg).max(0.0), g + dg);
+    }
+    let (s, g, w, x) = best?;
+    let amplitude = x[1].hypot(x[2]);
+    if amplitude == 0.0 || !w.is_finite() {
+        return None;
+    }
+    Some(OscillationFit {
+        offset: x[0],
+        amplitude,
+        decay: g,
+        omega: w,
+        rms: (s / pts.len() as f64).sqrt(),
+    })
+}
+
+/// Solves the 3 x 3 system m x = v (Gaussian elimination with partial pivoting); `None`
+/// when it is singular.
+fn solve3(mut m: [[f64; 3]; 3], mut v: [f64; 3]) -> Option<[f64; 3]> {
+    for c in 0..3 {
+        let p = (c..3).max_by(|&a, &b| m[a][c].abs().total_cmp(&m[b][c].abs()))?;
+        if m[p][c].abs() < 1e-300 {
+            return None;
+        }
+        m.swap(c, p);
+        v.swap(c, p);
+        for r in c + 1..3 {
+            let f = m[r][c] / m[c][c];
+            for k in c..3 {
+                m[r][k] -= f * m[c][k];
+            }
+            v[r] -= f * v[c];
+        }
+    }
+    let mut x = [0.0; 3];
+    for r in (0..3).rev() {
+        let mut s = v[r];
+        for k in r + 1..3 {
+            s -= m[r][k] * x[k];
+        }
+        x[r] = s / m[r][r];
+    }
+    Some(x)
+}
+
+/// Period of the mode-2 oscillation from a [`drop_series`] by zero crossings: s(t) = ax - az
+/// crosses zero twice per period; the period is the mean time between crossings two apart
+/// (same direction), over the crossings while |s| between them still exceeds 5 % of its
+/// initial value (linear interpolation between Part files). With a constant amplitude an
+/// offset of the equilibrium shape would not bias it; with the decaying amplitude of a real
+/// drop it does (see [`damped_oscillation_fit`], the metric of the benchmarks). `None` with
+/// fewer than three crossings.
 pub fn oscillation_period(series: &[[f64; 4]]) -> Option<f64> {
     let s: Vec<(f64, f64)> = series.iter().map(|r| (r[0], r[1] - r[2])).collect();
     let s0 = s.first()?.1.abs();
@@ -290,4 +425,42 @@ pub fn oscillation_period(series: &[[f64; 4]]) -> Option<f64> {
 pub fn lamb_period_2d(n: f64, sigma: f64, rho_in: f64, rho_out: f64, radius: f64) -> f64 {
     let w2 = (n * n * n - n) * sigma / ((rho_in + rho_out) * radius.powi(3));
     2.0 * std::f64::consts::PI / w2.sqrt()
+}
+
+#[cfg(test)]
+mod fit_tests {
+    use super::*;
+
+    fn series(c: f64, a: f64, g: f64, w: f64, phi: f64, noise: f64) -> Vec<[f64; 4]> {
+        (0..200)
+            .map(|k| {
+                let t = 0.005 * k as f64;
+                // deterministic "noise": a fast, small oscillation
+                let s = c + a * (-g * t).exp() * (w * t + phi).cos() + noise * (377.0 * t).sin();
+                [t, 0.2 + 0.5 * s, 0.2 - 0.5 * s, 0.0]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn fit_recovers_a_damped_oscillation_with_offset() {
+        let f = damped_oscillation_fit(&series(0.0016, 0.035, 3.1, 18.7, 0.1, 0.0)).unwrap();
+        assert!((f.omega / 18.7 - 1.0).abs() < 1e-6, "{f:?}");
+        assert!((f.decay - 3.1).abs() < 1e-5, "{f:?}");
+        assert!((f.offset - 0.0016).abs() < 1e-8, "{f:?}");
+        assert!((f.amplitude - 0.035).abs() < 1e-7, "{f:?}");
+        let f = damped_oscillation_fit(&series(0.0016, 0.035, 3.1, 18.7, 0.1, 0.001)).unwrap();
+        assert!((f.omega / 18.7 - 1.0).abs() < 5e-3, "{f:?}");
+    }
+
+    #[test]
+    fn zero_crossings_are_biased_by_offset_and_decay() {
+        // The case the fit exists for: offset 5 % of the amplitude, decay 3 1/s.
+        let s = series(0.0016, 0.035, 3.1, 18.7, 0.0, 0.0);
+        let t_true = 2.0 * std::f64::consts::PI / 18.7;
+        let t_cross = oscillation_period(&s).unwrap();
+        let t_fit = damped_oscillation_fit(&s).unwrap().period();
+        assert!((t_fit / t_true - 1.0).abs() < 1e-6);
+        assert!((t_cross / t_true - 1.0).abs() > 10.0 * (t_fit / t_true - 1.0).abs());
+    }
 }

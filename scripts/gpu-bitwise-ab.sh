@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Whether two builds give bit for bit the same GPU results: short runs of the shipped cases
+# (single-phase Verlet and Symplectic, two-phase with and without surface tension, moving
+# boundaries with damping) by both builds, Part files compared with cmp. Prints one
+# SAME/DIFFER line per case. Use it for changes that should not change a single bit (a
+# traversal that skips only non-neighbours, a sort that moves the same data).
+# Usage: scripts/gpu-bitwise-ab.sh BIN_A BIN_B [OUTDIR]
+set -uo pipefail
+a=${1:?binary A}
+b=${2:?binary B}
+out=${3:-bench-out/bitwise}
+mkdir -p "$out"
+status=0
+for c in "DamBreak2D 0.01 0.02" "Spheric2 0.04 0.05" "Droplet2D 0.0005 0.002" "DamBreakAir2D 0.02 0.002" \
+         "WaveFlume2D 0.02 0.1" "DeckImpact2D_Air 0.02 0.002"; do
+  set -- $c
+  for k in a b; do
+    bin=$a; [[ $k == b ]] && bin=$b
+    rm -rf "$out/$1_$k"
+    "$bin" run "cases/$1_Def.xml" "$out/$1_$k" --gpu --dp "$2" --tmax "$3" --tout "$3" -q >/dev/null 2>"$out/$1_$k.err" ||
+      echo "run of $1 by $k failed: $(tail -2 "$out/$1_$k.err")"
+  done
+  same=1
+  for f in "$out/$1_a"/data/Part_*.bi4; do
+    cmp -s "$f" "$out/$1_b/data/$(basename "$f")" || same=0
+  done
+  steps_a=$(tail -1 "$out/$1_a/Run.csv" | cut -d';' -f11)
+  if ((same)); then echo "SAME   $1 dp=$2 t=$3 ($steps_a steps)"; else echo "DIFFER $1 dp=$2 t=$3"; status=1; fi
+done
+exit $status
