@@ -364,7 +364,7 @@ fn square_droplet_relaxes_to_a_circle() {
 /// 0.3245 s (the bar, 5 % at R/dp = 40, is a benchmark: BENCHMARKS.md).
 #[test]
 fn oscillating_droplet_period_near_lamb() {
-    use sphyrna::validation::droplet::{drop_series, lamb_period_2d, oscillation_period};
+    use sphyrna::validation::droplet::{damped_oscillation_fit, drop_series, lamb_period_2d};
     let out = tmp_out("oscillating");
     run_case(
         "OscillatingDroplet2D",
@@ -374,7 +374,9 @@ fn oscillating_droplet_period_near_lamb() {
     let c = load("OscillatingDroplet2D_Def.xml", Some(0.02));
     let lamb = lamb_period_2d(2.0, 1.0, 1.0, 1.0, 0.2);
     assert!((lamb - 0.3245).abs() < 1e-3);
-    let t = oscillation_period(&drop_series(&c, &out).unwrap()).expect("it oscillates");
+    let fit = damped_oscillation_fit(&drop_series(&c, &out).unwrap()).expect("it oscillates");
+    let t = fit.period();
+    assert!(fit.rms < 0.2 * fit.amplitude, "a poor fit: {fit:?}");
     assert!((t / lamb - 1.0).abs() < 0.20, "period {t} against {lamb}");
 }
 
