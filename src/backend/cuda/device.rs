@@ -391,7 +391,7 @@ impl CudaBackend {
         self.p.np as usize
     }
 
-    /// With profiling on, waits for the stream and books the time since `t` to phase `k`.
+    /// With profiling on, waits for the stream and books the time since `t` to `phase`.
     fn mark(&mut self, phase: &'static str, t: &mut std::time::Instant) -> Result<()> {
         if self.prof.is_some() {
             self.stream.synchronize().map_err(cu)?;
