@@ -295,6 +295,14 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
     let mut stats = PartAcc::default();
     let mut excluded: Vec<Excluded> = be.drain_excluded();
     let mut nout_total = excluded.len();
+    // Excluded particles by motive (position, density, movement) for the summary.
+    let mut nout_by = [0usize; 3];
+    let tally = |by: &mut [usize; 3], out: &[Excluded]| {
+        for e in out {
+            by[e.motive as usize - 1] += 1;
+        }
+    };
+    tally(&mut nout_by, &excluded);
     let mut cpart = cpart0;
     let mut steps = step0;
     let tout = case.params.time_out;
@@ -354,6 +362,7 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
             cpart += 1;
             let mut out = be.drain_excluded();
             nout_total += out.len();
+            tally(&mut nout_by, &out);
             excluded.append(&mut out);
             write_part(
                 &writer,
@@ -436,8 +445,11 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
         wall / summary.physical_time.max(1e-12)
     ))?;
     log.line(format!(
-        "Particles excluded: {}  DtMin applied: {} times  Memory: {} bytes ({:.1} B/particle)",
+        "Particles excluded: {} (position {}, density {}, movement {})  DtMin applied: {} times  Memory: {} bytes ({:.1} B/particle)",
         summary.parts_out,
+        nout_by[0],
+        nout_by[1],
+        nout_by[2],
         summary.dt_modified,
         thousands(summary.memory_bytes as u64),
         summary.memory_bytes as f64 / case.np() as f64
