@@ -27,10 +27,13 @@ fn cu(e: cudarc::driver::DriverError) -> Error {
 /// perm (4 each), the exclusion flag and its scratch (1 each). Two-phase arrays come on top.
 const PER_PARTICLE: usize = 24 + 16 * 4 + 4 * 4 + 2;
 
-/// Device bytes of the per-cell arrays: counts, begin of the boundary and of the fluid cells,
-/// and the scan's block sums.
-fn per_cell_bytes(nc: usize) -> usize {
-    4 * (3 * (nc + 2) + (nc + 1).div_ceil(1024))
+/// Device bytes of a run of `np` particles and `nc` cells: the per-particle arrays, the
+/// two-phase ones (`mp`: `Some(csf)`; phase 1 byte and pressure 4, with surface tension the
+/// colour 8 and its gradient 16), and the per-cell arrays (counts, begin of the boundary and of
+/// the fluid cells, the scan's block sums).
+fn device_bytes(np: usize, nc: usize, mp: Option<bool>) -> usize {
+    let mp_bytes = mp.map_or(0, |csf| 5 + if csf { 8 + 16 } else { 0 });
+    np * (PER_PARTICLE + mp_bytes) + 4 * (3 * (nc + 2) + (nc + 1).div_ceil(1024))
 }
 
 /// `SPHYRNA_GPU_REACH=N` (benchmarks): cells of 2h/N with a (2N + 1)^d search on the GPU
@@ -229,9 +232,7 @@ impl CudaBackend {
         }
         let p = SphParams::new(&s, npb, np)?;
         let nc = p.ncells as usize;
-        // Bytes the run will hold on the device.
-        let mp_bytes = s.mp.map_or(0, |m| 5 + if m.csf() { 24 } else { 0 });
-        let need = np * (PER_PARTICLE + mp_bytes) + per_cell_bytes(nc);
+        let need = device_bytes(np, nc, s.mp.map(|m| m.csf()));
         let (free, total) = cudarc::driver::result::mem_get_info().map_err(cu)?;
         if need > free {
             return Err(Error::Run(format!(
@@ -932,12 +933,11 @@ impl Backend for CudaBackend {
         self.dt_next
     }
     fn memory_bytes(&self) -> usize {
-        let n = self.np0;
-        let mp = self
-            .mp
-            .as_ref()
-            .map_or(0, |m| 5 + if m.csf { 8 + 16 } else { 0 });
-        n * (PER_PARTICLE + mp) + per_cell_bytes(self.p.ncells as usize)
+        device_bytes(
+            self.np0,
+            self.p.ncells as usize,
+            self.mp.as_ref().map(|m| m.csf),
+        )
     }
     fn ncells(&self) -> usize {
         self.p.ncells as usize
