@@ -79,6 +79,7 @@ pub fn bench_case(
             dp: Some(dp),
             tmax,
             tout: None,
+            step: None,
         },
         restart: false,
         progress: false,

@@ -1,5 +1,5 @@
 use clap::{Parser, Subcommand};
-use sphyrna::case::Overrides;
+use sphyrna::case::{Overrides, StepChoice};
 use sphyrna::run::{Device, RunOptions, run};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -34,6 +34,13 @@ enum Cmd {
         /// Override the definition's dp [m] (case definitions only).
         #[arg(long)]
         dp: Option<f64>,
+        /// Override StepAlgorithm: Verlet, with an Euler step every STEPS steps (default: the
+        /// case's VerletSteps); also accepted as -verlet[:STEPS].
+        #[arg(long, value_name = "STEPS", num_args = 0..=1, conflicts_with = "symplectic")]
+        verlet: Option<Option<u32>>,
+        /// Override StepAlgorithm: Symplectic; also accepted as -symplectic.
+        #[arg(long)]
+        symplectic: bool,
         /// GPU number (with --gpu; default 0).
         #[arg(long)]
         device: Option<usize>,
@@ -186,7 +193,12 @@ fn dsph_args() -> Vec<String> {
         .map(|a| match a.as_str() {
             "-cpu" => "--cpu".into(),
             "-gpu" => "--gpu".into(),
-            _ => a,
+            "-symplectic" => "--symplectic".into(),
+            "-verlet" => "--verlet".into(),
+            _ => match a.strip_prefix("-verlet:") {
+                Some(n) => format!("--verlet={n}"),
+                None => a,
+            },
         })
         .collect()
 }
@@ -224,6 +236,8 @@ fn real_main(cli: Cli) -> sphyrna::Result<()> {
             tmax,
             tout,
             dp,
+            verlet,
+            symplectic,
             threads,
             restart,
             quiet,
@@ -250,7 +264,16 @@ fn real_main(cli: Cli) -> sphyrna::Result<()> {
                 device,
                 case,
                 out: outdir,
-                overrides: Overrides { dp, tmax, tout },
+                overrides: Overrides {
+                    dp,
+                    tmax,
+                    tout,
+                    step: if symplectic {
+                        Some(StepChoice::Symplectic)
+                    } else {
+                        verlet.map(StepChoice::Verlet)
+                    },
+                },
                 restart,
                 progress: !quiet && std::io::stderr().is_terminal(),
                 quiet,

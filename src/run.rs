@@ -528,13 +528,7 @@ fn load_and_gencase(opts: &RunOptions) -> Result<Case> {
             PathBuf::from(format!("{s}.xml"))
         };
         let (mut case, src) = case::def::load_def(&p, opts.overrides.dp)?;
-        if let Some(t) = opts.overrides.tmax {
-            case.params.time_max = t;
-        }
-        if let Some(t) = opts.overrides.tout {
-            case.params.time_out = t;
-        }
-        case.params.validate(&case.source)?;
+        case::apply_overrides(&mut case, &opts.overrides)?;
         // As GenCase would: write Name.xml + Name.bi4 next to the results.
         std::fs::create_dir_all(&opts.out).map_err(|e| Error::io(&opts.out, e))?;
         case::def::write_gencase(&case, &src, &opts.out.join(&case.name))?;

@@ -14,6 +14,7 @@ fn opts(out: &Path, tmax: f64, restart: bool) -> RunOptions {
             dp: Some(0.05),
             tmax: Some(tmax),
             tout: Some(0.01),
+            step: None,
         },
         restart,
         progress: false,
@@ -277,4 +278,38 @@ fn backend_is_picked_by_itself() {
         "{log}"
     );
     std::fs::remove_dir_all(&out).ok();
+}
+
+/// `--symplectic` / `--verlet [STEPS]` (and DualSPHysics's `-symplectic`, `-verlet:STEPS`)
+/// override the case's StepAlgorithm; the log names the integrator that ran.
+#[test]
+fn step_algorithm_is_overridden_from_the_command_line() {
+    let step_line = |extra: &[&str]| {
+        let out = out_dir(&format!("step{}", extra.join("").replace([':', '-'], "")));
+        let mut args = vec!["--cpu", "--tmax", "0.002", "--tout", "0.002"];
+        args.extend_from_slice(extra);
+        run_binary(&out, &args);
+        let log = std::fs::read_to_string(out.join("Run.out")).unwrap();
+        std::fs::remove_dir_all(&out).ok();
+        log.lines()
+            .find(|l| l.starts_with("StepAlgorithm:"))
+            .unwrap_or_else(|| panic!("no StepAlgorithm line in {log}"))
+            .to_string()
+    };
+    assert!(step_line(&[]).contains("Verlet"), "the case is Verlet");
+    for s in [&["--symplectic"][..], &["-symplectic"]] {
+        assert!(step_line(s).contains("Symplectic"), "{s:?}");
+    }
+    assert!(step_line(&["-verlet:20"]).contains("VerletSteps=20"));
+    assert!(step_line(&["--verlet", "7"]).contains("VerletSteps=7"));
+    assert!(step_line(&["--verlet"]).contains("VerletSteps=40"));
+    let case = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/DamBreak2D_Def.xml");
+    let out = out_dir("stepclash");
+    let st = std::process::Command::new(env!("CARGO_BIN_EXE_sphyrna"))
+        .args(["run", case.to_str().unwrap(), out.to_str().unwrap()])
+        .args(["-q", "--symplectic", "--verlet"])
+        .output()
+        .unwrap();
+    assert!(!st.status.success());
+    assert!(String::from_utf8_lossy(&st.stderr).contains("cannot be used with"));
 }

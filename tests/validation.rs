@@ -22,6 +22,7 @@ fn run_case(file: &str, out: &Path, dp: f64, tmax: f64) {
             dp: Some(dp),
             tmax: Some(tmax),
             tout: None,
+            step: None,
         },
         restart: false,
         progress: false,

@@ -160,6 +160,18 @@ pub struct Overrides {
     pub dp: Option<f64>,
     pub tmax: Option<f64>,
     pub tout: Option<f64>,
+    /// Time integrator (`--verlet [STEPS]` / `--symplectic`, DualSPHysics's `-verlet[:steps]` /
+    /// `-symplectic`), for sweeps over one case file.
+    pub step: Option<StepChoice>,
+}
+
+/// The `StepAlgorithm` chosen on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StepChoice {
+    /// Verlet with an Euler step every STEPS steps; `None` keeps the case's `VerletSteps`
+    /// (40, DualSPHysics's default, when the case is Symplectic).
+    Verlet(Option<u32>),
+    Symplectic,
 }
 
 /// Loads CASE as `sphyrna run` takes it: `Name_Def.xml` (generated here), or the GenCase
@@ -183,11 +195,36 @@ pub fn load(case: &Path, ov: &Overrides) -> Result<Case> {
         }
         gencase_out::load_gencase(&base)?
     };
+    apply_overrides(&mut c, ov)?;
+    Ok(c)
+}
+
+/// Applies the run options that override the XML (all but `dp`, which the definition needs
+/// before it places particles) and checks the result, as `load` does.
+pub fn apply_overrides(c: &mut Case, ov: &Overrides) -> Result<()> {
     if let Some(t) = ov.tmax {
         c.params.time_max = t;
     }
     if let Some(t) = ov.tout {
         c.params.time_out = t;
+    }
+    match ov.step {
+        Some(StepChoice::Symplectic) => c.params.step = params::StepAlgorithm::Symplectic,
+        Some(StepChoice::Verlet(n)) => {
+            let keep = match c.params.step {
+                params::StepAlgorithm::Verlet { steps } => steps,
+                params::StepAlgorithm::Symplectic => 40,
+            };
+            let steps = n.unwrap_or(keep);
+            if steps == 0 {
+                return Err(Error::case(
+                    &c.source,
+                    "--verlet 0: the Euler step interval must be at least 1",
+                ));
+            }
+            c.params.step = params::StepAlgorithm::Verlet { steps };
+        }
+        None => {}
     }
     c.params.validate(&c.source)?;
     if let Some(t) = c.multiphase() {
@@ -204,5 +241,5 @@ pub fn load(case: &Path, ov: &Overrides) -> Result<Case> {
             }
         }
     }
-    Ok(c)
+    Ok(())
 }
