@@ -65,8 +65,8 @@
                     <setmkvoid />
                     <drawbox>
                         <boxfill>solid</boxfill>
-                        <point x="-0.02" y="0" z="-0.02" />
-                        <size x="0.04" y="0" z="0.04" />
+                        <point x="#-0.02+Dp" y="0" z="#-0.02+Dp" />
+                        <size x="#0.04-2*Dp" y="0" z="#0.04-2*Dp" />
                     </drawbox>
                     <setmkfluid mk="0" />
                     <drawbox>

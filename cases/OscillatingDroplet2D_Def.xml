@@ -48,8 +48,8 @@
                     <setmkvoid />
                     <drawbox>
                         <boxfill>solid</boxfill>
-                        <point x="0.0" y="0" z="0.0" />
-                        <size x="1.0" y="0" z="1.0" />
+                        <point x="#0.0+Dp" y="0" z="#0.0+Dp" />
+                        <size x="#1.0-2*Dp" y="0" z="#1.0-2*Dp" />
                     </drawbox>
                     <setmkfluid mk="0" />
                     <drawbox>

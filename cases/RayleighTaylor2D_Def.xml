@@ -7,8 +7,9 @@
   and L = 1, so nu = 2.38e-3 (validation.md's second definition; viscous linear growth rate
   1.2491 against the inviscid 1.3398). Choices: c0 = 15 for both fluids (Mach about 0.07 at
   the spike speed), Wendland with h = 1.5 dp, dp = 0.02 (50 particles across, as PySPH),
-  Symplectic, Molteni diffusion within each phase. Compare the interface at t = 1, 3, 5
-  (Part files at TimeOut 0.1; sphyrna vtk) and the early growth of the amplitude
+  Symplectic, Molteni diffusion within each phase. Walls: four layers of DBC particles whose
+  innermost layer lies on x = 0, x = 1, z = 0 and z = 2; the fluid starts dp inside.
+  Compare the interface at t = 1, 3, 5 (Part files at TimeOut 0.1; sphyrna vtk) and the early growth of the amplitude
   A(t) = (bubble top - spike tip) / 2 against A0 cosh(n t).
   Run: sphyrna run cases/RayleighTaylor2D_Def.xml out/RayleighTaylor2D
   then: sphyrna rtgrowth cases/RayleighTaylor2D_Def.xml out/RayleighTaylor2D
@@ -34,18 +35,6 @@
             </definition>
             <commands>
                 <mainlist>
-                    <setmkbound mk="0" />
-                    <drawbox>
-                        <boxfill>solid</boxfill>
-                        <point x="#0.0-3*Dp" y="0" z="#0.0-3*Dp" />
-                        <size x="#1.0+6*Dp" y="0" z="#2.0+6*Dp" />
-                    </drawbox>
-                    <setmkvoid />
-                    <drawbox>
-                        <boxfill>solid</boxfill>
-                        <point x="0.0" y="0" z="0.0" />
-                        <size x="1.0" y="0" z="2.0" />
-                    </drawbox>
                     <setmkfluid mk="0" />
                     <drawbox>
                         <boxfill>solid</boxfill>
@@ -135,9 +124,16 @@
                         <point x="0.975000" y="0" z="1.023465" />
                         <point x="0.987500" y="0" z="1.011769" />
                         <point x="1.000000" y="0" z="1.000000" />
-                        <point x="1" y="0" z="2.5" />
-                        <point x="0" y="0" z="2.5" />
+                        <point x="1" y="0" z="#2.0-0.5*Dp" />
+                        <point x="0" y="0" z="#2.0-0.5*Dp" />
                     </drawpolygon>
+                    <setmkbound mk="0" comment="walls last, so they replace the heavy fluid the polygon puts on the columns x = 0 and x = 1" />
+                    <drawbox>
+                        <boxfill>all</boxfill>
+                        <point x="0" y="0" z="0" />
+                        <size x="1" y="0" z="2" />
+                        <layers vdp="0,1,2,3" />
+                    </drawbox>
                 </mainlist>
             </commands>
         </geometry>

@@ -5,8 +5,12 @@
   Square 0.3 x 0.3 at the centre of a closed 1 x 1 box (PySPH's box is periodic; sphyrna has
   no periodic boundaries, and the walls are 0.35 from the square), both fluids rho = 1,
   sigma = 1, c0 = 20, nu = 0.2 as the set gives (read as kinematic), dp = 0.0125 (80 x 80
-  across the box; R/dp = 13.5), Wendland with h = 1.3 dp (PySPH's quintic kernel has the
-  same support ratio here), no gravity.
+  across the box; R/dp = 13.5), no gravity. PySPH's h = 1.3 dp is for its quintic spline,
+  whose support is 3h = 3.9 dp; the Wendland kernel's support is 2h, so h = 1.95 dp gives the
+  same support radius (about 48 neighbours). With h = 1.3 dp (support 2.6 dp, 21 neighbours)
+  the curvature is too poorly resolved and the jump comes out 17 % low; 1.5 dp gives -10 %,
+  1.95 dp -2.6 % (BENCHMARKS.md). Walls: four layers of DBC particles, the innermost on the
+  box's sides; the fluid starts dp inside.
   Expected: R_inf = a / sqrt(pi) = 0.1693 and p_in - p_out = sigma / R_inf = 5.908.
   Run: sphyrna run cases/SquareDroplet2D_Def.xml out/SquareDroplet2D
   then: sphyrna droplet cases/SquareDroplet2D_Def.xml out/SquareDroplet2D
@@ -21,7 +25,7 @@
             <speedsystem value="0" auto="true" />
             <coefsound value="20" />
             <speedsound value="20" comment="Used only for the Part file header; phases have their own cs0" />
-            <hdp value="1.3" comment="h = 1.3 dp (PySPH)" />
+            <hdp value="1.95" comment="h = 1.95 dp: the support radius of PySPH quintic spline with h = 1.3 dp" />
             <cflnumber value="0.2" />
         </constantsdef>
         <mkconfig boundcount="240" fluidcount="9" />
@@ -41,8 +45,8 @@
                     <setmkvoid />
                     <drawbox>
                         <boxfill>solid</boxfill>
-                        <point x="0.0" y="0" z="0.0" />
-                        <size x="1.0" y="0" z="1.0" />
+                        <point x="#0.0+Dp" y="0" z="#0.0+Dp" />
+                        <size x="#1.0-2*Dp" y="0" z="#1.0-2*Dp" />
                     </drawbox>
                     <setmkfluid mk="0" />
                     <drawbox>

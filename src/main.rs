@@ -125,6 +125,9 @@ enum Cmd {
         tfit: f64,
         #[arg(long)]
         dp: Option<f64>,
+        /// Print the wall modes a_1..a_N of the interface per PART instead (CSV).
+        #[arg(long, value_name = "N")]
+        modes: Option<usize>,
     },
     /// Wave height and period (zero up-crossing) at every SWL gauge of a run, against the
     /// target wave; with --reflection X1,X2 also the incident and reflected amplitudes from
@@ -212,6 +215,58 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// `sphyrna rtgrowth`: the tip amplitude and its growth, and the growth of the wall modes
+/// against linear theory (or, with `--modes N`, the mode table).
+fn rtgrowth_command(
+    c: &sphyrna::case::Case,
+    outdir: &Path,
+    tfit: f64,
+    modes: Option<usize>,
+) -> sphyrna::Result<()> {
+    use sphyrna::validation::twophase::{
+        rt_amplitude, rt_growth_rate, rt_linear_growth, rt_modes, rt_parameters,
+    };
+    let nmodes = modes.unwrap_or(3).max(1);
+    let ((x0, len), rows) = rt_modes(c, outdir, nmodes)?;
+    if modes.is_some() {
+        let head: Vec<String> = (1..=nmodes).map(|n| format!("a{n} [m]")).collect();
+        println!("time [s];{}", head.join(";"));
+        for (t, a) in &rows {
+            let v: Vec<String> = a.iter().map(|x| format!("{x:e}")).collect();
+            println!("{t};{}", v.join(";"));
+        }
+        return Ok(());
+    }
+    let s = rt_amplitude(c, outdir)?;
+    println!("time [s];amplitude [m]");
+    for (t, a) in &s {
+        println!("{t};{a}");
+    }
+    if let Some(n) = rt_growth_rate(&s, tfit) {
+        println!("# growth rate n (A0 cosh(n t), t <= {tfit}): {n:.4} 1/s");
+    }
+    let (atwood, g, nu) = rt_parameters(c)?;
+    println!(
+        "# wall modes cos(n pi (x - x0) / L), x0 = {x0:.4} m, L = {len:.4} m; Atwood {atwood:.4}, g {g}, nu {nu:e}"
+    );
+    for n in 0..nmodes {
+        let series: Vec<(f64, f64)> = rows.iter().map(|(t, a)| (*t, a[n].abs())).collect();
+        let k = (n + 1) as f64 * std::f64::consts::PI / len;
+        let theory = rt_linear_growth(atwood, g, nu, k);
+        match rt_growth_rate(&series, tfit) {
+            Some(fit) => println!(
+                "# mode {}: a(0) {:.4e} m, k a(0) {:.3}, growth {fit:.4} 1/s (t <= {tfit}), linear theory {theory:.4} 1/s, {:+.1} %",
+                n + 1,
+                series[0].1,
+                k * series[0].1,
+                100.0 * (fit / theory - 1.0)
+            ),
+            None => println!("# mode {}: no Part file with 0 < t <= {tfit}", n + 1),
+        }
+    }
+    Ok(())
 }
 
 /// Loads CASE as the run did it (`--dp` for case definitions), for post-processing.
@@ -391,17 +446,8 @@ fn real_main(cli: Cli) -> sphyrna::Result<()> {
             outdir,
             tfit,
             dp,
-        } => {
-            let c = load_with_dp(&case, dp)?;
-            let s = sphyrna::validation::twophase::rt_amplitude(&c, &outdir)?;
-            println!("time [s];amplitude [m]");
-            for (t, a) in &s {
-                println!("{t};{a}");
-            }
-            if let Some(n) = sphyrna::validation::twophase::rt_growth_rate(&s, tfit) {
-                println!("# growth rate n (A0 cosh(n t), t <= {tfit}): {n:.4} 1/s");
-            }
-        }
+            modes,
+        } => rtgrowth_command(&load_with_dp(&case, dp)?, &outdir, tfit, modes)?,
         Cmd::Waves {
             outdir,
             from,

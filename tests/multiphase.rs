@@ -343,7 +343,8 @@ fn run_case(name: &str, out: &Path, extra: &[&str]) {
 
 /// Square droplet at dp = 0.02 (R/dp = 8.5, test budget): it becomes round (its farthest
 /// particle moves from the corner, a/sqrt 2 = 0.212, to about R_inf) and the jump is within
-/// 15 % of sigma / R_inf = 5.908 (validation.md §6).
+/// 5 % of sigma / R_inf = 5.908 (validation.md §6; +1.8 % with h = 1.95 dp, -6 % with the
+/// earlier h = 1.3 dp).
 #[test]
 fn square_droplet_relaxes_to_a_circle() {
     let out = tmp_out("square");
@@ -353,7 +354,7 @@ fn square_droplet_relaxes_to_a_circle() {
     assert!((m.radius - 0.1693).abs() < 0.002, "R_inf {}", m.radius);
     assert!(m.rmax < m.radius + 0.5 * 0.02, "not round: rmax {}", m.rmax);
     assert!(
-        m.rel_error().abs() < 0.15,
+        m.rel_error().abs() < 0.05,
         "jump {} against {}",
         m.jump,
         m.jump_exact
@@ -380,11 +381,55 @@ fn oscillating_droplet_period_near_lamb() {
     assert!((t / lamb - 1.0).abs() < 0.20, "period {t} against {lamb}");
 }
 
+/// Hydrostatic start with layered phases: in every column of the Rayleigh-Taylor case the
+/// pressure grows by |g| rho0 dp from one particle to the next below it, with the mean rho0
+/// across the interface, so the light fluid carries the heavy one (no pressure jump).
+#[test]
+fn layered_phases_start_hydrostatic() {
+    let c = load("RayleighTaylor2D_Def.xml", Some(0.04));
+    let t = c.multiphase().unwrap();
+    let ph = t.particle_phase(&c.blocks, c.np());
+    let g = 1.0;
+    let mut columns: std::collections::BTreeMap<i64, Vec<(f64, f64, f64)>> = Default::default();
+    let nb = c.nbound();
+    let fluid = ph[nb..]
+        .iter()
+        .zip(&c.particles.rho[nb..])
+        .zip(&c.particles.pos[nb..]);
+    for ((&k, &rho), q) in fluid {
+        let f = &t.phases[k as usize];
+        let rho = rho as f64;
+        let p = f.b() * ((rho / f.rho0).powf(f.gamma) - 1.0);
+        columns
+            .entry((q[0] / 0.04).round() as i64)
+            .or_default()
+            .push((q[2], p, f.rho0));
+    }
+    let mut crossings = 0;
+    for col in columns.values_mut() {
+        col.sort_by(|a, b| b.0.total_cmp(&a.0));
+        assert!(col[0].1.abs() < 1e-3, "top pressure {}", col[0].1);
+        for w in col.windows(2) {
+            let ((za, pa, ra), (zb, pb, rb)) = (w[0], w[1]);
+            let expected = g * 0.5 * (ra + rb) * (za - zb);
+            assert!(
+                ((pb - pa) / expected - 1.0).abs() < 1e-2,
+                "step {} against {expected} between z = {za} and {zb}",
+                pb - pa
+            );
+            crossings += (ra != rb) as usize;
+        }
+    }
+    assert_eq!(crossings, columns.len(), "one interface per column");
+}
+
 /// Rayleigh-Taylor at dp = 0.04 (25 particles across): the interface amplitude grows, with
 /// an early growth rate within 35 % of linear theory (1.2491 1/s with Re = 420).
 #[test]
 fn rayleigh_taylor_grows() {
-    use sphyrna::validation::twophase::{rt_amplitude, rt_growth_rate};
+    use sphyrna::validation::twophase::{
+        rt_amplitude, rt_growth_rate, rt_linear_growth, rt_modes, rt_parameters,
+    };
     let out = tmp_out("rt");
     run_case("RayleighTaylor2D", &out, &["--dp", "0.04", "--tmax", "1.0"]);
     let c = load("RayleighTaylor2D_Def.xml", Some(0.04));
@@ -392,6 +437,17 @@ fn rayleigh_taylor_grows() {
     assert!(s.last().unwrap().1 > 1.3 * s[0].1, "{s:?}");
     let n = rt_growth_rate(&s, 1.0).unwrap();
     assert!((n / 1.2491 - 1.0).abs() < 0.35, "growth rate {n}");
+    // The wall mode cos(pi x / L) grows within 20 % of linear theory (-13 % here, -11 % at
+    // dp = 0.02 and at a 7 times smaller amplitude: BENCHMARKS.md).
+    let ((_, len), modes) = rt_modes(&c, &out, 1).unwrap();
+    let (atwood, g, nu) = rt_parameters(&c).unwrap();
+    let a1: Vec<(f64, f64)> = modes.iter().map(|(t, a)| (*t, a[0].abs())).collect();
+    let fit = rt_growth_rate(&a1, 1.0).unwrap();
+    let theory = rt_linear_growth(atwood, g, nu, std::f64::consts::PI / len);
+    assert!(
+        (fit / theory - 1.0).abs() < 0.2,
+        "mode 1 {fit} against {theory}"
+    );
 }
 
 /// Air-water dam break at dp = 0.1 (test budget): no particle lost, almost no particle

@@ -245,7 +245,8 @@ fn fluid_range(blocks: &[super::MkBlock]) -> impl Iterator<Item = usize> + '_ {
 /// Initial fluid density (`rhopgradient`, formats.md §4.6): 1 = rho0; 2 = hydrostatic per
 /// fluid column, z_surf the highest particle of the column; 3 = hydrostatic from the highest
 /// fluid particle. rho(z) = rho0 (1 + rho0 |g| (z_surf - z) / B)^(1/gamma). In a multiphase
-/// case each phase uses its own rho0, B and gamma, and its columns are its own particles.
+/// case each phase uses its own rho0, B and gamma; with 2 the phases of a column are layered
+/// ([`layered_columns`]), with 3 each phase starts from its own highest particle.
 fn hydrostatic_density(
     p: &mut Particles,
     blocks: &[super::MkBlock],
@@ -272,6 +273,10 @@ fn hydrostatic_density(
                 p.rho[i] = t.phases[ph(i) as usize].rho0 as f32;
             }
         }
+        return;
+    }
+    if let (2, Some(t)) = (mode, table) {
+        layered_columns(p, blocks, c.dp, gmag, &t.phases, ph);
         return;
     }
     let key = |i: usize, q: &[f64; 3]| {
@@ -304,6 +309,52 @@ fn hydrostatic_density(
         };
         let depth = zs - p.pos[i][2];
         p.rho[i] = (rho0 * (1.0 + rho0 * gmag * depth / b).powf(1.0 / gamma)) as f32;
+    }
+}
+
+/// Hydrostatic start of a multiphase case (`rhopgradient` 2): in each fluid column the
+/// pressure grows downwards from 0 at the column's highest particle, and every phase carries
+/// the weight of the phases above it. Within a run of one phase from z_top (pressure p_top)
+/// p(z) = p_top + rho0_k |g| (z_top - z); across a change of phase between neighbours i, j the
+/// step is |g| (rho0_i + rho0_j) / 2 (z_i - z_j). The density follows from the phase's Tait EOS,
+/// rho = rho0_k (1 + p / B_k)^(1/gamma_k). A column of one phase gets exactly the
+/// single-phase profile; a heavy fluid over a light one (Rayleigh-Taylor) starts with a
+/// continuous pressure instead of a jump of rho_heavy |g| depth at the interface.
+fn layered_columns(
+    p: &mut Particles,
+    blocks: &[super::MkBlock],
+    dp: f64,
+    gmag: f64,
+    phases: &[super::phases::Phase],
+    phase_of: impl Fn(usize) -> u8,
+) {
+    let mut columns: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
+    for i in fluid_range(blocks) {
+        let q = &p.pos[i];
+        columns
+            .entry(((q[0] / dp).round() as i64, (q[1] / dp).round() as i64))
+            .or_default()
+            .push(i);
+    }
+    for col in columns.values_mut() {
+        col.sort_by(|&a, &b| p.pos[b][2].total_cmp(&p.pos[a][2]));
+        let (mut p_top, mut z_top) = (0.0, p.pos[col[0]][2]);
+        let mut prev = col[0];
+        for &i in col.iter() {
+            let (f, fp) = (
+                &phases[phase_of(i) as usize],
+                &phases[phase_of(prev) as usize],
+            );
+            if phase_of(i) != phase_of(prev) {
+                let (zi, zp) = (p.pos[i][2], p.pos[prev][2]);
+                p_top +=
+                    fp.rho0 * gmag * (z_top - zp) + 0.5 * gmag * (f.rho0 + fp.rho0) * (zp - zi);
+                z_top = zi;
+            }
+            let press = p_top + f.rho0 * gmag * (z_top - p.pos[i][2]);
+            p.rho[i] = (f.rho0 * (1.0 + press / f.b()).powf(1.0 / f.gamma)) as f32;
+            prev = i;
+        }
     }
 }
 

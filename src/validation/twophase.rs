@@ -122,6 +122,100 @@ pub fn rt_amplitude(case: &Case, out: &Path) -> Result<Vec<(f64, f64)>> {
         .collect()
 }
 
+/// Wall modes of the Rayleigh-Taylor interface in a 2-D box with walls at x0 and x0 + L, per
+/// Part file: a_n(t) = (2/L) int eta(x) cos(n pi (x - x0) / L) dx for n = 1..=`nmax`, where eta
+/// is the interface height. With heavy fluid above the interface up to a flat top,
+/// eta(x) = z_top - H(x) with H the heavy column height, so from the particle areas m_j / rho_j
+/// a_n = -(2/L) sum over heavy j of (m_j / rho_j) cos(n pi (x_j - x0) / L).
+/// Between walls (free slip) these cosines, not sin(2 pi x), are the linear modes: each grows
+/// as cosh(sigma_n t) from rest with k_n = n pi / L ([`rt_linear_growth`]). The projection
+/// needs no interface tracking and measures amplitudes far below dp.
+/// Returns (x0, L) and the rows (t, [a_1..a_nmax]).
+#[allow(clippy::type_complexity)]
+pub fn rt_modes(
+    case: &Case,
+    out: &Path,
+    nmax: usize,
+) -> Result<((f64, f64), Vec<(f64, Vec<f64>)>)> {
+    let (t, phase_of_id) = super::two_phase(case)?;
+    if !case.constants.data2d {
+        return Err(crate::error::Error::case(
+            &case.source,
+            "Rayleigh-Taylor modes are computed for 2-D cases only",
+        ));
+    }
+    let heavy = t.densest() as u8;
+    let m = crate::physics::multiphase::MpConsts::new(case)
+        .ok_or_else(|| crate::error::Error::case(&case.source, "not a two-phase case"))?;
+    let mass = m.phases[heavy as usize].mass as f64;
+    let files = part_files(out)?;
+    let first =
+        PartData::read(files.first().ok_or_else(|| {
+            crate::error::Error::Run(format!("{}: no Part file", out.display()))
+        })?)?;
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for (p, &id) in first.snap.pos.iter().zip(&first.snap.idp) {
+        if id as u64 >= first.id_limits[2] {
+            lo = lo.min(p[0]);
+            hi = hi.max(p[0]);
+        }
+    }
+    let dp = case.constants.dp;
+    let (x0, len) = (lo - 0.5 * dp, hi - lo + dp);
+    let rows = files
+        .iter()
+        .map(|f| {
+            let pd = PartData::read(f)?;
+            let mut a = vec![0.0; nmax];
+            for ((p, &id), &rho) in pd.snap.pos.iter().zip(&pd.snap.idp).zip(&pd.snap.rho) {
+                if (id as u64) < pd.id_limits[2] || phase_of_id[id as usize] != heavy {
+                    continue;
+                }
+                let area = mass / rho as f64;
+                let theta = std::f64::consts::PI * (p[0] - x0) / len;
+                for (n, an) in a.iter_mut().enumerate() {
+                    *an -= 2.0 / len * area * (theta * (n + 1) as f64).cos();
+                }
+            }
+            Ok((pd.time, a))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(((x0, len), rows))
+}
+
+/// Linear growth rate of a Rayleigh-Taylor mode of wavenumber k with equal kinematic
+/// viscosities nu: sigma = sqrt(A g k + nu^2 k^4) - nu k^2, A the Atwood number
+/// (Chandrasekhar 1961, ch. X, in the approximation of Duff, Harlow & Hirt 1962; validation.md
+/// §8 uses it with k = 2 pi).
+pub fn rt_linear_growth(atwood: f64, g: f64, nu: f64, k: f64) -> f64 {
+    (atwood * g * k + nu * nu * k.powi(4)).sqrt() - nu * k * k
+}
+
+/// Atwood number, |g| and the kinematic viscosity (laminar; 0 otherwise) of a two-phase
+/// Rayleigh-Taylor case, as [`rt_linear_growth`] takes them (the heavy phase's nu).
+pub fn rt_parameters(case: &Case) -> Result<(f64, f64, f64)> {
+    let (t, _) = super::two_phase(case)?;
+    let heavy = &t.phases[t.densest()];
+    let light = t
+        .phases
+        .iter()
+        .min_by(|a, b| a.rho0.total_cmp(&b.rho0))
+        .unwrap_or(heavy);
+    let atwood = (heavy.rho0 - light.rho0) / (heavy.rho0 + light.rho0);
+    let g = case
+        .constants
+        .gravity
+        .iter()
+        .map(|g| g * g)
+        .sum::<f64>()
+        .sqrt();
+    let nu = match case.params.visco_kind {
+        crate::case::params::ViscoKind::Laminar => heavy.visco.unwrap_or(case.params.visco),
+        crate::case::params::ViscoKind::Artificial => 0.0,
+    };
+    Ok((atwood, g, nu))
+}
+
 /// Growth rate n of A(t) = A0 cosh(n t) (linear theory from rest), least squares of
 /// acosh(A/A0) = n t over the points with 0 < t <= `tmax`.
 pub fn rt_growth_rate(series: &[(f64, f64)], tmax: f64) -> Option<f64> {
