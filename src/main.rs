@@ -206,7 +206,18 @@ fn dsph_args() -> Vec<String> {
         .collect()
 }
 
+/// Output piped into `head` and the like: end quietly when the reader goes away, as Unix
+/// tools do, instead of panicking on the broken pipe (Rust ignores SIGPIPE by default).
+fn die_quietly_on_broken_pipe() {
+    #[cfg(unix)]
+    // SAFETY: restoring the default disposition of SIGPIPE at start-up, before any thread.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
 fn main() -> ExitCode {
+    die_quietly_on_broken_pipe();
     let cli = Cli::parse_from(dsph_args());
     match real_main(cli) {
         Ok(()) => ExitCode::SUCCESS,
