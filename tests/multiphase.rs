@@ -438,7 +438,7 @@ fn rayleigh_taylor_grows() {
     let n = rt_growth_rate(&s, 1.0).unwrap();
     assert!((n / 1.2491 - 1.0).abs() < 0.35, "growth rate {n}");
     // The wall mode cos(pi x / L) grows within 20 % of linear theory (-13 % here, -11 % at
-    // dp = 0.02 and at a 7 times smaller amplitude: BENCHMARKS.md).
+    // dp = 0.02 and at a 6 times smaller amplitude: BENCHMARKS.md).
     let ((_, len), modes) = rt_modes(&c, &out, 1).unwrap();
     let (atwood, g, nu) = rt_parameters(&c).unwrap();
     let a1: Vec<(f64, f64)> = modes.iter().map(|(t, a)| (*t, a[0].abs())).collect();
