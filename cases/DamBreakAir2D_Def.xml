@@ -9,8 +9,13 @@
   physical stiffness; the time step is set by it, 3.9 times shorter than single-phase).
   Surface tension sigma = 0.0728 N/m (air-water). Gas cohesion MPCoefficient 0.1 as the
   LiquidGas dam-break example (Mokos et al. 2015); no background pressure.
-  Artificial viscosity 0.02 (alpha, both phases) as DamBreak2D, Verlet, Wendland,
-  DensityDT 1 (Molteni 0.1) within each phase. RhopOutMin 0.1 so that air is not excluded.
+  Artificial viscosity 0.02 (alpha, both phases) as DamBreak2D, Wendland, DensityDT 1
+  (Molteni 0.1) within each phase. RhopOutMin 0.1 so that air is not excluded.
+  Symplectic, not DamBreak2D's Verlet: air caught under the tip of the water tongue is
+  compressed and released fast, and the Verlet update rho^{n+1} = rho^{n-1} + 2 dt drho/dt
+  overshoots below zero there when 2 dt |drho/dt| > rho (at dp 0.02 it lost 88 air particles
+  by density); the Symplectic update rho (2 - eps) / (2 + eps) stays positive for |eps| < 2
+  (BENCHMARKS.md, "The air-water dam break with Symplectic").
   Reference data: shared/data/koshizuka_oka_1996_dualsphysics_dimensional.csv (front x(t)).
   Run: sphyrna run cases/DamBreakAir2D_Def.xml out/DamBreakAir2D
 -->
@@ -86,7 +91,7 @@
     <execution>
         <parameters>
             <parameter key="SavePosDouble" value="0" comment="Saves particle position using double precision (default=0)" />
-            <parameter key="StepAlgorithm" value="1" comment="Step Algorithm 1:Verlet, 2:Symplectic (default=1)" />
+            <parameter key="StepAlgorithm" value="2" comment="Step Algorithm 1:Verlet, 2:Symplectic (default=1); Symplectic keeps the air density positive (see above)" />
             <parameter key="VerletSteps" value="40" comment="Verlet only: Number of steps to apply Euler timestepping (default=40)" />
             <parameter key="Kernel" value="2" comment="Interaction Kernel 1:Cubic Spline, 2:Wendland (default=2)" />
             <parameter key="ViscoTreatment" value="1" comment="Viscosity formulation 1:Artificial, 2:Laminar+SPS (default=1)" />

@@ -17,9 +17,9 @@ csv=${OUT:-bench-out}/gpu-twophase.csv
 echo "label;case;dp;particles;steps;wall_s;particle_steps_per_s;s_per_step;ns_per_particle_step;card" | tee "$csv"
 # A copy of the air-water dam break without surface tension (no colour passes).
 sed 's|<surfcoef value="0.0728" />|<surfcoef value="0" />|' cases/DamBreakAir2D_Def.xml > "$out/DamBreakAirNoST2D_Def.xml"
-run() { # label binary casefile dp tmax
+run() { # label binary casefile dp tmax [extra run options]
   local d="$out/$1"
-  "$2" run "$3" "$d" --gpu --dp "$4" --tmax "$5" --tout "$5" -q
+  "$2" run "$3" "$d" --gpu --dp "$4" --tmax "$5" --tout "$5" -q "${@:6}"
   local line; line=$(tail -1 "$d/Run.csv")
   python3 - "$1" "$3" "$4" "$line" "$card" <<'PY' | tee -a "$csv"
 import sys, os
@@ -34,8 +34,13 @@ for rep in 1 2; do
   run "single_new_$rep" "$bin" cases/DamBreak2D_Def.xml 0.0014 0.01
   if [[ -n $base ]]; then run "single_base_$rep" "$base" cases/DamBreak2D_Def.xml 0.0014 0.01; fi
 done
-run twophase_csf "$bin" cases/DamBreakAir2D_Def.xml 0.00346 0.002
-run twophase_nocsf "$bin" "$out/DamBreakAirNoST2D_Def.xml" 0.00346 0.002
+# Like integrators: the single-phase DamBreak2D is Verlet; the air-water case ships Symplectic
+# (two force passes per step), so it runs here once with --verlet against the Verlet
+# single-phase rows, and once as shipped against the single-phase case run --symplectic.
+run twophase_csf "$bin" cases/DamBreakAir2D_Def.xml 0.00346 0.002 --verlet
+run twophase_nocsf "$bin" "$out/DamBreakAirNoST2D_Def.xml" 0.00346 0.002 --verlet
+run single_symplectic "$bin" cases/DamBreak2D_Def.xml 0.0014 0.01 --symplectic
+run twophase_csf_symplectic "$bin" cases/DamBreakAir2D_Def.xml 0.00346 0.002 --symplectic
 run droplet_R40 "$bin" cases/Droplet2D_Def.xml 0.00025 0.01
 # Kernels each run loaded (a single-phase run must load no two-phase kernel).
 grep -h "Kernels:" "$out"/*/Run.out | sort | uniq -c || true
