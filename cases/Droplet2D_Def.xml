@@ -18,8 +18,10 @@
     c0 = 2 m/s); nu k^2 with k = 2.4/R damps that mode within about 20 ms, and the jump is
     averaged over the second half of the run (0.075-0.15 s, about three periods of what is
     left of it). Viscosity does not change the equilibrium jump.
-  - Wendland kernel with h = 1.5 dp; Symplectic; Molteni density diffusion (0.1) within each
-    phase only; interface threshold eps = 0.01 (Morris 2000).
+  - Wendland kernel with h = 1.5 dp; Symplectic; no density diffusion (Molteni's term,
+    even within each phase only, erodes the density step of the interface band and the jump
+    drifts down: -2.2 % from 0.15 to 0.6 s at R/dp 20); interface threshold eps = 0.01
+    (Morris 2000).
   Run: sphyrna run cases/Droplet2D_Def.xml out/Droplet2D
   then: sphyrna droplet cases/Droplet2D_Def.xml out/Droplet2D
 -->
@@ -100,7 +102,7 @@
             <parameter key="ViscoTreatment" value="3" comment="Laminar" />
             <parameter key="Visco" value="1e-3" comment="Default for phases without visco" />
             <parameter key="ViscoBoundFactor" value="1" />
-            <parameter key="DensityDT" value="1" comment="Molteni, within each phase" />
+            <parameter key="DensityDT" value="0" comment="None: Molteni diffusion (within each phase) erodes the equilibrium density step of the interface band and the jump drifts down (BENCHMARKS.md)" />
             <parameter key="DensityDTvalue" value="0.1" />
             <parameter key="MPInterfaceEps" value="0.01" comment="|grad C| > eps/h defines a normal (Morris 2000)" />
             <parameter key="MPBackgroundPressure" value="0" />

@@ -94,7 +94,7 @@
             <parameter key="ViscoTreatment" value="3" comment="Laminar" />
             <parameter key="Visco" value="0.2" />
             <parameter key="ViscoBoundFactor" value="1" />
-            <parameter key="DensityDT" value="1" comment="Molteni, within each phase" />
+            <parameter key="DensityDT" value="0" comment="None: Molteni diffusion (within each phase) erodes the equilibrium density step of the interface band and the jump drifts down (BENCHMARKS.md)" />
             <parameter key="DensityDTvalue" value="0.1" />
             <parameter key="MPInterfaceEps" value="0.01" />
             <parameter key="TimeMax" value="0.5" />
