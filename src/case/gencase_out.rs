@@ -187,7 +187,7 @@ pub fn load_gencase(base: &Path) -> Result<Case> {
     // The execution section may use the definition's spacing in expressions.
     ctx.vars.set("Dp", constants.dp);
     let dir = xml_path.parent().unwrap_or(Path::new("."));
-    let gmag = constants.gravity.iter().map(|g| g * g).sum::<f64>().sqrt();
+    let gmag = constants.gravity_magnitude();
     let special = super::special::read(
         &ctx,
         Some(exe),

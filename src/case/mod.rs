@@ -68,6 +68,10 @@ pub struct Constants {
 }
 
 impl Constants {
+    /// |g| [m/s^2].
+    pub fn gravity_magnitude(&self) -> f64 {
+        self.gravity.iter().map(|g| g * g).sum::<f64>().sqrt()
+    }
     /// Reference speed of sound recomputed by the solver, c0 = sqrt(gamma B / rho0)
     /// (numerics.md A5).
     pub fn cs0(&self) -> f64 {

@@ -74,7 +74,7 @@ impl MpConsts {
         let mp = &p.multiphase;
         let h = c.h;
         let dvol = c.dp.powi(c.dim() as i32);
-        let gmag = c.gravity.iter().map(|g| g * g).sum::<f64>().sqrt();
+        let gmag = c.gravity_magnitude();
         let rho0_max = t.phases.iter().map(|f| f.rho0).fold(0.0, f64::max);
         let mut phases = [PhaseConsts::default(); MAX_PHASES];
         for (k, f) in t.phases.iter().enumerate() {

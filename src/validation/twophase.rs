@@ -148,11 +148,13 @@ pub fn rt_modes(
     let m = crate::physics::multiphase::MpConsts::new(case)
         .ok_or_else(|| crate::error::Error::case(&case.source, "not a two-phase case"))?;
     let mass = m.phases[heavy as usize].mass as f64;
-    let files = part_files(out)?;
-    let first =
-        PartData::read(files.first().ok_or_else(|| {
-            crate::error::Error::Run(format!("{}: no Part file", out.display()))
-        })?)?;
+    let parts = part_files(out)?
+        .iter()
+        .map(|f| PartData::read(f))
+        .collect::<Result<Vec<_>>>()?;
+    let first = parts
+        .first()
+        .ok_or_else(|| crate::error::Error::Run(format!("{}: no Part file", out.display())))?;
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for (p, &id) in first.snap.pos.iter().zip(&first.snap.idp) {
         if id as u64 >= first.id_limits[2] {
@@ -162,10 +164,9 @@ pub fn rt_modes(
     }
     let dp = case.constants.dp;
     let (x0, len) = (lo - 0.5 * dp, hi - lo + dp);
-    let rows = files
+    let rows = parts
         .iter()
-        .map(|f| {
-            let pd = PartData::read(f)?;
+        .map(|pd| {
             let mut a = vec![0.0; nmax];
             for ((p, &id), &rho) in pd.snap.pos.iter().zip(&pd.snap.idp).zip(&pd.snap.rho) {
                 if (id as u64) < pd.id_limits[2] || phase_of_id[id as usize] != heavy {
@@ -177,9 +178,9 @@ pub fn rt_modes(
                     *an -= 2.0 / len * area * (theta * (n + 1) as f64).cos();
                 }
             }
-            Ok((pd.time, a))
+            (pd.time, a)
         })
-        .collect::<Result<Vec<_>>>()?;
+        .collect();
     Ok(((x0, len), rows))
 }
 
@@ -202,13 +203,7 @@ pub fn rt_parameters(case: &Case) -> Result<(f64, f64, f64)> {
         .min_by(|a, b| a.rho0.total_cmp(&b.rho0))
         .unwrap_or(heavy);
     let atwood = (heavy.rho0 - light.rho0) / (heavy.rho0 + light.rho0);
-    let g = case
-        .constants
-        .gravity
-        .iter()
-        .map(|g| g * g)
-        .sum::<f64>()
-        .sqrt();
+    let g = case.constants.gravity_magnitude();
     let nu = match case.params.visco_kind {
         crate::case::params::ViscoKind::Laminar => heavy.visco.unwrap_or(case.params.visco),
         crate::case::params::ViscoKind::Artificial => 0.0,
