@@ -14,7 +14,7 @@ PHYS float wendland_w(float r, const KernelConsts& k) {
     return k.alpha * w2 * w2 * (2.f * q + 1.f);
 }
 PHYS float wendland_fac(float r, const KernelConsts& k) {
-    float q = r / k.h;
+    float q = r * (1.f / k.h);
     float w = 1.f - 0.5f * q;
     return -5.f * k.alpha / (k.h * k.h) * w * w * w;
 }
@@ -25,7 +25,7 @@ PHYS float cubic_spline_w(float r, const KernelConsts& k) {
     return 0.f;
 }
 PHYS float cubic_spline_fac(float r, const KernelConsts& k) {
-    float q = r / k.h;
+    float q = r * (1.f / k.h);
     float dwdr;
     if (q <= 1.f) dwdr = k.alpha / k.h * (-3.f * q + 2.25f * q * q);
     else { float t = 2.f - q; dwdr = -0.75f * k.alpha / k.h * t * t; }
@@ -37,7 +37,7 @@ PHYS float cubic_spline_tensile_correction(float w, float w_dp, float p_i, float
     return f2 * f2 * (tensile_r(p_i, rho_i) + tensile_r(p_j, rho_j));
 }
 PHYS float tait_pressure(float rho, float rho0, float b, float gamma) {
-    float x = rho / rho0, xg;
+    float x = rho * (1.f / rho0), xg;
     if (gamma == 7.f) { float x2 = x * x; xg = x2 * x2 * x2 * x; }
     else xg = powf(x, gamma);
     return b * (xg - 1.f);

@@ -1,13 +1,17 @@
 #!/usr/bin/env bash
-# A/B throughput of two builds on the GPU bars' cases of the CUDA issue (about 4 M particles:
-# 2-D dam break dp 0.0007, Verlet; SPHERIC-2 dp 0.006, Symplectic), run alternately on the
-# same card, then the share of each phase of a step for build B (SPHYRNA_PROFILE=1).
+# A/B throughput of two or more builds on the GPU bars' cases of the CUDA issue (about 4 M
+# particles: 2-D dam break dp 0.0007, Verlet; SPHERIC-2 dp 0.006, Symplectic), run alternately
+# on the same card (A B C ... A B C ...), then the share of each phase of a step for the last
+# build (SPHYRNA_PROFILE=1). The builds are labelled A, B, C, ... in the order given.
 # One CSV row per run: build;case;dp;particles;steps;wall_s;particle_steps_per_s;card.
-# Usage: scripts/bench-gpu-ab.sh BIN_A BIN_B [OUTDIR]
+# Usage: scripts/bench-gpu-ab.sh BIN_A BIN_B [BIN_C ...]   (run directories: $AB_OUT, default
+# bench-out/ab; rounds of alternation: $AB_ROUNDS, default 2)
 set -euo pipefail
-a=${1:?binary A}
-b=${2:?binary B}
-out=${3:-bench-out/ab}
+(($# >= 2)) || { echo "usage: $0 BIN_A BIN_B [BIN_C ...]" >&2; exit 2; }
+bins=("$@")
+labels=(A B C D E F G H)
+out=${AB_OUT:-bench-out/ab}
+rounds=${AB_ROUNDS:-2}
 mkdir -p "$out"
 card=$(nvidia-smi --query-gpu=name --format=csv,noheader | head -1 || echo unknown)
 echo "build;case;dp;particles;steps;wall_s;particle_steps_per_s;card"
@@ -20,13 +24,13 @@ run() { # label bin case dp tmax
 }
 for c in "DamBreak2D 0.0007 0.005" "Spheric2 0.006 0.01"; do
   set -- $c
-  run A "$a" "$1" "$2" "$3"
-  run B "$b" "$1" "$2" "$3"
-  run A "$a" "$1" "$2" "$3"
-  run B "$b" "$1" "$2" "$3"
+  for ((k = 0; k < rounds; k++)); do
+    for i in "${!bins[@]}"; do run "${labels[$i]}" "${bins[$i]}" "$1" "$2" "$3"; done
+  done
 done
+last=${bins[-1]} lab=${labels[$((${#bins[@]} - 1))]}
 for c in "DamBreak2D 0.0007 0.005" "Spheric2 0.006 0.01"; do
   set -- $c
-  SPHYRNA_PROFILE=1 "$b" run "cases/$1_Def.xml" "$out/prof_$1" --gpu --dp "$2" --tmax "$3" --tout "$3" -q >/dev/null
-  echo "B $1 dp=$2: $(grep 'GPU phases' "$out/prof_$1/Run.out")"
+  SPHYRNA_PROFILE=1 "$last" run "cases/$1_Def.xml" "$out/prof_$1" --gpu --dp "$2" --tmax "$3" --tout "$3" -q >/dev/null
+  echo "$lab $1 dp=$2: $(grep 'GPU phases' "$out/prof_$1/Run.out")"
 done

@@ -2,10 +2,11 @@
 
 /// Tait equation of state (Monaghan 1994; Batchelor 1967):
 /// P = B [(rho/rho0)^gamma - 1], B = c0^2 rho0 / gamma. gamma = 7 is computed by
-/// multiplications (numerics.md B9.3), other exponents by `powf`.
+/// multiplications (numerics.md B9.3), other exponents by `powf`. rho/rho0 is formed as
+/// rho (1/rho0), a product with a loop constant: one IEEE division a pair less on the GPU.
 #[inline(always)]
 pub fn tait_pressure(rho: f32, rho0: f32, b: f32, gamma: f32) -> f32 {
-    let x = rho / rho0;
+    let x = rho * (1.0 / rho0);
     let xg = if gamma == 7.0 {
         let x2 = x * x;
         x2 * x2 * x2 * x

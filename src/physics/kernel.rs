@@ -37,7 +37,7 @@ impl KernelConsts {
 
 /// Wendland C2 kernel (Wendland 1995; numerics.md A3.2):
 /// W(q) = alpha_D (1 - q/2)^4 (2q + 1), 0 <= q <= 2, alpha_D = 7/(4 pi h^2) (2-D),
-/// 21/(16 pi h^3) (3-D).
+/// 21/(16 pi h^3) (3-D). q = r/h is a true division here, so that W(2h) is exactly 0.
 #[inline(always)]
 pub fn wendland_w(r: f32, k: &KernelConsts) -> f32 {
     let q = r / k.h;
@@ -50,10 +50,12 @@ pub fn wendland_w(r: f32, k: &KernelConsts) -> f32 {
 }
 
 /// Gradient factor of the Wendland C2 kernel (numerics.md A3.2):
-/// F = (1/r) dW/dr = -5 alpha_D / h^2 (1 - q/2)^3.
+/// F = (1/r) dW/dr = -5 alpha_D / h^2 (1 - q/2)^3. The gradient factors form q = r (1/h),
+/// a product with a loop constant: one IEEE division a pair less in the GPU's hot loop (F
+/// is within an ulp of 0 at r = 2h either way).
 #[inline(always)]
 pub fn wendland_fac(r: f32, k: &KernelConsts) -> f32 {
-    let q = r / k.h;
+    let q = r * (1.0 / k.h);
     let w = 1.0 - 0.5 * q;
     -5.0 * k.alpha / (k.h * k.h) * w * w * w
 }
@@ -78,7 +80,7 @@ pub fn cubic_spline_w(r: f32, k: &KernelConsts) -> f32 {
 /// for q <= 1, -3 alpha_D/(4h) (2 - q)^2 for 1 < q <= 2; F = (dW/dr)/r.
 #[inline(always)]
 pub fn cubic_spline_fac(r: f32, k: &KernelConsts) -> f32 {
-    let q = r / k.h;
+    let q = r * (1.0 / k.h);
     let dwdr = if q <= 1.0 {
         k.alpha / k.h * (-3.0 * q + 2.25 * q * q)
     } else {
