@@ -7,7 +7,7 @@
 # Usage: scripts/bench-gpu-ab.sh BIN_A BIN_B [BIN_C ...]   (run directories: $AB_OUT, default
 # bench-out/ab; rounds of alternation: $AB_ROUNDS, default 2)
 set -euo pipefail
-(($# >= 2)) || { echo "usage: $0 BIN_A BIN_B [BIN_C ...]" >&2; exit 2; }
+(($# >= 2 && $# <= 8)) || { echo "usage: $0 BIN_A BIN_B [BIN_C ...] (2 to 8 builds)" >&2; exit 2; }
 bins=("$@")
 labels=(A B C D E F G H)
 out=${AB_OUT:-bench-out/ab}

@@ -148,13 +148,13 @@ pub fn rt_modes(
     let m = crate::physics::multiphase::MpConsts::new(case)
         .ok_or_else(|| crate::error::Error::case(&case.source, "not a two-phase case"))?;
     let mass = m.phases[heavy as usize].mass as f64;
-    let parts = part_files(out)?
-        .iter()
-        .map(|f| PartData::read(f))
-        .collect::<Result<Vec<_>>>()?;
-    let first = parts
-        .first()
+    // One Part file in memory at a time; the first gives the heavy fluid's extent and the
+    // first row.
+    let files = part_files(out)?;
+    let (first_file, rest) = files
+        .split_first()
         .ok_or_else(|| crate::error::Error::Run(format!("{}: no Part file", out.display())))?;
+    let first = PartData::read(first_file)?;
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for (p, &id) in first.snap.pos.iter().zip(&first.snap.idp) {
         if id as u64 >= first.id_limits[2] {
@@ -164,23 +164,24 @@ pub fn rt_modes(
     }
     let dp = case.constants.dp;
     let (x0, len) = (lo - 0.5 * dp, hi - lo + dp);
-    let rows = parts
-        .iter()
-        .map(|pd| {
-            let mut a = vec![0.0; nmax];
-            for ((p, &id), &rho) in pd.snap.pos.iter().zip(&pd.snap.idp).zip(&pd.snap.rho) {
-                if (id as u64) < pd.id_limits[2] || phase_of_id[id as usize] != heavy {
-                    continue;
-                }
-                let area = mass / rho as f64;
-                let theta = std::f64::consts::PI * (p[0] - x0) / len;
-                for (n, an) in a.iter_mut().enumerate() {
-                    *an -= 2.0 / len * area * (theta * (n + 1) as f64).cos();
-                }
+    let row = |pd: &PartData| {
+        let mut a = vec![0.0; nmax];
+        for ((p, &id), &rho) in pd.snap.pos.iter().zip(&pd.snap.idp).zip(&pd.snap.rho) {
+            if (id as u64) < pd.id_limits[2] || phase_of_id[id as usize] != heavy {
+                continue;
             }
-            (pd.time, a)
-        })
-        .collect();
+            let area = mass / rho as f64;
+            let theta = std::f64::consts::PI * (p[0] - x0) / len;
+            for (n, an) in a.iter_mut().enumerate() {
+                *an -= 2.0 / len * area * (theta * (n + 1) as f64).cos();
+            }
+        }
+        (pd.time, a)
+    };
+    let mut rows = vec![row(&first)];
+    for f in rest {
+        rows.push(row(&PartData::read(f)?));
+    }
     Ok(((x0, len), rows))
 }
 
