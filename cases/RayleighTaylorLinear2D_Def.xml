@@ -9,7 +9,8 @@
   interface's linear modes (free slip); the walls here are no-slip DBC (ViscoBoundFactor 1;
   0 gives free slip). dp = 0.02, 3 s.
   Run: sphyrna run cases/RayleighTaylorLinear2D_Def.xml out/RTLinear
-  then: sphyrna rtgrowth cases/RayleighTaylorLinear2D_Def.xml out/RTLinear --tfit 3
+  then: sphyrna rtgrowth cases/RayleighTaylorLinear2D_Def.xml out/RTLinear, with the
+  option tfit 3 (the fit over t <= 3; README, Rayleigh-Taylor).
 -->
 <case>
     <casedef>

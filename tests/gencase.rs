@@ -108,3 +108,22 @@ fn gencase_output_round_trips_through_the_solver_loader() {
     assert!((back.constants.b - c.constants.b).abs() < 1e-6);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Every shipped case is well-formed XML as it stands (not only after the TinyXML leniencies
+/// that the loader applies), so that other tools (Python's ElementTree, xmllint) read it too.
+#[test]
+fn shipped_cases_are_well_formed_xml() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cases");
+    let mut n = 0;
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "xml") {
+            let text = std::fs::read_to_string(&p).unwrap();
+            if let Err(err) = roxmltree::Document::parse(&text) {
+                panic!("{}: {err}", p.display());
+            }
+            n += 1;
+        }
+    }
+    assert!(n >= 10, "only {n} case files found");
+}

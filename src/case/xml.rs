@@ -9,16 +9,23 @@ use std::path::{Path, PathBuf};
 /// line numbers in messages stay those of the user's file:
 /// * the `<?xml …?>` declaration is blanked wherever it stands (a comment may precede it);
 /// * `<` and `>` inside quoted attribute values become entities;
-/// * a bare `&` that starts no entity becomes `&amp;`.
+/// * a bare `&` that starts no entity becomes `&amp;`;
+/// * `--` inside a comment (a command line with options, a `---` rule) becomes `- `, and a
+///   comment body ending in `-` ends in a space instead (XML 1.0 §2.5 forbids both).
 pub fn make_well_formed(src: &str) -> String {
     let b = src.as_bytes();
     let mut out = String::with_capacity(src.len() + 64);
     let mut i = 0;
     while i < b.len() {
         if src[i..].starts_with("<!--") {
-            let end = src[i..].find("-->").map(|e| i + e + 3).unwrap_or(b.len());
-            out.push_str(&src[i..end]);
-            i = end;
+            let close = src[i + 4..].find("-->").map(|e| i + 4 + e);
+            let body_end = close.unwrap_or(b.len());
+            out.push_str("<!--");
+            out.push_str(&comment_body(&src[i + 4..body_end]));
+            if close.is_some() {
+                out.push_str("-->");
+            }
+            i = close.map(|c| c + 3).unwrap_or(b.len());
         } else if src[i..].starts_with("<?") {
             let end = src[i..].find("?>").map(|e| i + e + 2).unwrap_or(b.len());
             out.extend(
@@ -82,6 +89,23 @@ pub fn make_well_formed(src: &str) -> String {
             out.push(ch);
             i += ch.len_utf8();
         }
+    }
+    out
+}
+
+/// A comment body made legal: every `-` that follows a `-` becomes a space, and so does a
+/// final `-` (it would touch the closing `-->`). Same length, same line breaks.
+fn comment_body(body: &str) -> String {
+    let mut out = String::with_capacity(body.len());
+    let mut prev_dash = false;
+    for c in body.chars() {
+        let dash = c == '-' && !prev_dash;
+        out.push(if c == '-' && prev_dash { ' ' } else { c });
+        prev_dash = dash;
+    }
+    if out.ends_with('-') {
+        out.pop();
+        out.push(' ');
     }
     out
 }
@@ -210,4 +234,33 @@ pub fn collect_vars(ctx: &mut Ctx, node: Node) -> Result<()> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::make_well_formed;
+
+    fn parses(s: &str) -> bool {
+        roxmltree::Document::parse(&make_well_formed(s)).is_ok()
+    }
+
+    #[test]
+    fn double_dashes_in_comments_are_accepted_as_tinyxml_does() {
+        let src = "<!--\n run: sphyrna x --tfit 3\n ---- rule ----\n--><case a=\"1\"><!-- end ---></case>";
+        assert!(roxmltree::Document::parse(src).is_err());
+        let fixed = make_well_formed(src);
+        assert_eq!(fixed.len(), src.len());
+        assert_eq!(fixed.lines().count(), src.lines().count());
+        let doc = roxmltree::Document::parse(&fixed).unwrap();
+        assert_eq!(doc.root_element().attribute("a"), Some("1"));
+        // An unclosed comment stays an error.
+        assert!(!parses("<case><!-- never closed </case>"));
+    }
+
+    #[test]
+    fn quoted_brackets_and_bare_ampersands_are_escaped() {
+        assert!(parses(
+            "<?xml version=\"1.0\" ?><c v=\"a<b & c>d\">x & y</c>"
+        ));
+    }
 }
