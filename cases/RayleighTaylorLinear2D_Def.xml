@@ -9,8 +9,9 @@
   interface's linear modes (free slip); the walls here are no-slip DBC (ViscoBoundFactor 1;
   0 gives free slip). dp = 0.02, 3 s.
   Run: sphyrna run cases/RayleighTaylorLinear2D_Def.xml out/RTLinear
-  then: sphyrna rtgrowth cases/RayleighTaylorLinear2D_Def.xml out/RTLinear, with the
-  option tfit 3 (the fit over t <= 3; README, Rayleigh-Taylor).
+  then: sphyrna rtgrowth cases/RayleighTaylorLinear2D_Def.xml out/RTLinear
+  (it fits the mode over its linear range, k a <= 0.1, t <= 1.1 here; fitting further,
+  into the saturation, gives a lower rate).
 -->
 <case>
     <casedef>

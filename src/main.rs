@@ -237,7 +237,8 @@ fn rtgrowth_command(
     modes: Option<usize>,
 ) -> sphyrna::Result<()> {
     use sphyrna::validation::twophase::{
-        rt_amplitude, rt_growth_rate, rt_linear_growth, rt_modes, rt_parameters,
+        RT_LINEAR_KA, rt_amplitude, rt_growth_rate, rt_linear_growth, rt_linear_window, rt_modes,
+        rt_parameters,
     };
     let nmodes = modes.unwrap_or(3).max(1);
     let ((x0, len), rows) = rt_modes(c, outdir, nmodes)?;
@@ -266,15 +267,29 @@ fn rtgrowth_command(
         let series: Vec<(f64, f64)> = rows.iter().map(|(t, a)| (*t, a[n].abs())).collect();
         let k = (n + 1) as f64 * std::f64::consts::PI / len;
         let theory = rt_linear_growth(atwood, g, nu, k);
+        let ka_end = series
+            .iter()
+            .take_while(|(t, _)| *t <= tfit)
+            .last()
+            .map_or(0.0, |(_, a)| k * a);
         match rt_growth_rate(&series, tfit) {
             Some(fit) => println!(
-                "# mode {}: a(0) {:.4e} m, k a(0) {:.3}, growth {fit:.4} 1/s (t <= {tfit}), linear theory {theory:.4} 1/s, {:+.1} %",
+                "# mode {}: a(0) {:.4e} m, k a(0) {:.3}, growth {fit:.4} 1/s (t <= {tfit}, k a up to {ka_end:.3}), linear theory {theory:.4} 1/s, {:+.1} %",
                 n + 1,
                 series[0].1,
                 k * series[0].1,
                 100.0 * (fit / theory - 1.0)
             ),
             None => println!("# mode {}: no Part file with 0 < t <= {tfit}", n + 1),
+        }
+        // The same fit over the linear range only: the Part files before k |a| first exceeds
+        // RT_LINEAR_KA (a mode grows as cosh only while k a << 1; beyond, it saturates).
+        let t_lin = rt_linear_window(&series, k);
+        if let (Some(tl), Some(fit)) = (t_lin, t_lin.and_then(|tl| rt_growth_rate(&series, tl))) {
+            println!(
+                "#   linear range (k a <= {RT_LINEAR_KA}: t <= {tl:.3}): growth {fit:.4} 1/s, {:+.1} %",
+                100.0 * (fit / theory - 1.0)
+            );
         }
     }
     Ok(())

@@ -437,8 +437,9 @@ fn rayleigh_taylor_grows() {
     assert!(s.last().unwrap().1 > 1.3 * s[0].1, "{s:?}");
     let n = rt_growth_rate(&s, 1.0).unwrap();
     assert!((n / 1.2491 - 1.0).abs() < 0.35, "growth rate {n}");
-    // The wall mode cos(pi x / L) grows within 20 % of linear theory (-13 % here, -11 % at
-    // dp = 0.02 and at a 6 times smaller amplitude: BENCHMARKS.md).
+    // The wall mode cos(pi x / L) grows within 20 % of linear theory (-13 % here: this start,
+    // k a = 0.45, is far beyond the linear range; rayleigh_taylor_linear_growth checks the
+    // linear regime).
     let ((_, len), modes) = rt_modes(&c, &out, 1).unwrap();
     let (atwood, g, nu) = rt_parameters(&c).unwrap();
     let a1: Vec<(f64, f64)> = modes.iter().map(|(t, a)| (*t, a[0].abs())).collect();
@@ -447,6 +448,41 @@ fn rayleigh_taylor_grows() {
     assert!(
         (fit / theory - 1.0).abs() < 0.2,
         "mode 1 {fit} against {theory}"
+    );
+}
+
+/// RayleighTaylorLinear2D at dp = 0.02 (the coarsest lattice that carries its 0.02 amplitude)
+/// to t = 1: over the linear range (k a <= 0.1) the wall mode cos(pi x / L) grows as
+/// cosh(sigma t) with sigma within 5 % of linear viscous theory (-2.8 % measured here and
+/// -2.7 % at dp = 0.01; fitting to t = 3, k a 0.35, gives -11 %: saturation, BENCHMARKS.md).
+#[test]
+fn rayleigh_taylor_linear_growth() {
+    use sphyrna::validation::twophase::{
+        rt_growth_rate, rt_linear_growth, rt_linear_window, rt_modes, rt_parameters,
+    };
+    let out = tmp_out("rtlin");
+    run_case(
+        "RayleighTaylorLinear2D",
+        &out,
+        &["--dp", "0.02", "--tmax", "1.0"],
+    );
+    let c = load("RayleighTaylorLinear2D_Def.xml", Some(0.02));
+    let ((_, len), modes) = rt_modes(&c, &out, 1).unwrap();
+    let (atwood, g, nu) = rt_parameters(&c).unwrap();
+    let k = std::f64::consts::PI / len;
+    let a1: Vec<(f64, f64)> = modes.iter().map(|(t, a)| (*t, a[0].abs())).collect();
+    assert!(
+        (k * a1[0].1 - 0.07).abs() < 0.01,
+        "k a(0) = {}",
+        k * a1[0].1
+    );
+    let tl = rt_linear_window(&a1, k).unwrap();
+    assert!(tl >= 0.8, "linear range ends at {tl}");
+    let fit = rt_growth_rate(&a1, tl).unwrap();
+    let theory = rt_linear_growth(atwood, g, nu, k);
+    assert!(
+        (fit / theory - 1.0).abs() < 0.05,
+        "mode 1 {fit} against {theory} (t <= {tl})"
     );
 }
 

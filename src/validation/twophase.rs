@@ -212,6 +212,22 @@ pub fn rt_parameters(case: &Case) -> Result<(f64, f64, f64)> {
     Ok((atwood, g, nu))
 }
 
+/// Largest k a for which a Rayleigh-Taylor mode is taken to be linear: the third-order
+/// correction to a single mode's amplitude is of relative size (k a)^2 (Jacobs & Catton 1988,
+/// JFM 187:329), about 1 % at k a = 0.1.
+pub const RT_LINEAR_KA: f64 = 0.1;
+
+/// End of the linear range of a mode series: the time of the last Part file before k |a|
+/// first exceeds [`RT_LINEAR_KA`]; `None` when no Part file after t = 0 is inside it.
+pub fn rt_linear_window(series: &[(f64, f64)], k: f64) -> Option<f64> {
+    series
+        .iter()
+        .take_while(|(_, a)| k * a.abs() <= RT_LINEAR_KA)
+        .map(|(t, _)| *t)
+        .filter(|t| *t > 0.0)
+        .last()
+}
+
 /// Growth rate n of A(t) = A0 cosh(n t) (linear theory from rest), least squares of
 /// acosh(A/A0) = n t over the points with 0 < t <= `tmax`.
 pub fn rt_growth_rate(series: &[(f64, f64)], tmax: f64) -> Option<f64> {
@@ -223,4 +239,42 @@ pub fn rt_growth_rate(series: &[(f64, f64)], tmax: f64) -> Option<f64> {
         sty += t * y;
     }
     (stt > 0.0).then(|| sty / stt)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{RT_LINEAR_KA, rt_growth_rate, rt_linear_window};
+
+    /// a0 cosh(n t) sampled every 0.1 s to 3 s.
+    fn cosh_series(a0: f64, n: f64) -> Vec<(f64, f64)> {
+        (0..=30)
+            .map(|i| {
+                let t = 0.1 * i as f64;
+                (t, a0 * (n * t).cosh())
+            })
+            .collect()
+    }
+
+    #[test]
+    fn growth_fit_recovers_a_pure_cosh() {
+        let s = cosh_series(0.02, 0.93);
+        for tmax in [1.0, 3.0] {
+            assert!((rt_growth_rate(&s, tmax).unwrap() - 0.93).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn linear_window_ends_before_k_a_passes_the_limit() {
+        let k = std::f64::consts::PI;
+        let s = cosh_series(0.02, 0.93);
+        let tl = rt_linear_window(&s, k).unwrap();
+        let (t_next, a_next) = s.iter().find(|(t, _)| *t > tl + 1e-12).copied().unwrap();
+        assert!(k * s.iter().find(|(t, _)| *t == tl).unwrap().1 <= RT_LINEAR_KA);
+        assert!(k * a_next > RT_LINEAR_KA && t_next > tl);
+        // Signs do not matter (a mode's amplitude may be negative); a start already beyond
+        // the limit has no linear window.
+        let neg: Vec<(f64, f64)> = s.iter().map(|(t, a)| (*t, -a)).collect();
+        assert_eq!(rt_linear_window(&neg, k), Some(tl));
+        assert_eq!(rt_linear_window(&cosh_series(0.15, 0.93), k), None);
+    }
 }
