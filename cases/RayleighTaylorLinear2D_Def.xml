@@ -10,7 +10,7 @@
   0 gives free slip). dp = 0.02, 3 s.
   Run: sphyrna run cases/RayleighTaylorLinear2D_Def.xml out/RTLinear
   then: sphyrna rtgrowth cases/RayleighTaylorLinear2D_Def.xml out/RTLinear
-  (it fits the mode over its linear range, k a <= 0.1, t <= 1.1 here; fitting further,
+  (it fits the mode over its linear range, k a <= 0.1, t <= 1.0 at dp 0.02; fitting further,
   into the saturation, gives a lower rate).
 -->
 <case>

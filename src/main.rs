@@ -284,8 +284,9 @@ fn rtgrowth_command(
         }
         // The same fit over the linear range only: the Part files before k |a| first exceeds
         // RT_LINEAR_KA (a mode grows as cosh only while k a << 1; beyond, it saturates).
-        let t_lin = rt_linear_window(&series, k);
-        if let (Some(tl), Some(fit)) = (t_lin, t_lin.and_then(|tl| rt_growth_rate(&series, tl))) {
+        if let Some(tl) = rt_linear_window(&series, k)
+            && let Some(fit) = rt_growth_rate(&series, tl)
+        {
             println!(
                 "#   linear range (k a <= {RT_LINEAR_KA}: t <= {tl:.3}): growth {fit:.4} 1/s, {:+.1} %",
                 100.0 * (fit / theory - 1.0)

@@ -423,13 +423,22 @@ fn layered_phases_start_hydrostatic() {
     assert_eq!(crossings, columns.len(), "one interface per column");
 }
 
+/// The Rayleigh-Taylor wall mode cos(pi x / L) of a run: its wavenumber k = pi / L, the
+/// series (t, |a_1|), and its linear viscous growth rate.
+fn rt_mode1(c: &case::Case, out: &Path) -> (f64, Vec<(f64, f64)>, f64) {
+    use sphyrna::validation::twophase::{rt_linear_growth, rt_modes, rt_parameters};
+    let ((_, len), modes) = rt_modes(c, out, 1).unwrap();
+    let (atwood, g, nu) = rt_parameters(c).unwrap();
+    let k = std::f64::consts::PI / len;
+    let a1 = modes.iter().map(|(t, a)| (*t, a[0].abs())).collect();
+    (k, a1, rt_linear_growth(atwood, g, nu, k))
+}
+
 /// Rayleigh-Taylor at dp = 0.04 (25 particles across): the interface amplitude grows, with
 /// an early growth rate within 35 % of linear theory (1.2491 1/s with Re = 420).
 #[test]
 fn rayleigh_taylor_grows() {
-    use sphyrna::validation::twophase::{
-        rt_amplitude, rt_growth_rate, rt_linear_growth, rt_modes, rt_parameters,
-    };
+    use sphyrna::validation::twophase::{rt_amplitude, rt_growth_rate};
     let out = tmp_out("rt");
     run_case("RayleighTaylor2D", &out, &["--dp", "0.04", "--tmax", "1.0"]);
     let c = load("RayleighTaylor2D_Def.xml", Some(0.04));
@@ -440,11 +449,8 @@ fn rayleigh_taylor_grows() {
     // The wall mode cos(pi x / L) grows within 20 % of linear theory (-13 % here: this start,
     // k a = 0.45, is far beyond the linear range; rayleigh_taylor_linear_growth checks the
     // linear regime).
-    let ((_, len), modes) = rt_modes(&c, &out, 1).unwrap();
-    let (atwood, g, nu) = rt_parameters(&c).unwrap();
-    let a1: Vec<(f64, f64)> = modes.iter().map(|(t, a)| (*t, a[0].abs())).collect();
+    let (_, a1, theory) = rt_mode1(&c, &out);
     let fit = rt_growth_rate(&a1, 1.0).unwrap();
-    let theory = rt_linear_growth(atwood, g, nu, std::f64::consts::PI / len);
     assert!(
         (fit / theory - 1.0).abs() < 0.2,
         "mode 1 {fit} against {theory}"
@@ -457,9 +463,7 @@ fn rayleigh_taylor_grows() {
 /// -2.7 % at dp = 0.01; fitting to t = 3, k a 0.35, gives -11 %: saturation, BENCHMARKS.md).
 #[test]
 fn rayleigh_taylor_linear_growth() {
-    use sphyrna::validation::twophase::{
-        rt_growth_rate, rt_linear_growth, rt_linear_window, rt_modes, rt_parameters,
-    };
+    use sphyrna::validation::twophase::{rt_growth_rate, rt_linear_window};
     let out = tmp_out("rtlin");
     run_case(
         "RayleighTaylorLinear2D",
@@ -467,10 +471,7 @@ fn rayleigh_taylor_linear_growth() {
         &["--dp", "0.02", "--tmax", "1.0"],
     );
     let c = load("RayleighTaylorLinear2D_Def.xml", Some(0.02));
-    let ((_, len), modes) = rt_modes(&c, &out, 1).unwrap();
-    let (atwood, g, nu) = rt_parameters(&c).unwrap();
-    let k = std::f64::consts::PI / len;
-    let a1: Vec<(f64, f64)> = modes.iter().map(|(t, a)| (*t, a[0].abs())).collect();
+    let (k, a1, theory) = rt_mode1(&c, &out);
     assert!(
         (k * a1[0].1 - 0.07).abs() < 0.01,
         "k a(0) = {}",
@@ -479,7 +480,6 @@ fn rayleigh_taylor_linear_growth() {
     let tl = rt_linear_window(&a1, k).unwrap();
     assert!(tl >= 0.8, "linear range ends at {tl}");
     let fit = rt_growth_rate(&a1, tl).unwrap();
-    let theory = rt_linear_growth(atwood, g, nu, k);
     assert!(
         (fit / theory - 1.0).abs() < 0.05,
         "mode 1 {fit} against {theory} (t <= {tl})"
