@@ -42,6 +42,7 @@
                         <size x="#1.0-2*Dp" y="0" z="#2.0-2*Dp" />
                     </drawbox>
                     <setmkfluid mk="1" />
+                    <setdrawmode mode="solid" comment="the nodes inside only: in the default mode full the outline is drawn too, which puts the lattice nodes nearest the curve into the heavy fluid on both sides, lowering the interface by about 0.75 dp on average" />
                     <drawpolygon>
                         <point x="0.000000" y="0" z="1.000000" />
                         <point x="0.012500" y="0" z="0.988231" />
@@ -127,7 +128,7 @@
                         <point x="1" y="0" z="#2.0-0.5*Dp" />
                         <point x="0" y="0" z="#2.0-0.5*Dp" />
                     </drawpolygon>
-                    <setmkbound mk="0" comment="walls last, so they replace the heavy fluid the polygon puts on the columns x = 0 and x = 1" />
+                    <setmkbound mk="0" comment="walls last, so they replace any fluid on their nodes" />
                     <drawbox>
                         <boxfill>all</boxfill>
                         <point x="0" y="0" z="0" />

@@ -10,8 +10,9 @@
   0 gives free slip). dp = 0.02, 3 s.
   Run: sphyrna run cases/RayleighTaylorLinear2D_Def.xml out/RTLinear
   then: sphyrna rtgrowth cases/RayleighTaylorLinear2D_Def.xml out/RTLinear
-  (it fits the mode over its linear range, k a <= 0.1, t <= 1.0 at dp 0.02; fitting further,
-  into the saturation, gives a lower rate).
+  (it fits the mode over its linear range, k a <= 0.1: t <= 1.7 at dp 0.02, where the
+  lattice's staircase carries the one-dp amplitude as k a(0) = 0.041, t <= 1.3 at dp 0.01 with
+  k a(0) = 0.055; fitting further, into the saturation, gives a lower rate).
 -->
 <case>
     <casedef>
@@ -41,6 +42,7 @@
                         <size x="#1.0-2*Dp" y="0" z="#2.0-2*Dp" />
                     </drawbox>
                     <setmkfluid mk="1" />
+                    <setdrawmode mode="solid" comment="the nodes inside only: in the default mode full the outline is drawn too, which puts the lattice nodes nearest the curve into the heavy fluid on both sides, lowering the interface by about 0.75 dp on average" />
                     <drawpolygon>
                         <point x="0.000000" y="0" z="0.980000" />
                         <point x="0.012500" y="0" z="0.980015" />
@@ -126,7 +128,7 @@
                         <point x="1" y="0" z="#2.0-0.5*Dp" />
                         <point x="0" y="0" z="#2.0-0.5*Dp" />
                     </drawpolygon>
-                    <setmkbound mk="0" comment="walls last, so they replace the heavy fluid the polygon puts on the columns x = 0 and x = 1" />
+                    <setmkbound mk="0" comment="walls last, so they replace any fluid on their nodes" />
                     <drawbox>
                         <boxfill>all</boxfill>
                         <point x="0" y="0" z="0" />

@@ -127,3 +127,54 @@ fn shipped_cases_are_well_formed_xml() {
     }
     assert!(n >= 10, "only {n} case files found");
 }
+
+/// A triangle of fluid drawn with `drawpolygon`: in mode solid the lattice nodes inside it
+/// (even-odd rule; nodes on its edges may go either way) and none outside; in the default
+/// mode full also the nodes nearest its outline, some of them outside (GenCase's outline),
+/// which is why the Rayleigh-Taylor cases draw their interface polygon in mode solid.
+#[test]
+fn polygon_draw_modes() {
+    let dir = std::env::temp_dir().join(format!("sphyrna-polygon-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // Vertices (0, 0), (1, 0), (0, 0.7).
+    let eps = 1e-9;
+    let closed = |x: f64, z: f64| x > -eps && z > -eps && z < 0.7 * (1.0 - x) + eps;
+    let open = |x: f64, z: f64| x > eps && z > eps && z < 0.7 * (1.0 - x) - eps;
+    let interior = (1..20)
+        .flat_map(|i| (1..14).map(move |k| (0.05 * i as f64, 0.05 * k as f64)))
+        .filter(|&(x, z)| open(x, z))
+        .count();
+    for mode in ["solid", "full"] {
+        let xml = format!(
+            r#"<?xml version="1.0" encoding="UTF-8" ?>
+<case><casedef>
+  <constantsdef><gravity x="0" y="0" z="-9.81" /><rhop0 value="1000" /><hswl value="0" auto="true" />
+    <gamma value="7" /><speedsystem value="0" auto="true" /><coefsound value="20" />
+    <speedsound value="0" auto="true" /><coefh value="1.0" /><cflnumber value="0.2" /></constantsdef>
+  <geometry>
+    <definition dp="0.05"><pointmin x="-0.2" y="0" z="-0.2" /><pointmax x="1.2" y="0" z="1" /></definition>
+    <commands><mainlist>
+      <setmkfluid mk="0" /><setdrawmode mode="{mode}" />
+      <drawpolygon><point x="0" y="0" z="0" /><point x="1" y="0" z="0" /><point x="0" y="0" z="0.7" /></drawpolygon>
+      <setmkbound mk="0" /><setdrawmode mode="full" />
+      <drawbox><boxfill>bottom</boxfill><point x="-0.1" y="0" z="-0.1" /><size x="1.2" y="0" z="0.5" /></drawbox>
+    </mainlist></commands>
+  </geometry></casedef>
+  <execution><parameters><parameter key="Visco" value="0.01" /><parameter key="TimeMax" value="0.1" /><parameter key="TimeOut" value="0.1" /></parameters></execution>
+</case>"#
+        );
+        let p = dir.join(format!("Poly{mode}_Def.xml"));
+        std::fs::write(&p, xml).unwrap();
+        let c = case::load(&p, &Overrides::default()).unwrap();
+        let fluid: Vec<[f64; 3]> = (c.nbound()..c.np()).map(|i| c.particles.pos[i]).collect();
+        let outside = fluid.iter().filter(|p| !closed(p[0], p[2])).count();
+        let inner = fluid.iter().filter(|p| open(p[0], p[2])).count();
+        assert_eq!(inner, interior, "{mode}: interior nodes missing");
+        if mode == "solid" {
+            assert_eq!(outside, 0, "solid mode drew nodes outside the polygon");
+        } else {
+            assert!(outside > 0, "full mode drew no outline");
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
