@@ -129,6 +129,25 @@ enum Cmd {
         #[arg(long, value_name = "N")]
         modes: Option<usize>,
     },
+    /// Interface of a 2-D two-phase run (level 1/2 of the heavy phase's volume fraction) at
+    /// given times: spike and bubble tips, length, and the area between it and the interface
+    /// of other runs (other resolutions) at the same times; CSV.
+    Rtshape {
+        outdir: PathBuf,
+        /// Times [s]; the nearest Part file of each run is used.
+        #[arg(long, value_delimiter = ',', default_value = "1,3,5")]
+        times: Vec<f64>,
+        /// Runs to compare with (the same case at other dp).
+        #[arg(long, value_name = "OUTDIR")]
+        against: Vec<PathBuf>,
+        /// Grid spacing [m] (default: h / 3 of OUTDIR's run).
+        #[arg(long)]
+        cell: Option<f64>,
+        /// Write the interface of OUTDIR at each time as segments x1;z1;x2;z2 to
+        /// PREFIX_tT.csv.
+        #[arg(long, value_name = "PREFIX")]
+        segments: Option<PathBuf>,
+    },
     /// Wave height and period (zero up-crossing) at every SWL gauge of a run, against the
     /// target wave; with --reflection X1,X2 also the incident and reflected amplitudes from
     /// the gauges named xX1 and xX2 (Goda & Suzuki 1976).
@@ -291,6 +310,71 @@ fn rtgrowth_command(
                 "#   linear range (k a <= {RT_LINEAR_KA}: t <= {tl:.3}): growth {fit:.4} 1/s, {:+.1} %",
                 100.0 * (fit / theory - 1.0)
             );
+        }
+    }
+    Ok(())
+}
+
+/// `sphyrna rtshape`: the interface of a two-phase run at given times, against other runs.
+fn rtshape_command(
+    outdir: &Path,
+    times: &[f64],
+    against: &[PathBuf],
+    cell: Option<f64>,
+    segments: Option<&Path>,
+) -> sphyrna::Result<()> {
+    use sphyrna::validation::interface::{
+        Grid, RunInterface, area_between, contour, length, z_extent,
+    };
+    let run = RunInterface::open(outdir)?;
+    let refs = against
+        .iter()
+        .map(|o| RunInterface::open(o))
+        .collect::<sphyrna::Result<Vec<_>>>()?;
+    let first = run.part_near(0.0)?;
+    let grid = Grid::over_fluid(&first, cell.unwrap_or(first.h / 3.0));
+    println!(
+        "# interface: level 1/2 of the heavy phase's volume fraction (Shepard, Wendland, h of each run) on a {} x {} grid of {:.3e} m",
+        grid.nx, grid.nz, grid.cell
+    );
+    let mut head = vec![
+        "time [s]".to_string(),
+        "spike tip z [m]".into(),
+        "bubble tip z [m]".into(),
+        "length [m]".into(),
+    ];
+    for o in against {
+        let o = o.display();
+        head.push(format!("area between, {o} [m^2]"));
+        head.push(format!("mean distance, {o} [m]"));
+    }
+    println!("{}", head.join(";"));
+    for &t in times {
+        let pd = run.part_near(t)?;
+        let f = run.heavy_fraction(&pd, grid);
+        let segs = contour(&f, 0.5);
+        let (spike, bubble) = z_extent(&segs);
+        let len = length(&segs);
+        let mut row = vec![
+            format!("{:.4}", pd.time),
+            format!("{spike:.5}"),
+            format!("{bubble:.5}"),
+            format!("{len:.5}"),
+        ];
+        for r in &refs {
+            let pr = r.part_near(t)?;
+            let area = area_between(&f, &r.heavy_fraction(&pr, grid), 0.5)?;
+            row.push(format!("{area:.4e}"));
+            row.push(format!("{:.4e}", area / len));
+        }
+        println!("{}", row.join(";"));
+        if let Some(prefix) = segments {
+            let path = PathBuf::from(format!("{}_t{:.3}.csv", prefix.display(), pd.time));
+            let mut text = String::from("x1 [m];z1 [m];x2 [m];z2 [m]\n");
+            for s in &segs {
+                text.push_str(&format!("{};{};{};{}\n", s[0], s[1], s[2], s[3]));
+            }
+            sphyrna::output::bi4::write_atomic(&path, text.as_bytes())?;
         }
     }
     Ok(())
@@ -475,6 +559,13 @@ fn real_main(cli: Cli) -> sphyrna::Result<()> {
             dp,
             modes,
         } => rtgrowth_command(&load_with_dp(&case, dp)?, &outdir, tfit, modes)?,
+        Cmd::Rtshape {
+            outdir,
+            times,
+            against,
+            cell,
+            segments,
+        } => rtshape_command(&outdir, &times, &against, cell, segments.as_deref())?,
         Cmd::Waves {
             outdir,
             from,

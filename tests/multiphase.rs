@@ -446,8 +446,8 @@ fn rayleigh_taylor_grows() {
     assert!(s.last().unwrap().1 > 1.3 * s[0].1, "{s:?}");
     let n = rt_growth_rate(&s, 1.0).unwrap();
     assert!((n / 1.2491 - 1.0).abs() < 0.35, "growth rate {n}");
-    // The wall mode cos(pi x / L) grows within 20 % of linear theory (-13 % here: this start,
-    // k a = 0.45, is far beyond the linear range; rayleigh_taylor_linear_growth checks the
+    // The wall mode cos(pi x / L) grows within 20 % of linear theory (-12 % here: this start,
+    // k a = 0.42, is far beyond the linear range; rayleigh_taylor_linear_growth checks the
     // linear regime).
     let (_, a1, theory) = rt_mode1(&c, &out);
     let fit = rt_growth_rate(&a1, 1.0).unwrap();
@@ -455,12 +455,40 @@ fn rayleigh_taylor_grows() {
         (fit / theory - 1.0).abs() < 0.2,
         "mode 1 {fit} against {theory}"
     );
+    // The traced interface (`sphyrna rtshape`): at t = 0 within a fraction of dp of
+    // z = 1 - 0.15 sin(2 pi x) (mean distance 0.16 dp; 0.75 dp when the polygon was drawn in
+    // mode full, whose outline adds the nodes nearest the curve to the heavy fluid); at t = 1
+    // the spike (0.80) has fallen and the bubble (1.19) risen beyond the initial extremes
+    // (0.85, 1.15), and the interface has stretched (by 19 %).
+    use sphyrna::validation::interface::{
+        Grid, PhaseField, RunInterface, area_between, contour, length, z_extent,
+    };
+    let run = RunInterface::open(&out).unwrap();
+    let p0 = run.part_near(0.0).unwrap();
+    let grid = Grid::over_fluid(&p0, p0.h / 3.0);
+    let f0 = run.heavy_fraction(&p0, grid);
+    let exact = PhaseField::from_fn(grid, |x, z| {
+        f64::from(z > 1.0 - 0.15 * (2.0 * std::f64::consts::PI * x).sin())
+    });
+    let l0 = length(&contour(&f0, 0.5));
+    let d0 = area_between(&f0, &exact, 0.5).unwrap() / l0;
+    assert!(
+        d0 < 0.25 * 0.04,
+        "mean distance from the initial interface {d0}"
+    );
+    let s1 = contour(&run.heavy_fraction(&run.part_near(1.0).unwrap(), grid), 0.5);
+    let (spike, bubble) = z_extent(&s1);
+    assert!(
+        spike < 0.83 && bubble > 1.17,
+        "tips at t = 1: {spike} {bubble}"
+    );
+    assert!(length(&s1) > 1.05 * l0, "length {} from {l0}", length(&s1));
 }
 
 /// RayleighTaylorLinear2D at dp = 0.02 (the coarsest lattice that carries its 0.02 amplitude)
 /// to t = 1: over the linear range (k a <= 0.1) the wall mode cos(pi x / L) grows as
-/// cosh(sigma t) with sigma within 5 % of linear viscous theory (-2.8 % measured here and
-/// -2.7 % at dp = 0.01; fitting to t = 3, k a 0.35, gives -11 %: saturation, BENCHMARKS.md).
+/// cosh(sigma t) with sigma within 5 % of linear viscous theory (-2.5 % measured here;
+/// fitting to t = 3, into the saturation, gives -10 %: BENCHMARKS.md).
 #[test]
 fn rayleigh_taylor_linear_growth() {
     use sphyrna::validation::twophase::{rt_growth_rate, rt_linear_window};
@@ -472,11 +500,11 @@ fn rayleigh_taylor_linear_growth() {
     );
     let c = load("RayleighTaylorLinear2D_Def.xml", Some(0.02));
     let (k, a1, theory) = rt_mode1(&c, &out);
-    assert!(
-        (k * a1[0].1 - 0.07).abs() < 0.01,
-        "k a(0) = {}",
-        k * a1[0].1
-    );
+    // The start is a small mode-1 perturbation: the nominal k a = 0.064 of
+    // z = 1 - 0.02 cos(pi x), less what the lattice's staircase of a one-dp amplitude loses
+    // where the curve's extremes lie on lattice rows (0.041 at dp 0.02, 0.055 at dp 0.01).
+    let ka0 = k * a1[0].1;
+    assert!((0.035..0.07).contains(&ka0), "k a(0) = {ka0}");
     let tl = rt_linear_window(&a1, k).unwrap();
     assert!(tl >= 0.8, "linear range ends at {tl}");
     let fit = rt_growth_rate(&a1, tl).unwrap();
