@@ -282,6 +282,12 @@ impl RunInterface {
         }
         let mut pd =
             best.ok_or_else(|| Error::Run(format!("{}: no Part file", self.out.display())))?;
+        if !pd.data2d {
+            return Err(Error::Run(format!(
+                "{}: the interface is traced for 2-D runs only",
+                self.out.display()
+            )));
+        }
         pd.phases = Some(self.eos.clone());
         Ok(pd)
     }
