@@ -327,11 +327,15 @@ fn rtshape_command(
         Grid, RunInterface, area_between, contour, length, z_extent,
     };
     let run = RunInterface::open(outdir)?;
+    // One pass over each run's Part files: the start (for the grid) and every time asked.
+    let mut wanted = vec![0.0];
+    wanted.extend_from_slice(times);
+    let mut parts = run.parts_near(&wanted)?;
+    let first = parts.remove(0);
     let refs = against
         .iter()
-        .map(|o| RunInterface::open(o))
+        .map(|o| RunInterface::open(o).and_then(|r| Ok((r.parts_near(times)?, r))))
         .collect::<sphyrna::Result<Vec<_>>>()?;
-    let first = run.part_near(0.0)?;
     let grid = Grid::over_fluid(&first, cell.unwrap_or(first.h / 3.0));
     println!(
         "# interface: level 1/2 of the heavy phase's volume fraction (Shepard, Wendland, h of each run) on a {} x {} grid of {:.3e} m",
@@ -349,9 +353,8 @@ fn rtshape_command(
         head.push(format!("mean distance, {o} [m]"));
     }
     println!("{}", head.join(";"));
-    for &t in times {
-        let pd = run.part_near(t)?;
-        let f = run.heavy_fraction(&pd, grid);
+    for (i, pd) in parts.iter().enumerate() {
+        let f = run.heavy_fraction(pd, grid);
         let segs = contour(&f, 0.5);
         let (spike, bubble) = z_extent(&segs);
         let len = length(&segs);
@@ -361,9 +364,8 @@ fn rtshape_command(
             format!("{bubble:.5}"),
             format!("{len:.5}"),
         ];
-        for r in &refs {
-            let pr = r.part_near(t)?;
-            let area = area_between(&f, &r.heavy_fraction(&pr, grid), 0.5)?;
+        for (rparts, r) in &refs {
+            let area = area_between(&f, &r.heavy_fraction(&rparts[i], grid), 0.5)?;
             row.push(format!("{area:.4e}"));
             row.push(format!("{:.4e}", area / len));
         }

@@ -61,57 +61,86 @@ pub struct Sample {
     pub kcorr: f64,
 }
 
-/// Interpolates at `points` from the fluid particles of one PART.
-pub fn interpolate(pd: &PartData, points: &[[f64; 3]]) -> Vec<Sample> {
-    let dim = if pd.data2d { 2 } else { 3 };
-    let k = KernelConsts::new(KernelKind::Wendland, pd.h, pd.h, dim);
-    let cell = 2.0 * pd.h;
-    let first_fluid = pd.id_limits[2];
-    let press = pd.press();
-    let key = |p: &[f64; 3]| -> (i64, i64, i64) {
-        (
-            (p[0] / cell).floor() as i64,
-            (p[1] / cell).floor() as i64,
-            (p[2] / cell).floor() as i64,
-        )
-    };
-    let mut grid: HashMap<(i64, i64, i64), Vec<usize>> = HashMap::new();
-    for (i, p) in pd.snap.pos.iter().enumerate() {
-        if pd.snap.idp[i] as u64 >= first_fluid {
-            grid.entry(key(p)).or_default().push(i);
+/// The fluid particles of one PART binned in cells of 2h, for kernel sums at arbitrary
+/// points (`measure`, and the phase fractions of `rtshape`).
+pub struct FluidBins<'a> {
+    pd: &'a PartData,
+    kernel: KernelConsts,
+    cell: f64,
+    bins: HashMap<(i64, i64, i64), Vec<usize>>,
+}
+
+impl<'a> FluidBins<'a> {
+    pub fn new(pd: &'a PartData) -> Self {
+        let dim = if pd.data2d { 2 } else { 3 };
+        let kernel = KernelConsts::new(KernelKind::Wendland, pd.h, pd.h, dim);
+        let cell = 2.0 * pd.h;
+        let mut b = FluidBins {
+            pd,
+            kernel,
+            cell,
+            bins: HashMap::new(),
+        };
+        for (i, p) in pd.snap.pos.iter().enumerate() {
+            if pd.snap.idp[i] as u64 >= pd.id_limits[2] {
+                let k = b.key(p);
+                b.bins.entry(k).or_default().push(i);
+            }
         }
+        b
     }
-    points
-        .iter()
-        .map(|pt| {
-            let c = key(pt);
-            let mut s = Sample::default();
-            let mut sum = [0.0f64; 6];
-            for dz in -1..=1 {
-                for dy in -1..=1 {
-                    for dx in -1..=1 {
-                        let Some(list) = grid.get(&(c.0 + dx, c.1 + dy, c.2 + dz)) else {
+
+    fn key(&self, p: &[f64; 3]) -> (i64, i64, i64) {
+        (
+            (p[0] / self.cell).floor() as i64,
+            (p[1] / self.cell).floor() as i64,
+            (p[2] / self.cell).floor() as i64,
+        )
+    }
+
+    /// Calls `f(j, V_j W(r_pj))` for every fluid particle j within 2h of `pt`
+    /// (V_j = m_j / rho_j, Wendland kernel with the run's h).
+    pub fn for_each(&self, pt: &[f64; 3], mut f: impl FnMut(usize, f64)) {
+        let pd = self.pd;
+        let c = self.key(pt);
+        for dz in -1..=1 {
+            for dy in -1..=1 {
+                for dx in -1..=1 {
+                    let Some(list) = self.bins.get(&(c.0 + dx, c.1 + dy, c.2 + dz)) else {
+                        continue;
+                    };
+                    for &j in list {
+                        let q = pd.snap.pos[j];
+                        let r2 = (0..3).map(|a| (pt[a] - q[a]).powi(2)).sum::<f64>();
+                        if r2 > 4.0 * pd.h * pd.h {
                             continue;
-                        };
-                        for &j in list {
-                            let q = pd.snap.pos[j];
-                            let r2 = (0..3).map(|a| (pt[a] - q[a]).powi(2)).sum::<f64>();
-                            if r2 > 4.0 * pd.h * pd.h {
-                                continue;
-                            }
-                            let w = wendland_w(r2.sqrt() as f32, &k) as f64;
-                            let rho = pd.snap.rho[j] as f64;
-                            let vw = pd.mass(j) / rho * w;
-                            sum[0] += vw;
-                            sum[1] += vw * press[j] as f64;
-                            sum[2] += vw * rho;
-                            for a in 0..3 {
-                                sum[3 + a] += vw * pd.snap.vel[j][a] as f64;
-                            }
                         }
+                        let w = wendland_w(r2.sqrt() as f32, &self.kernel) as f64;
+                        f(j, pd.mass(j) / pd.snap.rho[j] as f64 * w);
                     }
                 }
             }
+        }
+    }
+}
+
+/// Interpolates at `points` from the fluid particles of one PART.
+pub fn interpolate(pd: &PartData, points: &[[f64; 3]]) -> Vec<Sample> {
+    let press = pd.press();
+    let bins = FluidBins::new(pd);
+    points
+        .iter()
+        .map(|pt| {
+            let mut s = Sample::default();
+            let mut sum = [0.0f64; 6];
+            bins.for_each(pt, |j, vw| {
+                sum[0] += vw;
+                sum[1] += vw * press[j] as f64;
+                sum[2] += vw * pd.snap.rho[j] as f64;
+                for a in 0..3 {
+                    sum[3 + a] += vw * pd.snap.vel[j][a] as f64;
+                }
+            });
             s.kcorr = sum[0];
             if sum[0] >= KC_LIMIT {
                 s.press = sum[1] / sum[0];

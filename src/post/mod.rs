@@ -12,6 +12,7 @@ use crate::physics::eos::tait_pressure;
 use std::path::{Path, PathBuf};
 
 /// One Part file with the constants its root carries.
+#[derive(Clone)]
 pub struct PartData {
     pub cpart: u32,
     pub time: f64,
@@ -34,6 +35,8 @@ pub struct PartData {
 pub struct PhaseEos {
     pub phase_of_id: Vec<u8>,
     pub consts: crate::physics::multiphase::MpConsts,
+    /// The densest phase (the liquid; the heavy fluid of a Rayleigh-Taylor case).
+    pub densest: u8,
 }
 
 impl PhaseEos {
@@ -60,6 +63,7 @@ impl PhaseEos {
                 return Ok(Some(std::sync::Arc::new(PhaseEos {
                     phase_of_id: t.particle_phase(&case.blocks, case.np()),
                     consts: m,
+                    densest: t.densest() as u8,
                 })));
             }
         }

@@ -5,11 +5,9 @@
 //! measures how far apart two resolutions are when no digitised reference exists
 //! (validation.md §8).
 
-use crate::case::params::KernelKind;
 use crate::error::{Error, Result};
-use crate::physics::kernel::{KernelConsts, wendland_w};
+use crate::post::measure::FluidBins;
 use crate::post::{PartData, PhaseEos, part_files};
-use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -82,46 +80,30 @@ const FLUID_SUPPORT_MIN: f64 = 0.25;
 /// Shepard interpolation of the indicator of `phase` at the grid nodes,
 /// C(x) = sum_j V_j chi_j W(x - x_j, h) / sum_j V_j W(x - x_j, h) over the fluid particles j
 /// (V_j = m_j / rho_j, Wendland C2 with the run's h; Monaghan 1992, ARAA 30:543, eq. 2.4 with
-/// the Shepard normalisation). Its level 1/2 is the interface, within a kernel width of the
-/// particles' phase boundary and free of the lattice's staircase.
-pub fn phase_fraction(pd: &PartData, eos: &PhaseEos, phase: u8, grid: Grid) -> PhaseField {
-    let kc = KernelConsts::new(KernelKind::Wendland, pd.h, pd.h, 2);
-    let support = 2.0 * pd.h;
-    let key = |x: f64, z: f64| ((x / support).floor() as i64, (z / support).floor() as i64);
-    let mut bins: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
-    for (j, &id) in pd.snap.idp.iter().enumerate() {
-        if (id as u64) >= pd.id_limits[2] {
-            let p = pd.snap.pos[j];
-            bins.entry(key(p[0], p[2])).or_default().push(j);
-        }
-    }
+/// the Shepard normalisation), the kernel sum of [`FluidBins`] that `sphyrna measure` uses.
+/// Its level 1/2 is the interface, within a kernel width of the particles' phase boundary and
+/// free of the lattice's staircase. The phases (and the per-phase masses) are those of
+/// `pd.phases`; without them every fluid particle is of phase 0.
+pub fn phase_fraction(pd: &PartData, phase: u8, grid: Grid) -> PhaseField {
+    let bins = FluidBins::new(pd);
+    let phase_of = |j: usize| {
+        pd.phases
+            .as_ref()
+            .map_or(0, |e| e.phase_of_id[pd.snap.idp[j] as usize])
+    };
+    // The nodes lie in the particles' plane (y of a 2-D run).
+    let y = pd.snap.pos.first().map_or(0.0, |p| p[1]);
     let mut c = vec![f64::NAN; grid.nx * grid.nz];
     for k in 0..grid.nz {
         for i in 0..grid.nx {
             let (x, z) = grid.node(i, k);
-            let (bx, bz) = key(x, z);
             let (mut num, mut den) = (0.0, 0.0);
-            for dz in -1..=1 {
-                for dx in -1..=1 {
-                    let Some(v) = bins.get(&(bx + dx, bz + dz)) else {
-                        continue;
-                    };
-                    for &j in v {
-                        let p = pd.snap.pos[j];
-                        let r = ((p[0] - x).powi(2) + (p[2] - z).powi(2)).sqrt();
-                        if r >= support {
-                            continue;
-                        }
-                        let ph = eos.phase_of_id[pd.snap.idp[j] as usize];
-                        let mass = eos.consts.phases[ph as usize].mass as f64;
-                        let w = mass / pd.snap.rho[j] as f64 * wendland_w(r as f32, &kc) as f64;
-                        den += w;
-                        if ph == phase {
-                            num += w;
-                        }
-                    }
+            bins.for_each(&[x, y, z], |j, vw| {
+                den += vw;
+                if phase_of(j) == phase {
+                    num += vw;
                 }
-            }
+            });
             if den >= FLUID_SUPPORT_MIN {
                 c[i + grid.nx * k] = num / den;
             }
@@ -234,8 +216,6 @@ pub struct RunInterface {
     pub out: PathBuf,
     eos: Arc<PhaseEos>,
     files: Vec<PathBuf>,
-    /// The densest phase (the heavy fluid of a Rayleigh-Taylor case).
-    pub heavy: u8,
 }
 
 impl RunInterface {
@@ -248,53 +228,65 @@ impl RunInterface {
                 out.display()
             ))
         })?;
-        let n = eos.consts.nphases.max(1) as usize;
-        let heavy = (0..n)
-            .max_by(|&a, &b| {
-                eos.consts.phases[a]
-                    .rho0
-                    .total_cmp(&eos.consts.phases[b].rho0)
-            })
-            .unwrap_or(0) as u8;
         Ok(RunInterface {
             out: out.to_path_buf(),
             eos,
             files: part_files(out)?,
-            heavy,
         })
     }
 
-    /// The Part file whose time is nearest `time` (the first one for `time` <= 0).
-    pub fn part_near(&self, time: f64) -> Result<PartData> {
-        let mut best: Option<PartData> = None;
+    /// For each of `times`, the Part file whose time is nearest (the earlier one on a tie,
+    /// the first file for a time before it, the last for a time after it), read in one pass
+    /// over the files up to the latest time asked for.
+    pub fn parts_near(&self, times: &[f64]) -> Result<Vec<PartData>> {
+        let mut order: Vec<usize> = (0..times.len()).collect();
+        order.sort_by(|&a, &b| times[a].total_cmp(&times[b]));
+        let mut found: Vec<Option<PartData>> = vec![None; times.len()];
+        let mut next = 0;
+        let mut prev: Option<PartData> = None;
         for f in &self.files {
-            let pd = PartData::read(f)?;
-            let better = best
-                .as_ref()
-                .is_none_or(|b| (pd.time - time).abs() < (b.time - time).abs());
-            let past = pd.time >= time;
-            if better {
-                best = Some(pd);
-            }
-            if past {
+            if next == order.len() {
                 break;
             }
+            let pd = PartData::read(f)?;
+            if !pd.data2d {
+                return Err(Error::Run(format!(
+                    "{}: the interface is traced for 2-D runs only",
+                    self.out.display()
+                )));
+            }
+            // The times this file reaches take it or the file before, whichever is nearer.
+            while next < order.len() && pd.time >= times[order[next]] {
+                let t = times[order[next]];
+                let pick = match &prev {
+                    Some(p) if (t - p.time).abs() <= (pd.time - t).abs() => p,
+                    _ => &pd,
+                };
+                found[order[next]] = Some(pick.clone());
+                next += 1;
+            }
+            prev = Some(pd);
         }
-        let mut pd =
-            best.ok_or_else(|| Error::Run(format!("{}: no Part file", self.out.display())))?;
-        if !pd.data2d {
-            return Err(Error::Run(format!(
-                "{}: the interface is traced for 2-D runs only",
-                self.out.display()
-            )));
-        }
-        pd.phases = Some(self.eos.clone());
-        Ok(pd)
+        let last =
+            prev.ok_or_else(|| Error::Run(format!("{}: no Part file", self.out.display())))?;
+        Ok(found
+            .into_iter()
+            .map(|pd| {
+                let mut pd = pd.unwrap_or_else(|| last.clone());
+                pd.phases = Some(self.eos.clone());
+                pd
+            })
+            .collect())
     }
 
-    /// The heavy phase's volume fraction of a Part file on `grid`.
+    /// The Part file whose time is nearest `time` (see [`RunInterface::parts_near`]).
+    pub fn part_near(&self, time: f64) -> Result<PartData> {
+        Ok(self.parts_near(&[time])?.remove(0))
+    }
+
+    /// The heavy (densest) phase's volume fraction of a Part file of this run on `grid`.
     pub fn heavy_fraction(&self, pd: &PartData, grid: Grid) -> PhaseField {
-        phase_fraction(pd, &self.eos, self.heavy, grid)
+        phase_fraction(pd, self.eos.densest, grid)
     }
 }
 
