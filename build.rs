@@ -29,6 +29,7 @@ fn main() {
     println!("cargo::rerun-if-env-changed=NVCC");
     println!("cargo::rerun-if-env-changed=CUDA_HOME");
     println!("cargo::rerun-if-env-changed=SPHYRNA_NO_CUDA");
+    println!("cargo::rerun-if-env-changed=SPHYRNA_NVCC_FLAGS");
     if std::env::var_os("SPHYRNA_NO_CUDA").is_some() {
         println!("cargo::warning=SPHYRNA_NO_CUDA set: building without the CUDA backend");
         return;
@@ -42,6 +43,12 @@ fn main() {
     let out = PathBuf::from(std::env::var("OUT_DIR").unwrap()).join("sph.ptx");
     let status = Command::new(&nvcc)
         .args(["-ptx", "-arch=compute_90", "-O3", "-std=c++17", "-Icuda"])
+        // Extra flags for benchmark builds of kernel variants (e.g. -DFORCES_MIN_BLOCKS=6).
+        .args(
+            std::env::var("SPHYRNA_NVCC_FLAGS")
+                .unwrap_or_default()
+                .split_whitespace(),
+        )
         .arg("cuda/sph.cu")
         .arg("-o")
         .arg(&out)

@@ -180,13 +180,13 @@ __device__ void fluid_forces_mp(const SphParams& p, const MpParams& m, const flo
         const int b_ph = bound ? m.bound_phase : phase[j];
         const PhaseConsts& pb = m.phases[b_ph];
         const float4 vj = velrho[j];
-        float r = sqrtf(r2);
+        float r = sqrt_rn(r2);
         float fac = kfac<KERNEL>(r, p.kernel);
         float dvx = vi.x - vj.x, dvy = vi.y - vj.y, dvz = vi.z - vj.z;
         float vdotr = dvx * dx + (D3 ? dvy * dy : 0.f) + dvz * dz;
-        float inv_r2eta2 = 1.f / (r2 + p.eta2);
+        float inv_r2eta2 = rcp_rn(r2 + p.eta2);
         float mass_j = pb.mass;
-        float inv_rho_j = 1.f / vj.w;
+        float inv_rho_j = rcp_rn(vj.w);
         float vol_j = mass_j * inv_rho_j;
         cont += vol_j * fac * vdotr;
         float press_j = press[j];

@@ -6,6 +6,36 @@
 #define PHYS __device__ __forceinline__
 #define ALMOST_ZERO 1e-18f
 
+// ---------------------------------------------------------------- IEEE arithmetic, fast path
+// sqrtf, 1/x and x/y compile to the IEEE round-to-nearest operations (sqrt.rn, rcp.rn, div.rn):
+// an approximation by the special-function unit, one Newton correction that rounds correctly,
+// and a guard that sends denormal, infinite and extreme-exponent arguments to a slow
+// subroutine. The pair terms never see such arguments (r^2 >= 1e-18, densities near rho0,
+// r^2 + eta^2 >= eta^2), so the functions below are nvcc's own fast paths without the guard:
+// the results are bit for bit those of sqrtf, 1/x and x/y for normal arguments whose result is
+// normal (pair_terms_check compares them with the CPU's IEEE operations), in 4 to 6
+// instructions instead of 10 (BENCHMARKS.md, seventh GPU session).
+PHYS float approx_rsqrt(float x) { float y; asm("rsqrt.approx.ftz.f32 %0, %1;" : "=f"(y) : "f"(x)); return y; }
+PHYS float approx_rcp(float x) { float y; asm("rcp.approx.ftz.f32 %0, %1;" : "=f"(y) : "f"(x)); return y; }
+/// sqrt(x), correctly rounded, for normal x.
+PHYS float sqrt_rn(float x) {
+    float y = approx_rsqrt(x);
+    float s = x * y, hy = 0.5f * y;
+    return fmaf(fmaf(-s, s, x), hy, s);
+}
+/// 1/x, correctly rounded, for normal x with a normal reciprocal.
+PHYS float rcp_rn(float x) {
+    float r = approx_rcp(x);
+    return fmaf(r, -fmaf(x, r, -1.f), r);
+}
+/// a/b, correctly rounded, for normal b and a quotient far from overflow and underflow.
+PHYS float div_rn(float a, float b) {
+    float r = approx_rcp(b);
+    r = fmaf(r, fmaf(-b, r, 1.f), r);
+    float q = fmaf(a, r, 0.f);
+    return fmaf(r, fmaf(-b, q, a), q);
+}
+
 // ---------------------------------------------------------------- pair terms (twins)
 PHYS float wendland_w(float r, const KernelConsts& k) {
     float q = r / k.h;
@@ -44,7 +74,7 @@ PHYS float tait_pressure(float rho, float rho0, float b, float gamma) {
 }
 PHYS float artificial_viscosity_pi(float vdotr, float inv_r2eta2, float h, float c0, float alpha, float rho_i, float rho_j) {
     float mu = h * vdotr * inv_r2eta2;
-    float pi = -2.f * alpha * c0 * mu / (rho_i + rho_j);
+    float pi = div_rn(-2.f * alpha * c0 * mu, rho_i + rho_j);
     return vdotr < 0.f ? pi : 0.f;
 }
 PHYS float laminar_viscosity_factor(float mass_j, float nu0, float rdotgradw, float inv_r2eta2, float rho_i, float rho_j) {
@@ -305,6 +335,7 @@ __device__ __forceinline__ void for_neighbours(const SphParams& p, const unsigne
     const float L = (float)p.cell_size, inv_l = 1.f / L;
     const float clip2 = p.fourh2 * 1.0001f;
     const unsigned mask_x = (1u << p.bits_x) - 1u;
+    const float cxm = 8388608.f + (float)cx;
     const int x0 = max(cx - r, 0), x1 = min(cx + r, p.ncx - 1);
     const int y0 = D3 ? max(cy - r, 0) : 0, y1 = D3 ? min(cy + r, p.ncy - 1) : 0;
     const int z0 = max(cz - r, 0), z1 = min(cz + r, p.ncz - 1);
@@ -322,12 +353,15 @@ __device__ __forceinline__ void for_neighbours(const SphParams& p, const unsigne
             }
             const unsigned row = p.ncx * (y + p.ncy * z);
             const unsigned b = begin[row + xa], e = begin[row + xb + 1];
+            // The row's cell offsets in y and z are loop constants: p_i + (c_i - c_j) L.
+            const float qy = pi.y + (float)(cy - y) * L, qz = pi.z + (float)(cz - z) * L;
             for (unsigned j = b; j < e; j++) {
-                const float4 pj = posc[j];
-                const int jx = (int)(__float_as_uint(pj.w) & mask_x);
-                const float dx = (pi.x - pj.x) + (cx - jx) * L;
-                const float dy = D3 ? (pi.y - pj.y) + (cy - y) * L : 0.f;
-                const float dz = (pi.z - pj.z) + (cz - z) * L;
+                const float4 pj = __ldg(posc + j);
+                // 2^23 + c_j,x as a float, exactly (one bit operation): c_i,x - c_j,x = cxm - jxm.
+                const float jxm = __uint_as_float((__float_as_uint(pj.w) & mask_x) | 0x4b000000u);
+                const float dx = (pi.x - pj.x) + (cxm - jxm) * L;
+                const float dy = D3 ? qy - pj.y : 0.f;
+                const float dz = qz - pj.z;
                 const float r2 = dx * dx + dy * dy + dz * dz;
                 if (r2 > p.fourh2 || r2 < ALMOST_ZERO) continue;
                 f(j, dx, dy, dz, r2);
@@ -339,33 +373,37 @@ __device__ __forceinline__ void for_neighbours(const SphParams& p, const unsigne
 // Fluid particle i: continuity, pressure (Colagrossi-Landrini form), viscosity, density
 // diffusion (numerics.md A4, A6, A7); gather only, no atomics. Output (a, drho/dt) and the
 // particle's largest viscous-dt term.
-template <int KERNEL, int VISCO, int DDT, bool D3>
-__device__ void fluid_forces(const SphParams& p, const float4* __restrict__ posc, const float4* __restrict__ velrho,
-                             const unsigned* __restrict__ begin_b, const unsigned* __restrict__ begin_f,
-                             float4* __restrict__ acear, float* __restrict__ viscdt) {
+// GAMMA7: the EOS exponent is DualSPHysics's 7 (folded into the pair loop, which then has no
+// branch on it), else p.gamma.
+template <int KERNEL, int VISCO, int DDT, bool D3, bool GAMMA7>
+__device__ __forceinline__ void fluid_forces_with(const SphParams& p, const float4* __restrict__ posc,
+                                                  const float4* __restrict__ velrho, const unsigned* __restrict__ begin_b,
+                                                  const unsigned* __restrict__ begin_f, float4* __restrict__ acear,
+                                                  float* __restrict__ viscdt) {
     unsigned i = p.npb + blockIdx.x * blockDim.x + threadIdx.x;
     if (i >= p.np) return;
+    const float gamma = GAMMA7 ? 7.f : p.gamma;
     const float4 pi = posc[i], vi = velrho[i];
     int cx, cy, cz;
     unpack_cell(p, pi.w, cx, cy, cz);
-    const float press_i = tait_pressure(vi.w, p.rho0, p.b, p.gamma);
+    const float press_i = tait_pressure(vi.w, p.rho0, p.b, gamma);
     const float inv_rho_i = 1.f / vi.w;
     float ax = 0.f, ay = 0.f, az = 0.f, cont = 0.f, diff = 0.f, visc = 0.f;
     bool near_bound = false;
     auto pair = [&](unsigned j, bool bound, float dx, float dy, float dz, float r2) {
         if (bound) near_bound = true;
-        const float4 vj = velrho[j];
-        float r = sqrtf(r2);
+        const float4 vj = __ldg(velrho + j);
+        float r = sqrt_rn(r2);
         float fac = kfac<KERNEL>(r, p.kernel);
         float dvx = vi.x - vj.x, dvy = vi.y - vj.y, dvz = vi.z - vj.z;
         float vdotr = dvx * dx + (D3 ? dvy * dy : 0.f) + dvz * dz;
-        float inv_r2eta2 = 1.f / (r2 + p.eta2);
+        float inv_r2eta2 = rcp_rn(r2 + p.eta2);
         float mass_j = bound ? p.mass_bound : p.mass_fluid;
         float vcoef = bound ? p.visco_bound : p.visco;
-        float inv_rho_j = 1.f / vj.w;
+        float inv_rho_j = rcp_rn(vj.w);
         float vol_j = mass_j * inv_rho_j;
         cont += vol_j * fac * vdotr;
-        float press_j = tait_pressure(vj.w, p.rho0, p.b, p.gamma);
+        float press_j = tait_pressure(vj.w, p.rho0, p.b, gamma);
         float pfac = (press_i + press_j) * inv_rho_i * inv_rho_j;
         if (KERNEL == K_CUBIC)
             pfac += cubic_spline_tensile_correction(kw<KERNEL>(r, p.kernel), p.kernel.w_dp, press_i, vi.w, press_j, vj.w);
@@ -395,6 +433,13 @@ __device__ void fluid_forces(const SphParams& p, const float4* __restrict__ posc
     acear[i] = make_float4(ax, ay, az, drho);
     viscdt[i] = visc;
 }
+template <int KERNEL, int VISCO, int DDT, bool D3>
+__device__ void fluid_forces(const SphParams& p, const float4* __restrict__ posc, const float4* __restrict__ velrho,
+                             const unsigned* __restrict__ begin_b, const unsigned* __restrict__ begin_f,
+                             float4* __restrict__ acear, float* __restrict__ viscdt) {
+    if (p.gamma == 7.f) fluid_forces_with<KERNEL, VISCO, DDT, D3, true>(p, posc, velrho, begin_b, begin_f, acear, viscdt);
+    else fluid_forces_with<KERNEL, VISCO, DDT, D3, false>(p, posc, velrho, begin_b, begin_f, acear, viscdt);
+}
 
 // DBC boundary particle i: continuity from fluid neighbours (numerics.md A4, A11.1);
 // mass_of(j) is the neighbour's mass (one fluid mass, or per phase in multiphase.cuh).
@@ -410,10 +455,10 @@ __device__ __forceinline__ void bound_continuity_with(const SphParams& p, const 
     float sum = 0.f, visc = 0.f;
     for_neighbours<D3>(p, begin_f, posc, pi, cx, cy, cz, [&](unsigned j, float dx, float dy, float dz, float r2) {
         const float4 vj = velrho[j];
-        float fac = kfac<KERNEL>(sqrtf(r2), p.kernel);
+        float fac = kfac<KERNEL>(sqrt_rn(r2), p.kernel);
         float vdotr = (vi.x - vj.x) * dx + (D3 ? (vi.y - vj.y) * dy : 0.f) + (vi.z - vj.z) * dz;
-        sum += mass_of(j) / vj.w * fac * vdotr;
-        visc = fmaxf(visc, vdotr / (r2 + p.eta2));
+        sum += div_rn(mass_of(j), vj.w) * fac * vdotr;
+        visc = fmaxf(visc, div_rn(vdotr, r2 + p.eta2));
     });
     acear[i] = make_float4(0.f, 0.f, 0.f, vi.w * sum);
     viscdt[i] = visc;
@@ -424,8 +469,15 @@ __device__ void bound_continuity(const SphParams& p, const float4* __restrict__ 
     bound_continuity_with<KERNEL, D3>(p, posc, velrho, begin_f, acear, viscdt, [&](unsigned) { return p.mass_fluid; });
 }
 
+// Force kernels: blocks of 128 (BS_FORCES in device.rs), at least FORCES_MIN_BLOCKS of them
+// resident per SM, which caps the registers at 65536 / (128 FORCES_MIN_BLOCKS). With 8 (64
+// registers, full occupancy) ptxas also keeps the candidate loop free of spills and forms the
+// candidate addresses from the index (BENCHMARKS.md, tenth session).
+#ifndef FORCES_MIN_BLOCKS
+#define FORCES_MIN_BLOCKS 8
+#endif
 #define FLUID_VARIANT(NAME, K, V, D, D3)                                                                       \
-    extern "C" __global__ void __launch_bounds__(128) NAME(const SphParams p, const float4* posc,              \
+    extern "C" __global__ void __launch_bounds__(128, FORCES_MIN_BLOCKS) NAME(const SphParams p, const float4* posc,              \
         const float4* velrho, const unsigned* begin_b, const unsigned* begin_f, float4* acear, float* viscdt) { \
         fluid_forces<K, V, D, D3>(p, posc, velrho, begin_b, begin_f, acear, viscdt);                           \
     }
