@@ -186,6 +186,9 @@ enum Cmd {
         #[arg(long, default_value = "cases")]
         cases_dir: PathBuf,
     },
+    /// Compare two runs' Part files particle by particle, matched by id (exit status 1 unless
+    /// every value is bit for bit the same).
+    Partdiff { a: PathBuf, b: PathBuf },
     /// Run time against error: run DamBreak2D and StillTank2D over a series of dp.
     Bench {
         /// Comma-separated dp list.
@@ -484,6 +487,15 @@ fn real_main(cli: Cli) -> sphyrna::Result<()> {
             let prefix = out.unwrap_or_else(|| outdir.join("Measure"));
             for p in sphyrna::post::measure::measure_command(&outdir, &points, &vs, &prefix)? {
                 println!("{}", p.display());
+            }
+        }
+        Cmd::Partdiff { a, b } => {
+            if !sphyrna::post::partdiff::partdiff_command(&a, &b)? {
+                return Err(sphyrna::Error::Run(format!(
+                    "partdiff: {} and {} differ",
+                    a.display(),
+                    b.display()
+                )));
             }
         }
         Cmd::GpuCheck { cases_dir } => {

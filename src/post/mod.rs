@@ -2,6 +2,7 @@
 //! do it.
 
 pub mod measure;
+pub mod partdiff;
 pub mod points;
 
 use crate::backend::Snapshot;
