@@ -116,27 +116,70 @@ extern "C" __global__ void pair_terms_check(const KernelConsts k, unsigned n, co
 }
 
 // ---------------------------------------------------------------- cells and positions
+// The cells are those of the full grid over the domain (gn cells per axis, edge cell_size);
+// the kernels see the window of them that holds the fluid (src/neighbour/window.rs): ncx x
+// ncy x ncz cells from cell_off. Cell coordinates below are window coordinates.
+__device__ __forceinline__ void global_cell(const SphParams& p, double x, double y, double z, int& gx, int& gy, int& gz) {
+    gx = min(max((int)((x - p.map_min[0]) / p.cell_size), 0), p.gn[0] - 1);
+    gy = min(max((int)((y - p.map_min[1]) / p.cell_size), 0), p.gn[1] - 1);
+    gz = min(max((int)((z - p.map_min[2]) / p.cell_size), 0), p.gn[2] - 1);
+}
+// The window cell of a point; a point outside the window gets the nearest window cell (its
+// cell-relative position then reaches beyond the cell, which the pair loops allow).
 __device__ __forceinline__ void cell_of(const SphParams& p, double x, double y, double z, int& cx, int& cy, int& cz) {
-    cx = min(max((int)((x - p.map_min[0]) / p.cell_size), 0), p.ncx - 1);
-    cy = min(max((int)((y - p.map_min[1]) / p.cell_size), 0), p.ncy - 1);
-    cz = min(max((int)((z - p.map_min[2]) / p.cell_size), 0), p.ncz - 1);
+    global_cell(p, x, y, z, cx, cy, cz);
+    cx = min(max(cx - p.cell_off[0], 0), p.ncx - 1);
+    cy = min(max(cy - p.cell_off[1], 0), p.ncy - 1);
+    cz = min(max(cz - p.cell_off[2], 0), p.ncz - 1);
 }
 
-// Sort keys of particles [first, np): the cell index, or ncells for excluded particles;
-// counts per key by atomics (the order within a cell is fixed afterwards by id).
-extern "C" __global__ void cell_keys(const SphParams p, unsigned first, const double* pos, const unsigned char* out,
-                                     unsigned* key, unsigned* count) {
+// Sort keys of particles [first, np): the window cell index, or ncells for excluded particles
+// and (bound != 0, the boundary sort) for boundary particles outside the window, which then
+// are in no cell: no fluid particle is within 2h of them (the window's margin). Counts per
+// key by atomics (the order within a cell is fixed afterwards by id). bbox (6 ints, may be
+// null) receives the fluid's extent in full-grid cells: min x, y, z, then max x, y, z.
+extern "C" __global__ void cell_keys(const SphParams p, unsigned first, int bound, const double* pos,
+                                     const unsigned char* out, unsigned* key, unsigned* count, int* bbox) {
     unsigned i = first + blockIdx.x * blockDim.x + threadIdx.x;
-    if (i >= p.np) return;
-    unsigned k;
-    if (out[i]) k = p.ncells;
-    else {
-        int cx, cy, cz;
-        cell_of(p, pos[3 * i], pos[3 * i + 1], pos[3 * i + 2], cx, cy, cz);
-        k = cx + p.ncx * (cy + p.ncy * cz);
+    const bool valid = i < p.np;
+    bool fluid = false;
+    int gx = 0, gy = 0, gz = 0;
+    if (valid) {
+        unsigned k = p.ncells;
+        if (!out[i]) {
+            global_cell(p, pos[3 * i], pos[3 * i + 1], pos[3 * i + 2], gx, gy, gz);
+            int cx = gx - p.cell_off[0], cy = gy - p.cell_off[1], cz = gz - p.cell_off[2];
+            bool inside = cx >= 0 && cx < p.ncx && cy >= 0 && cy < p.ncy && cz >= 0 && cz < p.ncz;
+            if (inside || !bound) {
+                cx = min(max(cx, 0), p.ncx - 1);
+                cy = min(max(cy, 0), p.ncy - 1);
+                cz = min(max(cz, 0), p.ncz - 1);
+                k = cx + p.ncx * (cy + p.ncy * cz);
+            }
+            fluid = i >= p.npb;
+        }
+        key[i - first] = k;
+        atomicAdd(&count[k], 1u);
     }
-    key[i - first] = k;
-    atomicAdd(&count[k], 1u);
+    if (bbox == nullptr) return;  // uniform: a kernel argument
+    // One atomic per warp and bound.
+    const int big = 0x7fffffff;
+    int lo[3] = {fluid ? gx : big, fluid ? gy : big, fluid ? gz : big};
+    int hi[3] = {fluid ? gx : -1, fluid ? gy : -1, fluid ? gz : -1};
+    for (int a = 0; a < 3; a++) {
+        lo[a] = __reduce_min_sync(0xffffffffu, lo[a]);
+        hi[a] = __reduce_max_sync(0xffffffffu, hi[a]);
+    }
+    if ((threadIdx.x & 31) == 0 && lo[0] != big) {
+        for (int a = 0; a < 3; a++) {
+            atomicMin(&bbox[a], lo[a]);
+            atomicMax(&bbox[3 + a], hi[a]);
+        }
+    }
+}
+// bbox = empty (the identity of min and max).
+extern "C" __global__ void reset_bbox(int* bbox) {
+    if (threadIdx.x < 3) { bbox[threadIdx.x] = 0x7fffffff; bbox[3 + threadIdx.x] = -1; }
 }
 
 // Inclusive scan of v over a block of 1024 threads (warp shuffles, then one warp over the
@@ -259,8 +302,10 @@ __device__ __forceinline__ float4 cell_position(const SphParams& p, double x, do
     int cx, cy, cz;
     cell_of(p, x, y, z, cx, cy, cz);
     unsigned code = (unsigned)cx | ((unsigned)cy << p.bits_x) | ((unsigned)cz << (p.bits_x + p.bits_y));
-    return make_float4((float)(x - (p.map_min[0] + cx * p.cell_size)), (float)(y - (p.map_min[1] + cy * p.cell_size)),
-                       (float)(z - (p.map_min[2] + cz * p.cell_size)), __uint_as_float(code));
+    // The corner from the full-grid cell index: the same double as without a window.
+    const int gx = cx + p.cell_off[0], gy = cy + p.cell_off[1], gz = cz + p.cell_off[2];
+    return make_float4((float)(x - (p.map_min[0] + gx * p.cell_size)), (float)(y - (p.map_min[1] + gy * p.cell_size)),
+                       (float)(z - (p.map_min[2] + gz * p.cell_size)), __uint_as_float(code));
 }
 // The second half of the position gather: pos[i] = (xy[i], z of posc[i]), then posc[i] =
 // the cell-relative position (the thread reads its z before it overwrites the slot).

@@ -14,7 +14,7 @@ typedef struct KernelConsts {
 typedef struct SphParams {
     double map_min[3];   /* lower corner of the cell grid and domain */
     double map_max[3];   /* upper corner of the domain (exclusion) */
-    double cell_size;    /* cell edge: 2h */
+    double cell_size;    /* cell edge: 2h / reach */
     double mov_limit2;   /* (0.9 cell)^2, largest displacement per step squared */
     KernelConsts kernel;
     float h, fourh2, eta2, cs0, rho0, b, gamma, inv_gamma;
@@ -28,6 +28,8 @@ typedef struct SphParams {
     unsigned int np;     /* particles in the arrays */
     int data2d;
     int reach;           /* cells searched on each side (support 2h = reach cells) */
+    int cell_off[3];     /* cell window (ncx x ncy x ncz cells): its first cell in the full grid */
+    int gn[3];           /* cells per axis of the full grid over the domain */
 } SphParams;
 
 /* Two-phase model (numerics.md Part C): constants of one phase (src/physics/multiphase.rs

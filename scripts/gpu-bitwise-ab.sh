@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Whether two builds give bit for bit the same GPU results: short runs of the shipped cases
 # (single-phase Verlet and Symplectic, two-phase with and without surface tension, moving
-# boundaries with damping) by both builds, Part files compared with cmp. Prints one
+# boundaries with damping) by both builds, Part files compared with cmp and, where the bytes
+# differ, particle by particle matched by id (`sphyrna partdiff` of build A). Prints one
 # SAME/DIFFER line per case. Use it for changes that should not change a single bit (a
 # traversal that skips only non-neighbours, a sort that moves the same data).
 # Usage: scripts/gpu-bitwise-ab.sh BIN_A BIN_B [OUTDIR]
@@ -24,7 +25,13 @@ for c in "DamBreak2D 0.01 0.02" "Spheric2 0.04 0.05" "Droplet2D 0.0005 0.002" "D
   for f in "$out/$1_a"/data/Part_*.bi4; do
     cmp -s "$f" "$out/$1_b/data/$(basename "$f")" || same=0
   done
+  # Files that differ may hold the same particles in another order: compare by id.
+  if ((!same)) && "$a" partdiff "$out/$1_a" "$out/$1_b" >"$out/$1.partdiff" 2>&1; then same=2; fi
   steps_a=$(tail -1 "$out/$1_a/Run.csv" | cut -d';' -f11)
-  if ((same)); then echo "SAME   $1 dp=$2 t=$3 ($steps_a steps)"; else echo "DIFFER $1 dp=$2 t=$3"; status=1; fi
+  case $same in
+    1) echo "SAME   $1 dp=$2 t=$3 ($steps_a steps)" ;;
+    2) echo "SAME   $1 dp=$2 t=$3 ($steps_a steps; same values, particles in another order)" ;;
+    *) echo "DIFFER $1 dp=$2 t=$3 ($(grep -c DIFFER "$out/$1.partdiff" 2>/dev/null || echo ?) Part files by id)"; status=1 ;;
+  esac
 done
 exit $status

@@ -36,8 +36,8 @@ fn params_match_the_c_header() {
         FIELDS,
         "cuda/sph_params.h and src/backend/cuda/params.rs differ"
     );
-    // 8 doubles, 3 + 14 + 3 + 2 floats, 3 + 5 + 2 ints: 192 bytes, no padding.
-    assert_eq!(std::mem::size_of::<SphParams>(), 192);
+    // 8 doubles, 3 + 14 + 3 + 2 floats, 3 + 5 + 2 + 6 ints: 216 bytes, no padding.
+    assert_eq!(std::mem::size_of::<SphParams>(), 216);
     assert_eq!(std::mem::align_of::<SphParams>(), 8);
 }
 

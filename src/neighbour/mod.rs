@@ -2,4 +2,5 @@
 //! boundary first (numerics.md B1), and the row-range traversal of B2.
 
 pub mod cells;
+pub mod window;
 pub use cells::{CellGrid, CellList};

@@ -5,6 +5,7 @@ use crate::backend::{Backend, Excluded, MaxZLine, PointSums, Setup, Snapshot};
 use crate::case::params::{DensityDiffusion, KernelKind, StepAlgorithm, ViscoKind};
 use crate::error::{Error, Result};
 use crate::integrator::OutMotive;
+use crate::neighbour::window::{self, CellWindow, WindowMargins};
 use crate::physics::KernelConsts;
 use cudarc::driver::{
     CudaContext, CudaFunction, CudaSlice, CudaStream, LaunchConfig, PushKernelArg,
@@ -62,6 +63,7 @@ struct Funcs {
     fluid: CudaFunction,
     bound: CudaFunction,
     cell_keys: CudaFunction,
+    reset_bbox: CudaFunction,
     scan_blocks: CudaFunction,
     scan_sums: CudaFunction,
     scan_add: CudaFunction,
@@ -89,6 +91,56 @@ struct Funcs {
 }
 
 /// The two-phase kernels (cuda/multiphase.cuh), loaded only for two-phase cases.
+/// The cell window of the sort (src/neighbour/window.rs) and the fluid extent measured by the
+/// last sort, in full-grid cells.
+struct WindowState {
+    w: CellWindow,
+    full: [usize; 3],
+    margins: WindowMargins,
+    /// Six ints on the device: min x, y, z and max x, y, z of the fluid's cells.
+    bbox: CudaSlice<i32>,
+    extent: Option<([i32; 3], [i32; 3])>,
+    /// Window changes so far (each re-sorts the boundary).
+    changes: u64,
+}
+
+/// Cells of room the window keeps on each side beyond its margin.
+const WINDOW_SLACK: i32 = 16;
+
+/// The initial window: fitted to the fluid of `pos[npb..]`, or the whole grid when
+/// `SPHYRNA_GPU_WINDOW=0` (benchmarks and the bitwise check of the window).
+fn initial_window(
+    s: &Setup,
+    pos: &[[f64; 3]],
+    npb: usize,
+) -> Result<Option<(CellWindow, WindowMargins)>> {
+    match std::env::var("SPHYRNA_GPU_WINDOW") {
+        Ok(v) if v == "0" => return Ok(None),
+        Ok(v) if v != "1" => {
+            return Err(Error::Run(format!(
+                "SPHYRNA_GPU_WINDOW={v}: expected 0 (whole grid) or 1 (window fitted to the fluid)"
+            )));
+        }
+        _ => {}
+    }
+    let g = &s.grid;
+    let m = WindowMargins::new(g.size, 2.0 * s.h, s.limits.mov_limit2.sqrt(), WINDOW_SLACK);
+    let mut lo = [i32::MAX; 3];
+    let mut hi = [-1i32; 3];
+    for p in &pos[npb.min(pos.len())..] {
+        let c = g.coords(p);
+        for a in 0..3 {
+            lo[a] = lo[a].min(c[a] as i32);
+            hi[a] = hi[a].max(c[a] as i32);
+        }
+    }
+    let w = match window::extent([lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]]) {
+        Some((lo, hi)) => window::fit(lo, hi, g.n, m),
+        None => CellWindow::full(g.n),
+    };
+    Ok(Some((w, m)))
+}
+
 struct MpFuncs {
     press: CudaFunction,
     colour: CudaFunction,
@@ -197,6 +249,10 @@ pub struct CudaBackend {
     /// each move.
     motion: crate::motion::Motion,
     damping_zones: Option<DampingZones>,
+    /// The cell window (None: the whole grid, `SPHYRNA_GPU_WINDOW=0`).
+    window: Option<WindowState>,
+    /// Cells of the full grid (the per-cell arrays are sized for it).
+    nc_full: usize,
     /// Seconds per phase of a step, in order of first use (`SPHYRNA_PROFILE=1`: the stream
     /// is synchronised after each phase and each kernel of the sort, which costs throughput).
     prof: Option<Vec<(&'static str, f64)>>,
@@ -230,8 +286,12 @@ impl CudaBackend {
                 s.data2d,
             );
         }
-        let p = SphParams::new(&s, npb, np)?;
+        let mut p = SphParams::new(&s, npb, np)?;
         let nc = p.ncells as usize;
+        let win = initial_window(&s, &snap.pos, npb)?;
+        if let Some((w, _)) = win {
+            p.set_window(w);
+        }
         let need = device_bytes(np, nc, s.mp.map(|m| m.csf()));
         let (free, total) = cudarc::driver::result::mem_get_info().map_err(cu)?;
         if need > free {
@@ -253,6 +313,7 @@ impl CudaBackend {
             fluid: lf(&fluid)?,
             bound: lf(&bound)?,
             cell_keys: lf("cell_keys")?,
+            reset_bbox: lf("reset_bbox")?,
             scan_blocks: lf("scan_blocks")?,
             scan_sums: lf("scan_sums")?,
             scan_add: lf("scan_add")?,
@@ -349,7 +410,20 @@ impl CudaBackend {
             }
             None => None,
         };
+        let window = match win {
+            Some((w, margins)) => Some(WindowState {
+                w,
+                full: s.grid.n,
+                margins,
+                bbox: st.alloc_zeros::<i32>(6).map_err(cu)?,
+                extent: None,
+                changes: 0,
+            }),
+            None => None,
+        };
         let mut b = CudaBackend {
+            window,
+            nc_full: nc,
             mp,
             kernels,
             motion: crate::motion::Motion::new(s.bodies.clone(), time),
@@ -424,13 +498,20 @@ impl CudaBackend {
         let mut t = std::time::Instant::now();
         st.memset_zeros(&mut self.count).map_err(cu)?;
         if n > 0 {
+            let bound_i = bound as i32;
+            let null = 0u64;
             let mut l = st.launch_builder(&self.f.cell_keys);
             l.arg(&p)
                 .arg(&first_u)
+                .arg(&bound_i)
                 .arg(&self.pos)
                 .arg(&self.out)
                 .arg(&mut self.key)
                 .arg(&mut self.count);
+            match self.window.as_mut() {
+                Some(w) if !bound => l.arg(&mut w.bbox),
+                _ => l.arg(&null),
+            };
             unsafe { l.launch(cfg(n, BS)) }.map_err(cu)?;
         }
         self.mark("sort: cell keys", &mut t)?;
@@ -561,10 +642,26 @@ impl CudaBackend {
     /// Sort (boundary too at start-up and whenever bodies move), drop excluded particles,
     /// cell-relative positions.
     fn sort(&mut self, init: bool) -> Result<()> {
-        if init || !self.motion.is_empty() {
+        let mut bound = init || !self.motion.is_empty();
+        // A new window re-indexes the cells: the boundary is sorted again.
+        if let Some(w) = self.window.as_mut()
+            && let Some((lo, hi)) = w.extent
+            && let Some(n) = window::refit(w.w, lo, hi, w.full, w.margins)
+        {
+            w.w = n;
+            w.changes += 1;
+            self.p.set_window(n);
+            bound = true;
+        }
+        if bound {
             self.reset_perm()?;
             self.sort_range(0, true)?;
             self.reset_perm()?;
+        }
+        if let Some(w) = self.window.as_mut() {
+            let mut l = self.stream.launch_builder(&self.f.reset_bbox);
+            l.arg(&mut w.bbox);
+            unsafe { l.launch(cfg(32, 32)) }.map_err(cu)?;
         }
         let npb = self.p.npb as usize;
         self.sort_range(npb, false)?;
@@ -576,6 +673,11 @@ impl CudaBackend {
             .memcpy_dtoh(&self.begin_f.slice(nc..nc + 1), &mut first_out)
             .map_err(cu)?;
         let keep = first_out[0] as usize;
+        if let Some(w) = self.window.as_mut() {
+            let mut bb = [0i32; 6];
+            self.stream.memcpy_dtoh(&w.bbox, &mut bb).map_err(cu)?;
+            w.extent = window::extent(bb);
+        }
         if keep < self.np() {
             self.take_excluded(keep)?;
             self.p.np = keep as u32;
@@ -889,8 +991,16 @@ impl CudaBackend {
 impl Backend for CudaBackend {
     fn describe(&self) -> String {
         let (free, total) = cudarc::driver::result::mem_get_info().unwrap_or((0, 0));
+        let cells = match &self.window {
+            Some(w) => format!(
+                "cell window fitted to the fluid, {} of {} cells now",
+                w.w.ncells(),
+                self.nc_full
+            ),
+            None => format!("all {} cells (SPHYRNA_GPU_WINDOW=0)", self.nc_full),
+        };
         format!(
-            "GPU {} ({} MiB, {} MiB free), PTX compute_90; Kernels: {}",
+            "GPU {} ({} MiB, {} MiB free), PTX compute_90; Kernels: {}; {cells}",
             self.name,
             total >> 20,
             free >> 20,
@@ -933,14 +1043,10 @@ impl Backend for CudaBackend {
         self.dt_next
     }
     fn memory_bytes(&self) -> usize {
-        device_bytes(
-            self.np0,
-            self.p.ncells as usize,
-            self.mp.as_ref().map(|m| m.csf),
-        )
+        device_bytes(self.np0, self.nc_full, self.mp.as_ref().map(|m| m.csf))
     }
     fn ncells(&self) -> usize {
-        self.p.ncells as usize
+        self.nc_full
     }
     fn dt_modified(&self) -> u64 {
         self.dt_modif
@@ -1058,8 +1164,16 @@ impl Backend for CudaBackend {
             .iter()
             .map(|(n, x)| format!("{n} {:.1} %", 100.0 * x / tot))
             .collect();
+        let win = self.window.as_ref().map_or(String::new(), |w| {
+            format!(
+                "; cell window {} of {} cells at the end, {} changes",
+                w.w.ncells(),
+                self.nc_full,
+                w.changes
+            )
+        });
         Some(format!(
-            "GPU phases (synchronised timing): {} of {:.3} s",
+            "GPU phases (synchronised timing): {} of {:.3} s{win}",
             parts.join(", "),
             tot
         ))

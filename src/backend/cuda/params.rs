@@ -39,6 +39,10 @@ pub struct SphParams {
     pub np: u32,
     pub data2d: i32,
     pub reach: i32,
+    /// The cell window (`ncx` x `ncy` x `ncz` cells): its first cell in the full grid.
+    pub cell_off: [i32; 3],
+    /// Cells per axis of the full grid.
+    pub gn: [i32; 3],
 }
 
 /// Field names in declaration order (checked against the C header by a test).
@@ -75,6 +79,8 @@ pub const FIELDS: &[&str] = &[
     "np",
     "data2d",
     "reach",
+    "cell_off",
+    "gn",
 ];
 
 /// Field names of `MpParams` (the Rust `MpConsts`) and `PhaseConsts` in declaration order.
@@ -168,7 +174,16 @@ impl SphParams {
             np: np as u32,
             data2d: s.data2d as i32,
             reach: g.reach as i32,
+            cell_off: [0; 3],
+            gn: g.n.map(|v| v as i32),
         })
+    }
+
+    /// Restricts the cell indexing to `w` (the packed cell code keeps the full grid's bits).
+    pub fn set_window(&mut self, w: crate::neighbour::window::CellWindow) {
+        self.cell_off = w.off;
+        [self.ncx, self.ncy, self.ncz] = w.n;
+        self.ncells = w.ncells() as u32;
     }
 }
 
