@@ -1,0 +1,120 @@
+#!/usr/bin/env python3
+"""Warp-level cost model of the GPU pair loop (cuda/sph.cu for_neighbours), no GPU needed.
+
+Particles on a jittered lattice of spacing dp (the interior of a dam break), sorted by cell
+(x fastest) as the GPU sorts them; warps of 32 consecutive particles. A warp runs the row
+loop of each lane in lock step: a row costs ROW instructions, each iteration of the
+candidate loop costs CAND for the whole warp and, when any active lane's candidate is a
+neighbour, BODY more (the pair body; lanes without a neighbour idle through it). CAND and
+BODY are the miss and pair-body counts of scripts/sass-count.sh. Printed: candidates and
+neighbours per particle, the lane use of the candidate loop and of the body, and the
+warp-instructions per particle, against the ideal without divergence, for:
+  lockstep  the shipped loop;
+  buffered  each lane holds up to S neighbours in registers, the warp runs the body when T
+            lanes hold one (a lane with a full buffer stops searching);
+  whilewhile  each lane searches to its next neighbour, then the warp runs the body once.
+Usage: scripts/warp-model.py [--dim 2|3] [--reach R] [--cand C] [--body B] [--warps N]
+"""
+import argparse, math, random
+
+ap = argparse.ArgumentParser()
+ap.add_argument('--dim', type=int, default=3)
+ap.add_argument('--reach', type=int, default=2, help='cells of 2h/reach, a (2 reach + 1)^d search')
+ap.add_argument('--cand', type=int, default=22)
+ap.add_argument('--body', type=int, default=76)
+ap.add_argument('--row', type=int, default=None, help='instructions per row (default 35 in 3-D, 12 in 2-D)')
+ap.add_argument('--warps', type=int, default=30)
+a = ap.parse_args()
+D3 = a.dim == 3
+ROW = a.row if a.row is not None else (35 if D3 else 12)
+random.seed(1)
+h = 2.0 if D3 else 1.41  # h / dp of the bar cases
+R2 = (2 * h) ** 2
+L = 2 * h / a.reach
+nx, ny, nz = (48, 24, 24) if D3 else (160, 1, 160)
+pts = [((i + .5) + random.uniform(-.05, .05), ((j + .5) + random.uniform(-.05, .05)) if D3 else 0.,
+        (k + .5) + random.uniform(-.05, .05)) for k in range(nz) for j in range(ny) for i in range(nx)]
+nc = (int(nx / L) + 1, int(ny / L) + 1 if D3 else 1, int(nz / L) + 1)
+cell = lambda p: (int(p[0] / L), int(p[1] / L) if D3 else 0, int(p[2] / L))
+order = sorted(range(len(pts)), key=lambda i: (cell(pts[i])[2], cell(pts[i])[1], cell(pts[i])[0], i))
+P = [pts[i] for i in order]
+C = [cell(p) for p in P]
+begin = [0] * (nc[0] * nc[1] * nc[2] + 1)
+for c in C: begin[c[0] + nc[0] * (c[1] + nc[1] * c[2]) + 1] += 1
+for k in range(1, len(begin)): begin[k] += begin[k - 1]
+r = a.reach
+
+def rows(i):
+    """The candidate range of each row of lane i (None: the row is clipped away)."""
+    p, (cx, cy, cz) = P[i], C[i]
+    rel = (p[0] - cx * L, p[1] - cy * L, p[2] - cz * L)
+    gap = lambda c, o: max(0., o * L - c, c - (o + 1) * L)
+    out = []
+    for z in range(max(cz - r, 0), min(cz + r, nc[2] - 1) + 1):
+        for y in (range(max(cy - r, 0), min(cy + r, nc[1] - 1) + 1) if D3 else [0]):
+            xa, xb = max(cx - r, 0), min(cx + r, nc[0] - 1)
+            if D3:
+                g2 = gap(rel[2], z - cz) ** 2 + gap(rel[1], y - cy) ** 2
+                if g2 > R2 * 1.0001: out.append(None); continue
+                ext = math.sqrt(R2 * 1.0001 - g2)
+                xa = max(xa, cx + math.floor((rel[0] - ext) / L)); xb = min(xb, cx + math.floor((rel[0] + ext) / L))
+            row = nc[0] * (y + nc[1] * z)
+            out.append((begin[row + xa], begin[row + xb + 1]))
+    return out
+
+def hit(i, j):
+    if i == j: return False
+    return sum((P[i][k] - P[j][k]) ** 2 for k in range(3)) <= R2
+
+inner = [i for i in range(len(P)) if all(r <= C[i][d] < nc[d] - r for d in ((0, 1, 2) if D3 else (0, 2)))]
+warps = sorted(set(i - i % 32 for i in inner)); random.shuffle(warps); warps = warps[:a.warps]
+tot = dict(lockstep=0, buffered=0, whilewhile=0)
+ncand = npair = iters = bodyit = 0
+for w0 in warps:
+    lanes = list(range(w0, w0 + 32)); R = [rows(i) for i in lanes]; nrow = len(R[0])
+    for l, i in enumerate(lanes):
+        for rr in R[l]:
+            if rr:
+                ncand += rr[1] - rr[0]; npair += sum(hit(i, j) for j in range(*rr))
+    buf = [0] * 32
+    for q in range(nrow):
+        rr = [R[l][q] for l in range(32)]
+        ln = [(x[1] - x[0]) if x else 0 for x in rr]
+        tot['lockstep'] += ROW; tot['buffered'] += ROW; tot['whilewhile'] += ROW
+        for t in range(max(ln)):
+            iters += 1
+            tot['lockstep'] += a.cand
+            if any(t < ln[l] and hit(lanes[l], rr[l][0] + t) for l in range(32)):
+                tot['lockstep'] += a.body; bodyit += 1
+        # buffered: S = 2 slots, T = 16 holders, 4 + 6 instructions of bookkeeping
+        j = [x[0] if x else 0 for x in rr]; e = [x[1] if x else 0 for x in rr]
+        while any(j[l] < e[l] for l in range(32)):
+            adv = [l for l in range(32) if j[l] < e[l] and buf[l] < 2]
+            if adv:
+                tot['buffered'] += a.cand + 4
+                for l in adv:
+                    buf[l] += hit(lanes[l], j[l]); j[l] += 1
+            if sum(b > 0 for b in buf) >= 16 or not adv:
+                tot['buffered'] += a.body + 6; buf = [max(b - 1, 0) for b in buf]
+        # while-while: search to the next neighbour, then one body
+        j = [x[0] if x else 0 for x in rr]
+        while any(j[l] < e[l] for l in range(32)):
+            steps, found = 0, [False] * 32
+            for l in range(32):
+                k = 0
+                while j[l] < e[l]:
+                    k += 1
+                    if hit(lanes[l], j[l]): found[l] = True; break
+                    j[l] += 1
+                steps = max(steps, k)
+            tot['whilewhile'] += steps * a.cand + (a.body + 4 if any(found) else 0)
+            j = [j[l] + found[l] for l in range(32)]
+    while any(buf):
+        tot['buffered'] += a.body + 6; buf = [max(b - 1, 0) for b in buf]
+n = 32 * len(warps)
+ideal = (ncand * a.cand + npair * a.body) / 32 / n + nrow * ROW / 32
+print(f"{a.dim}-D, cells of 2h/{a.reach}: {ncand / n:.0f} candidates and {npair / n:.0f} neighbours a particle; "
+      f"miss {a.cand}, body {a.body} instructions")
+print(f"lockstep: body runs in {bodyit / iters:.2f} of the iterations, lane use in the body {npair / (32 * bodyit):.2f}")
+for k, v in tot.items():
+    print(f"  {k:10s} {v / n:7.0f} warp-instructions a particle ({v / n / ideal:.2f} x the ideal {ideal:.0f})")
