@@ -107,21 +107,30 @@ struct WindowState {
 /// Cells of room the window keeps on each side beyond its margin.
 const WINDOW_SLACK: i32 = 16;
 
-/// The initial window: fitted to the fluid of `pos[npb..]`, or the whole grid when
-/// `SPHYRNA_GPU_WINDOW=0` (benchmarks and the bitwise check of the window).
+/// Whether the sort uses a cell window unless `SPHYRNA_GPU_WINDOW` says otherwise. Off until
+/// `scripts/gpu-check.sh` and `gpu-bitwise-ab.sh` (window against whole grid) have passed on a
+/// GPU: the window was written in a session without one (BENCHMARKS.md, tenth session).
+const WINDOW_DEFAULT: bool = false;
+
+/// The initial window: fitted to the fluid of `pos[npb..]` (`SPHYRNA_GPU_WINDOW=1`), or None:
+/// the whole grid (`SPHYRNA_GPU_WINDOW=0`); unset: `WINDOW_DEFAULT`.
 fn initial_window(
     s: &Setup,
     pos: &[[f64; 3]],
     npb: usize,
 ) -> Result<Option<(CellWindow, WindowMargins)>> {
-    match std::env::var("SPHYRNA_GPU_WINDOW") {
-        Ok(v) if v == "0" => return Ok(None),
-        Ok(v) if v != "1" => {
+    let on = match std::env::var("SPHYRNA_GPU_WINDOW") {
+        Ok(v) if v == "0" => false,
+        Ok(v) if v == "1" => true,
+        Ok(v) => {
             return Err(Error::Run(format!(
                 "SPHYRNA_GPU_WINDOW={v}: expected 0 (whole grid) or 1 (window fitted to the fluid)"
             )));
         }
-        _ => {}
+        Err(_) => WINDOW_DEFAULT,
+    };
+    if !on {
+        return Ok(None);
     }
     let g = &s.grid;
     let m = WindowMargins::new(g.size, 2.0 * s.h, s.limits.mov_limit2.sqrt(), WINDOW_SLACK);
@@ -997,7 +1006,7 @@ impl Backend for CudaBackend {
                 w.w.ncells(),
                 self.nc_full
             ),
-            None => format!("all {} cells (SPHYRNA_GPU_WINDOW=0)", self.nc_full),
+            None => format!("all {} cells", self.nc_full),
         };
         format!(
             "GPU {} ({} MiB, {} MiB free), PTX compute_90; Kernels: {}; {cells}",
