@@ -73,7 +73,7 @@ PHYS float tait_pressure(float rho, float rho0, float b, float gamma) {
     return b * (xg - 1.f);
 }
 PHYS float artificial_viscosity_pi(float vdotr, float inv_r2eta2, float h, float c0, float alpha, float rho_i, float rho_j) {
-    float mu = h * vdotr * inv_r2eta2;
+    float mu = h * (vdotr * inv_r2eta2);  // vdotr / (r^2 + eta^2) is the viscous-dt term too
     float pi = div_rn(-2.f * alpha * c0 * mu, rho_i + rho_j);
     return vdotr < 0.f ? pi : 0.f;
 }
@@ -443,7 +443,9 @@ __device__ __forceinline__ void fluid_forces_with(const SphParams& p, const floa
         float dvx = vi.x - vj.x, dvy = vi.y - vj.y, dvz = vi.z - vj.z;
         float vdotr = dvx * dx + (D3 ? dvy * dy : 0.f) + dvz * dz;
         float inv_r2eta2 = rcp_rn(r2 + p.eta2);
-        float mass_j = bound ? p.mass_bound : p.mass_fluid;
+        // Fluid neighbours all have the mass mass_fluid: their sums are taken with mass 1 and
+        // scaled once per particle (two multiplications a pair less).
+        float mass_j = bound ? p.mass_bound : 1.f;
         float vcoef = bound ? p.visco_bound : p.visco;
         float inv_rho_j = rcp_rn(vj.w);
         float vol_j = mass_j * inv_rho_j;
@@ -465,15 +467,20 @@ __device__ __forceinline__ void fluid_forces_with(const SphParams& p, const floa
         visc = fmaxf(visc, vdotr * inv_r2eta2);
         if (DDT != DDT_NONE && !bound && !((DDT == DDT_MOLTENI || DDT == DDT_FOURTAKAS) && near_bound)) {
             float rho_h = DDT == DDT_MOLTENI ? 0.f : fourtakas_hydrostatic_density(p.ddt_gz * dz, p.rho0, p.inv_gamma);
-            diff += density_diffusion(p.ddt_kh_cs0, vol_j, vi.w, vj.w, rho_h, fac * r2, inv_r2eta2);
+            diff += density_diffusion(1.f, vol_j, vi.w, vj.w, rho_h, fac * r2, inv_r2eta2);  // x ddt_kh_cs0 below
         }
     };
     for_neighbours<D3>(p, begin_b, posc, pi, cx, cy, cz,
                        [&](unsigned j, float dx, float dy, float dz, float r2) { pair(j, true, dx, dy, dz, r2); });
+    // The boundary sums carry their mass; the fluid sums below are taken with mass 1.
+    const float inv_mf = 1.f / p.mass_fluid;
+    ax *= inv_mf; ay *= inv_mf; az *= inv_mf; cont *= inv_mf;
     for_neighbours<D3>(p, begin_f, posc, pi, cx, cy, cz,
                        [&](unsigned j, float dx, float dy, float dz, float r2) { pair(j, false, dx, dy, dz, r2); });
+    const float mf = p.mass_fluid;
+    ax *= mf; ay *= mf; az *= mf; cont *= mf;
     float drho = vi.w * cont;
-    if (DDT != DDT_NONE && !((DDT == DDT_MOLTENI || DDT == DDT_FOURTAKAS) && near_bound)) drho += diff;
+    if (DDT != DDT_NONE && !((DDT == DDT_MOLTENI || DDT == DDT_FOURTAKAS) && near_bound)) drho += diff * (mf * p.ddt_kh_cs0);
     if (!D3) ay = 0.f;
     acear[i] = make_float4(ax, ay, az, drho);
     viscdt[i] = visc;

@@ -16,7 +16,7 @@ pub fn artificial_viscosity_pi(
     rho_i: f32,
     rho_j: f32,
 ) -> f32 {
-    let mu = h * vdotr * inv_r2eta2;
+    let mu = h * (vdotr * inv_r2eta2);
     let pi = -2.0 * alpha * c0 * mu / (rho_i + rho_j);
     if vdotr < 0.0 { pi } else { 0.0 }
 }
