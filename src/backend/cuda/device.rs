@@ -90,7 +90,6 @@ struct Funcs {
     forces: CudaFunction,
 }
 
-/// The two-phase kernels (cuda/multiphase.cuh), loaded only for two-phase cases.
 /// The cell window of the sort (src/neighbour/window.rs) and the fluid extent measured by the
 /// last sort, in full-grid cells.
 struct WindowState {
@@ -150,6 +149,7 @@ fn initial_window(
     Ok(Some((w, m)))
 }
 
+/// The two-phase kernels (cuda/multiphase.cuh), loaded only for two-phase cases.
 struct MpFuncs {
     press: CudaFunction,
     colour: CudaFunction,
