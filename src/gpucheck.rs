@@ -365,30 +365,11 @@ fn snapshot_of(case: &case::Case) -> Snapshot {
     }
 }
 
-fn by_id(s: &Snapshot) -> Vec<usize> {
-    let mut o: Vec<usize> = (0..s.idp.len()).collect();
-    o.sort_by_key(|&i| s.idp[i]);
-    o
-}
-
-/// Largest differences (position, velocity, density) between two snapshots, matched by id.
+/// Largest differences (position, velocity, density) between two snapshots, matched by id;
+/// None when they hold different particles.
 fn deviation(a: &Snapshot, b: &Snapshot) -> Option<(f64, f64, f64)> {
-    if a.idp.len() != b.idp.len() {
-        return None;
-    }
-    let (oa, ob) = (by_id(a), by_id(b));
-    let mut d = (0f64, 0f64, 0f64);
-    for (&i, &j) in oa.iter().zip(&ob) {
-        if a.idp[i] != b.idp[j] {
-            return None;
-        }
-        for k in 0..3 {
-            d.0 = d.0.max((a.pos[i][k] - b.pos[j][k]).abs());
-            d.1 = d.1.max((a.vel[i][k] - b.vel[j][k]).abs() as f64);
-        }
-        d.2 = d.2.max((a.rho[i] - b.rho[j]).abs() as f64);
-    }
-    Some(d)
+    let d = crate::post::partdiff::compare(a, b);
+    (d.unmatched == 0 && a.idp.len() == b.idp.len()).then_some((d.max_dpos, d.max_dvel, d.max_drho))
 }
 
 fn run_steps(

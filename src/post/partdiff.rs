@@ -15,6 +15,7 @@ pub struct SnapshotDiff {
     pub differ: usize,
     /// Ids in one snapshot only.
     pub unmatched: usize,
+    /// Largest difference of one component of position and velocity, and of density.
     pub max_dpos: f64,
     pub max_dvel: f64,
     pub max_drho: f64,
@@ -46,14 +47,11 @@ pub fn compare(a: &Snapshot, b: &Snapshot) -> SnapshotDiff {
         if !same {
             d.differ += 1;
         }
-        let dp = (0..3).map(|c| (pa[c] - pb[c]).powi(2)).sum::<f64>().sqrt();
-        let dv = (0..3)
-            .map(|c| (va[c] as f64 - vb[c] as f64).powi(2))
-            .sum::<f64>()
-            .sqrt();
-        d.max_dpos = d.max_dpos.max(dp);
-        d.max_dvel = d.max_dvel.max(dv);
-        d.max_drho = d.max_drho.max((a.rho[ka] as f64 - b.rho[kb] as f64).abs());
+        for c in 0..3 {
+            d.max_dpos = d.max_dpos.max((pa[c] - pb[c]).abs());
+            d.max_dvel = d.max_dvel.max((va[c] - vb[c]).abs() as f64);
+        }
+        d.max_drho = d.max_drho.max((a.rho[ka] - b.rho[kb]).abs() as f64);
     }
     d.unmatched += a.idp.len() - matched;
     d
