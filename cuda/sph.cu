@@ -13,8 +13,9 @@
 // subroutine. The pair terms never see such arguments (r^2 >= 1e-18, densities near rho0,
 // r^2 + eta^2 >= eta^2), so the functions below are nvcc's own fast paths without the guard:
 // the results are bit for bit those of sqrtf, 1/x and x/y for normal arguments whose result is
-// normal (pair_terms_check compares them with the CPU's IEEE operations), in 4 to 6
-// instructions instead of 10 (BENCHMARKS.md, seventh GPU session).
+// normal, in 4 to 6 instructions instead of 10 (BENCHMARKS.md, tenth session). pair_terms_check
+// exercises div_rn (artificial_viscosity_pi); sqrt_rn and rcp_rn are in the pair loops only,
+// so the whole-run comparisons of gpu-check are their check.
 PHYS float approx_rsqrt(float x) { float y; asm("rsqrt.approx.ftz.f32 %0, %1;" : "=f"(y) : "f"(x)); return y; }
 PHYS float approx_rcp(float x) { float y; asm("rcp.approx.ftz.f32 %0, %1;" : "=f"(y) : "f"(x)); return y; }
 /// sqrt(x), correctly rounded, for normal x.
@@ -124,13 +125,22 @@ __device__ __forceinline__ void global_cell(const SphParams& p, double x, double
     gy = min(max((int)((y - p.map_min[1]) / p.cell_size), 0), p.gn[1] - 1);
     gz = min(max((int)((z - p.map_min[2]) / p.cell_size), 0), p.gn[2] - 1);
 }
-// The window cell of a point; a point outside the window gets the nearest window cell (its
-// cell-relative position then reaches beyond the cell, which the pair loops allow).
+// Window cell (cx, cy, cz) of full-grid cell (gx, gy, gz); a cell outside the window gets the
+// nearest window cell (a particle's cell-relative position then reaches beyond its cell, which
+// the pair loops allow). Returns whether the cell is inside the window.
+__device__ __forceinline__ bool window_cell(const SphParams& p, int gx, int gy, int gz, int& cx, int& cy, int& cz) {
+    cx = gx - p.cell_off[0]; cy = gy - p.cell_off[1]; cz = gz - p.cell_off[2];
+    const bool inside = cx >= 0 && cx < p.ncx && cy >= 0 && cy < p.ncy && cz >= 0 && cz < p.ncz;
+    cx = min(max(cx, 0), p.ncx - 1);
+    cy = min(max(cy, 0), p.ncy - 1);
+    cz = min(max(cz, 0), p.ncz - 1);
+    return inside;
+}
+// The window cell of a point.
 __device__ __forceinline__ void cell_of(const SphParams& p, double x, double y, double z, int& cx, int& cy, int& cz) {
-    global_cell(p, x, y, z, cx, cy, cz);
-    cx = min(max(cx - p.cell_off[0], 0), p.ncx - 1);
-    cy = min(max(cy - p.cell_off[1], 0), p.ncy - 1);
-    cz = min(max(cz - p.cell_off[2], 0), p.ncz - 1);
+    int gx, gy, gz;
+    global_cell(p, x, y, z, gx, gy, gz);
+    window_cell(p, gx, gy, gz, cx, cy, cz);
 }
 
 // Sort keys of particles [first, np): the window cell index, or ncells for excluded particles
@@ -148,14 +158,8 @@ extern "C" __global__ void cell_keys(const SphParams p, unsigned first, int boun
         unsigned k = p.ncells;
         if (!out[i]) {
             global_cell(p, pos[3 * i], pos[3 * i + 1], pos[3 * i + 2], gx, gy, gz);
-            int cx = gx - p.cell_off[0], cy = gy - p.cell_off[1], cz = gz - p.cell_off[2];
-            bool inside = cx >= 0 && cx < p.ncx && cy >= 0 && cy < p.ncy && cz >= 0 && cz < p.ncz;
-            if (inside || !bound) {
-                cx = min(max(cx, 0), p.ncx - 1);
-                cy = min(max(cy, 0), p.ncy - 1);
-                cz = min(max(cz, 0), p.ncz - 1);
-                k = cx + p.ncx * (cy + p.ncy * cz);
-            }
+            int cx, cy, cz;
+            if (window_cell(p, gx, gy, gz, cx, cy, cz) || !bound) k = cx + p.ncx * (cy + p.ncy * cz);
             fluid = i >= p.npb;
         }
         key[i - first] = k;
