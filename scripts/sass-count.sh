@@ -55,7 +55,9 @@ for s, e in inner:
                 if re.match(r'@!P\d BRA', ins[kk][1]):
                     skip = set(range(kk + 1, target(ins[kk][1]))); break
     hit = sum(1 for k in range(s, e + 1) if k not in skip)
-    kind = 'gamma != 7 path (powf per pair)' if any(x.startswith('FRND') for _, x in ins[s:e + 1]) else 'gamma = 7 path'
+    # The gamma != 7 copy of the loop (powf per pair) is not the bar cases' path; its EOS test
+    # is still counted as if gamma were 7, as in loops before the gamma = 7 copy existed.
+    kind = 'gamma != 7 copy (not the bar cases)' if any(x.startswith('FRND') for _, x in ins[s:e + 1]) else 'gamma = 7 path'
     print(f"  loop {ins[s][0]:#06x}-{ins[e][0]:#06x}, {kind}: miss path {miss}, hit path {hit} (pair body {hit - miss})")
 PY
 done

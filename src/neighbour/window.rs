@@ -73,15 +73,10 @@ pub fn extent(bbox: [i32; 6]) -> Option<([i32; 3], [i32; 3])> {
 /// The window for a fluid extent: the extent grown by margin and slack, cut to the grid.
 pub fn fit(lo: [i32; 3], hi: [i32; 3], full: [usize; 3], m: WindowMargins) -> CellWindow {
     let grow = m.margin + m.slack;
-    let mut w = CellWindow::full(full);
-    for a in 0..3 {
-        let nfull = full[a] as i32;
-        let a0 = (lo[a] - grow).clamp(0, nfull - 1);
-        let a1 = (hi[a] + grow).clamp(0, nfull - 1);
-        w.off[a] = a0;
-        w.n[a] = a1 - a0 + 1;
-    }
-    w
+    let top = full.map(|v| v as i32 - 1);
+    let off = std::array::from_fn(|a| (lo[a] - grow).clamp(0, top[a]));
+    let n = std::array::from_fn(|a| (hi[a] + grow).clamp(0, top[a]) - off[a] + 1);
+    CellWindow { off, n }
 }
 
 /// The window to use for the next sort: `current` while it holds the extent with its margin
