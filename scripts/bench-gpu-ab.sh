@@ -5,13 +5,20 @@
 # build (SPHYRNA_PROFILE=1). The builds are labelled A, B, C, ... in the order given.
 # One CSV row per run: build;case;dp;particles;steps;wall_s;particle_steps_per_s;card.
 # Usage: scripts/bench-gpu-ab.sh BIN_A BIN_B [BIN_C ...]   (run directories: $AB_OUT, default
-# bench-out/ab; rounds of alternation: $AB_ROUNDS, default 2)
+# bench-out/ab; rounds of alternation: $AB_ROUNDS, default 2; cases: $AB_CASES, default
+# "DamBreak2D Spheric2", either alone for one bar)
 set -euo pipefail
 (($# >= 2 && $# <= 8)) || { echo "usage: $0 BIN_A BIN_B [BIN_C ...] (2 to 8 builds)" >&2; exit 2; }
 bins=("$@")
 labels=(A B C D E F G H)
 out=${AB_OUT:-bench-out/ab}
 rounds=${AB_ROUNDS:-2}
+declare -A spec=([DamBreak2D]="DamBreak2D 0.0007 0.005" [Spheric2]="Spheric2 0.006 0.01")
+cases=()
+for c in ${AB_CASES:-DamBreak2D Spheric2}; do
+  [[ -n ${spec[$c]:-} ]] || { echo "AB_CASES: unknown case $c (DamBreak2D, Spheric2)" >&2; exit 2; }
+  cases+=("${spec[$c]}")
+done
 mkdir -p "$out"
 card=$(nvidia-smi --query-gpu=name --format=csv,noheader | head -1 || echo unknown)
 echo "build;case;dp;particles;steps;wall_s;particle_steps_per_s;card"
@@ -22,14 +29,14 @@ run() { # label bin case dp tmax
   local np=${f[3]//,/} steps=${f[10]//,/} wall=${f[4]}
   echo "$1;$3;$4;$np;$steps;$wall;$(python3 -c "print(f'{$np*$steps/$wall:.4e}')");$card"
 }
-for c in "DamBreak2D 0.0007 0.005" "Spheric2 0.006 0.01"; do
+for c in "${cases[@]}"; do
   set -- $c
   for ((k = 0; k < rounds; k++)); do
     for i in "${!bins[@]}"; do run "${labels[$i]}" "${bins[$i]}" "$1" "$2" "$3"; done
   done
 done
 last=${bins[-1]} lab=${labels[$((${#bins[@]} - 1))]}
-for c in "DamBreak2D 0.0007 0.005" "Spheric2 0.006 0.01"; do
+for c in "${cases[@]}"; do
   set -- $c
   SPHYRNA_PROFILE=1 "$last" run "cases/$1_Def.xml" "$out/prof_$1" --gpu --dp "$2" --tmax "$3" --tout "$3" -q >/dev/null
   echo "$lab $1 dp=$2: $(grep 'GPU phases' "$out/prof_$1/Run.out")"
