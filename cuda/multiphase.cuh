@@ -250,8 +250,10 @@ __device__ void bound_continuity_mp(const SphParams& p, const MpParams& m, const
                                     const float4* __restrict__ velrho, const unsigned char* __restrict__ phase,
                                     const unsigned* __restrict__ begin_f, float4* __restrict__ acear,
                                     float* __restrict__ viscdt) {
-    bound_continuity_with<KERNEL, D3>(p, posc, velrho, begin_f, acear, viscdt,
-                                      [&](unsigned j) { return m.phases[phase[j]].mass; });
+    const unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i >= p.npb) return;
+    viscdt[i] = bound_continuity_with<KERNEL, D3>(p, posc, velrho, begin_f, acear, i,
+                                                  [&](unsigned j) { return m.phases[phase[j]].mass; });
 }
 
 #define MP_COLOUR_VARIANTS(KN, K, DN, D3)                                                                          \

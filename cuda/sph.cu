@@ -287,19 +287,6 @@ extern "C" __global__ void gather_id_out(unsigned first, unsigned n, const unsig
         out_dst[i] = out[j];
     }
 }
-// Positions without a scratch array of their own (24 bytes a particle less): the gather puts
-// (x, y) into the dead acceleration buffer (16 bytes a particle) and z into the first half of
-// the dead cell-position buffer; pos_merge_cell then writes them back into pos.
-extern "C" __global__ void gather_pos_split(unsigned first, unsigned n, const unsigned* perm, const double* pos,
-                                            double2* xy, double2* z) {
-    unsigned i = first + blockIdx.x * blockDim.x + threadIdx.x;
-    if (i < first + n) {
-        unsigned j = perm[i];
-        xy[i] = make_double2(pos[3 * j], pos[3 * j + 1]);
-        z[i].x = pos[3 * j + 2];
-    }
-}
-
 // Cell-relative float positions (numerics.md B3): xyz relative to the particle's cell corner,
 // differences taken in double; w carries the packed cell coordinates.
 __device__ __forceinline__ float4 cell_position(const SphParams& p, double x, double y, double z) {
@@ -311,15 +298,17 @@ __device__ __forceinline__ float4 cell_position(const SphParams& p, double x, do
     return make_float4((float)(x - (p.map_min[0] + gx * p.cell_size)), (float)(y - (p.map_min[1] + gy * p.cell_size)),
                        (float)(z - (p.map_min[2] + gz * p.cell_size)), __uint_as_float(code));
 }
-// The second half of the position gather: pos[i] = (xy[i], z of posc[i]), then posc[i] =
-// the cell-relative position (the thread reads its z before it overwrites the slot).
-extern "C" __global__ void pos_merge_cell(const SphParams p, const double2* xy, double* pos, float4* posc) {
+// The position gather, one pass: pos_dst[i] = pos[perm[i]] and posc[i] its cell-relative
+// position. pos_dst is the acceleration buffer (24 bytes a particle, dead between the update
+// and the next interaction), which then swaps roles with pos (device.rs gather_all).
+extern "C" __global__ void gather_pos_cell(const SphParams p, const unsigned* perm, const double* pos, double* pos_dst,
+                                           float4* posc) {
     unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
     if (i >= p.np) return;
-    double2 a = xy[i];
-    double z = reinterpret_cast<const double2*>(posc)[i].x;
-    pos[3 * i] = a.x; pos[3 * i + 1] = a.y; pos[3 * i + 2] = z;
-    posc[i] = cell_position(p, a.x, a.y, z);
+    unsigned j = perm[i];
+    double x = pos[3 * j], y = pos[3 * j + 1], z = pos[3 * j + 2];
+    pos_dst[3 * i] = x; pos_dst[3 * i + 1] = y; pos_dst[3 * i + 2] = z;
+    posc[i] = cell_position(p, x, y, z);
 }
 // perm = 0, 1, ..., n - 1.
 extern "C" __global__ void fill_identity(unsigned n, unsigned* perm) {
@@ -419,18 +408,46 @@ __device__ __forceinline__ void for_neighbours(const SphParams& p, const unsigne
     }
 }
 
+// ---------------------------------------------------------------- dt terms of a particle
+// What the time step needs of each particle (numerics.md A10): |a|^2 and |v|^2 (fluid), and
+// the largest viscous-dt term v.r / (r^2 + eta^2) of its pairs.
+struct DtTerms { float a, v, c; };
+// x^2 + y^2 + z^2 with the roundings nvcc chose for it in reduce_dt before the fusion.
+PHYS float norm2(float x, float y, float z) { return fmaf(z, z, fmaf(x, x, y * y)); }
+// max that keeps NaN (fmaxf drops it): a non-finite acceleration makes dt non-finite and the
+// run stops with a diagnosis instead of losing particles silently.
+PHYS float nan_max(float a, float b) { return (a > b || a != a) ? a : b; }
+__device__ __forceinline__ DtTerms dt_terms(float ax, float ay, float az, float4 v, float visc) {
+    return {norm2(ax, ay, az), fmaxf(0.f, norm2(v.x, v.y, v.z)), fmaxf(0.f, visc)};
+}
+__device__ __forceinline__ float warp_max(float v) {
+    for (int o = 16; o > 0; o >>= 1) v = nan_max(v, __shfl_down_sync(0xffffffffu, v, o));
+    return v;
+}
+// The maxima of t over the block into out[0..3]; every thread of the block must call it.
+__device__ __forceinline__ void block_max3(DtTerms t, float* out) {
+    __shared__ float s[3][32];
+    t.a = warp_max(t.a); t.v = warp_max(t.v); t.c = warp_max(t.c);
+    const unsigned lane = threadIdx.x & 31, wid = threadIdx.x >> 5;
+    if (lane == 0) { s[0][wid] = t.a; s[1][wid] = t.v; s[2][wid] = t.c; }
+    __syncthreads();
+    if (wid == 0) {
+        const unsigned nw = blockDim.x >> 5;
+        t.a = lane < nw ? s[0][lane] : 0.f; t.v = lane < nw ? s[1][lane] : 0.f; t.c = lane < nw ? s[2][lane] : 0.f;
+        t.a = warp_max(t.a); t.v = warp_max(t.v); t.c = warp_max(t.c);
+        if (lane == 0) { out[0] = t.a; out[1] = t.v; out[2] = t.c; }
+    }
+}
+
 // Fluid particle i: continuity, pressure (Colagrossi-Landrini form), viscosity, density
 // diffusion (numerics.md A4, A6, A7); gather only, no atomics. Output (a, drho/dt) and the
 // particle's largest viscous-dt term.
 // GAMMA7: the EOS exponent is DualSPHysics's 7 (folded into the pair loop, which then has no
 // branch on it), else p.gamma.
 template <int KERNEL, int VISCO, int DDT, bool D3, bool GAMMA7>
-__device__ __forceinline__ void fluid_forces_with(const SphParams& p, const float4* __restrict__ posc,
-                                                  const float4* __restrict__ velrho, const unsigned* __restrict__ begin_b,
-                                                  const unsigned* __restrict__ begin_f, float4* __restrict__ acear,
-                                                  float* __restrict__ viscdt) {
-    unsigned i = p.npb + blockIdx.x * blockDim.x + threadIdx.x;
-    if (i >= p.np) return;
+__device__ __forceinline__ DtTerms fluid_forces_with(const SphParams& p, unsigned i, const float4* __restrict__ posc,
+                                                     const float4* __restrict__ velrho, const unsigned* __restrict__ begin_b,
+                                                     const unsigned* __restrict__ begin_f, float4* __restrict__ acear) {
     const float gamma = GAMMA7 ? 7.f : p.gamma;
     const float4 pi = posc[i], vi = velrho[i];
     int cx, cy, cz;
@@ -487,24 +504,22 @@ __device__ __forceinline__ void fluid_forces_with(const SphParams& p, const floa
     if (DDT != DDT_NONE && !((DDT == DDT_MOLTENI || DDT == DDT_FOURTAKAS) && near_bound)) drho += diff * (mf * p.ddt_kh_cs0);
     if (!D3) ay = 0.f;
     acear[i] = make_float4(ax, ay, az, drho);
-    viscdt[i] = visc;
+    return dt_terms(ax, ay, az, vi, visc);
 }
 template <int KERNEL, int VISCO, int DDT, bool D3>
-__device__ void fluid_forces(const SphParams& p, const float4* __restrict__ posc, const float4* __restrict__ velrho,
-                             const unsigned* __restrict__ begin_b, const unsigned* __restrict__ begin_f,
-                             float4* __restrict__ acear, float* __restrict__ viscdt) {
-    if (p.gamma == 7.f) fluid_forces_with<KERNEL, VISCO, DDT, D3, true>(p, posc, velrho, begin_b, begin_f, acear, viscdt);
-    else fluid_forces_with<KERNEL, VISCO, DDT, D3, false>(p, posc, velrho, begin_b, begin_f, acear, viscdt);
+__device__ DtTerms fluid_forces(const SphParams& p, unsigned i, const float4* __restrict__ posc,
+                                const float4* __restrict__ velrho, const unsigned* __restrict__ begin_b,
+                                const unsigned* __restrict__ begin_f, float4* __restrict__ acear) {
+    if (p.gamma == 7.f) return fluid_forces_with<KERNEL, VISCO, DDT, D3, true>(p, i, posc, velrho, begin_b, begin_f, acear);
+    return fluid_forces_with<KERNEL, VISCO, DDT, D3, false>(p, i, posc, velrho, begin_b, begin_f, acear);
 }
 
 // DBC boundary particle i: continuity from fluid neighbours (numerics.md A4, A11.1);
 // mass_of(j) is the neighbour's mass (one fluid mass, or per phase in multiphase.cuh).
 template <int KERNEL, bool D3, typename Mass>
-__device__ __forceinline__ void bound_continuity_with(const SphParams& p, const float4* __restrict__ posc,
+__device__ __forceinline__ float bound_continuity_with(const SphParams& p, const float4* __restrict__ posc,
                                                       const float4* __restrict__ velrho, const unsigned* __restrict__ begin_f,
-                                                      float4* __restrict__ acear, float* __restrict__ viscdt, Mass mass_of) {
-    unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
-    if (i >= p.npb) return;
+                                                      float4* __restrict__ acear, unsigned i, Mass mass_of) {
     const float4 pi = posc[i], vi = velrho[i];
     int cx, cy, cz;
     unpack_cell(p, pi.w, cx, cy, cz);
@@ -517,12 +532,13 @@ __device__ __forceinline__ void bound_continuity_with(const SphParams& p, const 
         visc = fmaxf(visc, div_rn(vdotr, r2 + p.eta2));
     });
     acear[i] = make_float4(0.f, 0.f, 0.f, vi.w * sum);
-    viscdt[i] = visc;
+    return visc;
 }
 template <int KERNEL, bool D3>
-__device__ void bound_continuity(const SphParams& p, const float4* __restrict__ posc, const float4* __restrict__ velrho,
-                                 const unsigned* __restrict__ begin_f, float4* __restrict__ acear, float* __restrict__ viscdt) {
-    bound_continuity_with<KERNEL, D3>(p, posc, velrho, begin_f, acear, viscdt, [&](unsigned) { return p.mass_fluid; });
+__device__ float bound_continuity(const SphParams& p, unsigned i, const float4* __restrict__ posc,
+                                  const float4* __restrict__ velrho, const unsigned* __restrict__ begin_f,
+                                  float4* __restrict__ acear) {
+    return bound_continuity_with<KERNEL, D3>(p, posc, velrho, begin_f, acear, i, [&](unsigned) { return p.mass_fluid; });
 }
 
 // Force kernels: blocks of 128 (BS_FORCES in device.rs), at least FORCES_MIN_BLOCKS of them
@@ -532,10 +548,16 @@ __device__ void bound_continuity(const SphParams& p, const float4* __restrict__ 
 #ifndef FORCES_MIN_BLOCKS
 #define FORCES_MIN_BLOCKS 8
 #endif
-#define FLUID_VARIANT(NAME, K, V, D, D3)                                                                       \
-    extern "C" __global__ void __launch_bounds__(128, FORCES_MIN_BLOCKS) NAME(const SphParams p, const float4* posc,              \
-        const float4* velrho, const unsigned* begin_b, const unsigned* begin_f, float4* acear, float* viscdt) { \
-        fluid_forces<K, V, D, D3>(p, posc, velrho, begin_b, begin_f, acear, viscdt);                           \
+// Each block also writes the maxima of the dt terms of its particles to partial[3 blockIdx.x]
+// (the fused reduction, block_max3), so no pass over the arrays follows.
+#define FLUID_VARIANT(NAME, K, V, D, D3)                                                                     \
+    extern "C" __global__ void __launch_bounds__(128, FORCES_MIN_BLOCKS)                                     \
+        NAME(const SphParams p, const float4* posc, const float4* velrho, const unsigned* begin_b,           \
+             const unsigned* begin_f, float4* acear, float* partial) {                                       \
+        const unsigned i = p.npb + blockIdx.x * blockDim.x + threadIdx.x;                                    \
+        DtTerms t = {0.f, 0.f, 0.f};                                                                         \
+        if (i < p.np) t = fluid_forces<K, V, D, D3>(p, i, posc, velrho, begin_b, begin_f, acear);            \
+        block_max3(t, partial + 3 * blockIdx.x);                                                             \
     }
 #define FLUID_DIMS(K, KN, V, VN, D)                                        \
     FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_2d, K, V, D, false)  \
@@ -547,10 +569,14 @@ FLUID_DDT(K_WENDLAND, wendland, V_LAMINAR, laminar)
 FLUID_DDT(K_CUBIC, cubic, V_ARTIFICIAL, artificial)
 FLUID_DDT(K_CUBIC, cubic, V_LAMINAR, laminar)
 
-#define BOUND_VARIANT(NAME, K, D3)                                                                 \
-    extern "C" __global__ void NAME(const SphParams p, const float4* posc, const float4* velrho,   \
-                                    const unsigned* begin_f, float4* acear, float* viscdt) {       \
-        bound_continuity<K, D3>(p, posc, velrho, begin_f, acear, viscdt);                          \
+// With the boundary's viscous-dt maxima in partial[3 blockIdx.x] (|a| and |v| count fluid only).
+#define BOUND_VARIANT(NAME, K, D3)                                                                        \
+    extern "C" __global__ void NAME(const SphParams p, const float4* posc, const float4* velrho,          \
+                                    const unsigned* begin_f, float4* acear, float* partial) {             \
+        const unsigned i = blockIdx.x * blockDim.x + threadIdx.x;                                         \
+        DtTerms t = {0.f, 0.f, 0.f};                                                                      \
+        if (i < p.npb) t.c = fmaxf(0.f, bound_continuity<K, D3>(p, i, posc, velrho, begin_f, acear));     \
+        block_max3(t, partial + 3 * blockIdx.x);                                                          \
     }
 BOUND_VARIANT(bound_continuity_wendland_2d, K_WENDLAND, false)
 BOUND_VARIANT(bound_continuity_wendland_3d, K_WENDLAND, true)
@@ -558,55 +584,30 @@ BOUND_VARIANT(bound_continuity_cubic_2d, K_CUBIC, false)
 BOUND_VARIANT(bound_continuity_cubic_3d, K_CUBIC, true)
 
 // ---------------------------------------------------------------- fused reduction
-// One pass: max |a|^2 and max |v|^2 over the fluid, max viscous-dt term over all particles;
-// warp shuffles, then one partial per block. A second launch with nblocks = 1 over the
-// partials gives the three numbers.
-// max that keeps NaN (fmaxf drops it): a non-finite acceleration makes dt non-finite and the
-// run stops with a diagnosis instead of losing particles silently.
-__device__ __forceinline__ float nan_max(float a, float b) { return (a > b || a != a) ? a : b; }
-__device__ __forceinline__ float warp_max(float v) {
-    for (int o = 16; o > 0; o >>= 1) v = nan_max(v, __shfl_down_sync(0xffffffffu, v, o));
-    return v;
-}
+// One pass over the particles of the pass (the force kernels' own blocks, or reduce_dt over
+// the arrays for the two-phase kernels): max |a|^2 and max |v|^2 over the fluid, max
+// viscous-dt term over all particles; warp shuffles, then one partial per block. A second
+// launch with one block over the partials gives the three numbers.
 extern "C" __global__ void reduce_dt(const SphParams p, const float4* acear, const float4* velrho, const float* viscdt,
                                      float* partial) {
-    __shared__ float s[3][32];
-    float a = 0.f, v = 0.f, c = 0.f;
+    DtTerms t = {0.f, 0.f, 0.f};
     for (unsigned i = blockIdx.x * blockDim.x + threadIdx.x; i < p.np; i += gridDim.x * blockDim.x) {
-        c = fmaxf(c, viscdt[i]);
+        t.c = fmaxf(t.c, viscdt[i]);
         if (i >= p.npb) {
             float4 q = acear[i], w = velrho[i];
-            a = nan_max(a, q.x * q.x + q.y * q.y + q.z * q.z);
-            v = fmaxf(v, w.x * w.x + w.y * w.y + w.z * w.z);
+            DtTerms u = dt_terms(q.x, q.y, q.z, w, 0.f);
+            t.a = nan_max(t.a, u.a);
+            t.v = fmaxf(t.v, u.v);
         }
     }
-    a = warp_max(a); v = warp_max(v); c = warp_max(c);
-    unsigned lane = threadIdx.x & 31, wid = threadIdx.x >> 5;
-    if (lane == 0) { s[0][wid] = a; s[1][wid] = v; s[2][wid] = c; }
-    __syncthreads();
-    if (wid == 0) {
-        unsigned nw = blockDim.x >> 5;
-        a = lane < nw ? s[0][lane] : 0.f; v = lane < nw ? s[1][lane] : 0.f; c = lane < nw ? s[2][lane] : 0.f;
-        a = warp_max(a); v = warp_max(v); c = warp_max(c);
-        if (lane == 0) { partial[3 * blockIdx.x] = a; partial[3 * blockIdx.x + 1] = v; partial[3 * blockIdx.x + 2] = c; }
-    }
+    block_max3(t, partial + 3 * blockIdx.x);
 }
 extern "C" __global__ void reduce_partials(unsigned n, const float* partial, float* result) {
-    __shared__ float s[3][32];
-    float a = 0.f, v = 0.f, c = 0.f;
+    DtTerms t = {0.f, 0.f, 0.f};
     for (unsigned i = threadIdx.x; i < n; i += blockDim.x) {
-        a = nan_max(a, partial[3 * i]); v = nan_max(v, partial[3 * i + 1]); c = nan_max(c, partial[3 * i + 2]);
+        t.a = nan_max(t.a, partial[3 * i]); t.v = nan_max(t.v, partial[3 * i + 1]); t.c = nan_max(t.c, partial[3 * i + 2]);
     }
-    a = warp_max(a); v = warp_max(v); c = warp_max(c);
-    unsigned lane = threadIdx.x & 31, wid = threadIdx.x >> 5;
-    if (lane == 0) { s[0][wid] = a; s[1][wid] = v; s[2][wid] = c; }
-    __syncthreads();
-    if (wid == 0) {
-        unsigned nw = blockDim.x >> 5;
-        a = lane < nw ? s[0][lane] : 0.f; v = lane < nw ? s[1][lane] : 0.f; c = lane < nw ? s[2][lane] : 0.f;
-        a = warp_max(a); v = warp_max(v); c = warp_max(c);
-        if (lane == 0) { result[0] = a; result[1] = v; result[2] = c; }
-    }
+    block_max3(t, result);
 }
 
 // ---------------------------------------------------------------- updates (numerics.md A9)

@@ -23,18 +23,20 @@ fn cu(e: cudarc::driver::DriverError) -> Error {
     Error::Run(format!("CUDA: {e}"))
 }
 
-/// Device bytes per particle: pos (24), velrho, prev, posc and acear (16 each; acear and posc
-/// are also the scratch of the sort's gathers), viscdt, idp, key (also the ids' scratch) and
-/// perm (4 each), the exclusion flag and its scratch (1 each). Two-phase arrays come on top.
-const PER_PARTICLE: usize = 24 + 16 * 4 + 4 * 4 + 2;
+/// Device bytes per particle: pos and acear (24 each; acear is the position gather's scratch),
+/// velrho, prev and posc (16 each; the scratch of the velocity gathers), idp, key (also the
+/// ids' scratch) and perm (4 each), the exclusion flag and its scratch (1 each), and the dt
+/// reduction's partials (12 bytes a block of `BS_FORCES`). Two-phase arrays come on top.
+const PER_PARTICLE: f64 = (24 * 2 + 16 * 3 + 4 * 3 + 2) as f64 + 12.0 / BS_FORCES as f64;
 
 /// Device bytes of a run of `np` particles and `nc` cells: the per-particle arrays, the
-/// two-phase ones (`mp`: `Some(csf)`; phase 1 byte and pressure 4, with surface tension the
-/// colour 8 and its gradient 16), and the per-cell arrays (counts, begin of the boundary and of
-/// the fluid cells, the scan's block sums).
+/// two-phase ones (`mp`: `Some(csf)`; phase 1 byte, pressure and viscous-dt term 4 each, with
+/// surface tension the colour 8 and its gradient 16), and the per-cell arrays (counts, begin of
+/// the boundary and of the fluid cells, the scan's block sums).
 fn device_bytes(np: usize, nc: usize, mp: Option<bool>) -> usize {
-    let mp_bytes = mp.map_or(0, |csf| 5 + if csf { 8 + 16 } else { 0 });
-    np * (PER_PARTICLE + mp_bytes) + 4 * (3 * (nc + 2) + (nc + 1).div_ceil(1024))
+    let mp_bytes = mp.map_or(0, |csf| 9 + if csf { 8 + 16 } else { 0 });
+    (np as f64 * (PER_PARTICLE + mp_bytes as f64)).ceil() as usize
+        + 4 * (3 * (nc + 2) + (nc + 1).div_ceil(1024))
 }
 
 /// `SPHYRNA_GPU_REACH=N` (benchmarks): cells of 2h/N with a (2N + 1)^d search on the GPU
@@ -49,6 +51,12 @@ fn gpu_reach_override() -> Result<Option<usize>> {
             ))),
         },
     }
+}
+
+/// Partials of the dt reduction: one per block of the force kernels (fluid and boundary
+/// blocks of `BS_FORCES`), at least `REDUCE_BLOCKS` (reduce_dt).
+fn partial_blocks(np: usize) -> usize {
+    (np.div_ceil(BS_FORCES as usize) + 1).max(REDUCE_BLOCKS as usize)
 }
 
 fn cfg(n: usize, bs: u32) -> LaunchConfig {
@@ -70,8 +78,7 @@ struct Funcs {
     scatter: CudaFunction,
     sort_cells: CudaFunction,
     gather_f4: CudaFunction,
-    gather_pos_split: CudaFunction,
-    pos_merge_cell: CudaFunction,
+    gather_pos_cell: CudaFunction,
     gather_id_out: CudaFunction,
     fill_identity: CudaFunction,
     gather_u8: CudaFunction,
@@ -234,7 +241,10 @@ pub struct CudaBackend {
     idp: CudaSlice<u32>,
     out: CudaSlice<u8>,
     posc: CudaSlice<f32>,
-    acear: CudaSlice<f32>,
+    /// Accelerations and drho/dt (float4), in a buffer of 24 bytes a particle: it is also the
+    /// scratch of the position gather and swaps roles with `pos`.
+    acear: CudaSlice<f64>,
+    /// Viscous-dt terms (two-phase only; the single-phase force kernels reduce them per block).
     viscdt: CudaSlice<f32>,
     key: CudaSlice<u32>,
     perm: CudaSlice<u32>,
@@ -329,8 +339,7 @@ impl CudaBackend {
             scatter: lf("scatter")?,
             sort_cells: lf("sort_cells_by_id")?,
             gather_f4: lf("gather_f4")?,
-            gather_pos_split: lf("gather_pos_split")?,
-            pos_merge_cell: lf("pos_merge_cell")?,
+            gather_pos_cell: lf("gather_pos_cell")?,
             gather_id_out: lf("gather_id_out")?,
             fill_identity: lf("fill_identity")?,
             gather_u8: lf("gather_u8")?,
@@ -443,15 +452,15 @@ impl CudaBackend {
             idp: st.clone_htod(&snap.idp).map_err(cu)?,
             out: st.alloc_zeros::<u8>(np.max(1)).map_err(cu)?,
             posc: af(4 * np)?,
-            acear: af(4 * np)?,
-            viscdt: af(np)?,
+            acear: st.alloc_zeros::<f64>(3 * np.max(1)).map_err(cu)?,
+            viscdt: af(if s.mp.is_some() { np } else { 1 })?,
             key: a32(np)?,
             perm: st.clone_htod(&perm_h).map_err(cu)?,
             count: a32(nc + 1)?,
             begin_b: a32(nc + 2)?,
             begin_f: a32(nc + 2)?,
             block_sum: a32(nblocks)?,
-            partial: af(3 * REDUCE_BLOCKS as usize)?,
+            partial: af(3 * partial_blocks(np))?,
             result: af(4)?,
             s_u8: st.alloc_zeros::<u8>(np.max(1)).map_err(cu)?,
             time,
@@ -587,27 +596,16 @@ impl CudaBackend {
 
     /// Reorders every per-particle array by `perm` over [0, np) (the identity outside the
     /// range just sorted) and writes the cell-relative positions. The scratch buffers are
-    /// arrays that are dead at this point of a step: the accelerations (written by the next
-    /// interaction) for (x, y) and the float4 arrays, the cell positions (rewritten here) for
-    /// z, the sort keys for the ids; only the flags have a scratch of their own.
+    /// arrays that are dead at this point of a step, which then swap roles with the array
+    /// gathered: the cell positions (16 bytes a particle, rewritten here) for the velocities,
+    /// then the old velocity buffer for the previous ones; the accelerations (24 bytes a
+    /// particle, written by the next interaction) for the positions, with the cell positions
+    /// into the old buffer of the previous velocities; the sort keys for the ids; only the
+    /// flags have a scratch of their own. Each swap keeps buffer sizes with their roles.
     fn gather_all(&mut self) -> Result<()> {
         let st = self.stream.clone();
         let nn = self.p.np;
         let c = cfg(nn as usize, BS);
-        let mut l = st.launch_builder(&self.f.gather_pos_split);
-        l.arg(&0u32)
-            .arg(&nn)
-            .arg(&self.perm)
-            .arg(&self.pos)
-            .arg(&mut self.acear)
-            .arg(&mut self.posc);
-        unsafe { l.launch(c) }.map_err(cu)?;
-        let mut l = st.launch_builder(&self.f.pos_merge_cell);
-        l.arg(&self.p)
-            .arg(&self.acear)
-            .arg(&mut self.pos)
-            .arg(&mut self.posc);
-        unsafe { l.launch(c) }.map_err(cu)?;
         macro_rules! gather {
             ($func:expr, $arr:expr, $scratch:expr) => {{
                 let mut l = st.launch_builder(&$func);
@@ -620,8 +618,16 @@ impl CudaBackend {
                 std::mem::swap(&mut $arr, &mut $scratch);
             }};
         }
-        gather!(self.f.gather_f4, self.velrho, self.acear);
-        gather!(self.f.gather_f4, self.prev, self.acear);
+        gather!(self.f.gather_f4, self.velrho, self.posc);
+        gather!(self.f.gather_f4, self.prev, self.posc);
+        let mut l = st.launch_builder(&self.f.gather_pos_cell);
+        l.arg(&self.p)
+            .arg(&self.perm)
+            .arg(&self.pos)
+            .arg(&mut self.acear)
+            .arg(&mut self.posc);
+        unsafe { l.launch(c) }.map_err(cu)?;
+        std::mem::swap(&mut self.pos, &mut self.acear);
         let mut l = st.launch_builder(&self.f.gather_id_out);
         l.arg(&0u32)
             .arg(&nn)
@@ -767,11 +773,14 @@ impl CudaBackend {
         let nf = self.np() - npb;
         if self.mp.is_some() {
             self.interaction_mp(npb, nf)?;
+            self.mark("interaction", &mut t)?;
+            self.reduce()
         } else {
-            self.interaction_single(npb, nf)?;
+            // The force kernels reduce the dt terms per block themselves.
+            let blocks = self.interaction_single(npb, nf)?;
+            self.mark("interaction", &mut t)?;
+            self.reduce_partials(blocks)
         }
-        self.mark("interaction", &mut t)?;
-        self.reduce()
     }
 
     /// The two-phase kernels (numerics.md Part C): with surface tension the colour and
@@ -839,18 +848,13 @@ impl CudaBackend {
         Ok(())
     }
 
-    fn interaction_single(&mut self, npb: usize, nf: usize) -> Result<()> {
+    /// The single-phase force kernels, each block of which writes the maxima of its particles'
+    /// dt terms to `partial` (fluid blocks first, then the boundary's); returns the number of
+    /// blocks.
+    fn interaction_single(&mut self, npb: usize, nf: usize) -> Result<u32> {
         let st = self.stream.clone();
-        if npb > 0 {
-            let mut l = st.launch_builder(&self.f.bound);
-            l.arg(&self.p)
-                .arg(&self.posc)
-                .arg(&self.velrho)
-                .arg(&self.begin_f)
-                .arg(&mut self.acear)
-                .arg(&mut self.viscdt);
-            unsafe { l.launch(cfg(npb, BS_FORCES)) }.map_err(cu)?;
-        }
+        let blocks_f = nf.div_ceil(BS_FORCES as usize);
+        let blocks_b = npb.div_ceil(BS_FORCES as usize);
         if nf > 0 {
             let mut l = st.launch_builder(&self.f.fluid);
             l.arg(&self.p)
@@ -859,15 +863,28 @@ impl CudaBackend {
                 .arg(&self.begin_b)
                 .arg(&self.begin_f)
                 .arg(&mut self.acear)
-                .arg(&mut self.viscdt);
+                .arg(&mut self.viscdt)
+                .arg(&mut self.partial);
             unsafe { l.launch(cfg(nf, BS_FORCES)) }.map_err(cu)?;
         }
-        Ok(())
+        if npb > 0 {
+            let mut part_b = self.partial.slice_mut(3 * blocks_f..);
+            let mut l = st.launch_builder(&self.f.bound);
+            l.arg(&self.p)
+                .arg(&self.posc)
+                .arg(&self.velrho)
+                .arg(&self.begin_f)
+                .arg(&mut self.acear)
+                .arg(&mut self.viscdt)
+                .arg(&mut part_b);
+            unsafe { l.launch(cfg(npb, BS_FORCES)) }.map_err(cu)?;
+        }
+        Ok((blocks_f + blocks_b) as u32)
     }
 
-    /// The fused dt reduction; returns (max |a|, max |v|, max viscous-dt term).
+    /// The dt reduction over the arrays (two-phase kernels); returns (max |a|, max |v|, max
+    /// viscous-dt term).
     fn reduce(&mut self) -> Result<(f64, f64, f64)> {
-        let mut t = std::time::Instant::now();
         let st = self.stream.clone();
         let blocks = (self.np() as u32).div_ceil(BS).clamp(1, REDUCE_BLOCKS);
         let mut l = st.launch_builder(&self.f.reduce_dt);
@@ -884,6 +901,14 @@ impl CudaBackend {
             })
         }
         .map_err(cu)?;
+        self.reduce_partials(blocks)
+    }
+
+    /// The second stage of the dt reduction over `blocks` partials, and its copy to the host;
+    /// returns (max |a|, max |v|, max viscous-dt term).
+    fn reduce_partials(&mut self, blocks: u32) -> Result<(f64, f64, f64)> {
+        let mut t = std::time::Instant::now();
+        let st = self.stream.clone();
         let mut l = st.launch_builder(&self.f.reduce_partials);
         l.arg(&blocks).arg(&self.partial).arg(&mut self.result);
         unsafe {
@@ -912,12 +937,17 @@ impl CudaBackend {
     /// Copies the particles and accelerations back and names the first non-finite particle.
     fn diagnose(&self, what: &str) -> Error {
         let np = self.np();
+        // The float4 accelerations fill the first 16 bytes a particle of the f64 buffer.
         let ace: Vec<[f32; 4]> = self
             .stream
-            .clone_dtoh(&self.acear.slice(0..4 * np))
+            .clone_dtoh(&self.acear.slice(0..2 * np))
             .map(|v| {
-                v.chunks_exact(4)
-                    .map(|c| [c[0], c[1], c[2], c[3]])
+                v.chunks_exact(2)
+                    .map(|c| {
+                        let (a, b) = (c[0].to_bits(), c[1].to_bits());
+                        let f = |u: u64| f32::from_bits(u as u32);
+                        [f(a), f(a >> 32), f(b), f(b >> 32)]
+                    })
                     .collect()
             })
             .unwrap_or_default();
