@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# One batched GPU session: build here (no GPU needed), run there (one call of a GPU machine).
+#
+#   scripts/gpu-batch.sh build DIR [BASE]   builds this checkout's release binary (DIR/new) and
+#                                           that of commit BASE (DIR/base; default: the last
+#                                           commit whose GPU figures BENCHMARKS.md records),
+#                                           with nvcc from .cuda/, plus wrappers DIR/new_win
+#                                           (SPHYRNA_GPU_WINDOW=1) and DIR/new_whole (=0)
+#   scripts/gpu-batch.sh run DIR            on the GPU machine, most valuable first, so that a
+#                                           cut-off still returns something: gpu-check of new
+#                                           with the window, one A/B round base / new / new_win,
+#                                           the window against the whole grid bit for bit, and
+#                                           a second A/B round. Logs go to $OUT (or DIR/out).
+#
+# DIR must lie inside the checkout and be git-ignored (bench-out/...), so that the device tool
+# can carry it. Build targets go to /tmp/sphyrna-batch-target-{new,base}.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cmd=${1:-}
+dir=${2:-}
+[[ -n $cmd && -n $dir ]] || { sed -n 2,17p "$0" >&2; exit 2; }
+
+wrapper() { # name binary env...
+  local name=$1 bin=$2
+  shift 2
+  printf '#!/usr/bin/env bash\n%s exec "$(dirname "$0")/%s" "$@"\n' "$*" "$bin" >"$dir/$name"
+  chmod +x "$dir/$name"
+}
+
+case $cmd in
+  build)
+    base=${3:-275cc1c}
+    scripts/install-cuda.sh
+    export NVCC=$PWD/.cuda/nvidia/cu13/bin/nvcc
+    mkdir -p "$dir"
+    CARGO_TARGET_DIR=/tmp/sphyrna-batch-target-new cargo build --release
+    cp /tmp/sphyrna-batch-target-new/release/sphyrna "$dir/new"
+    wt=$(mktemp -d)
+    git worktree add --detach "$wt" "$base" >/dev/null
+    (cd "$wt" && CARGO_TARGET_DIR=/tmp/sphyrna-batch-target-base cargo build --release)
+    git worktree remove --force "$wt"
+    cp /tmp/sphyrna-batch-target-base/release/sphyrna "$dir/base"
+    wrapper new_win new SPHYRNA_GPU_WINDOW=1
+    wrapper new_whole new SPHYRNA_GPU_WINDOW=0
+    echo "$(git describe --always --dirty) against $base" >"$dir/builds.txt"
+    du -sh "$dir"
+    ;;
+  run)
+    out=${OUT:-$dir/out}
+    mkdir -p "$out"
+    exec > >(tee -a "$out/log.txt") 2>&1
+    cat "$dir/builds.txt" 2>/dev/null || true
+    nvidia-smi --query-gpu=name,memory.total,driver_version,clocks.max.sm --format=csv,noheader || true
+    t0=$(date +%s)
+    step() { echo "=== $1 at $(($(date +%s) - t0)) s"; }
+    step "gpu-check, window on"
+    timeout 150 "$dir/new_win" gpu-check --cases-dir cases >"$out/check.txt" 2>&1 || true
+    echo "PASS $(grep -c PASS "$out/check.txt"), FAIL $(grep -c FAIL "$out/check.txt")"
+    grep FAIL "$out/check.txt" || true
+    step "A/B base new new_win, round 1"
+    AB_ROUNDS=1 AB_OUT=/tmp/ab1 timeout 240 scripts/bench-gpu-ab.sh "$dir/base" "$dir/new" "$dir/new_win" \
+      >"$out/ab1.txt" 2>&1 || true
+    cat "$out/ab1.txt"
+    step "window against the whole grid"
+    timeout 120 scripts/gpu-bitwise-ab.sh "$dir/new_whole" "$dir/new_win" /tmp/bw >"$out/bitwise.txt" 2>&1 || true
+    cat "$out/bitwise.txt"
+    step "A/B base new new_win, round 2"
+    AB_ROUNDS=1 AB_OUT=/tmp/ab2 timeout 240 scripts/bench-gpu-ab.sh "$dir/base" "$dir/new" "$dir/new_win" \
+      >"$out/ab2.txt" 2>&1 || true
+    cat "$out/ab2.txt"
+    step done
+    ;;
+  *)
+    sed -n 2,17p "$0" >&2
+    exit 2
+    ;;
+esac
