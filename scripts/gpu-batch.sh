@@ -8,7 +8,8 @@
 #                                           (SPHYRNA_GPU_WINDOW=1) and DIR/new_whole (=0)
 #   scripts/gpu-batch.sh run DIR            on the GPU machine, most valuable first, so that a
 #                                           cut-off still returns something: gpu-check of new
-#                                           with the window, one A/B round base / new / new_win,
+#                                           with the window (and without, if that fails), one
+#                                           A/B round base / new / new_win,
 #                                           the window against the whole grid bit for bit, and
 #                                           a second A/B round. Logs go to $OUT (or DIR/out).
 #
@@ -18,7 +19,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cmd=${1:-}
 dir=${2:-}
-[[ -n $cmd && -n $dir ]] || { sed -n 2,17p "$0" >&2; exit 2; }
+[[ -n $cmd && -n $dir ]] || { sed -n '2,/^# can carry/p' "$0" >&2; exit 2; }
 
 wrapper() { # name binary env...
   local name=$1 bin=$2
@@ -56,7 +57,11 @@ case $cmd in
     step "gpu-check, window on"
     timeout 150 "$dir/new_win" gpu-check --cases-dir cases >"$out/check.txt" 2>&1 || true
     echo "PASS $(grep -c PASS "$out/check.txt"), FAIL $(grep -c FAIL "$out/check.txt")"
-    grep FAIL "$out/check.txt" || true
+    if grep FAIL "$out/check.txt"; then
+      step "gpu-check, window off (which of the two fails)"
+      timeout 150 "$dir/new_whole" gpu-check --cases-dir cases >"$out/check_whole.txt" 2>&1 || true
+      echo "PASS $(grep -c PASS "$out/check_whole.txt"), FAIL $(grep -c FAIL "$out/check_whole.txt")"
+    fi
     step "A/B base new new_win, round 1"
     AB_ROUNDS=1 AB_OUT=/tmp/ab1 timeout 240 scripts/bench-gpu-ab.sh "$dir/base" "$dir/new" "$dir/new_win" \
       >"$out/ab1.txt" 2>&1 || true
@@ -71,7 +76,7 @@ case $cmd in
     step done
     ;;
   *)
-    sed -n 2,17p "$0" >&2
+    sed -n '2,/^# can carry/p' "$0" >&2
     exit 2
     ;;
 esac
