@@ -1268,3 +1268,30 @@ pub fn gpu_mp_pair_terms(
 pub fn gpu_damping_factors(z: DampingZones, input: &[f32], device: usize) -> Result<Vec<f32>> {
     run_check_kernel("damping_check", z, input, 3, device)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::device_bytes;
+    use crate::backend::Setup;
+    use crate::case::{self, Overrides};
+    use std::path::Path;
+
+    /// The CUDA issue's memory bar: at most 120 device bytes a particle for the 3-D SPHERIC-2
+    /// case at about 4 M particles (dp 0.006), every array counted as `device_bytes` counts it
+    /// (the figure the GPU run logs and BENCHMARKS.md quotes).
+    #[test]
+    fn spheric2_at_4m_particles_fits_120_device_bytes_a_particle() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/Spheric2_Def.xml");
+        let over = Overrides {
+            dp: Some(0.006),
+            ..Default::default()
+        };
+        let c = case::load(&path, &over).expect("Spheric2 loads");
+        let np = c.np();
+        assert!((4_000_000..4_400_000).contains(&np), "{np} particles");
+        let s = Setup::new(&c);
+        let per = device_bytes(np, s.grid.ncells(), None) as f64 / np as f64;
+        assert!(per <= 120.0, "{per:.1} device bytes a particle (bar 120)");
+        assert!(per > 100.0, "{per:.1}: the count misses arrays");
+    }
+}
