@@ -440,8 +440,8 @@ __device__ __forceinline__ void block_max3(DtTerms t, float* out) {
 }
 
 // Fluid particle i: continuity, pressure (Colagrossi-Landrini form), viscosity, density
-// diffusion (numerics.md A4, A6, A7); gather only, no atomics. Output (a, drho/dt) and the
-// particle's largest viscous-dt term.
+// diffusion (numerics.md A4, A6, A7); gather only, no atomics. Writes (a, drho/dt) and
+// returns the particle's dt terms (its largest viscous-dt term among them).
 // GAMMA7: the EOS exponent is DualSPHysics's 7 (folded into the pair loop, which then has no
 // branch on it), else p.gamma.
 template <int KERNEL, int VISCO, int DDT, bool D3, bool GAMMA7>

@@ -863,7 +863,6 @@ impl CudaBackend {
                 .arg(&self.begin_b)
                 .arg(&self.begin_f)
                 .arg(&mut self.acear)
-                .arg(&mut self.viscdt)
                 .arg(&mut self.partial);
             unsafe { l.launch(cfg(nf, BS_FORCES)) }.map_err(cu)?;
         }
@@ -875,7 +874,6 @@ impl CudaBackend {
                 .arg(&self.velrho)
                 .arg(&self.begin_f)
                 .arg(&mut self.acear)
-                .arg(&mut self.viscdt)
                 .arg(&mut part_b);
             unsafe { l.launch(cfg(npb, BS_FORCES)) }.map_err(cu)?;
         }
