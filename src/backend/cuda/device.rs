@@ -1,5 +1,6 @@
 //! Device state and the step sequence of the CUDA backend (numerics.md A18, Part B).
 
+use super::launch::{Kernel, ptx_signatures};
 use super::params::{BodySteps, DampingZones, SphParams};
 use crate::backend::{Backend, Excluded, MaxZLine, PointSums, Setup, Snapshot};
 use crate::case::params::{DensityDiffusion, KernelKind, StepAlgorithm, ViscoKind};
@@ -7,13 +8,11 @@ use crate::error::{Error, Result};
 use crate::integrator::OutMotive;
 use crate::neighbour::window::{self, CellWindow, WindowMargins};
 use crate::physics::KernelConsts;
-use cudarc::driver::{
-    CudaContext, CudaFunction, CudaSlice, CudaStream, LaunchConfig, PushKernelArg,
-};
+use cudarc::driver::{CudaContext, CudaSlice, CudaStream, LaunchConfig};
 use cudarc::nvrtc::Ptx;
 use std::sync::Arc;
 
-const PTX: &str = include_str!(env!("SPHYRNA_PTX_PATH"));
+pub(super) const PTX: &str = include_str!(env!("SPHYRNA_PTX_PATH"));
 /// Threads per block: interaction kernels (numerics.md B7) and the rest.
 const BS_FORCES: u32 = 128;
 const BS: u32 = 256;
@@ -68,33 +67,33 @@ fn cfg(n: usize, bs: u32) -> LaunchConfig {
 }
 
 struct Funcs {
-    fluid: CudaFunction,
-    bound: CudaFunction,
-    cell_keys: CudaFunction,
-    reset_bbox: CudaFunction,
-    scan_blocks: CudaFunction,
-    scan_sums: CudaFunction,
-    scan_add: CudaFunction,
-    scatter: CudaFunction,
-    sort_cells: CudaFunction,
-    gather_f4: CudaFunction,
-    gather_pos_cell: CudaFunction,
-    gather_id_out: CudaFunction,
-    fill_identity: CudaFunction,
-    gather_u8: CudaFunction,
-    reduce_dt: CudaFunction,
-    reduce_partials: CudaFunction,
-    update_verlet: CudaFunction,
-    update_sym_pre: CudaFunction,
-    update_sym_cor: CudaFunction,
+    fluid: Kernel,
+    bound: Kernel,
+    cell_keys: Kernel,
+    reset_bbox: Kernel,
+    scan_blocks: Kernel,
+    scan_sums: Kernel,
+    scan_add: Kernel,
+    scatter: Kernel,
+    sort_cells: Kernel,
+    gather_f4: Kernel,
+    gather_pos_cell: Kernel,
+    gather_id_out: Kernel,
+    fill_identity: Kernel,
+    gather_u8: Kernel,
+    reduce_dt: Kernel,
+    reduce_partials: Kernel,
+    update_verlet: Kernel,
+    update_sym_pre: Kernel,
+    update_sym_cor: Kernel,
     mp: Option<MpFuncs>,
     /// Wave-flume kernels (cuda/flume.cuh), loaded when the case uses them.
-    move_bodies: Option<CudaFunction>,
-    damping: Option<CudaFunction>,
-    sample: CudaFunction,
-    max_z: CudaFunction,
+    move_bodies: Option<Kernel>,
+    damping: Option<Kernel>,
+    sample: Kernel,
+    max_z: Kernel,
     /// Force gauges (launched only when a case has them).
-    forces: CudaFunction,
+    forces: Kernel,
 }
 
 /// The cell window of the sort (src/neighbour/window.rs) and the fluid extent measured by the
@@ -158,11 +157,11 @@ fn initial_window(
 
 /// The two-phase kernels (cuda/multiphase.cuh), loaded only for two-phase cases.
 struct MpFuncs {
-    press: CudaFunction,
-    colour: CudaFunction,
-    gradient: CudaFunction,
-    bound: CudaFunction,
-    fluid: CudaFunction,
+    press: Kernel,
+    colour: Kernel,
+    gradient: Kernel,
+    bound: Kernel,
+    fluid: Kernel,
 }
 
 /// Two-phase device arrays: phase (sorted with the particles), and with surface tension the
@@ -324,10 +323,8 @@ impl CudaBackend {
         let m = load_module(&ctx)?;
         let (fluid, bound) = variant_names(&s);
         let mut kernels = format!("{bound}, {fluid}");
-        let lf = |n: &str| {
-            m.load_function(n)
-                .map_err(|e| Error::Run(format!("CUDA kernel {n}: {e}")))
-        };
+        let sigs = ptx_signatures(PTX);
+        let lf = |n: &str| Kernel::load(&m, &sigs, n);
         let f = Funcs {
             fluid: lf(&fluid)?,
             bound: lf(&bound)?,
@@ -518,7 +515,7 @@ impl CudaBackend {
         if n > 0 {
             let bound_i = bound as i32;
             let null = 0u64;
-            let mut l = st.launch_builder(&self.f.cell_keys);
+            let mut l = self.f.cell_keys.args(&st);
             l.arg(&p)
                 .arg(&first_u)
                 .arg(&bound_i)
@@ -530,7 +527,7 @@ impl CudaBackend {
                 Some(w) if !bound => l.arg(&mut w.bbox),
                 _ => l.arg(&null),
             };
-            unsafe { l.launch(cfg(n, BS)) }.map_err(cu)?;
+            unsafe { l.launch(cfg(n, BS)) }?;
         }
         self.mark("sort: cell keys", &mut t)?;
         let begin = if bound {
@@ -539,7 +536,7 @@ impl CudaBackend {
             &mut self.begin_f
         };
         let nblocks = nkeys.div_ceil(1024) as u32;
-        let mut l = st.launch_builder(&self.f.scan_blocks);
+        let mut l = self.f.scan_blocks.args(&st);
         l.arg(&nkeys_u)
             .arg(&self.count)
             .arg(&mut *begin)
@@ -550,9 +547,8 @@ impl CudaBackend {
                 block_dim: (1024, 1, 1),
                 shared_mem_bytes: 0,
             })
-        }
-        .map_err(cu)?;
-        let mut l = st.launch_builder(&self.f.scan_sums);
+        }?;
+        let mut l = self.f.scan_sums.args(&st);
         l.arg(&nblocks).arg(&mut self.block_sum);
         unsafe {
             l.launch(LaunchConfig {
@@ -560,35 +556,34 @@ impl CudaBackend {
                 block_dim: (1024, 1, 1),
                 shared_mem_bytes: 0,
             })
-        }
-        .map_err(cu)?;
-        let mut l = st.launch_builder(&self.f.scan_add);
+        }?;
+        let mut l = self.f.scan_add.args(&st);
         l.arg(&nkeys_u)
             .arg(&first_u)
             .arg(&last_u)
             .arg(&self.block_sum)
             .arg(&mut *begin)
             .arg(&mut self.count);
-        unsafe { l.launch(cfg(nkeys + 1, BS)) }.map_err(cu)?;
+        unsafe { l.launch(cfg(nkeys + 1, BS)) }?;
         self.mark("sort: scan", &mut t)?;
         if n == 0 {
             return Ok(());
         }
-        let mut l = st.launch_builder(&self.f.scatter);
+        let mut l = self.f.scatter.args(&st);
         l.arg(&first_u)
             .arg(&n_u)
             .arg(&self.key)
             .arg(&mut self.count)
             .arg(&mut self.perm);
-        unsafe { l.launch(cfg(n, BS)) }.map_err(cu)?;
+        unsafe { l.launch(cfg(n, BS)) }?;
         self.mark("sort: scatter", &mut t)?;
         let begin = if bound { &self.begin_b } else { &self.begin_f };
-        let mut l = st.launch_builder(&self.f.sort_cells);
+        let mut l = self.f.sort_cells.args(&st);
         l.arg(&nkeys_u)
             .arg(begin)
             .arg(&self.idp)
             .arg(&mut self.perm);
-        unsafe { l.launch(cfg(nkeys, BS)) }.map_err(cu)?;
+        unsafe { l.launch(cfg(nkeys, BS)) }?;
         self.mark("sort: order in cells", &mut t)?;
         self.gather_all()?;
         self.mark("sort: gathers + cell positions", &mut t)
@@ -608,27 +603,27 @@ impl CudaBackend {
         let c = cfg(nn as usize, BS);
         macro_rules! gather {
             ($func:expr, $arr:expr, $scratch:expr) => {{
-                let mut l = st.launch_builder(&$func);
+                let mut l = $func.args(&st);
                 l.arg(&0u32)
                     .arg(&nn)
                     .arg(&self.perm)
                     .arg(&$arr)
                     .arg(&mut $scratch);
-                unsafe { l.launch(c) }.map_err(cu)?;
+                unsafe { l.launch(c) }?;
                 std::mem::swap(&mut $arr, &mut $scratch);
             }};
         }
         gather!(self.f.gather_f4, self.velrho, self.posc);
         gather!(self.f.gather_f4, self.prev, self.posc);
-        let mut l = st.launch_builder(&self.f.gather_pos_cell);
+        let mut l = self.f.gather_pos_cell.args(&st);
         l.arg(&self.p)
             .arg(&self.perm)
             .arg(&self.pos)
             .arg(&mut self.acear)
             .arg(&mut self.posc);
-        unsafe { l.launch(c) }.map_err(cu)?;
+        unsafe { l.launch(c) }?;
         std::mem::swap(&mut self.pos, &mut self.acear);
-        let mut l = st.launch_builder(&self.f.gather_id_out);
+        let mut l = self.f.gather_id_out.args(&st);
         l.arg(&0u32)
             .arg(&nn)
             .arg(&self.perm)
@@ -636,7 +631,7 @@ impl CudaBackend {
             .arg(&mut self.key)
             .arg(&self.out)
             .arg(&mut self.s_u8);
-        unsafe { l.launch(c) }.map_err(cu)?;
+        unsafe { l.launch(c) }?;
         std::mem::swap(&mut self.idp, &mut self.key);
         std::mem::swap(&mut self.out, &mut self.s_u8);
         if let Some(m) = self.mp.as_mut() {
@@ -648,9 +643,9 @@ impl CudaBackend {
     /// `perm` = identity over [0, np): a sort permutes only its own range.
     fn reset_perm(&mut self) -> Result<()> {
         let np = self.p.np;
-        let mut l = self.stream.launch_builder(&self.f.fill_identity);
+        let mut l = self.f.fill_identity.args(&self.stream);
         l.arg(&np).arg(&mut self.perm);
-        unsafe { l.launch(cfg(np as usize, BS)) }.map_err(cu)?;
+        unsafe { l.launch(cfg(np as usize, BS)) }?;
         Ok(())
     }
 
@@ -674,9 +669,9 @@ impl CudaBackend {
             self.reset_perm()?;
         }
         if let Some(w) = self.window.as_mut() {
-            let mut l = self.stream.launch_builder(&self.f.reset_bbox);
+            let mut l = self.f.reset_bbox.args(&self.stream);
             l.arg(&mut w.bbox);
-            unsafe { l.launch(cfg(32, 32)) }.map_err(cu)?;
+            unsafe { l.launch(cfg(32, 32)) }?;
         }
         let npb = self.p.npb as usize;
         self.sort_range(npb, false)?;
@@ -708,13 +703,13 @@ impl CudaBackend {
         };
         let b = BodySteps::new(&self.motion.steps_to(t));
         let npb = self.p.npb as usize;
-        let mut l = self.stream.launch_builder(f);
+        let mut l = f.args(&self.stream);
         l.arg(&self.p)
             .arg(&b)
             .arg(&self.idp)
             .arg(&mut self.pos)
             .arg(&mut self.velrho);
-        unsafe { l.launch(cfg(npb, BS)) }.map_err(cu)?;
+        unsafe { l.launch(cfg(npb, BS)) }?;
         Ok(())
     }
 
@@ -724,13 +719,13 @@ impl CudaBackend {
             return Ok(());
         };
         let nf = self.np() - self.p.npb as usize;
-        let mut l = self.stream.launch_builder(f);
+        let mut l = f.args(&self.stream);
         l.arg(&self.p)
             .arg(z)
             .arg(&dt)
             .arg(&self.pos)
             .arg(&mut self.velrho);
-        unsafe { l.launch(cfg(nf, BS)) }.map_err(cu)?;
+        unsafe { l.launch(cfg(nf, BS)) }?;
         Ok(())
     }
 
@@ -791,23 +786,23 @@ impl CudaBackend {
             return Ok(());
         };
         let c = m.consts;
-        let mut l = st.launch_builder(&f.press);
+        let mut l = f.press.args(&st);
         l.arg(&self.p)
             .arg(&c)
             .arg(&self.velrho)
             .arg(&m.phase)
             .arg(&mut m.press);
-        unsafe { l.launch(cfg(npb + nf, BS)) }.map_err(cu)?;
+        unsafe { l.launch(cfg(npb + nf, BS)) }?;
         if m.csf && nf > 0 {
-            let mut l = st.launch_builder(&f.colour);
+            let mut l = f.colour.args(&st);
             l.arg(&self.p)
                 .arg(&c)
                 .arg(&self.posc)
                 .arg(&m.phase)
                 .arg(&self.begin_f)
                 .arg(&mut m.colour);
-            unsafe { l.launch(cfg(nf, BS_FORCES)) }.map_err(cu)?;
-            let mut l = st.launch_builder(&f.gradient);
+            unsafe { l.launch(cfg(nf, BS_FORCES)) }?;
+            let mut l = f.gradient.args(&st);
             l.arg(&self.p)
                 .arg(&c)
                 .arg(&self.posc)
@@ -816,10 +811,10 @@ impl CudaBackend {
                 .arg(&self.begin_f)
                 .arg(&m.colour)
                 .arg(&mut m.gradc);
-            unsafe { l.launch(cfg(nf, BS_FORCES)) }.map_err(cu)?;
+            unsafe { l.launch(cfg(nf, BS_FORCES)) }?;
         }
         if npb > 0 {
-            let mut l = st.launch_builder(&f.bound);
+            let mut l = f.bound.args(&st);
             l.arg(&self.p)
                 .arg(&c)
                 .arg(&self.posc)
@@ -828,10 +823,10 @@ impl CudaBackend {
                 .arg(&self.begin_f)
                 .arg(&mut self.acear)
                 .arg(&mut self.viscdt);
-            unsafe { l.launch(cfg(npb, BS_FORCES)) }.map_err(cu)?;
+            unsafe { l.launch(cfg(npb, BS_FORCES)) }?;
         }
         if nf > 0 {
-            let mut l = st.launch_builder(&f.fluid);
+            let mut l = f.fluid.args(&st);
             l.arg(&self.p)
                 .arg(&c)
                 .arg(&self.posc)
@@ -843,7 +838,7 @@ impl CudaBackend {
                 .arg(&m.gradc)
                 .arg(&mut self.acear)
                 .arg(&mut self.viscdt);
-            unsafe { l.launch(cfg(nf, BS_FORCES)) }.map_err(cu)?;
+            unsafe { l.launch(cfg(nf, BS_FORCES)) }?;
         }
         Ok(())
     }
@@ -856,7 +851,7 @@ impl CudaBackend {
         let blocks_f = nf.div_ceil(BS_FORCES as usize);
         let blocks_b = npb.div_ceil(BS_FORCES as usize);
         if nf > 0 {
-            let mut l = st.launch_builder(&self.f.fluid);
+            let mut l = self.f.fluid.args(&st);
             l.arg(&self.p)
                 .arg(&self.posc)
                 .arg(&self.velrho)
@@ -864,18 +859,18 @@ impl CudaBackend {
                 .arg(&self.begin_f)
                 .arg(&mut self.acear)
                 .arg(&mut self.partial);
-            unsafe { l.launch(cfg(nf, BS_FORCES)) }.map_err(cu)?;
+            unsafe { l.launch(cfg(nf, BS_FORCES)) }?;
         }
         if npb > 0 {
             let mut part_b = self.partial.slice_mut(3 * blocks_f..);
-            let mut l = st.launch_builder(&self.f.bound);
+            let mut l = self.f.bound.args(&st);
             l.arg(&self.p)
                 .arg(&self.posc)
                 .arg(&self.velrho)
                 .arg(&self.begin_f)
                 .arg(&mut self.acear)
                 .arg(&mut part_b);
-            unsafe { l.launch(cfg(npb, BS_FORCES)) }.map_err(cu)?;
+            unsafe { l.launch(cfg(npb, BS_FORCES)) }?;
         }
         Ok((blocks_f + blocks_b) as u32)
     }
@@ -885,7 +880,7 @@ impl CudaBackend {
     fn reduce(&mut self) -> Result<(f64, f64, f64)> {
         let st = self.stream.clone();
         let blocks = (self.np() as u32).div_ceil(BS).clamp(1, REDUCE_BLOCKS);
-        let mut l = st.launch_builder(&self.f.reduce_dt);
+        let mut l = self.f.reduce_dt.args(&st);
         l.arg(&self.p)
             .arg(&self.acear)
             .arg(&self.velrho)
@@ -897,8 +892,7 @@ impl CudaBackend {
                 block_dim: (BS, 1, 1),
                 shared_mem_bytes: 0,
             })
-        }
-        .map_err(cu)?;
+        }?;
         self.reduce_partials(blocks)
     }
 
@@ -907,7 +901,7 @@ impl CudaBackend {
     fn reduce_partials(&mut self, blocks: u32) -> Result<(f64, f64, f64)> {
         let mut t = std::time::Instant::now();
         let st = self.stream.clone();
-        let mut l = st.launch_builder(&self.f.reduce_partials);
+        let mut l = self.f.reduce_partials.args(&st);
         l.arg(&blocks).arg(&self.partial).arg(&mut self.result);
         unsafe {
             l.launch(LaunchConfig {
@@ -915,8 +909,7 @@ impl CudaBackend {
                 block_dim: (BS, 1, 1),
                 shared_mem_bytes: 0,
             })
-        }
-        .map_err(cu)?;
+        }?;
         let mut r = [0f32; 4];
         st.memcpy_dtoh(&self.result, &mut r).map_err(cu)?;
         self.mark("reduction + dt copy", &mut t)?;
@@ -963,7 +956,7 @@ impl CudaBackend {
         }
         let euler_i = euler as i32;
         let np_now = self.np();
-        let mut l = self.stream.launch_builder(&self.f.update_verlet);
+        let mut l = self.f.update_verlet.args(&self.stream);
         l.arg(&self.p)
             .arg(&dt)
             .arg(&euler_i)
@@ -972,7 +965,7 @@ impl CudaBackend {
             .arg(&mut self.velrho)
             .arg(&mut self.prev)
             .arg(&mut self.out);
-        unsafe { l.launch(cfg(np_now, BS)) }.map_err(cu)?;
+        unsafe { l.launch(cfg(np_now, BS)) }?;
         self.damp(dt)?;
         self.move_bodies(self.time + dt)?;
         self.mark("update", &mut t_up)?;
@@ -987,14 +980,14 @@ impl CudaBackend {
         let dt_pre = self.compute_dt(a, v, c)?;
         let mut t_up = std::time::Instant::now();
         let np_now = self.np();
-        let mut l = self.stream.launch_builder(&self.f.update_sym_pre);
+        let mut l = self.f.update_sym_pre.args(&self.stream);
         l.arg(&self.p)
             .arg(&dt)
             .arg(&self.acear)
             .arg(&mut self.pos)
             .arg(&mut self.velrho)
             .arg(&mut self.prev);
-        unsafe { l.launch(cfg(np_now, BS)) }.map_err(cu)?;
+        unsafe { l.launch(cfg(np_now, BS)) }?;
         self.move_bodies(self.time + 0.5 * dt)?;
         self.mark("update", &mut t_up)?;
         self.sort(false)?;
@@ -1002,7 +995,7 @@ impl CudaBackend {
         let dt_cor = self.compute_dt(a, v, c)?;
         let mut t_up = std::time::Instant::now();
         let np_now = self.np();
-        let mut l = self.stream.launch_builder(&self.f.update_sym_cor);
+        let mut l = self.f.update_sym_cor.args(&self.stream);
         l.arg(&self.p)
             .arg(&dt)
             .arg(&self.acear)
@@ -1010,7 +1003,7 @@ impl CudaBackend {
             .arg(&mut self.velrho)
             .arg(&self.prev)
             .arg(&mut self.out);
-        unsafe { l.launch(cfg(np_now, BS)) }.map_err(cu)?;
+        unsafe { l.launch(cfg(np_now, BS)) }?;
         self.damp(dt)?;
         self.move_bodies(self.time + dt)?;
         self.mark("update", &mut t_up)?;
@@ -1100,7 +1093,7 @@ impl Backend for CudaBackend {
         let dim = if self.s.data2d { 2 } else { 3 };
         let kw = crate::physics::KernelConsts::new(KernelKind::Wendland, self.s.h, self.s.h, dim);
         let n_u = n as u32;
-        let mut l = st.launch_builder(&self.f.sample);
+        let mut l = self.f.sample.args(&st);
         l.arg(&self.p);
         if let Some(m) = &self.mp {
             l.arg(&m.consts);
@@ -1114,7 +1107,7 @@ impl Backend for CudaBackend {
             l.arg(&m.phase);
         }
         l.arg(&self.begin_f).arg(&mut out);
-        unsafe { l.launch(cfg(n, BS_FORCES)) }.map_err(cu)?;
+        unsafe { l.launch(cfg(n, BS_FORCES)) }?;
         let h = st.clone_dtoh(&out).map_err(cu)?;
         Ok(h.chunks_exact(8)
             .map(|c| PointSums {
@@ -1141,7 +1134,7 @@ impl Backend for CudaBackend {
         let mut out = st.alloc_zeros::<u64>(n).map_err(cu)?;
         let n_u = n as u32;
         let nf = self.np() - self.p.npb as usize;
-        let mut l = st.launch_builder(&self.f.max_z);
+        let mut l = self.f.max_z.args(&st);
         l.arg(&self.p);
         if let Some(m) = &self.mp {
             l.arg(&m.consts);
@@ -1151,7 +1144,7 @@ impl Backend for CudaBackend {
             l.arg(&m.phase);
         }
         l.arg(&mut out);
-        unsafe { l.launch(cfg(nf, BS)) }.map_err(cu)?;
+        unsafe { l.launch(cfg(nf, BS)) }?;
         let h = st.clone_dtoh(&out).map_err(cu)?;
         Ok(h.into_iter()
             .map(|b| {
@@ -1176,7 +1169,7 @@ impl Backend for CudaBackend {
         let mut out = st.alloc_zeros::<f64>(3 * n).map_err(cu)?;
         let n_u = n as u32;
         let npb = self.p.npb as usize;
-        let mut l = st.launch_builder(&self.f.forces);
+        let mut l = self.f.forces.args(&st);
         l.arg(&self.p);
         if let Some(m) = &self.mp {
             l.arg(&m.consts);
@@ -1190,7 +1183,7 @@ impl Backend for CudaBackend {
             l.arg(&m.phase);
         }
         l.arg(&self.begin_f).arg(&mut out);
-        unsafe { l.launch(cfg(npb, BS)) }.map_err(cu)?;
+        unsafe { l.launch(cfg(npb, BS)) }?;
         let h = st.clone_dtoh(&out).map_err(cu)?;
         Ok(h.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect())
     }
@@ -1219,7 +1212,7 @@ impl Backend for CudaBackend {
 
 /// Runs a pair-term check kernel `name(consts, n, in, out)` on rows of 8 inputs and returns
 /// `nout` outputs per row.
-fn run_check_kernel<T: cudarc::driver::DeviceRepr>(
+fn run_check_kernel<T: super::launch::ByValue>(
     name: &str,
     consts: T,
     input: &[f32],
@@ -1234,14 +1227,14 @@ fn run_check_kernel<T: cudarc::driver::DeviceRepr>(
     let ctx = CudaContext::new(device).map_err(cu)?;
     let st = ctx.default_stream();
     let m = load_module(&ctx)?;
-    let f = m.load_function(name).map_err(cu)?;
+    let f = Kernel::load(&m, &ptx_signatures(PTX), name)?;
     let n = input.len() / 8;
     let din = st.clone_htod(input).map_err(cu)?;
     let mut dout = st.alloc_zeros::<f32>(nout * n).map_err(cu)?;
     let n_u = n as u32;
-    let mut l = st.launch_builder(&f);
+    let mut l = f.args(&st);
     l.arg(&consts).arg(&n_u).arg(&din).arg(&mut dout);
-    unsafe { l.launch(cfg(n, BS)) }.map_err(cu)?;
+    unsafe { l.launch(cfg(n, BS)) }?;
     st.clone_dtoh(&dout).map_err(cu)
 }
 

@@ -7,6 +7,8 @@ pub mod params;
 #[cfg(sphyrna_cuda)]
 mod device;
 #[cfg(sphyrna_cuda)]
+mod launch;
+#[cfg(sphyrna_cuda)]
 pub use device::{CudaBackend, gpu_damping_factors, gpu_mp_pair_terms, gpu_pair_terms};
 
 /// Whether this binary carries the PTX kernels.
