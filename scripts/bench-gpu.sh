@@ -39,7 +39,7 @@ run DamBreak2D 0.00035 0.002    # ~16 M
 run Spheric2 0.024 0.05         # ~0.1 M
 run Spheric2 0.0102 0.02        # ~1 M
 run Spheric2 0.006 0.01         # ~4 M
-# Share of each phase in a step, with the stream synchronised after each phase.
+# Share of each phase in a step (device time between CUDA events recorded after each phase).
 for c in "DamBreak2D 0.0007 0.005" "Spheric2 0.006 0.01"; do
   set -- $c
   SPHYRNA_PROFILE=1 "$bin" run "cases/$1_Def.xml" "$out/prof_$1" --gpu --dp "$2" --tmax "$3" --tout "$3" -q

@@ -2,6 +2,7 @@
 
 use super::launch::{Kernel, ptx_signatures};
 use super::params::{BodySteps, DampingZones, SphParams};
+use super::profile::PhaseTimer;
 use crate::backend::{Backend, Excluded, MaxZLine, PointSums, Setup, Snapshot};
 use crate::case::params::{DensityDiffusion, KernelKind, StepAlgorithm, ViscoKind};
 use crate::error::{Error, Result};
@@ -271,9 +272,9 @@ pub struct CudaBackend {
     window: Option<WindowState>,
     /// Cells of the full grid (the per-cell arrays are sized for it).
     nc_full: usize,
-    /// Seconds per phase of a step, in order of first use (`SPHYRNA_PROFILE=1`: the stream
-    /// is synchronised after each phase and each kernel of the sort, which costs throughput).
-    prof: Option<Vec<(&'static str, f64)>>,
+    /// Device time per phase of a step by CUDA events (`SPHYRNA_PROFILE=1`; each kernel of
+    /// the sort is a phase of its own).
+    prof: Option<PhaseTimer>,
 }
 
 impl CudaBackend {
@@ -466,7 +467,10 @@ impl CudaBackend {
             excluded: Vec::new(),
             dt_modif: 0,
             np0: np,
-            prof: std::env::var_os("SPHYRNA_PROFILE").map(|_| Vec::new()),
+            prof: match std::env::var_os("SPHYRNA_PROFILE") {
+                Some(_) => Some(PhaseTimer::new(&stream)?),
+                None => None,
+            },
             name,
             f,
             stream,
@@ -481,21 +485,12 @@ impl CudaBackend {
         self.p.np as usize
     }
 
-    /// With profiling on, waits for the stream and books the time since `t` to `phase`.
-    fn mark(&mut self, phase: &'static str, t: &mut std::time::Instant) -> Result<()> {
-        if self.prof.is_some() {
-            self.stream.synchronize().map_err(cu)?;
-            let now = std::time::Instant::now();
-            let dt = (now - *t).as_secs_f64();
-            if let Some(p) = self.prof.as_mut() {
-                match p.iter_mut().find(|(n, _)| *n == phase) {
-                    Some(e) => e.1 += dt,
-                    None => p.push((phase, dt)),
-                }
-            }
-            *t = now;
+    /// With profiling on, books the device work queued since the previous mark to `phase`.
+    fn mark(&mut self, phase: &'static str) -> Result<()> {
+        match self.prof.as_mut() {
+            Some(p) => p.mark(&self.stream, phase),
+            None => Ok(()),
         }
-        Ok(())
     }
 
     /// Counting sort by cell of [first, np) (boundary at start-up, fluid every step) with the
@@ -510,7 +505,6 @@ impl CudaBackend {
         p.np = last as u32;
         let (first_u, last_u, n_u, nkeys_u) = (first as u32, last as u32, n as u32, nkeys as u32);
         let st = self.stream.clone();
-        let mut t = std::time::Instant::now();
         st.memset_zeros(&mut self.count).map_err(cu)?;
         if n > 0 {
             let bound_i = bound as i32;
@@ -529,7 +523,7 @@ impl CudaBackend {
             };
             unsafe { l.launch(cfg(n, BS)) }?;
         }
-        self.mark("sort: cell keys", &mut t)?;
+        self.mark("sort: cell keys")?;
         let begin = if bound {
             &mut self.begin_b
         } else {
@@ -565,7 +559,7 @@ impl CudaBackend {
             .arg(&mut *begin)
             .arg(&mut self.count);
         unsafe { l.launch(cfg(nkeys + 1, BS)) }?;
-        self.mark("sort: scan", &mut t)?;
+        self.mark("sort: scan")?;
         if n == 0 {
             return Ok(());
         }
@@ -576,7 +570,7 @@ impl CudaBackend {
             .arg(&mut self.count)
             .arg(&mut self.perm);
         unsafe { l.launch(cfg(n, BS)) }?;
-        self.mark("sort: scatter", &mut t)?;
+        self.mark("sort: scatter")?;
         let begin = if bound { &self.begin_b } else { &self.begin_f };
         let mut l = self.f.sort_cells.args(&st);
         l.arg(&nkeys_u)
@@ -584,9 +578,9 @@ impl CudaBackend {
             .arg(&self.idp)
             .arg(&mut self.perm);
         unsafe { l.launch(cfg(nkeys, BS)) }?;
-        self.mark("sort: order in cells", &mut t)?;
+        self.mark("sort: order in cells")?;
         self.gather_all()?;
-        self.mark("sort: gathers + cell positions", &mut t)
+        self.mark("sort: gathers + cell positions")
     }
 
     /// Reorders every per-particle array by `perm` over [0, np) (the identity outside the
@@ -673,9 +667,11 @@ impl CudaBackend {
             l.arg(&mut w.bbox);
             unsafe { l.launch(cfg(32, 32)) }?;
         }
+        if bound || self.window.is_some() {
+            self.mark("sort: identity + bbox")?;
+        }
         let npb = self.p.npb as usize;
         self.sort_range(npb, false)?;
-        let mut t = std::time::Instant::now();
         // Excluded particles sit in the last bucket, after begin_f[ncells].
         let nc = self.p.ncells as usize;
         let mut first_out = [0u32; 1];
@@ -692,7 +688,7 @@ impl CudaBackend {
             self.take_excluded(keep)?;
             self.p.np = keep as u32;
         }
-        self.mark("sort: exclusion", &mut t)?;
+        self.mark("sort: exclusion")?;
         Ok(())
     }
 
@@ -763,17 +759,16 @@ impl CudaBackend {
     /// Interaction (boundary and fluid kernels) and the fused dt reduction; returns
     /// (max |a|, max |v|, max viscous-dt term).
     fn interaction(&mut self) -> Result<(f64, f64, f64)> {
-        let mut t = std::time::Instant::now();
         let npb = self.p.npb as usize;
         let nf = self.np() - npb;
         if self.mp.is_some() {
             self.interaction_mp(npb, nf)?;
-            self.mark("interaction", &mut t)?;
+            self.mark("interaction")?;
             self.reduce()
         } else {
             // The force kernels reduce the dt terms per block themselves.
             let blocks = self.interaction_single(npb, nf)?;
-            self.mark("interaction", &mut t)?;
+            self.mark("interaction")?;
             self.reduce_partials(blocks)
         }
     }
@@ -899,7 +894,6 @@ impl CudaBackend {
     /// The second stage of the dt reduction over `blocks` partials, and its copy to the host;
     /// returns (max |a|, max |v|, max viscous-dt term).
     fn reduce_partials(&mut self, blocks: u32) -> Result<(f64, f64, f64)> {
-        let mut t = std::time::Instant::now();
         let st = self.stream.clone();
         let mut l = self.f.reduce_partials.args(&st);
         l.arg(&blocks).arg(&self.partial).arg(&mut self.result);
@@ -912,7 +906,7 @@ impl CudaBackend {
         }?;
         let mut r = [0f32; 4];
         st.memcpy_dtoh(&self.result, &mut r).map_err(cu)?;
-        self.mark("reduction + dt copy", &mut t)?;
+        self.mark("reduction + dt copy")?;
         Ok(((r[0] as f64).sqrt(), (r[1] as f64).sqrt(), r[2] as f64))
     }
 
@@ -948,7 +942,6 @@ impl CudaBackend {
     fn step_verlet(&mut self, nsteps: u32) -> Result<f64> {
         let (a, v, c) = self.interaction()?;
         let dt = self.compute_dt(a, v, c)?;
-        let mut t_up = std::time::Instant::now();
         self.verlet_count += 1;
         let euler = self.verlet_count >= nsteps;
         if euler {
@@ -968,7 +961,7 @@ impl CudaBackend {
         unsafe { l.launch(cfg(np_now, BS)) }?;
         self.damp(dt)?;
         self.move_bodies(self.time + dt)?;
-        self.mark("update", &mut t_up)?;
+        self.mark("update")?;
         self.time += dt;
         self.sort(false)?;
         Ok(dt)
@@ -978,7 +971,6 @@ impl CudaBackend {
         let dt = self.dt_next;
         let (a, v, c) = self.interaction()?;
         let dt_pre = self.compute_dt(a, v, c)?;
-        let mut t_up = std::time::Instant::now();
         let np_now = self.np();
         let mut l = self.f.update_sym_pre.args(&self.stream);
         l.arg(&self.p)
@@ -989,11 +981,10 @@ impl CudaBackend {
             .arg(&mut self.prev);
         unsafe { l.launch(cfg(np_now, BS)) }?;
         self.move_bodies(self.time + 0.5 * dt)?;
-        self.mark("update", &mut t_up)?;
+        self.mark("update")?;
         self.sort(false)?;
         let (a, v, c) = self.interaction()?;
         let dt_cor = self.compute_dt(a, v, c)?;
-        let mut t_up = std::time::Instant::now();
         let np_now = self.np();
         let mut l = self.f.update_sym_cor.args(&self.stream);
         l.arg(&self.p)
@@ -1006,7 +997,7 @@ impl CudaBackend {
         unsafe { l.launch(cfg(np_now, BS)) }?;
         self.damp(dt)?;
         self.move_bodies(self.time + dt)?;
-        self.mark("update", &mut t_up)?;
+        self.mark("update")?;
         self.time += dt;
         self.dt_next = if self.s.dt_fixed > 0.0 {
             self.s.dt_fixed
@@ -1188,7 +1179,10 @@ impl Backend for CudaBackend {
         Ok(h.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect())
     }
     fn profile(&self) -> Option<String> {
-        let p = self.prof.as_ref()?;
+        let p = match self.prof.as_ref()?.totals() {
+            Ok(p) => p,
+            Err(e) => return Some(format!("GPU phases: {e}")),
+        };
         let tot: f64 = p.iter().map(|e| e.1).sum::<f64>().max(1e-12);
         let parts: Vec<String> = p
             .iter()
@@ -1203,7 +1197,7 @@ impl Backend for CudaBackend {
             )
         });
         Some(format!(
-            "GPU phases (synchronised timing): {} of {:.3} s{win}",
+            "GPU phases (CUDA events): {} of {:.3} s{win}",
             parts.join(", "),
             tot
         ))

@@ -9,6 +9,8 @@ mod device;
 #[cfg(sphyrna_cuda)]
 mod launch;
 #[cfg(sphyrna_cuda)]
+mod profile;
+#[cfg(sphyrna_cuda)]
 pub use device::{CudaBackend, gpu_damping_factors, gpu_mp_pair_terms, gpu_pair_terms};
 
 /// Whether this binary carries the PTX kernels.

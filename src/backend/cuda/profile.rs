@@ -1,0 +1,71 @@
+//! Phase timing of a GPU step by CUDA events (`SPHYRNA_PROFILE=1`): an event is recorded on
+//! the stream at the end of each phase, and a phase's time is the device time between its
+//! event and the one before, so the stream is not stopped after each phase. The events are
+//! read in batches (reading one waits for it, and the run goes on in between).
+
+use crate::error::{Error, Result};
+use cudarc::driver::sys::CUevent_flags;
+use cudarc::driver::{CudaEvent, CudaStream};
+
+/// Events recorded before the batch is read.
+const BATCH: usize = 64;
+
+fn cu(e: cudarc::driver::DriverError) -> Error {
+    Error::Run(format!("CUDA (profile events): {e}"))
+}
+
+pub(super) struct PhaseTimer {
+    /// The event that ends the last phase read.
+    last: CudaEvent,
+    /// Phases ended since, not yet read.
+    pending: Vec<(&'static str, CudaEvent)>,
+    /// Seconds per phase, in order of first use.
+    totals: Vec<(&'static str, f64)>,
+}
+
+fn book(totals: &mut Vec<(&'static str, f64)>, phase: &'static str, s: f64) {
+    match totals.iter_mut().find(|(n, _)| *n == phase) {
+        Some(e) => e.1 += s,
+        None => totals.push((phase, s)),
+    }
+}
+
+impl PhaseTimer {
+    pub(super) fn new(st: &CudaStream) -> Result<Self> {
+        Ok(Self {
+            last: record(st)?,
+            pending: Vec::with_capacity(BATCH),
+            totals: Vec::new(),
+        })
+    }
+
+    /// Ends `phase`: the work queued on `st` since the previous mark is booked to it.
+    pub(super) fn mark(&mut self, st: &CudaStream, phase: &'static str) -> Result<()> {
+        self.pending.push((phase, record(st)?));
+        if self.pending.len() >= BATCH {
+            for (phase, e) in std::mem::take(&mut self.pending) {
+                let ms = self.last.elapsed_ms(&e).map_err(cu)?;
+                book(&mut self.totals, phase, ms as f64 * 1e-3);
+                self.last = e;
+            }
+        }
+        Ok(())
+    }
+
+    /// Seconds per phase so far, in order of first use (waits for the pending events).
+    pub(super) fn totals(&self) -> Result<Vec<(&'static str, f64)>> {
+        let mut t = self.totals.clone();
+        let mut prev = &self.last;
+        for (phase, e) in &self.pending {
+            book(&mut t, phase, prev.elapsed_ms(e).map_err(cu)? as f64 * 1e-3);
+            prev = e;
+        }
+        Ok(t)
+    }
+}
+
+/// An event with timing recorded on `st` now.
+fn record(st: &CudaStream) -> Result<CudaEvent> {
+    st.record_event(Some(CUevent_flags::CU_EVENT_DEFAULT))
+        .map_err(cu)
+}
