@@ -12,6 +12,8 @@
 #                                           A/B round base / new / new_win,
 #                                           the window against the whole grid bit for bit, and
 #                                           a second A/B round. Logs go to $OUT (or DIR/out).
+#                                           BATCH_SHORT=1: gpu-check, the bitwise check, then
+#                                           one A/B round (base, new_win, new) only.
 #
 # DIR must lie inside the checkout and be git-ignored (bench-out/...), so that the device tool
 # can carry it. Build targets go to /tmp/sphyrna-batch-target-{new,base}.
@@ -61,6 +63,17 @@ case $cmd in
       step "gpu-check, window off (which of the two fails)"
       timeout 150 "$dir/new_whole" gpu-check --cases-dir cases >"$out/check_whole.txt" 2>&1 || true
       echo "PASS $(grep -c PASS "$out/check_whole.txt"), FAIL $(grep -c FAIL "$out/check_whole.txt")"
+    fi
+    if [[ -n ${BATCH_SHORT:-} ]]; then # a short device budget: the checks, then one A/B round
+      step "window against the whole grid"
+      timeout 100 scripts/gpu-bitwise-ab.sh "$dir/new_whole" "$dir/new_win" /tmp/bw >"$out/bitwise.txt" 2>&1 || true
+      cat "$out/bitwise.txt"
+      step "A/B base new_win new, one round"
+      AB_ROUNDS=1 AB_OUT=/tmp/ab1 timeout 200 scripts/bench-gpu-ab.sh "$dir/base" "$dir/new_win" "$dir/new" \
+        >"$out/ab1.txt" 2>&1 || true
+      cat "$out/ab1.txt"
+      step done
+      exit 0
     fi
     step "A/B base new new_win, round 1"
     AB_ROUNDS=1 AB_OUT=/tmp/ab1 timeout 240 scripts/bench-gpu-ab.sh "$dir/base" "$dir/new" "$dir/new_win" \
