@@ -234,4 +234,152 @@ mod tests {
         assert_eq!(s["gather_pos_cell"], vec![sp, 8, 8, 8, 8]);
         assert_eq!(s["reduce_partials"], vec![4, 8, 8]);
     }
+
+    /// The text from `open` (an opening brace) to its closing brace.
+    fn block(src: &str, open: usize) -> &str {
+        let mut depth = 0;
+        for (k, c) in src[open..].char_indices() {
+            match c {
+                '{' => depth += 1,
+                '}' => {
+                    depth -= 1;
+                    if depth == 0 {
+                        return &src[open..open + k + 1];
+                    }
+                }
+                _ => {}
+            }
+        }
+        panic!("unbalanced braces after byte {open}")
+    }
+
+    /// Arguments a launch body pushes: (always, only with two phases). A `match` whose arms
+    /// each push one argument counts once; `if let Some(m) = &self.mp { ... }` blocks count
+    /// for the two-phase kernels only.
+    fn count_args(body: &str) -> (usize, usize) {
+        let mut rest = body.to_string();
+        let mut mp = 0;
+        let mut always = 0;
+        while let Some(at) = rest.find("if let Some(m) = &self.mp {") {
+            let open = at + rest[at..].find('{').unwrap();
+            let b = block(&rest, open).to_string();
+            mp += b.matches(".arg(").count();
+            rest.replace_range(at..open + b.len(), "");
+        }
+        while let Some(at) = rest.find("match ") {
+            let open = at + rest[at..].find('{').unwrap();
+            let b = block(&rest, open).to_string();
+            let (arms, args) = (b.matches("=>").count(), b.matches(".arg(").count());
+            assert!(
+                arms > 0 && args == arms,
+                "a match that pushes {args} arguments in {arms} arms"
+            );
+            always += 1;
+            rest.replace_range(at..open + b.len(), "");
+        }
+        (always + rest.matches(".arg(").count(), mp)
+    }
+
+    /// Every launch in device.rs passes as many arguments as the PTX entries it may launch
+    /// declare parameters, counted from the source, so that CI (which has no GPU) catches a
+    /// host and kernel that disagree, as d262a69's did. The sizes are checked at run time
+    /// (`Launch::launch`).
+    #[test]
+    fn every_launch_in_device_rs_passes_its_kernels_parameter_count() {
+        let src = include_str!("device.rs");
+        let sigs = ptx_signatures(super::super::device::PTX);
+        // Funcs fields loaded under a literal name.
+        let mut field = HashMap::new();
+        for line in src.lines() {
+            let t = line.trim();
+            if let Some((f, rest)) = t.split_once(": lf(\"")
+                && let Some((name, _)) = rest.split_once('"')
+            {
+                field.insert(format!("self.f.{f}"), name.to_string());
+            }
+        }
+        // Launches of a variant family: (expression, prefix, two-phase variants: Some(yes)).
+        let families: &[(&str, &str, Option<bool>)] = &[
+            ("self.f.fluid", "fluid_forces_", Some(false)),
+            ("self.f.bound", "bound_continuity_", Some(false)),
+            ("f.press", "phase_pressures", Some(false)),
+            ("f.colour", "colour_smooth_", None),
+            ("f.gradient", "colour_gradient_", None),
+            ("f.bound", "bound_continuity_mp_", Some(true)),
+            ("f.fluid", "fluid_forces_mp_", Some(true)),
+            ("self.f.sample", "sample_points_", None),
+            ("self.f.max_z", "max_z_lines", None),
+            ("self.f.forces", "boundary_forces_", None),
+        ];
+        // A bare `f`, by the function it is launched in.
+        let by_fn: &[(&str, &[&str])] = &[
+            ("move_bodies", &["move_bodies"]),
+            ("damp", &["damping"]),
+            (
+                "run_check_kernel",
+                &["pair_terms_check", "mp_pair_terms_check", "damping_check"],
+            ),
+        ];
+        let entries = |prefix: &str, mp: Option<bool>| -> Vec<String> {
+            let mut v: Vec<String> = sigs
+                .keys()
+                .filter(|k| k.starts_with(prefix) && mp.is_none_or(|m| k.contains("_mp") == m))
+                .cloned()
+                .collect();
+            v.sort();
+            v
+        };
+        let mut checked = 0;
+        let mut sites = 0;
+        for (at, _) in src.match_indices(".args(&") {
+            sites += 1;
+            let start = src[..at].rfind(|c: char| c.is_whitespace()).unwrap() + 1;
+            let expr = &src[start..at];
+            let from = at + src[at..].find(';').unwrap();
+            let to = from + src[from..].find("l.launch(").expect("a launch after .args");
+            let (always, mp) = count_args(&src[from..to]);
+            let kernels: Vec<String> = if expr == "$func" {
+                // The gather! macro: every kernel it is invoked with.
+                src.match_indices("gather!(self.f.")
+                    .map(|(g, _)| {
+                        let f = src[g + "gather!(".len()..].split(',').next().unwrap();
+                        field[f].clone()
+                    })
+                    .collect()
+            } else if let Some(name) = field.get(expr) {
+                vec![name.clone()]
+            } else if let Some(&(_, prefix, mp)) = families.iter().find(|f| f.0 == expr) {
+                entries(prefix, mp)
+            } else if expr == "f" {
+                let fname = src[..at].rsplit("fn ").next().unwrap();
+                let fname = fname.split(['(', '<']).next().unwrap();
+                let (_, names) = by_fn
+                    .iter()
+                    .find(|(n, _)| *n == fname)
+                    .unwrap_or_else(|| panic!("a launch of `f` in fn {fname}: which kernel?"));
+                names.iter().map(|n| n.to_string()).collect()
+            } else {
+                panic!("a launch of `{expr}`: which kernel? (add it to this test)")
+            };
+            assert!(
+                !kernels.is_empty(),
+                "no PTX entry for the launch of `{expr}`"
+            );
+            for k in &kernels {
+                let want = always + if k.contains("_mp") { mp } else { 0 };
+                let have = sigs.get(k).map(Vec::len);
+                assert_eq!(
+                    have,
+                    Some(want),
+                    "kernel {k}: PTX parameters against the {want} arguments device.rs passes at `{expr}`"
+                );
+                checked += 1;
+            }
+        }
+        assert_eq!(
+            sites, 29,
+            "launch sites found in device.rs (update when adding one)"
+        );
+        assert!(checked > 100, "{checked} kernel launches checked");
+    }
 }
