@@ -5,10 +5,14 @@
 #                                           that of commit BASE (DIR/base; default: the last
 #                                           commit whose GPU figures BENCHMARKS.md records),
 #                                           with nvcc from .cuda/, plus wrappers DIR/new_win
-#                                           (SPHYRNA_GPU_WINDOW=1) and DIR/new_whole (=0)
+#                                           (SPHYRNA_GPU_WINDOW=1) and DIR/new_whole (=0),
+#                                           and DIR/mid_* of the GPU commits in between
+#                                           ($BATCH_MIDS) to bisect a failing gpu-check
 #   scripts/gpu-batch.sh run DIR            on the GPU machine, most valuable first, so that a
 #                                           cut-off still returns something: gpu-check of new
-#                                           with the window (and without, if that fails), one
+#                                           with the window (and without, if that fails;
+#                                           if both fail, gpu-check of the mid_* builds in
+#                                           order until one fails, and stop), one
 #                                           A/B round base / new / new_win,
 #                                           the window against the whole grid bit for bit, and
 #                                           a second A/B round. Logs go to $OUT (or DIR/out).
@@ -43,6 +47,18 @@ case $cmd in
     (cd "$wt" && CARGO_TARGET_DIR=/tmp/sphyrna-batch-target-base cargo build --release)
     git worktree remove --force "$wt"
     cp /tmp/sphyrna-batch-target-base/release/sphyrna "$dir/base"
+    # The GPU commits between BASE and this checkout, to bisect a failing gpu-check on the
+    # device in the same call (BATCH_MIDS, in order; "" for none).
+    mids=${BATCH_MIDS-0b65951 fb3d652 e379fae 6f40bc3}
+    : >"$dir/mids.txt"
+    for m in $mids; do
+      wt=$(mktemp -d)
+      git worktree add --detach "$wt" "$m" >/dev/null
+      (cd "$wt" && CARGO_TARGET_DIR=/tmp/sphyrna-batch-target-mid cargo build --release)
+      git worktree remove --force "$wt"
+      cp /tmp/sphyrna-batch-target-mid/release/sphyrna "$dir/mid_$m"
+      echo "$m" >>"$dir/mids.txt"
+    done
     wrapper new_win new SPHYRNA_GPU_WINDOW=1
     wrapper new_whole new SPHYRNA_GPU_WINDOW=0
     echo "$(git describe --always --dirty) against $base" >"$dir/builds.txt"
@@ -56,13 +72,25 @@ case $cmd in
     nvidia-smi --query-gpu=name,memory.total,driver_version,clocks.max.sm --format=csv,noheader || true
     t0=$(date +%s)
     step() { echo "=== $1 at $(($(date +%s) - t0)) s"; }
+    # gpu-check of BIN into FILE; fails on any FAIL line, or when no PASS line came (a crash,
+    # a refused launch).
+    check() { # bin file
+      timeout 150 "$1" gpu-check --cases-dir cases >"$2" 2>&1 || true
+      echo "PASS $(grep -c PASS "$2"), FAIL $(grep -c FAIL "$2")"
+      grep -q PASS "$2" && ! grep -q FAIL "$2" || { grep -E 'FAIL|rror' "$2" | head -5; return 1; }
+    }
     step "gpu-check, window on"
-    timeout 150 "$dir/new_win" gpu-check --cases-dir cases >"$out/check.txt" 2>&1 || true
-    echo "PASS $(grep -c PASS "$out/check.txt"), FAIL $(grep -c FAIL "$out/check.txt")"
-    if grep FAIL "$out/check.txt"; then
+    if ! check "$dir/new_win" "$out/check.txt"; then
       step "gpu-check, window off (which of the two fails)"
-      timeout 150 "$dir/new_whole" gpu-check --cases-dir cases >"$out/check_whole.txt" 2>&1 || true
-      echo "PASS $(grep -c PASS "$out/check_whole.txt"), FAIL $(grep -c FAIL "$out/check_whole.txt")"
+      if ! check "$dir/new_whole" "$out/check_whole.txt"; then
+        # Throughput means nothing while the check fails: find the first failing commit.
+        for m in $(cat "$dir/mids.txt" 2>/dev/null); do
+          step "gpu-check of $m (bisecting)"
+          check "$dir/mid_$m" "$out/check_$m.txt" || { echo "first failing build: $m"; break; }
+        done
+        step done
+        exit 1
+      fi
     fi
     if [[ -n ${BATCH_SHORT:-} ]]; then # a short device budget: the checks, then one A/B round
       step "window against the whole grid"
