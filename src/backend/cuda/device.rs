@@ -19,7 +19,7 @@ const BS_FORCES: u32 = 128;
 const BS: u32 = 256;
 const REDUCE_BLOCKS: u32 = 512;
 
-fn cu(e: cudarc::driver::DriverError) -> Error {
+pub(super) fn cu(e: cudarc::driver::DriverError) -> Error {
     Error::Run(format!("CUDA: {e}"))
 }
 

@@ -3,16 +3,13 @@
 //! event and the one before, so the stream is not stopped after each phase. The events are
 //! read in batches (reading one waits for it, and the run goes on in between).
 
-use crate::error::{Error, Result};
+use super::device::cu;
+use crate::error::Result;
 use cudarc::driver::sys::CUevent_flags;
 use cudarc::driver::{CudaEvent, CudaStream};
 
 /// Events recorded before the batch is read.
 const BATCH: usize = 64;
-
-fn cu(e: cudarc::driver::DriverError) -> Error {
-    Error::Run(format!("CUDA (profile events): {e}"))
-}
 
 pub(super) struct PhaseTimer {
     /// The event that ends the last phase read.
@@ -23,11 +20,23 @@ pub(super) struct PhaseTimer {
     totals: Vec<(&'static str, f64)>,
 }
 
-fn book(totals: &mut Vec<(&'static str, f64)>, phase: &'static str, s: f64) {
-    match totals.iter_mut().find(|(n, _)| *n == phase) {
-        Some(e) => e.1 += s,
-        None => totals.push((phase, s)),
+/// Books to `totals` the device time of each of `pending`'s phases, the first measured from
+/// `last` (waits for the events).
+fn book(
+    totals: &mut Vec<(&'static str, f64)>,
+    last: &CudaEvent,
+    pending: &[(&'static str, CudaEvent)],
+) -> Result<()> {
+    let mut prev = last;
+    for (phase, e) in pending {
+        let s = prev.elapsed_ms(e).map_err(cu)? as f64 * 1e-3;
+        match totals.iter_mut().find(|(n, _)| n == phase) {
+            Some(t) => t.1 += s,
+            None => totals.push((phase, s)),
+        }
+        prev = e;
     }
+    Ok(())
 }
 
 impl PhaseTimer {
@@ -43,11 +52,11 @@ impl PhaseTimer {
     pub(super) fn mark(&mut self, st: &CudaStream, phase: &'static str) -> Result<()> {
         self.pending.push((phase, record(st)?));
         if self.pending.len() >= BATCH {
-            for (phase, e) in std::mem::take(&mut self.pending) {
-                let ms = self.last.elapsed_ms(&e).map_err(cu)?;
-                book(&mut self.totals, phase, ms as f64 * 1e-3);
+            book(&mut self.totals, &self.last, &self.pending)?;
+            if let Some((_, e)) = self.pending.pop() {
                 self.last = e;
             }
+            self.pending.clear();
         }
         Ok(())
     }
@@ -55,11 +64,7 @@ impl PhaseTimer {
     /// Seconds per phase so far, in order of first use (waits for the pending events).
     pub(super) fn totals(&self) -> Result<Vec<(&'static str, f64)>> {
         let mut t = self.totals.clone();
-        let mut prev = &self.last;
-        for (phase, e) in &self.pending {
-            book(&mut t, phase, prev.elapsed_ms(e).map_err(cu)? as f64 * 1e-3);
-            prev = e;
-        }
+        book(&mut t, &self.last, &self.pending)?;
         Ok(t)
     }
 }
