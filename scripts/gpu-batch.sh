@@ -34,6 +34,17 @@ wrapper() { # name binary env...
   chmod +x "$dir/$name"
 }
 
+# Builds commit $1 in a temporary worktree (target dir /tmp/sphyrna-batch-target-$2) into
+# $dir/$3.
+build_commit() { # commit target name
+  local wt
+  wt=$(mktemp -d)
+  git worktree add --detach "$wt" "$1" >/dev/null
+  (cd "$wt" && CARGO_TARGET_DIR=/tmp/sphyrna-batch-target-$2 cargo build --release)
+  git worktree remove --force "$wt"
+  cp "/tmp/sphyrna-batch-target-$2/release/sphyrna" "$dir/$3"
+}
+
 case $cmd in
   build)
     base=${3:-275cc1c}
@@ -42,21 +53,13 @@ case $cmd in
     mkdir -p "$dir"
     CARGO_TARGET_DIR=/tmp/sphyrna-batch-target-new cargo build --release
     cp /tmp/sphyrna-batch-target-new/release/sphyrna "$dir/new"
-    wt=$(mktemp -d)
-    git worktree add --detach "$wt" "$base" >/dev/null
-    (cd "$wt" && CARGO_TARGET_DIR=/tmp/sphyrna-batch-target-base cargo build --release)
-    git worktree remove --force "$wt"
-    cp /tmp/sphyrna-batch-target-base/release/sphyrna "$dir/base"
+    build_commit "$base" base base
     # The GPU commits between BASE and this checkout, to bisect a failing gpu-check on the
     # device in the same call (BATCH_MIDS, in order; "" for none).
     mids=${BATCH_MIDS-0b65951 fb3d652 e379fae 6f40bc3}
     : >"$dir/mids.txt"
     for m in $mids; do
-      wt=$(mktemp -d)
-      git worktree add --detach "$wt" "$m" >/dev/null
-      (cd "$wt" && CARGO_TARGET_DIR=/tmp/sphyrna-batch-target-mid cargo build --release)
-      git worktree remove --force "$wt"
-      cp /tmp/sphyrna-batch-target-mid/release/sphyrna "$dir/mid_$m"
+      build_commit "$m" mid "mid_$m"
       echo "$m" >>"$dir/mids.txt"
     done
     wrapper new_win new SPHYRNA_GPU_WINDOW=1
@@ -79,6 +82,20 @@ case $cmd in
       echo "PASS $(grep -c PASS "$2"), FAIL $(grep -c FAIL "$2")"
       grep -q PASS "$2" && ! grep -q FAIL "$2" || { grep -E 'FAIL|rror' "$2" | head -5; return 1; }
     }
+    bitwise() { # seconds
+      step "window against the whole grid"
+      timeout "$1" scripts/gpu-bitwise-ab.sh "$dir/new_whole" "$dir/new_win" /tmp/bw >"$out/bitwise.txt" 2>&1 || true
+      cat "$out/bitwise.txt"
+    }
+    ab() { # round seconds builds...
+      local r=$1 secs=$2
+      shift 2
+      step "A/B $*, round $r"
+      local bins=()
+      for b in "$@"; do bins+=("$dir/$b"); done
+      AB_ROUNDS=1 AB_OUT=/tmp/ab$r timeout "$secs" scripts/bench-gpu-ab.sh "${bins[@]}" >"$out/ab$r.txt" 2>&1 || true
+      cat "$out/ab$r.txt"
+    }
     step "gpu-check, window on"
     if ! check "$dir/new_win" "$out/check.txt"; then
       step "gpu-check, window off (which of the two fails)"
@@ -93,27 +110,14 @@ case $cmd in
       fi
     fi
     if [[ -n ${BATCH_SHORT:-} ]]; then # a short device budget: the checks, then one A/B round
-      step "window against the whole grid"
-      timeout 100 scripts/gpu-bitwise-ab.sh "$dir/new_whole" "$dir/new_win" /tmp/bw >"$out/bitwise.txt" 2>&1 || true
-      cat "$out/bitwise.txt"
-      step "A/B base new_win new, one round"
-      AB_ROUNDS=1 AB_OUT=/tmp/ab1 timeout 200 scripts/bench-gpu-ab.sh "$dir/base" "$dir/new_win" "$dir/new" \
-        >"$out/ab1.txt" 2>&1 || true
-      cat "$out/ab1.txt"
+      bitwise 100
+      ab 1 200 base new_win new
       step done
       exit 0
     fi
-    step "A/B base new new_win, round 1"
-    AB_ROUNDS=1 AB_OUT=/tmp/ab1 timeout 240 scripts/bench-gpu-ab.sh "$dir/base" "$dir/new" "$dir/new_win" \
-      >"$out/ab1.txt" 2>&1 || true
-    cat "$out/ab1.txt"
-    step "window against the whole grid"
-    timeout 120 scripts/gpu-bitwise-ab.sh "$dir/new_whole" "$dir/new_win" /tmp/bw >"$out/bitwise.txt" 2>&1 || true
-    cat "$out/bitwise.txt"
-    step "A/B base new new_win, round 2"
-    AB_ROUNDS=1 AB_OUT=/tmp/ab2 timeout 240 scripts/bench-gpu-ab.sh "$dir/base" "$dir/new" "$dir/new_win" \
-      >"$out/ab2.txt" 2>&1 || true
-    cat "$out/ab2.txt"
+    ab 1 240 base new new_win
+    bitwise 120
+    ab 2 240 base new new_win
     step done
     ;;
   *)
