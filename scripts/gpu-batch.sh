@@ -14,8 +14,10 @@
 #                                           if both fail, gpu-check of the mid_* builds in
 #                                           order until one fails, and stop), one
 #                                           A/B round base / new / new_win,
-#                                           the window against the whole grid bit for bit, and
-#                                           a second A/B round. Logs go to $OUT (or DIR/out).
+#                                           the window against the whole grid bit for bit,
+#                                           a second A/B round, and 3-D with the window at
+#                                           cells of h against cells of 2h/3 (new_win_r3).
+#                                           Logs go to $OUT (or DIR/out).
 #                                           BATCH_SHORT=1: gpu-check, the bitwise check, then
 #                                           one A/B round (base, new_win, new) only.
 #
@@ -64,6 +66,7 @@ case $cmd in
     done
     wrapper new_win new SPHYRNA_GPU_WINDOW=1
     wrapper new_whole new SPHYRNA_GPU_WINDOW=0
+    wrapper new_win_r3 new SPHYRNA_GPU_WINDOW=1 SPHYRNA_GPU_REACH=3
     echo "$(git describe --always --dirty) against $base" >"$dir/builds.txt"
     du -sh "$dir"
     ;;
@@ -118,6 +121,9 @@ case $cmd in
     ab 1 240 base new new_win
     bitwise 120
     ab 2 240 base new new_win
+    # Cells of 2h/3 in 3-D: scripts/warp-model.py gives 3 % fewer warp-instructions than
+    # cells of h with the loop of fb3d652 onwards (1,487 against 1,539 a particle).
+    AB_CASES=Spheric2 ab 3 150 new_win new_win_r3
     step done
     ;;
   *)
