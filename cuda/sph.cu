@@ -16,8 +16,13 @@
 // normal, in 4 to 6 instructions instead of 10 (BENCHMARKS.md, tenth session). pair_terms_check
 // exercises div_rn (artificial_viscosity_pi); sqrt_rn and rcp_rn are in the pair loops only,
 // so the whole-run comparisons of gpu-check are their check.
+#ifdef SPHYRNA_EMU  // the kernel emulator (cuda/emu): the same to float rounding
+PHYS float approx_rsqrt(float x) { return emu_approx_rsqrt(x); }
+PHYS float approx_rcp(float x) { return emu_approx_rcp(x); }
+#else
 PHYS float approx_rsqrt(float x) { float y; asm("rsqrt.approx.ftz.f32 %0, %1;" : "=f"(y) : "f"(x)); return y; }
 PHYS float approx_rcp(float x) { float y; asm("rcp.approx.ftz.f32 %0, %1;" : "=f"(y) : "f"(x)); return y; }
+#endif
 /// sqrt(x), correctly rounded, for normal x.
 PHYS float sqrt_rn(float x) {
     float y = approx_rsqrt(x);
