@@ -393,6 +393,10 @@ __device__ __forceinline__ void for_neighbours(const SphParams& p, const unsigne
                 const float ext = sqrtf(clip2 - g2);
                 xa = max(x0, cx + (int)floorf((pi.x - ext) * inv_l));
                 xb = min(x1, cx + (int)floorf((pi.x + ext) * inv_l));
+                // A boundary particle outside the cell window sits in the window's edge cell
+                // but far from it: its clipped range can end before it starts, and
+                // begin[row + xb + 1] would then lie before the array (row 0).
+                if (xb < xa) continue;
             }
             const unsigned row = p.ncx * (y + p.ncy * z);
             const unsigned b = begin[row + xa], e = begin[row + xb + 1];

@@ -113,10 +113,12 @@ struct WindowState {
 /// Cells of room the window keeps on each side beyond its margin.
 const WINDOW_SLACK: i32 = 16;
 
-/// Whether the sort uses a cell window unless `SPHYRNA_GPU_WINDOW` says otherwise. Off until
-/// `scripts/gpu-check.sh` and `gpu-bitwise-ab.sh` (window against whole grid) have passed on a
-/// GPU: the window was written in a session without one (BENCHMARKS.md, tenth session).
-const WINDOW_DEFAULT: bool = false;
+/// Whether the sort uses a cell window unless `SPHYRNA_GPU_WINDOW` says otherwise. On since
+/// `gpu-check` and `gpu-bitwise-ab.sh` (window against whole grid: SAME on all six cases)
+/// passed on the kernel emulator (cuda/emu; BENCHMARKS.md, thirteenth session), which found
+/// the one fault of the window path (a clipped row before the array, cuda/sph.cu
+/// for_neighbours). Not yet run on a card.
+const WINDOW_DEFAULT: bool = true;
 
 /// The initial window: fitted to the fluid of `pos[npb..]` (`SPHYRNA_GPU_WINDOW=1`), or None:
 /// the whole grid (`SPHYRNA_GPU_WINDOW=0`); unset: `WINDOW_DEFAULT`.
