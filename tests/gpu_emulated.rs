@@ -56,7 +56,7 @@ fn gpu_check_passes_on_the_kernel_emulator() {
             rest.split_whitespace()
                 .next()
                 .unwrap()
-                .trim_end_matches(')')
+                .trim_end_matches([')', ','])
                 .parse()
                 .unwrap()
         };

@@ -134,6 +134,17 @@ bool resolve_warp(size_t first, size_t n) {
     return true;
 }
 
+// SPHYRNA_EMU_ORDER=reverse runs the threads of a block last to first between collectives:
+// a kernel whose result depends on that order (a missing __syncthreads, lanes of a warp
+// assumed in step without a collective) then gives other results.
+bool reverse_order() {
+    static const bool r = [] {
+        const char* e = std::getenv("SPHYRNA_EMU_ORDER");
+        return e && std::strcmp(e, "reverse") == 0;
+    }();
+    return r;
+}
+
 // Runs one block of the current launch to its end.
 void run_block() {
     const size_t n = (size_t)blockDim.x * blockDim.y * blockDim.z;
@@ -151,7 +162,8 @@ void run_block() {
     }
     size_t done = 0;
     while (done < n) {
-        for (Fiber& f : blk.fibers) {
+        for (size_t k = 0; k < n; k++) {
+            Fiber& f = blk.fibers[reverse_order() ? n - 1 - k : k];
             if (f.state != READY) continue;
             blk.current = &f;
             threadIdx = f.tid;
