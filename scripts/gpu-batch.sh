@@ -7,7 +7,9 @@
 #                                           with nvcc from .cuda/, plus wrappers DIR/new_win
 #                                           (SPHYRNA_GPU_WINDOW=1) and DIR/new_whole (=0),
 #                                           and DIR/mid_* of the GPU commits in between
-#                                           ($BATCH_MIDS) to bisect a failing gpu-check
+#                                           ($BATCH_MIDS) to bisect a failing gpu-check;
+#                                           then gpu-check of DIR/new on the kernel emulator
+#                                           (scripts/emu-gpu.sh; BATCH_NO_EMU=1 skips it)
 #   scripts/gpu-batch.sh run DIR            on the GPU machine, most valuable first, so that a
 #                                           cut-off still returns something: gpu-check of new
 #                                           with the window (and without, if that fails;
@@ -69,6 +71,13 @@ case $cmd in
     wrapper new_win_r3 new SPHYRNA_GPU_WINDOW=1 SPHYRNA_GPU_REACH=3
     echo "$(git describe --always --dirty) against $base" >"$dir/builds.txt"
     du -sh "$dir"
+    # Pre-flight on the kernel emulator (this checkout's kernels, as DIR/new carries them):
+    # a build that fails gpu-check here would only waste device time. BATCH_NO_EMU=1 skips it.
+    if [[ -z ${BATCH_NO_EMU:-} ]]; then
+      scripts/emu-gpu.sh "$dir/new" gpu-check --cases-dir cases >"$dir/emu-check.txt" 2>&1 ||
+        { grep -E 'FAIL|rror' "$dir/emu-check.txt" | head -5; echo "gpu-check fails on the emulator: $dir/emu-check.txt" >&2; exit 1; }
+      echo "emulated gpu-check: $(grep -c PASS "$dir/emu-check.txt") PASS"
+    fi
     ;;
   run)
     out=${OUT:-$dir/out}
