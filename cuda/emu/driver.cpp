@@ -97,18 +97,17 @@ void yield(State s) {
     emu_switch(&blk.current->sp, blk.sched_sp);
 }
 
-// Completes the collective of warp w if every running lane waits on it; returns whether it did.
+// Completes the collective of the warp of lanes [first, first + n) if every running lane
+// waits on it; returns whether it did.
 bool resolve_warp(size_t first, size_t n) {
     Fiber* f = &blk.fibers[first];
-    bool any = false;
+    const Fiber* waiting = nullptr;
     for (size_t l = 0; l < n; l++) {
         if (f[l].state == READY || f[l].state == WAIT_BLOCK) return false;
-        any |= f[l].state == WAIT_WARP;
+        if (f[l].state == WAIT_WARP && !waiting) waiting = &f[l];
     }
-    if (!any) return false;
-    EmuOp op = EMU_SHFL_DOWN;
-    for (size_t l = 0; l < n; l++)
-        if (f[l].state == WAIT_WARP) op = f[l].op;
+    if (!waiting) return false;
+    const EmuOp op = waiting->op;
     int64_t lo = INT64_MAX, hi = INT64_MIN;
     for (size_t l = 0; l < n; l++) {
         if (f[l].state != WAIT_WARP) continue;
