@@ -361,24 +361,22 @@ __device__ __forceinline__ float slab_gap(float c, int a, float L) {
     return fmaxf(0.f, fmaxf((float)a * L - c, c - (float)(a + 1) * L));
 }
 
-// Neighbours of the particle at pi (cell-relative position, cell (cx, cy, cz)) in one cell
-// list: f(j, dx, dy, dz, r2) for every j with ALMOST_ZERO <= r2 <= (2h)^2, r_ij = (dx, dy, dz)
-// = (p_i - p_j) + (c_i - c_j) L in float (numerics.md B3). The traversal is the row-range one
-// of B3: one contiguous range of particles per row of cells (fixed y, z). In 3-D the rows are
-// clipped to the support: a row is skipped when its slab lies beyond 2h, and its x range is
-// cut to the cells within sqrt((2h)^2 - gap^2), a third fewer candidates at reach 2. The clip
-// radius carries a margin of 1e-4 in r^2 (far above float rounding), so it drops only
-// candidates that the r^2 test rejects. In 2-D the clip saves 14 % of the candidates and costs
-// more than that per row (measured, BENCHMARKS.md), so 2-D keeps the full rows.
-template <bool D3, typename F>
-__device__ __forceinline__ void for_neighbours(const SphParams& p, const unsigned* __restrict__ begin,
-                                               const float4* __restrict__ posc, const float4& pi, int cx, int cy, int cz,
-                                               F f) {
+// The candidate rows of the particle at pi (cell-relative position, cell (cx, cy, cz)) in one
+// cell list: row(b, e, qy, qz) for each row of cells (fixed y, z) that can hold a neighbour,
+// [b, e) its contiguous range of particles and (qy, qz) = p_i + (c_i - c_row) L its y and z
+// offsets (loop constants of the row). This is the row-range traversal of numerics.md B3. In
+// 3-D the rows are clipped to the support: a row is skipped when its slab lies beyond 2h, and
+// its x range is cut to the cells within sqrt((2h)^2 - gap^2), a third fewer candidates at
+// reach 2. The clip radius carries a margin of 1e-4 in r^2 (far above float rounding), so it
+// drops only candidates that the r^2 test rejects. In 2-D the clip saves 14 % of the
+// candidates and costs more than that per row (measured, BENCHMARKS.md), so 2-D keeps the full
+// rows.
+template <bool D3, typename Row>
+__device__ __forceinline__ void for_candidate_rows(const SphParams& p, const unsigned* __restrict__ begin, const float4& pi,
+                                                   int cx, int cy, int cz, Row row_fn) {
     const int r = p.reach;
     const float L = (float)p.cell_size, inv_l = 1.f / L;
     const float clip2 = p.fourh2 * 1.0001f;
-    const unsigned mask_x = (1u << p.bits_x) - 1u;
-    const float cxm = 8388608.f + (float)cx;
     const int x0 = max(cx - r, 0), x1 = min(cx + r, p.ncx - 1);
     const int y0 = D3 ? max(cy - r, 0) : 0, y1 = D3 ? min(cy + r, p.ncy - 1) : 0;
     const int z0 = max(cz - r, 0), z1 = min(cz + r, p.ncz - 1);
@@ -399,22 +397,106 @@ __device__ __forceinline__ void for_neighbours(const SphParams& p, const unsigne
                 if (xb < xa) continue;
             }
             const unsigned row = p.ncx * (y + p.ncy * z);
-            const unsigned b = begin[row + xa], e = begin[row + xb + 1];
-            // The row's cell offsets in y and z are loop constants: p_i + (c_i - c_j) L.
-            const float qy = pi.y + (float)(cy - y) * L, qz = pi.z + (float)(cz - z) * L;
-            for (unsigned j = b; j < e; j++) {
-                const float4 pj = __ldg(posc + j);
-                // 2^23 + c_j,x as a float, exactly (one bit operation): c_i,x - c_j,x = cxm - jxm.
-                const float jxm = __uint_as_float((__float_as_uint(pj.w) & mask_x) | 0x4b000000u);
-                const float dx = (pi.x - pj.x) + (cxm - jxm) * L;
-                const float dy = D3 ? qy - pj.y : 0.f;
-                const float dz = qz - pj.z;
-                const float r2 = dx * dx + dy * dy + dz * dz;
-                if (r2 > p.fourh2 || r2 < ALMOST_ZERO) continue;
-                f(j, dx, dy, dz, r2);
-            }
+            row_fn(begin[row + xa], begin[row + xb + 1], pi.y + (float)(cy - y) * L, pi.z + (float)(cz - z) * L);
         }
     }
+}
+
+// r_ij = (dx, dy, dz) = (p_i - p_j) + (c_i - c_j) L in float (numerics.md B3) and r^2, for a
+// candidate pj of the row with offsets (qy, qz); cxm = 2^23 + c_i,x.
+struct PairGeometry { float dx, dy, dz, r2; };
+template <bool D3>
+__device__ __forceinline__ PairGeometry pair_geometry(const SphParams& p, const float4& pi, const float4& pj, float cxm,
+                                                      float qy, float qz) {
+    const float L = (float)p.cell_size;
+    // 2^23 + c_j,x as a float, exactly (one bit operation): c_i,x - c_j,x = cxm - jxm.
+    const float jxm = __uint_as_float((__float_as_uint(pj.w) & ((1u << p.bits_x) - 1u)) | 0x4b000000u);
+    const float dx = (pi.x - pj.x) + (cxm - jxm) * L;
+    const float dy = D3 ? qy - pj.y : 0.f;
+    const float dz = qz - pj.z;
+    return {dx, dy, dz, dx * dx + dy * dy + dz * dz};
+}
+// Whether r^2 makes a pair: ALMOST_ZERO <= r^2 <= (2h)^2 (the lower bound drops the particle
+// itself and exact overlaps).
+__device__ __forceinline__ bool in_support(const SphParams& p, float r2) { return !(r2 > p.fourh2 || r2 < ALMOST_ZERO); }
+
+// Neighbours of the particle at pi in one cell list: f(j, dx, dy, dz, r2) for every j with
+// ALMOST_ZERO <= r2 <= (2h)^2, in the order of for_candidate_rows. A warp runs its lanes' rows
+// in lock step and the pair body whenever one lane has a neighbour.
+template <bool D3, typename F>
+__device__ __forceinline__ void for_neighbours(const SphParams& p, const unsigned* __restrict__ begin,
+                                               const float4* __restrict__ posc, const float4& pi, int cx, int cy, int cz,
+                                               F f) {
+    const float cxm = 8388608.f + (float)cx;
+    for_candidate_rows<D3>(p, begin, pi, cx, cy, cz, [&](unsigned b, unsigned e, float qy, float qz) {
+        for (unsigned j = b; j < e; j++) {
+            const PairGeometry g = pair_geometry<D3>(p, pi, __ldg(posc + j), cxm, qy, qz);
+            if (in_support(p, g.r2)) f(j, g.dx, g.dy, g.dz, g.r2);
+        }
+    });
+}
+
+// Threads of a force-kernel block (BS_FORCES in device.rs).
+#define FORCES_BLOCK 128
+
+// for_neighbours with the pair body taken out of the candidate walk (the buffered pair loop,
+// BENCHMARKS.md, fourteenth session). In for_neighbours a warp runs the pair body whenever one
+// lane has a neighbour, the other lanes idle: in the 2-D dam break the body runs in 80 % of the
+// walk's iterations with half the lanes busy (scripts/warp-model.py). Here the walk has no
+// branch: each candidate's index is written to the lane's next slot in shared memory
+// (slots[k FORCES_BLOCK], bank-conflict free), which only a neighbour keeps (n += hit); the
+// pair body then runs over the slots, the lanes together, when the walk ends, or for one lane
+// before a row that might not fit its free slots. A row longer than all the slots is walked
+// as in for_neighbours. Each lane meets its neighbours in the order of for_neighbours, and
+// r_ij comes from the same operations (the row's offsets from j's cell code: j lies in that
+// row), so f sees the same arguments in the same order and the sums are the same.
+template <bool D3, int BUF, typename F>
+__device__ __forceinline__ void for_neighbours_buffered(const SphParams& p, const unsigned* __restrict__ begin,
+                                                        const float4* __restrict__ posc, const float4& pi, int cx, int cy,
+                                                        int cz, unsigned* slots, F f) {
+    const float L = (float)p.cell_size;
+    const unsigned mask_y = (1u << p.bits_y) - 1u;
+    const float cxm = 8388608.f + (float)cx;
+    unsigned n = 0;  // slots in use
+    auto flush = [&]() {
+#pragma unroll 2
+        for (unsigned k = 0; k < n; k++) {
+            const unsigned j = slots[k * FORCES_BLOCK];
+            const float4 pj = __ldg(posc + j);
+            const unsigned c = __float_as_uint(pj.w);
+            const int y = D3 ? (int)((c >> p.bits_x) & mask_y) : 0, z = (int)(c >> (p.bits_x + p.bits_y));
+            const PairGeometry g =
+                pair_geometry<D3>(p, pi, pj, cxm, pi.y + (float)(cy - y) * L, pi.z + (float)(cz - z) * L);
+            f(j, g.dx, g.dy, g.dz, g.r2);
+        }
+        n = 0;
+    };
+    for_candidate_rows<D3>(p, begin, pi, cx, cy, cz, [&](unsigned b, unsigned e, float qy, float qz) {
+        if (e - b > BUF) {  // no room in any case: this row as in for_neighbours
+            flush();
+            for (unsigned j = b; j < e; j++) {
+                const PairGeometry g = pair_geometry<D3>(p, pi, __ldg(posc + j), cxm, qy, qz);
+                if (in_support(p, g.r2)) f(j, g.dx, g.dy, g.dz, g.r2);
+            }
+            return;
+        }
+        if (n + (e - b) > BUF) flush();
+        for (unsigned j = b; j < e; j++) {
+            const PairGeometry g = pair_geometry<D3>(p, pi, __ldg(posc + j), cxm, qy, qz);
+            slots[n * FORCES_BLOCK] = j;
+            n += in_support(p, g.r2);
+        }
+    });
+    flush();
+}
+
+// for_neighbours (BUF = 0) or for_neighbours_buffered with BUF slots a lane.
+template <bool D3, int BUF, typename F>
+__device__ __forceinline__ void for_pairs(const SphParams& p, const unsigned* __restrict__ begin,
+                                          const float4* __restrict__ posc, const float4& pi, int cx, int cy, int cz,
+                                          unsigned* slots, F f) {
+    if constexpr (BUF == 0) for_neighbours<D3>(p, begin, posc, pi, cx, cy, cz, f);
+    else for_neighbours_buffered<D3, BUF>(p, begin, posc, pi, cx, cy, cz, slots, f);
 }
 
 // ---------------------------------------------------------------- dt terms of a particle
@@ -453,10 +535,13 @@ __device__ __forceinline__ void block_max3(DtTerms t, float* out) {
 // returns the particle's dt terms (its largest viscous-dt term among them).
 // GAMMA7: the EOS exponent is DualSPHysics's 7 (folded into the pair loop, which then has no
 // branch on it), else p.gamma.
-template <int KERNEL, int VISCO, int DDT, bool D3, bool GAMMA7>
+// BUF: the pair loop, for_neighbours (0) or for_neighbours_buffered with BUF slots a lane in
+// `slots` (this thread's first slot).
+template <int KERNEL, int VISCO, int DDT, bool D3, bool GAMMA7, int BUF>
 __device__ __forceinline__ DtTerms fluid_forces_with(const SphParams& p, unsigned i, const float4* __restrict__ posc,
                                                      const float4* __restrict__ velrho, const unsigned* __restrict__ begin_b,
-                                                     const unsigned* __restrict__ begin_f, float4* __restrict__ acear) {
+                                                     const unsigned* __restrict__ begin_f, float4* __restrict__ acear,
+                                                     unsigned* slots) {
     const float gamma = GAMMA7 ? 7.f : p.gamma;
     const float4 pi = posc[i], vi = velrho[i];
     int cx, cy, cz;
@@ -500,12 +585,12 @@ __device__ __forceinline__ DtTerms fluid_forces_with(const SphParams& p, unsigne
             diff += density_diffusion(1.f, vol_j, vi.w, vj.w, rho_h, fac * r2, inv_r2eta2);  // x ddt_kh_cs0 below
         }
     };
-    for_neighbours<D3>(p, begin_b, posc, pi, cx, cy, cz,
+    for_pairs<D3, BUF>(p, begin_b, posc, pi, cx, cy, cz, slots,
                        [&](unsigned j, float dx, float dy, float dz, float r2) { pair(j, true, dx, dy, dz, r2); });
     // The boundary sums carry their mass; the fluid sums below are taken with mass 1.
     const float inv_mf = 1.f / p.mass_fluid;
     ax *= inv_mf; ay *= inv_mf; az *= inv_mf; cont *= inv_mf;
-    for_neighbours<D3>(p, begin_f, posc, pi, cx, cy, cz,
+    for_pairs<D3, BUF>(p, begin_f, posc, pi, cx, cy, cz, slots,
                        [&](unsigned j, float dx, float dy, float dz, float r2) { pair(j, false, dx, dy, dz, r2); });
     const float mf = p.mass_fluid;
     ax *= mf; ay *= mf; az *= mf; cont *= mf;
@@ -515,12 +600,13 @@ __device__ __forceinline__ DtTerms fluid_forces_with(const SphParams& p, unsigne
     acear[i] = make_float4(ax, ay, az, drho);
     return dt_terms(ax, ay, az, vi, visc);
 }
-template <int KERNEL, int VISCO, int DDT, bool D3>
+template <int KERNEL, int VISCO, int DDT, bool D3, int BUF>
 __device__ DtTerms fluid_forces(const SphParams& p, unsigned i, const float4* __restrict__ posc,
                                 const float4* __restrict__ velrho, const unsigned* __restrict__ begin_b,
-                                const unsigned* __restrict__ begin_f, float4* __restrict__ acear) {
-    if (p.gamma == 7.f) return fluid_forces_with<KERNEL, VISCO, DDT, D3, true>(p, i, posc, velrho, begin_b, begin_f, acear);
-    return fluid_forces_with<KERNEL, VISCO, DDT, D3, false>(p, i, posc, velrho, begin_b, begin_f, acear);
+                                const unsigned* __restrict__ begin_f, float4* __restrict__ acear, unsigned* slots) {
+    if (p.gamma == 7.f)
+        return fluid_forces_with<KERNEL, VISCO, DDT, D3, true, BUF>(p, i, posc, velrho, begin_b, begin_f, acear, slots);
+    return fluid_forces_with<KERNEL, VISCO, DDT, D3, false, BUF>(p, i, posc, velrho, begin_b, begin_f, acear, slots);
 }
 
 // DBC boundary particle i: continuity from fluid neighbours (numerics.md A4, A11.1);
@@ -559,18 +645,30 @@ __device__ float bound_continuity(const SphParams& p, unsigned i, const float4* 
 #endif
 // Each block also writes the maxima of the dt terms of its particles to partial[3 blockIdx.x]
 // (the fused reduction, block_max3), so no pass over the arrays follows.
-#define FLUID_VARIANT(NAME, K, V, D, D3)                                                                     \
-    extern "C" __global__ void __launch_bounds__(128, FORCES_MIN_BLOCKS)                                     \
+// BUF > 0: the buffered pair loop with BUF slots a thread (BUF x 512 bytes of shared memory a
+// block); the 2-D variants come in both forms (`..._2d` and `..._2d_buf`, SPHYRNA_GPU_PAIRS).
+#define FLUID_VARIANT(NAME, K, V, D, D3, BUF)                                                                \
+    extern "C" __global__ void __launch_bounds__(FORCES_BLOCK, FORCES_MIN_BLOCKS)                            \
         NAME(const SphParams p, const float4* posc, const float4* velrho, const unsigned* begin_b,           \
              const unsigned* begin_f, float4* acear, float* partial) {                                       \
+        __shared__ unsigned slots[BUF > 0 ? BUF * FORCES_BLOCK : 1];                                         \
         const unsigned i = p.npb + blockIdx.x * blockDim.x + threadIdx.x;                                    \
         DtTerms t = {0.f, 0.f, 0.f};                                                                         \
-        if (i < p.np) t = fluid_forces<K, V, D, D3>(p, i, posc, velrho, begin_b, begin_f, acear);            \
+        if (i < p.np) t = fluid_forces<K, V, D, D3, BUF>(p, i, posc, velrho, begin_b, begin_f, acear,        \
+                                                         slots + threadIdx.x);                               \
         block_max3(t, partial + 3 * blockIdx.x);                                                             \
     }
-#define FLUID_DIMS(K, KN, V, VN, D)                                        \
-    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_2d, K, V, D, false)  \
-    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_3d, K, V, D, true)
+// Slots a thread of the buffered 2-D pair loop: 20 KB of shared memory a block (160 KB for the
+// 8 blocks an SM holds). A lane of the 2-D dam break has about 22 fluid neighbours in 5 rows of
+// about 10 candidates, so its slots seldom run short before the last row (with 32, a lane
+// would flush before its last row in most warps: scripts/warp-model.py).
+#ifndef PAIR_SLOTS
+#define PAIR_SLOTS 40
+#endif
+#define FLUID_DIMS(K, KN, V, VN, D)                                                   \
+    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_2d, K, V, D, false, 0)          \
+    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_2d_buf, K, V, D, false, PAIR_SLOTS) \
+    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_3d, K, V, D, true, 0)
 #define FLUID_DDT(K, KN, V, VN) FLUID_DIMS(K, KN, V, VN, 0) FLUID_DIMS(K, KN, V, VN, 1) \
     FLUID_DIMS(K, KN, V, VN, 2) FLUID_DIMS(K, KN, V, VN, 3)
 FLUID_DDT(K_WENDLAND, wendland, V_ARTIFICIAL, artificial)

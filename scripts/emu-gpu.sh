@@ -5,7 +5,9 @@
 #   scripts/emu-gpu.sh build                 only build it (prints its folder)
 #   scripts/emu-gpu.sh CMD [ARGS...]         e.g. scripts/emu-gpu.sh target/release/sphyrna gpu-check
 # The binary must carry the PTX (built with nvcc, scripts/install-cuda.sh): its launch checks
-# read the kernels' parameters from it. Needs g++ (C++20) on x86-64.
+# read the kernels' parameters from it. Needs g++ (C++20) on x86-64. $EMU_CXXFLAGS: extra g++
+# flags for the kernels (e.g. -DPAIR_SLOTS=4 to drive every path of the buffered pair loop);
+# a change of them rebuilds the emulator.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 dir=${EMU_DIR:-$root/target/emu}
@@ -14,9 +16,11 @@ lib=$dir/libcuda.so
 src=("$root"/cuda/emu/*.h "$root"/cuda/emu/*.cpp "$root"/cuda/*.cu "$root"/cuda/*.cuh "$root"/cuda/*.h)
 stale=0
 [[ -f $lib ]] || stale=1
+[[ $(cat "$dir/cxxflags" 2>/dev/null) == "${EMU_CXXFLAGS:-}" ]] || stale=1
 for f in "${src[@]}"; do [[ $f -nt $lib ]] && stale=1; done
 if ((stale)); then
-  flags=(-std=c++20 -O2 -fno-fast-math -ffp-contract=off -I"$root/cuda" -I"$dir")
+  # shellcheck disable=SC2206
+  flags=(-std=c++20 -O2 -fno-fast-math -ffp-contract=off -I"$root/cuda" -I"$dir" ${EMU_CXXFLAGS:-})
   # The kernel table: every extern "C" kernel of cuda/sph.cu, after the preprocessor.
   g++ "${flags[@]}" -E -x c++ -include "$root/cuda/emu/cuda_host.h" "$root/cuda/sph.cu" |
     grep -oE 'extern "C" +void +[A-Za-z_0-9]+ *\(' | sed -E 's/.*void +([A-Za-z_0-9]+).*/EMU_KERNEL(\1)/' |
@@ -25,6 +29,7 @@ if ((stale)); then
   g++ "${flags[@]}" -shared -fPIC -o "$lib.tmp" "$root/cuda/emu/driver.cpp"
   mv "$lib.tmp" "$lib"
   ln -sf libcuda.so "$dir/libcuda.so.1"
+  printf '%s' "${EMU_CXXFLAGS:-}" >"$dir/cxxflags"
 fi
 if [[ ${1:-build} == build ]]; then
   echo "$dir"

@@ -5,8 +5,9 @@
 #                                           that of commit BASE (DIR/base; default: the last
 #                                           commit whose GPU figures BENCHMARKS.md records),
 #                                           with nvcc from .cuda/, plus wrappers DIR/new_win
-#                                           (SPHYRNA_GPU_WINDOW=1) and DIR/new_whole (=0),
-#                                           and DIR/mid_* of the GPU commits in between
+#                                           (SPHYRNA_GPU_WINDOW=1), DIR/new_whole (=0),
+#                                           DIR/new_win_r3 (cells of 2h/3) and DIR/new_buf
+#                                           (SPHYRNA_GPU_PAIRS=buffered), and DIR/mid_* of the GPU commits in between
 #                                           ($BATCH_MIDS) to bisect a failing gpu-check;
 #                                           then gpu-check of DIR/new on the kernel emulator
 #                                           (scripts/emu-gpu.sh; BATCH_NO_EMU=1 skips it)
@@ -15,13 +16,16 @@
 #                                           with the window (and without, if that fails;
 #                                           if both fail, gpu-check of the mid_* builds in
 #                                           order until one fails, and stop), one
-#                                           A/B round base / new / new_win,
+#                                           A/B round base / new / new_win, gpu-check of
+#                                           the buffered 2-D pair loop (new_buf) and an A/B
+#                                           of it against new_win on the 2-D bar,
 #                                           the window against the whole grid bit for bit,
 #                                           a second A/B round, and 3-D with the window at
 #                                           cells of h against cells of 2h/3 (new_win_r3).
 #                                           Logs go to $OUT (or DIR/out).
-#                                           BATCH_SHORT=1: gpu-check, the bitwise check, then
-#                                           one A/B round (base, new_win, new) only.
+#                                           BATCH_SHORT=1: gpu-check, the bitwise check,
+#                                           one A/B round (base, new_win, new), then the
+#                                           buffered loop's check and A/B only.
 #
 # DIR must lie inside the checkout and be git-ignored (bench-out/...), so that the device tool
 # can carry it. Build targets go to /tmp/sphyrna-batch-target-{new,base}.
@@ -69,6 +73,7 @@ case $cmd in
     wrapper new_win new SPHYRNA_GPU_WINDOW=1
     wrapper new_whole new SPHYRNA_GPU_WINDOW=0
     wrapper new_win_r3 new SPHYRNA_GPU_WINDOW=1 SPHYRNA_GPU_REACH=3
+    wrapper new_buf new SPHYRNA_GPU_WINDOW=1 SPHYRNA_GPU_PAIRS=buffered
     echo "$(git describe --always --dirty) against $base" >"$dir/builds.txt"
     du -sh "$dir"
     # Pre-flight on the kernel emulator (this checkout's kernels, as DIR/new carries them):
@@ -121,13 +126,23 @@ case $cmd in
         exit 1
       fi
     fi
+    # The buffered 2-D pair loop (SPHYRNA_GPU_PAIRS=buffered): its own gpu-check, then, if it
+    # passes, an A/B of the 2-D bar against the lock step (both with the window).
+    buf_round() { # seconds
+      step "gpu-check, buffered pair loop"
+      if check "$dir/new_buf" "$out/check_buf.txt"; then
+        AB_CASES=DamBreak2D ab buf "$1" new_win new_buf new_win new_buf
+      fi
+    }
     if [[ -n ${BATCH_SHORT:-} ]]; then # a short device budget: the checks, then one A/B round
       bitwise 100
       ab 1 200 base new_win new
+      buf_round 150
       step done
       exit 0
     fi
     ab 1 240 base new new_win
+    buf_round 150
     bitwise 120
     ab 2 240 base new new_win
     # Cells of 2h/3 in 3-D: scripts/warp-model.py gives 3 % fewer warp-instructions than

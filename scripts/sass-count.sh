@@ -42,6 +42,29 @@ for k, (a, t) in enumerate(ins):
         s = target(t)
         if sum('LDG.E.128' in x for _, x in ins[s:k + 1]) == 2: loops.append((s, k))
 inner = [l for l in loops if not any(o != l and l[0] <= o[0] and o[1] <= l[1] for o in loops)]
+# The buffered pair loop (..._buf kernels): the walk stores candidates to shared memory (STS,
+# no branch in it, unrolled by ptxas: instructions per candidate = loop length / its loads),
+# the flush reads them back (LDS; length / its LDS = per neighbour). Boundary list first.
+def body_loops(pred):
+    out = []
+    for s, e in sorted(set(l for k, (a, t) in enumerate(ins) for l in [back(k)] if l)):
+        xs = [x for _, x in ins[s:e + 1]]
+        if e - s < 400 and pred(xs): out.append((s, e, xs))
+    return out
+def back(k):
+    t = ins[k][1]
+    m = re.search(r'BRA (?:!?P\d, )?(0x[0-9a-f]+)', t)
+    return (at[int(m.group(1), 16)], k) if m and at[int(m.group(1), 16)] < k else None
+walks = body_loops(lambda xs: any('STS' in x for x in xs) and not any('LDS' in x for x in xs))
+if walks:
+    for s, e, xs in walks:
+        n = sum('LDG.E.128' in x for x in xs)
+        print(f"  walk {ins[s][0]:#06x}-{ins[e][0]:#06x}: {e - s + 1} instructions for {n} candidates, {(e - s + 1) / n:.1f} a candidate")
+    for s, e, xs in body_loops(lambda xs: any('LDS' in x for x in xs)):
+        if any(x.startswith('FRND') for x in xs): continue  # the gamma != 7 copy
+        n = sum('LDS' in x for x in xs)
+        print(f"  flush {ins[s][0]:#06x}-{ins[e][0]:#06x}, gamma = 7 path: {e - s + 1} instructions for {n} neighbours, {(e - s + 1) / n:.1f} a neighbour")
+    sys.exit(0)
 for s, e in inner:
     # miss path: up to the first forward conditional branch (the distance test), then from its target
     b = next(k for k in range(s, e) if re.match(r'@!?P\d BRA', ins[k][1]))

@@ -73,3 +73,55 @@ fn gpu_check_passes_on_the_kernel_emulator() {
 fn gpu_check_passes_on_the_kernel_emulator() {
     eprintln!("built without CUDA (no nvcc): the emulated gpu-check needs the PTX; skipped");
 }
+
+/// The buffered 2-D pair loop (cuda/sph.cu `for_neighbours_buffered`, SPHYRNA_GPU_PAIRS) must
+/// give the lock step's results bit for bit: each lane meets the same neighbours in the same
+/// order. The emulator is built with 12 slots a lane instead of 40, so that all three of its
+/// paths run (a row into free slots, a flush before a row that might not fit, a row longer
+/// than the slots walked as in the lock step), on the dam break (Verlet, artificial
+/// viscosity, DDT 2) and the wave flume (Symplectic, laminar viscosity, DDT 3, piston).
+#[cfg(sphyrna_cuda)]
+#[test]
+fn buffered_pair_loop_gives_the_lock_steps_results_bit_for_bit() {
+    use std::path::PathBuf;
+    use std::process::Command;
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let tmp = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    let emu = tmp.join("emu-slots12");
+    for (case, dp, tmax) in [
+        ("DamBreak2D", "0.02", "0.1"),
+        ("WaveFlume2D", "0.04", "0.2"),
+    ] {
+        let mut parts = Vec::new();
+        for pairs in ["lockstep", "buffered"] {
+            let out_dir = tmp.join(format!("pairs-{case}-{pairs}"));
+            let _ = std::fs::remove_dir_all(&out_dir);
+            let out = Command::new(root.join("scripts/emu-gpu.sh"))
+                .arg(env!("CARGO_BIN_EXE_sphyrna"))
+                .args(["run", &format!("{}/cases/{case}_Def.xml", root.display())])
+                .arg(&out_dir)
+                .args(["--gpu", "--dp", dp, "--tmax", tmax, "--tout", tmax, "-q"])
+                .env("EMU_DIR", &emu)
+                .env("EMU_CXXFLAGS", "-DPAIR_SLOTS=12")
+                .env("SPHYRNA_GPU_PAIRS", pairs)
+                .output()
+                .expect("scripts/emu-gpu.sh runs");
+            assert!(
+                out.status.success(),
+                "{case} with {pairs}: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            let log = std::fs::read_to_string(out_dir.join("Run.out")).unwrap();
+            assert_eq!(
+                log.contains("_2d_buf"),
+                pairs == "buffered",
+                "{case} with {pairs} ran the other kernel:\n{log}"
+            );
+            parts.push(std::fs::read(out_dir.join("data/Part_0001.bi4")).unwrap());
+        }
+        assert!(
+            parts[0] == parts[1],
+            "{case}: the buffered pair loop changed Part_0001.bi4"
+        );
+    }
+}

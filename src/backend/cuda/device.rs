@@ -205,9 +205,39 @@ pub fn mp_variant_names(s: &Setup, csf: bool) -> [String; 4] {
     ]
 }
 
-/// Kernel variant names: one PTX function per (kernel, viscosity, DDT, dimension), so a case
-/// runs only the code it uses (numerics.md B6).
-pub fn variant_names(s: &Setup) -> (String, String) {
+/// The fluid kernels' pair loop (cuda/sph.cu): `for_neighbours`, where a warp runs the pair
+/// body whenever one lane has a neighbour, or `for_neighbours_buffered`, where the candidate
+/// walk only keeps the neighbours' indices in shared memory and the body runs over them
+/// afterwards (2-D only: in 3-D a lane's neighbours outgrow the shared memory; BENCHMARKS.md,
+/// fourteenth session). Same sums in the same order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PairLoop {
+    LockStep,
+    Buffered,
+}
+
+/// The pair loop unless `SPHYRNA_GPU_PAIRS` (`lockstep` or `buffered`) says otherwise. Lock
+/// step by default: the buffered loop passes gpu-check on the kernel emulator and gives the
+/// same results bit for bit, but its speed-up is a model's (scripts/warp-model.py), not yet
+/// measured on a card.
+fn pair_loop(s: &Setup) -> Result<PairLoop> {
+    match std::env::var("SPHYRNA_GPU_PAIRS").as_deref() {
+        Err(_) | Ok("lockstep") => Ok(PairLoop::LockStep),
+        // 3-D keeps the lock step (the start-up log names the kernel that runs).
+        Ok("buffered") => Ok(if s.data2d {
+            PairLoop::Buffered
+        } else {
+            PairLoop::LockStep
+        }),
+        Ok(v) => Err(Error::Run(format!(
+            "SPHYRNA_GPU_PAIRS={v}: expected lockstep or buffered"
+        ))),
+    }
+}
+
+/// Kernel variant names: one PTX function per (kernel, viscosity, DDT, dimension, pair loop),
+/// so a case runs only the code it uses (numerics.md B6).
+pub fn variant_names(s: &Setup, pairs: PairLoop) -> (String, String) {
     let k = kernel_name(s.kernel);
     let v = match s.visco {
         ViscoKind::Artificial => "artificial",
@@ -221,7 +251,14 @@ pub fn variant_names(s: &Setup) -> (String, String) {
     };
     let dim = if s.data2d { "2d" } else { "3d" };
     (
-        format!("fluid_forces_{k}_{v}_ddt{d}_{dim}"),
+        format!(
+            "fluid_forces_{k}_{v}_ddt{d}_{dim}{}",
+            if pairs == PairLoop::Buffered {
+                "_buf"
+            } else {
+                ""
+            }
+        ),
         format!("bound_continuity_{k}_{dim}"),
     )
 }
@@ -324,7 +361,7 @@ impl CudaBackend {
             )));
         }
         let m = load_module(&ctx)?;
-        let (fluid, bound) = variant_names(&s);
+        let (fluid, bound) = variant_names(&s, pair_loop(&s)?);
         let mut kernels = format!("{bound}, {fluid}");
         let sigs = ptx_signatures(PTX);
         let lf = |n: &str| Kernel::load(&m, &sigs, n);
