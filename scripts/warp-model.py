@@ -12,8 +12,14 @@ warp-instructions per particle, against the ideal without divergence, for:
   lockstep  the shipped loop;
   buffered  each lane holds up to S neighbours in registers, the warp runs the body when T
             lanes hold one (a lane with a full buffer stops searching);
-  whilewhile  each lane searches to its next neighbour, then the warp runs the body once.
+  whilewhile  each lane searches to its next neighbour, then the warp runs the body once;
+  walkflush   cuda/sph.cu for_neighbours_buffered: a walk without branches, WALK instructions
+            a candidate, keeps each neighbour in one of the lane's SLOTS slots; a lane whose
+            free slots might not hold its next row, and every lane at the end of the list,
+            runs the body over its slots, FLUSH instructions a neighbour (the warp as long
+            as its longest flush); WALK and FLUSH from scripts/sass-count.sh on a _buf kernel.
 Usage: scripts/warp-model.py [--dim 2|3] [--reach R] [--cand C] [--body B] [--warps N]
+                             [--walk W] [--flush F] [--slots S]
 """
 import argparse, math, random
 
@@ -24,6 +30,9 @@ ap.add_argument('--cand', type=int, default=22)
 ap.add_argument('--body', type=int, default=76)
 ap.add_argument('--row', type=int, default=None, help='instructions per row (default 35 in 3-D, 12 in 2-D)')
 ap.add_argument('--warps', type=int, default=30)
+ap.add_argument('--walk', type=float, default=18.0, help='walkflush: instructions a candidate')
+ap.add_argument('--flush', type=float, default=83.5, help='walkflush: instructions a neighbour')
+ap.add_argument('--slots', type=int, default=40, help='walkflush: slots a lane')
 a = ap.parse_args()
 D3 = a.dim == 3
 ROW = a.row if a.row is not None else (35 if D3 else 12)
@@ -68,7 +77,7 @@ def hit(i, j):
 
 inner = [i for i in range(len(P)) if all(r <= C[i][d] < nc[d] - r for d in ((0, 1, 2) if D3 else (0, 2)))]
 warps = sorted(set(i - i % 32 for i in inner)); random.shuffle(warps); warps = warps[:a.warps]
-tot = dict(lockstep=0, buffered=0, whilewhile=0)
+tot = dict(lockstep=0, buffered=0, whilewhile=0, walkflush=0)
 ncand = npair = iters = bodyit = 0
 for w0 in warps:
     lanes = list(range(w0, w0 + 32)); R = [rows(i) for i in lanes]; nrow = len(R[0])
@@ -111,6 +120,19 @@ for w0 in warps:
             j = [j[l] + found[l] for l in range(32)]
     while any(buf):
         tot['buffered'] += a.body + 6; buf = [max(b - 1, 0) for b in buf]
+    # walkflush (one list; a row longer than the slots, which the lattice never has, is left out)
+    cnt = [0] * 32
+    for q in range(nrow):
+        rr = [R[l][q] for l in range(32)]
+        ln = [(x[1] - x[0]) if x else 0 for x in rr]
+        full = [l for l in range(32) if cnt[l] + ln[l] > a.slots]
+        if full:
+            tot['walkflush'] += max(cnt[l] for l in full) * a.flush + 5
+            for l in full: cnt[l] = 0
+        tot['walkflush'] += ROW + 3 + max(ln) * a.walk
+        for l in range(32):
+            if rr[l]: cnt[l] += sum(hit(lanes[l], j) for j in range(*rr[l]))
+    tot['walkflush'] += max(cnt) * a.flush + 5
 n = 32 * len(warps)
 ideal = (ncand * a.cand + npair * a.body) / 32 / n + nrow * ROW / 32
 print(f"{a.dim}-D, cells of 2h/{a.reach}: {ncand / n:.0f} candidates and {npair / n:.0f} neighbours a particle; "
