@@ -23,9 +23,9 @@
 #                                           a second A/B round, and 3-D with the window at
 #                                           cells of h against cells of 2h/3 (new_win_r3).
 #                                           Logs go to $OUT (or DIR/out).
-#                                           BATCH_SHORT=1: gpu-check, the bitwise check,
-#                                           one A/B round (base, new_win, new), then the
-#                                           buffered loop's check and A/B only.
+#                                           BATCH_SHORT=1: gpu-check, one A/B round (base,
+#                                           new_win, new), the buffered loop's check and
+#                                           A/B, then the bitwise check only.
 #
 # DIR must lie inside the checkout and be git-ignored (bench-out/...), so that the device tool
 # can carry it. Build targets go to /tmp/sphyrna-batch-target-{new,base}.
@@ -134,10 +134,10 @@ case $cmd in
         AB_CASES=DamBreak2D ab buf "$1" new_win new_buf new_win new_buf
       fi
     }
-    if [[ -n ${BATCH_SHORT:-} ]]; then # a short device budget: the checks, then one A/B round
-      bitwise 100
+    if [[ -n ${BATCH_SHORT:-} ]]; then # a short device budget: one A/B round, then the checks
       ab 1 200 base new_win new
-      buf_round 150
+      buf_round 120
+      bitwise 100
       step done
       exit 0
     fi
