@@ -132,6 +132,11 @@ case $cmd in
       step "gpu-check, buffered pair loop"
       if check "$dir/new_buf" "$out/check_buf.txt"; then
         AB_CASES=DamBreak2D ab buf "$1" new_win new_buf new_win new_buf
+        # The emulator gives the lock step's bits; so must the card (its ptxas contracts both
+        # copies of r_ij alike, or not).
+        step "lock step against buffered, bit for bit"
+        timeout 100 scripts/gpu-bitwise-ab.sh "$dir/new_win" "$dir/new_buf" /tmp/bwbuf >"$out/bitwise_buf.txt" 2>&1 || true
+        cat "$out/bitwise_buf.txt"
       fi
     }
     if [[ -n ${BATCH_SHORT:-} ]]; then # a short device budget: one A/B round, then the checks
