@@ -17,8 +17,9 @@
 #                                           if both fail, gpu-check of the mid_* builds in
 #                                           order until one fails, and stop), one
 #                                           A/B round base / new / new_win, gpu-check of
-#                                           the buffered 2-D pair loop (new_buf) and an A/B
-#                                           of it against new_win on the 2-D bar,
+#                                           the buffered 2-D pair loop (new_buf), an A/B of
+#                                           it against new_win on the 2-D bar and the two
+#                                           bit for bit,
 #                                           the window against the whole grid bit for bit,
 #                                           a second A/B round, and 3-D with the window at
 #                                           cells of h against cells of 2h/3 (new_win_r3).
