@@ -420,6 +420,17 @@ __device__ __forceinline__ PairGeometry pair_geometry(const SphParams& p, const 
 // itself and exact overlaps).
 __device__ __forceinline__ bool in_support(const SphParams& p, float r2) { return !(r2 > p.fourh2 || r2 < ALMOST_ZERO); }
 
+// f(j, dx, dy, dz, r2) for every neighbour j in the candidates [b, e) of one row (offsets qy,
+// qz; cxm = 2^23 + c_i,x).
+template <bool D3, typename F>
+__device__ __forceinline__ void for_row_neighbours(const SphParams& p, const float4* __restrict__ posc, const float4& pi,
+                                                   float cxm, unsigned b, unsigned e, float qy, float qz, F f) {
+    for (unsigned j = b; j < e; j++) {
+        const PairGeometry g = pair_geometry<D3>(p, pi, __ldg(posc + j), cxm, qy, qz);
+        if (in_support(p, g.r2)) f(j, g.dx, g.dy, g.dz, g.r2);
+    }
+}
+
 // Neighbours of the particle at pi in one cell list: f(j, dx, dy, dz, r2) for every j with
 // ALMOST_ZERO <= r2 <= (2h)^2, in the order of for_candidate_rows. A warp runs its lanes' rows
 // in lock step and the pair body whenever one lane has a neighbour.
@@ -429,10 +440,7 @@ __device__ __forceinline__ void for_neighbours(const SphParams& p, const unsigne
                                                F f) {
     const float cxm = 8388608.f + (float)cx;
     for_candidate_rows<D3>(p, begin, pi, cx, cy, cz, [&](unsigned b, unsigned e, float qy, float qz) {
-        for (unsigned j = b; j < e; j++) {
-            const PairGeometry g = pair_geometry<D3>(p, pi, __ldg(posc + j), cxm, qy, qz);
-            if (in_support(p, g.r2)) f(j, g.dx, g.dy, g.dz, g.r2);
-        }
+        for_row_neighbours<D3>(p, posc, pi, cxm, b, e, qy, qz, f);
     });
 }
 
@@ -455,7 +463,6 @@ __device__ __forceinline__ void for_neighbours_buffered(const SphParams& p, cons
                                                         const float4* __restrict__ posc, const float4& pi, int cx, int cy,
                                                         int cz, unsigned* slots, F f) {
     const float L = (float)p.cell_size;
-    const unsigned mask_y = (1u << p.bits_y) - 1u;
     const float cxm = 8388608.f + (float)cx;
     unsigned n = 0;  // slots in use
     auto flush = [&]() {
@@ -463,10 +470,11 @@ __device__ __forceinline__ void for_neighbours_buffered(const SphParams& p, cons
         for (unsigned k = 0; k < n; k++) {
             const unsigned j = slots[k * FORCES_BLOCK];
             const float4 pj = __ldg(posc + j);
-            const unsigned c = __float_as_uint(pj.w);
-            const int y = D3 ? (int)((c >> p.bits_x) & mask_y) : 0, z = (int)(c >> (p.bits_x + p.bits_y));
+            int jx, jy, jz;
+            unpack_cell(p, pj.w, jx, jy, jz);
+            if (!D3) jy = 0;
             const PairGeometry g =
-                pair_geometry<D3>(p, pi, pj, cxm, pi.y + (float)(cy - y) * L, pi.z + (float)(cz - z) * L);
+                pair_geometry<D3>(p, pi, pj, cxm, pi.y + (float)(cy - jy) * L, pi.z + (float)(cz - jz) * L);
             f(j, g.dx, g.dy, g.dz, g.r2);
         }
         n = 0;
@@ -474,10 +482,7 @@ __device__ __forceinline__ void for_neighbours_buffered(const SphParams& p, cons
     for_candidate_rows<D3>(p, begin, pi, cx, cy, cz, [&](unsigned b, unsigned e, float qy, float qz) {
         if (e - b > BUF) {  // no room in any case: this row as in for_neighbours
             flush();
-            for (unsigned j = b; j < e; j++) {
-                const PairGeometry g = pair_geometry<D3>(p, pi, __ldg(posc + j), cxm, qy, qz);
-                if (in_support(p, g.r2)) f(j, g.dx, g.dy, g.dz, g.r2);
-            }
+            for_row_neighbours<D3>(p, posc, pi, cxm, b, e, qy, qz, f);
             return;
         }
         if (n + (e - b) > BUF) flush();

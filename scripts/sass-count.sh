@@ -36,25 +36,19 @@ for l in open(sys.argv[1]):
     if m: ins.append((int(m.group(1), 16), m.group(2)))
 at = {a: k for k, (a, _) in enumerate(ins)}
 target = lambda t: at[int(re.search(r'BRA (?:!?P\d, )?(0x[0-9a-f]+)', t).group(1), 16)]
-loops = []
-for k, (a, t) in enumerate(ins):
-    if t.startswith('@') and ' BRA ' in t and target(t) < k:
-        s = target(t)
-        if sum('LDG.E.128' in x for _, x in ins[s:k + 1]) == 2: loops.append((s, k))
+# Loops: (first, last) of each conditional backward branch.
+back_edges = [(target(t), k) for k, (a, t) in enumerate(ins) if t.startswith('@') and ' BRA ' in t and target(t) < k]
+loops = [(s, k) for s, k in back_edges if sum('LDG.E.128' in x for _, x in ins[s:k + 1]) == 2]
 inner = [l for l in loops if not any(o != l and l[0] <= o[0] and o[1] <= l[1] for o in loops)]
 # The buffered pair loop (..._buf kernels): the walk stores candidates to shared memory (STS,
 # no branch in it, unrolled by ptxas: instructions per candidate = loop length / its loads),
 # the flush reads them back (LDS; length / its LDS = per neighbour). Boundary list first.
 def body_loops(pred):
     out = []
-    for s, e in sorted(set(l for k, (a, t) in enumerate(ins) for l in [back(k)] if l)):
+    for s, e in sorted(set(back_edges)):
         xs = [x for _, x in ins[s:e + 1]]
         if e - s < 400 and pred(xs): out.append((s, e, xs))
     return out
-def back(k):
-    t = ins[k][1]
-    m = re.search(r'BRA (?:!?P\d, )?(0x[0-9a-f]+)', t)
-    return (at[int(m.group(1), 16)], k) if m and at[int(m.group(1), 16)] < k else None
 walks = body_loops(lambda xs: any('STS' in x for x in xs) and not any('LDS' in x for x in xs))
 if walks:
     for s, e, xs in walks:
