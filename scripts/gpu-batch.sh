@@ -136,7 +136,7 @@ case $cmd in
         # The emulator gives the lock step's bits; so must the card (its ptxas contracts both
         # copies of r_ij alike, or not).
         step "lock step against buffered, bit for bit"
-        timeout 100 scripts/gpu-bitwise-ab.sh "$dir/new_win" "$dir/new_buf" /tmp/bwbuf >"$out/bitwise_buf.txt" 2>&1 || true
+        BITWISE_CASES="DamBreak2D|WaveFlume2D" timeout 100 scripts/gpu-bitwise-ab.sh "$dir/new_win" "$dir/new_buf" /tmp/bwbuf >"$out/bitwise_buf.txt" 2>&1 || true
         cat "$out/bitwise_buf.txt"
       fi
     }

@@ -6,6 +6,7 @@
 # SAME/DIFFER line per case. Use it for changes that should not change a single bit (a
 # traversal that skips only non-neighbours, a sort that moves the same data).
 # Usage: scripts/gpu-bitwise-ab.sh BIN_A BIN_B [OUTDIR]
+# BITWISE_CASES=REGEX runs only the cases whose name matches (e.g. 'DamBreak2D|WaveFlume2D').
 set -uo pipefail
 a=${1:?binary A}
 b=${2:?binary B}
@@ -15,6 +16,7 @@ status=0
 for c in "DamBreak2D 0.01 0.02" "Spheric2 0.04 0.05" "Droplet2D 0.0005 0.002" "DamBreakAir2D 0.02 0.002" \
          "WaveFlume2D 0.02 0.1" "DeckImpact2D_Air 0.02 0.002"; do
   set -- $c
+  [[ -z ${BITWISE_CASES:-} || $1 =~ ^(${BITWISE_CASES})$ ]] || continue
   for k in a b; do
     bin=$a; [[ $k == b ]] && bin=$b
     rm -rf "$out/$1_$k"
