@@ -535,29 +535,40 @@ __device__ __forceinline__ void block_max3(DtTerms t, float* out) {
     }
 }
 
+// ---------------------------------------------------------------- per-particle pressure terms
+// terms[i] = (p_i, 1/rho_i) of every particle (Tait EOS, numerics.md A5; 1/rho correctly
+// rounded), once a force pass: the fluid kernels read them with one 8-byte load a neighbour
+// instead of evaluating the EOS and a reciprocal for each pair (9 instructions of the pair
+// body, BENCHMARKS.md, fifteenth session). The same functions as in the pair body before,
+// so the same bits. Boundary particles use the fluid's EOS constants, as the pair body does.
+extern "C" __global__ void pressure_terms(const SphParams p, const float4* velrho, float2* terms) {
+    const unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i >= p.np) return;
+    const float rho = velrho[i].w;
+    terms[i] = make_float2(tait_pressure(rho, p.rho0, p.b, p.gamma), rcp_rn(rho));
+}
+
 // Fluid particle i: continuity, pressure (Colagrossi-Landrini form), viscosity, density
 // diffusion (numerics.md A4, A6, A7); gather only, no atomics. Writes (a, drho/dt) and
-// returns the particle's dt terms (its largest viscous-dt term among them).
-// GAMMA7: the EOS exponent is DualSPHysics's 7 (folded into the pair loop, which then has no
-// branch on it), else p.gamma.
-// BUF: the pair loop, for_neighbours (0) or for_neighbours_buffered with BUF slots a lane in
-// `slots` (this thread's first slot).
-template <int KERNEL, int VISCO, int DDT, bool D3, bool GAMMA7, int BUF>
-__device__ __forceinline__ DtTerms fluid_forces_with(const SphParams& p, unsigned i, const float4* __restrict__ posc,
-                                                     const float4* __restrict__ velrho, const unsigned* __restrict__ begin_b,
-                                                     const unsigned* __restrict__ begin_f, float4* __restrict__ acear,
-                                                     unsigned* slots) {
-    const float gamma = GAMMA7 ? 7.f : p.gamma;
+// returns the particle's dt terms (its largest viscous-dt term among them). pterms: the
+// neighbours' (p_j, 1/rho_j) of pressure_terms. BUF: the pair loop, for_neighbours (0) or
+// for_neighbours_buffered with BUF slots a lane in `slots` (this thread's first slot).
+template <int KERNEL, int VISCO, int DDT, bool D3, int BUF>
+__device__ __forceinline__ DtTerms fluid_forces(const SphParams& p, unsigned i, const float4* __restrict__ posc,
+                                                const float4* __restrict__ velrho, const unsigned* __restrict__ begin_b,
+                                                const unsigned* __restrict__ begin_f, const float2* __restrict__ pterms,
+                                                float4* __restrict__ acear, unsigned* slots) {
     const float4 pi = posc[i], vi = velrho[i];
     int cx, cy, cz;
     unpack_cell(p, pi.w, cx, cy, cz);
-    const float press_i = tait_pressure(vi.w, p.rho0, p.b, gamma);
+    const float press_i = tait_pressure(vi.w, p.rho0, p.b, p.gamma);
     const float inv_rho_i = 1.f / vi.w;
     float ax = 0.f, ay = 0.f, az = 0.f, cont = 0.f, diff = 0.f, visc = 0.f;
     bool near_bound = false;
     auto pair = [&](unsigned j, bool bound, float dx, float dy, float dz, float r2) {
         if (bound) near_bound = true;
         const float4 vj = __ldg(velrho + j);
+        const float2 tj = __ldg(pterms + j);
         float r = sqrt_rn(r2);
         float fac = kfac<KERNEL>(r, p.kernel);
         float dvx = vi.x - vj.x, dvy = vi.y - vj.y, dvz = vi.z - vj.z;
@@ -567,10 +578,10 @@ __device__ __forceinline__ DtTerms fluid_forces_with(const SphParams& p, unsigne
         // scaled once per particle (two multiplications a pair less).
         float mass_j = bound ? p.mass_bound : 1.f;
         float vcoef = bound ? p.visco_bound : p.visco;
-        float inv_rho_j = rcp_rn(vj.w);
+        float inv_rho_j = tj.y;
         float vol_j = mass_j * inv_rho_j;
         cont += vol_j * fac * vdotr;
-        float press_j = tait_pressure(vj.w, p.rho0, p.b, gamma);
+        float press_j = tj.x;
         float pfac = (press_i + press_j) * inv_rho_i * inv_rho_j;
         if (KERNEL == K_CUBIC)
             pfac += cubic_spline_tensile_correction(kw<KERNEL>(r, p.kernel), p.kernel.w_dp, press_i, vi.w, press_j, vj.w);
@@ -605,15 +616,6 @@ __device__ __forceinline__ DtTerms fluid_forces_with(const SphParams& p, unsigne
     acear[i] = make_float4(ax, ay, az, drho);
     return dt_terms(ax, ay, az, vi, visc);
 }
-template <int KERNEL, int VISCO, int DDT, bool D3, int BUF>
-__device__ DtTerms fluid_forces(const SphParams& p, unsigned i, const float4* __restrict__ posc,
-                                const float4* __restrict__ velrho, const unsigned* __restrict__ begin_b,
-                                const unsigned* __restrict__ begin_f, float4* __restrict__ acear, unsigned* slots) {
-    if (p.gamma == 7.f)
-        return fluid_forces_with<KERNEL, VISCO, DDT, D3, true, BUF>(p, i, posc, velrho, begin_b, begin_f, acear, slots);
-    return fluid_forces_with<KERNEL, VISCO, DDT, D3, false, BUF>(p, i, posc, velrho, begin_b, begin_f, acear, slots);
-}
-
 // DBC boundary particle i: continuity from fluid neighbours (numerics.md A4, A11.1);
 // mass_of(j) is the neighbour's mass (one fluid mass, or per phase in multiphase.cuh).
 template <int KERNEL, bool D3, typename Mass>
@@ -655,12 +657,12 @@ __device__ float bound_continuity(const SphParams& p, unsigned i, const float4* 
 #define FLUID_VARIANT(NAME, K, V, D, D3, BUF)                                                                \
     extern "C" __global__ void __launch_bounds__(FORCES_BLOCK, FORCES_MIN_BLOCKS)                            \
         NAME(const SphParams p, const float4* posc, const float4* velrho, const unsigned* begin_b,           \
-             const unsigned* begin_f, float4* acear, float* partial) {                                       \
+             const unsigned* begin_f, const float2* pterms, float4* acear, float* partial) {                 \
         __shared__ unsigned slots[BUF > 0 ? BUF * FORCES_BLOCK : 1];                                         \
         const unsigned i = p.npb + blockIdx.x * blockDim.x + threadIdx.x;                                    \
         DtTerms t = {0.f, 0.f, 0.f};                                                                         \
-        if (i < p.np) t = fluid_forces<K, V, D, D3, BUF>(p, i, posc, velrho, begin_b, begin_f, acear,        \
-                                                         slots + threadIdx.x);                               \
+        if (i < p.np) t = fluid_forces<K, V, D, D3, BUF>(p, i, posc, velrho, begin_b, begin_f, pterms,       \
+                                                         acear, slots + threadIdx.x);                        \
         block_max3(t, partial + 3 * blockIdx.x);                                                             \
     }
 // Slots a thread of the buffered 2-D pair loop: 20 KB of shared memory a block (160 KB for the

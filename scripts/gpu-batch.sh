@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # One batched GPU session: build here (no GPU needed), run there (one call of a GPU machine).
 #
-#   scripts/gpu-batch.sh build DIR [BASE]   builds this checkout's release binary (DIR/new) and
+#   scripts/gpu-batch.sh build DIR [BASE [PREV]]
+#                                           builds this checkout's release binary (DIR/new),
 #                                           that of commit BASE (DIR/base; default: the last
-#                                           commit whose GPU figures BENCHMARKS.md records),
+#                                           commit whose GPU figures BENCHMARKS.md records)
+#                                           and, if given, that of commit PREV (DIR/prev: the
+#                                           change under test against the commit before it),
 #                                           with nvcc from .cuda/, plus wrappers DIR/new_win
 #                                           (SPHYRNA_GPU_WINDOW=1), DIR/new_whole (=0),
 #                                           DIR/new_win_r3 (cells of 2h/3) and DIR/new_buf
@@ -16,7 +19,8 @@
 #                                           with the window (and without, if that fails;
 #                                           if both fail, gpu-check of the mid_* builds in
 #                                           order until one fails, and stop), one
-#                                           A/B round base / new / new_win, gpu-check of
+#                                           A/B round base / new / new_win (base / prev /
+#                                           new when DIR/prev exists), gpu-check of
 #                                           the buffered 2-D pair loop (new_buf), an A/B of
 #                                           it against new_win on the 2-D bar and the two
 #                                           bit for bit,
@@ -25,7 +29,7 @@
 #                                           cells of h against cells of 2h/3 (new_win_r3).
 #                                           Logs go to $OUT (or DIR/out).
 #                                           BATCH_SHORT=1: gpu-check, one A/B round (base,
-#                                           new_win, new), the buffered loop's check and
+#                                           new_win or prev, new), the buffered loop's check and
 #                                           A/B, then the bitwise check only.
 #
 # DIR must lie inside the checkout and be git-ignored (bench-out/...), so that the device tool
@@ -63,6 +67,8 @@ case $cmd in
     CARGO_TARGET_DIR=/tmp/sphyrna-batch-target-new cargo build --release
     cp /tmp/sphyrna-batch-target-new/release/sphyrna "$dir/new"
     build_commit "$base" base base
+    rm -f "$dir/prev"
+    [[ -z ${4:-} ]] || build_commit "$4" prev prev
     # The GPU commits between BASE and this checkout, to bisect a failing gpu-check on the
     # device in the same call (BATCH_MIDS, in order; "" for none).
     mids=${BATCH_MIDS-0b65951 fb3d652 e379fae 6f40bc3}
@@ -75,7 +81,7 @@ case $cmd in
     wrapper new_whole new SPHYRNA_GPU_WINDOW=0
     wrapper new_win_r3 new SPHYRNA_GPU_WINDOW=1 SPHYRNA_GPU_REACH=3
     wrapper new_buf new SPHYRNA_GPU_WINDOW=1 SPHYRNA_GPU_PAIRS=buffered
-    echo "$(git describe --always --dirty) against $base" >"$dir/builds.txt"
+    echo "$(git describe --always --dirty) against $base${4:+ (prev: $4)}" >"$dir/builds.txt"
     du -sh "$dir"
     # Pre-flight on the kernel emulator (this checkout's kernels, as DIR/new carries them):
     # a build that fails gpu-check here would only waste device time. BATCH_NO_EMU=1 skips it.
@@ -140,17 +146,21 @@ case $cmd in
         cat "$out/bitwise_buf.txt"
       fi
     }
+    # The second leg: the commit before the change under test, else new with the window
+    # forced on (the default since the thirteenth session, so the same as new).
+    second=new_win
+    [[ -x $dir/prev ]] && second=prev
     if [[ -n ${BATCH_SHORT:-} ]]; then # a short device budget: one A/B round, then the checks
-      ab 1 200 base new_win new
+      ab 1 200 base "$second" new
       buf_round 120
       bitwise 100
       step done
       exit 0
     fi
-    ab 1 240 base new new_win
+    ab 1 240 base new "$second"
     buf_round 150
     bitwise 120
-    ab 2 240 base new new_win
+    ab 2 240 base new "$second"
     # Cells of 2h/3 in 3-D: scripts/warp-model.py gives 3 % fewer warp-instructions than
     # cells of h with the loop of fb3d652 onwards (1,487 against 1,539 a particle).
     AB_CASES=Spheric2 ab 3 150 new_win new_win_r3

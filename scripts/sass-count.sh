@@ -38,7 +38,10 @@ at = {a: k for k, (a, _) in enumerate(ins)}
 target = lambda t: at[int(re.search(r'BRA (?:!?P\d, )?(0x[0-9a-f]+)', t).group(1), 16)]
 # Loops: (first, last) of each conditional backward branch.
 back_edges = [(target(t), k) for k, (a, t) in enumerate(ins) if t.startswith('@') and ' BRA ' in t and target(t) < k]
-loops = [(s, k) for s, k in back_edges if sum('LDG.E.128' in x for _, x in ins[s:k + 1]) == 2]
+# Candidate loops load the positions and velocities (two 16-byte loads) of each candidate;
+# ptxas may unroll one by 2 or more (2 n such loads, n candidates an iteration).
+n128 = lambda s, k: sum('LDG.E.128' in x for _, x in ins[s:k + 1])
+loops = [(s, k) for s, k in back_edges if n128(s, k) >= 2 and n128(s, k) % 2 == 0 and k - s < 400]
 inner = [l for l in loops if not any(o != l and l[0] <= o[0] and o[1] <= l[1] for o in loops)]
 # The buffered pair loop (..._buf kernels): the walk stores candidates to shared memory (STS,
 # no branch in it, unrolled by ptxas: instructions per candidate = loop length / its loads),
@@ -57,12 +60,20 @@ if walks:
     for s, e, xs in body_loops(lambda xs: any('LDS' in x for x in xs)):
         if any(x.startswith('FRND') for x in xs): continue  # the gamma != 7 copy
         n = sum('LDS' in x for x in xs)
-        print(f"  flush {ins[s][0]:#06x}-{ins[e][0]:#06x}, gamma = 7 path: {e - s + 1} instructions for {n} neighbours, {(e - s + 1) / n:.1f} a neighbour")
+        print(f"  flush {ins[s][0]:#06x}-{ins[e][0]:#06x}: {e - s + 1} instructions for {n} neighbours, {(e - s + 1) / n:.1f} a neighbour")
     sys.exit(0)
 for s, e in inner:
-    # miss path: up to the first forward conditional branch (the distance test), then from its target
-    b = next(k for k in range(s, e) if re.match(r'@!?P\d BRA', ins[k][1]))
-    miss = (b - s + 1) + (e - target(ins[b][1]) + 1)
+    n = n128(s, e) // 2  # candidates an iteration
+    # miss path: every forward conditional branch taken (the distance tests skip the bodies)
+    miss, k = 0, s
+    while k <= e:
+        miss += 1
+        t = ins[k][1]
+        if k < e and re.match(r'@!?P\d BRA', t) and s < target(t) <= e and target(t) > k:
+            k = target(t)
+        else:
+            k += 1
+    miss /= n
     # hit path: every instruction of the loop except slow-path calls (CALL and the BRA after it)
     # and a non-taken EOS branch (powf block after a 'gamma == 7' test)
     skip = set()
@@ -71,10 +82,13 @@ for s, e in inner:
             for kk in range(k + 1, min(k + 30, e)):
                 if re.match(r'@!P\d BRA', ins[kk][1]):
                     skip = set(range(kk + 1, target(ins[kk][1]))); break
-    hit = sum(1 for k in range(s, e + 1) if k not in skip)
+    hit = sum(1 for k in range(s, e + 1) if k not in skip) / n
     # The gamma != 7 copy of the loop (powf per pair) is not the bar cases' path; its EOS test
     # is still counted as if gamma were 7, as in loops before the gamma = 7 copy existed.
-    kind = 'gamma != 7 copy (not the bar cases)' if any(x.startswith('FRND') for _, x in ins[s:e + 1]) else 'gamma = 7 path'
-    print(f"  loop {ins[s][0]:#06x}-{ins[e][0]:#06x}, {kind}: miss path {miss}, hit path {hit} (pair body {hit - miss})")
+    # (Since the fifteenth session the pair body has no EOS: one copy, no label.)
+    copies = any(x.startswith('FRND') for a, b in inner for _, x in ins[a:b + 1])
+    kind = ('gamma != 7 copy (not the bar cases)' if any(x.startswith('FRND') for _, x in ins[s:e + 1]) else 'gamma = 7 path') if copies else 'pair loop'
+    unrolled = f", unrolled by {n}" if n > 1 else ""
+    print(f"  loop {ins[s][0]:#06x}-{ins[e][0]:#06x}{unrolled}, {kind}: miss path {miss:g}, hit path {hit:g} (pair body {hit - miss:g})")
 PY
 done

@@ -9,7 +9,7 @@ use crate::error::{Error, Result};
 use crate::integrator::OutMotive;
 use crate::neighbour::window::{self, CellWindow, WindowMargins};
 use crate::physics::KernelConsts;
-use cudarc::driver::{CudaContext, CudaSlice, CudaStream, LaunchConfig};
+use cudarc::driver::{CudaContext, CudaSlice, CudaStream, CudaViewMut, LaunchConfig};
 use cudarc::nvrtc::Ptx;
 use std::sync::Arc;
 
@@ -23,7 +23,8 @@ pub(super) fn cu(e: cudarc::driver::DriverError) -> Error {
     Error::Run(format!("CUDA: {e}"))
 }
 
-/// Device bytes per particle: pos and acear (24 each; acear is the position gather's scratch),
+/// Device bytes per particle: pos and acear (24 each; acear is the position gather's scratch
+/// and, during a single-phase interaction, also holds the pressure terms: `pterms_split`),
 /// velrho, prev and posc (16 each; the scratch of the velocity gathers), idp, key (also the
 /// ids' scratch) and perm (4 each), the exclusion flag and its scratch (1 each), and the dt
 /// reduction's partials (12 bytes a block of `BS_FORCES`). Two-phase arrays come on top.
@@ -37,6 +38,15 @@ fn device_bytes(np: usize, nc: usize, mp: Option<bool>) -> usize {
     let mp_bytes = mp.map_or(0, |csf| 9 + if csf { 8 + 16 } else { 0 });
     (np as f64 * (PER_PARTICLE + mp_bytes as f64)).ceil() as usize
         + 4 * (3 * (nc + 2) + (nc + 1).div_ceil(1024))
+}
+
+/// The acceleration buffer (24 bytes a particle, f64 x 3) as its two parts during a
+/// single-phase interaction: the float4 accelerations and drho/dt (the first two thirds) and
+/// the pressure terms (p_j, 1/rho_j) of `pressure_terms` (the last third, dead outside the
+/// interaction).
+fn pterms_split(acear: &mut CudaSlice<f64>) -> (CudaViewMut<'_, f64>, CudaViewMut<'_, f64>) {
+    let n = acear.len() / 3;
+    acear.split_at_mut(2 * n)
 }
 
 /// `SPHYRNA_GPU_REACH=N` (benchmarks): cells of 2h/N with a (2N + 1)^d search on the GPU
@@ -82,6 +92,7 @@ struct Funcs {
     gather_id_out: Kernel,
     fill_identity: Kernel,
     gather_u8: Kernel,
+    pressure_terms: Kernel,
     reduce_dt: Kernel,
     reduce_partials: Kernel,
     update_verlet: Kernel,
@@ -281,7 +292,8 @@ pub struct CudaBackend {
     out: CudaSlice<u8>,
     posc: CudaSlice<f32>,
     /// Accelerations and drho/dt (float4), in a buffer of 24 bytes a particle: it is also the
-    /// scratch of the position gather and swaps roles with `pos`.
+    /// scratch of the position gather and swaps roles with `pos`; its last third holds the
+    /// pressure terms of a single-phase interaction (`pterms_split`).
     acear: CudaSlice<f64>,
     /// Viscous-dt terms (two-phase only; the single-phase force kernels reduce them per block).
     viscdt: CudaSlice<f32>,
@@ -380,6 +392,7 @@ impl CudaBackend {
             gather_id_out: lf("gather_id_out")?,
             fill_identity: lf("fill_identity")?,
             gather_u8: lf("gather_u8")?,
+            pressure_terms: lf("pressure_terms")?,
             reduce_dt: lf("reduce_dt")?,
             reduce_partials: lf("reduce_partials")?,
             update_verlet: lf("update_verlet")?,
@@ -885,13 +898,21 @@ impl CudaBackend {
         let blocks_f = nf.div_ceil(BS_FORCES as usize);
         let blocks_b = npb.div_ceil(BS_FORCES as usize);
         if nf > 0 {
+            // (p_j, 1/rho_j) of every particle, 8 bytes each, in the last third of the
+            // acceleration buffer: its 24 bytes a particle are the position gather's scratch,
+            // and the accelerations (float4) fill only the first 16 (`pterms_split`).
+            let (mut ace, mut pterms) = pterms_split(&mut self.acear);
+            let mut l = self.f.pressure_terms.args(&st);
+            l.arg(&self.p).arg(&self.velrho).arg(&mut pterms);
+            unsafe { l.launch(cfg(npb + nf, BS)) }?;
             let mut l = self.f.fluid.args(&st);
             l.arg(&self.p)
                 .arg(&self.posc)
                 .arg(&self.velrho)
                 .arg(&self.begin_b)
                 .arg(&self.begin_f)
-                .arg(&mut self.acear)
+                .arg(&mut pterms)
+                .arg(&mut ace)
                 .arg(&mut self.partial);
             unsafe { l.launch(cfg(nf, BS_FORCES)) }?;
         }
