@@ -377,7 +377,7 @@ mod tests {
             }
         }
         assert_eq!(
-            sites, 29,
+            sites, 30,
             "launch sites found in device.rs (update when adding one)"
         );
         assert!(checked > 100, "{checked} kernel launches checked");
