@@ -71,7 +71,9 @@ case $cmd in
     [[ -z ${4:-} ]] || build_commit "$4" prev prev
     # The GPU commits between BASE and this checkout, to bisect a failing gpu-check on the
     # device in the same call (BATCH_MIDS, in order; "" for none).
-    mids=${BATCH_MIDS-0b65951 fb3d652 e379fae 6f40bc3}
+    # Two by default: with base, prev and new, four would bring DIR near the device tool's
+    # 64 MiB a call (the working tree counts too).
+    mids=${BATCH_MIDS-e379fae 6f40bc3}
     : >"$dir/mids.txt"
     for m in $mids; do
       build_commit "$m" mid "mid_$m"
@@ -83,6 +85,8 @@ case $cmd in
     wrapper new_buf new SPHYRNA_GPU_WINDOW=1 SPHYRNA_GPU_PAIRS=buffered
     echo "$(git describe --always --dirty) against $base${4:+ (prev: $4)}" >"$dir/builds.txt"
     du -sh "$dir"
+    mib=$(($(du -sk "$dir" | cut -f1) / 1024 + $(git ls-files -z | xargs -0 du -ck 2>/dev/null | tail -1 | cut -f1) / 1024))
+    ((mib < 60)) || echo "warning: $dir and the tracked files come to $mib MiB; the device tool carries 64 MiB a call" >&2
     # Pre-flight on the kernel emulator (this checkout's kernels, as DIR/new carries them):
     # a build that fails gpu-check here would only waste device time. BATCH_NO_EMU=1 skips it.
     if [[ -z ${BATCH_NO_EMU:-} ]]; then
