@@ -538,9 +538,9 @@ __device__ __forceinline__ void block_max3(DtTerms t, float* out) {
 // ---------------------------------------------------------------- per-particle pressure terms
 // terms[i] = (p_i, 1/rho_i) of every particle (Tait EOS, numerics.md A5; 1/rho correctly
 // rounded), once a force pass: the fluid kernels read them with one 8-byte load a neighbour
-// instead of evaluating the EOS and a reciprocal for each pair (9 instructions of the pair
-// body, BENCHMARKS.md, fifteenth session). The same functions as in the pair body before,
-// so the same bits. Boundary particles use the fluid's EOS constants, as the pair body does.
+// instead of evaluating the EOS and a reciprocal for each pair (10 instructions of the pair
+// body for a load and its address: 4 to 6 fewer a pair, BENCHMARKS.md, fifteenth session).
+// The same functions as in the pair body before, so the same bits. Boundary particles use the fluid's EOS constants, as the pair body does.
 extern "C" __global__ void pressure_terms(const SphParams p, const float4* velrho, float2* terms) {
     const unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
     if (i >= p.np) return;
