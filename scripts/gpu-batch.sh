@@ -19,8 +19,8 @@
 #                                           with the window (and without, if that fails;
 #                                           if both fail, gpu-check of the mid_* builds in
 #                                           order until one fails, and stop), one
-#                                           A/B round base / new / new_win (base / prev /
-#                                           new when DIR/prev exists), gpu-check of
+#                                           A/B round base / new / new_win (base / new /
+#                                           prev when DIR/prev exists), gpu-check of
 #                                           the buffered 2-D pair loop (new_buf), an A/B of
 #                                           it against new_win on the 2-D bar and the two
 #                                           bit for bit,

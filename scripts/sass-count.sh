@@ -62,6 +62,9 @@ if walks:
         n = sum('LDS' in x for x in xs)
         print(f"  flush {ins[s][0]:#06x}-{ins[e][0]:#06x}: {e - s + 1} instructions for {n} neighbours, {(e - s + 1) / n:.1f} a neighbour")
     sys.exit(0)
+# Whether the kernel has a gamma != 7 copy of its loops (kernels before the fifteenth session,
+# whose pair body evaluated the EOS); since then there is one copy, with no label.
+copies = any(x.startswith('FRND') for a, b in inner for _, x in ins[a:b + 1])
 for s, e in inner:
     n = n128(s, e) // 2  # candidates an iteration
     # miss path: every forward conditional branch taken (the distance tests skip the bodies)
@@ -85,8 +88,6 @@ for s, e in inner:
     hit = sum(1 for k in range(s, e + 1) if k not in skip) / n
     # The gamma != 7 copy of the loop (powf per pair) is not the bar cases' path; its EOS test
     # is still counted as if gamma were 7, as in loops before the gamma = 7 copy existed.
-    # (Since the fifteenth session the pair body has no EOS: one copy, no label.)
-    copies = any(x.startswith('FRND') for a, b in inner for _, x in ins[a:b + 1])
     kind = ('gamma != 7 copy (not the bar cases)' if any(x.startswith('FRND') for _, x in ins[s:e + 1]) else 'gamma = 7 path') if copies else 'pair loop'
     unrolled = f", unrolled by {n}" if n > 1 else ""
     print(f"  loop {ins[s][0]:#06x}-{ins[e][0]:#06x}{unrolled}, {kind}: miss path {miss:g}, hit path {hit:g} (pair body {hit - miss:g})")
