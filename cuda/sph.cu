@@ -447,17 +447,25 @@ __device__ __forceinline__ void for_neighbours(const SphParams& p, const unsigne
 // Threads of a force-kernel block (BS_FORCES in device.rs).
 #define FORCES_BLOCK 128
 
+// Whether pred holds for any lane of the warp that runs this call with the calling lane
+// (__activemask: lanes elsewhere, a finished lane or one on a row the clip skipped, do not
+// vote). Used only to decide when to flush, which changes no result.
+__device__ __forceinline__ bool warp_any(bool pred) { return __any_sync(__activemask(), pred); }
+
 // for_neighbours with the pair body taken out of the candidate walk (the buffered pair loop,
-// BENCHMARKS.md, fourteenth session). In for_neighbours a warp runs the pair body whenever one
-// lane has a neighbour, the other lanes idle: in the 2-D dam break the body runs in 80 % of the
-// walk's iterations with half the lanes busy (scripts/warp-model.py). Here the walk has no
-// branch: each candidate's index is written to the lane's next slot in shared memory
-// (slots[k FORCES_BLOCK], bank-conflict free), which only a neighbour keeps (n += hit); the
-// pair body then runs over the slots, the lanes together, when the walk ends, or for one lane
-// before a row that might not fit its free slots. A row longer than all the slots is walked
-// as in for_neighbours. Each lane meets its neighbours in the order of for_neighbours, and
-// r_ij comes from the same operations (the row's offsets from j's cell code: j lies in that
-// row), so f sees the same arguments in the same order and the sums are the same.
+// BENCHMARKS.md, fourteenth and sixteenth sessions). In for_neighbours a warp runs the pair
+// body whenever one lane has a neighbour, the other lanes idle: in the 2-D dam break the body
+// runs in 80 % of the walk's iterations with half the lanes busy (scripts/warp-model.py). Here
+// the walk has no branch: each candidate's index is written to the lane's next slot in shared
+// memory (slots[k FORCES_BLOCK], bank-conflict free), which only a neighbour keeps (n += hit);
+// the pair body then runs over the slots, the lanes together, when the walk ends, or before a
+// row that might not fit one lane's free slots. That flush is the warp's (a vote): the lanes
+// run their bodies side by side, each over its own slots, instead of one lane flushing while
+// the others wait, which in 3-D (about 244 neighbours a lane, several flushes each) would cost
+// more than the lock step. A row longer than all the slots is walked as in for_neighbours.
+// Each lane meets its neighbours in the order of for_neighbours, and r_ij comes from the same
+// operations (the row's offsets from j's cell code: j lies in that row), so f sees the same
+// arguments in the same order and the sums are the same, whenever the flushes come.
 template <bool D3, int BUF, typename F>
 __device__ __forceinline__ void for_neighbours_buffered(const SphParams& p, const unsigned* __restrict__ begin,
                                                         const float4* __restrict__ posc, const float4& pi, int cx, int cy,
@@ -485,7 +493,7 @@ __device__ __forceinline__ void for_neighbours_buffered(const SphParams& p, cons
             for_row_neighbours<D3>(p, posc, pi, cxm, b, e, qy, qz, f);
             return;
         }
-        if (n + (e - b) > BUF) flush();
+        if (warp_any(n + (e - b) > BUF)) flush();
         for (unsigned j = b; j < e; j++) {
             const PairGeometry g = pair_geometry<D3>(p, pi, __ldg(posc + j), cxm, qy, qz);
             slots[n * FORCES_BLOCK] = j;
@@ -653,7 +661,8 @@ __device__ float bound_continuity(const SphParams& p, unsigned i, const float4* 
 // Each block also writes the maxima of the dt terms of its particles to partial[3 blockIdx.x]
 // (the fused reduction, block_max3), so no pass over the arrays follows.
 // BUF > 0: the buffered pair loop with BUF slots a thread (BUF x 512 bytes of shared memory a
-// block); the 2-D variants come in both forms (`..._2d` and `..._2d_buf`, SPHYRNA_GPU_PAIRS).
+// block); every variant comes in both forms (`..._2d` and `..._2d_buf`, `..._3d` and
+// `..._3d_buf`; SPHYRNA_GPU_PAIRS).
 #define FLUID_VARIANT(NAME, K, V, D, D3, BUF)                                                                \
     extern "C" __global__ void __launch_bounds__(FORCES_BLOCK, FORCES_MIN_BLOCKS)                            \
         NAME(const SphParams p, const float4* posc, const float4* velrho, const unsigned* begin_b,           \
@@ -668,14 +677,18 @@ __device__ float bound_continuity(const SphParams& p, unsigned i, const float4* 
 // Slots a thread of the buffered 2-D pair loop: 20 KB of shared memory a block (160 KB for the
 // 8 blocks an SM holds). A lane of the 2-D dam break has about 22 fluid neighbours in 5 rows of
 // about 10 candidates, so its slots seldom run short before the last row (with 32, a lane
-// would flush before its last row in most warps: scripts/warp-model.py).
+// would flush before its last row in most warps: scripts/warp-model.py). In 3-D a lane has
+// about 244 neighbours: with cells of 2h/3 (SPHYRNA_GPU_REACH=3) in rows of at most about 17
+// candidates, its warp flushes every few rows; with cells of h a row holds up to about 40
+// candidates, and the 3-D buffered loop is meant for cells of 2h/3.
 #ifndef PAIR_SLOTS
 #define PAIR_SLOTS 40
 #endif
 #define FLUID_DIMS(K, KN, V, VN, D)                                                   \
     FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_2d, K, V, D, false, 0)          \
     FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_2d_buf, K, V, D, false, PAIR_SLOTS) \
-    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_3d, K, V, D, true, 0)
+    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_3d, K, V, D, true, 0)          \
+    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_3d_buf, K, V, D, true, PAIR_SLOTS)
 #define FLUID_DDT(K, KN, V, VN) FLUID_DIMS(K, KN, V, VN, 0) FLUID_DIMS(K, KN, V, VN, 1) \
     FLUID_DIMS(K, KN, V, VN, 2) FLUID_DIMS(K, KN, V, VN, 3)
 FLUID_DDT(K_WENDLAND, wendland, V_ARTIFICIAL, artificial)

@@ -9,8 +9,9 @@
 #                                           change under test against the commit before it),
 #                                           with nvcc from .cuda/, plus wrappers DIR/new_win
 #                                           (SPHYRNA_GPU_WINDOW=1), DIR/new_whole (=0),
-#                                           DIR/new_win_r3 (cells of 2h/3) and DIR/new_buf
-#                                           (SPHYRNA_GPU_PAIRS=buffered), and DIR/mid_* of the GPU commits in between
+#                                           DIR/new_win_r3 (cells of 2h/3), DIR/new_buf
+#                                           (SPHYRNA_GPU_PAIRS=buffered) and DIR/new_buf_r3
+#                                           (both), and DIR/mid_* of the GPU commits in between
 #                                           ($BATCH_MIDS) to bisect a failing gpu-check;
 #                                           then gpu-check of DIR/new on the kernel emulator
 #                                           (scripts/emu-gpu.sh; BATCH_NO_EMU=1 skips it)
@@ -26,7 +27,8 @@
 #                                           bit for bit,
 #                                           the window against the whole grid bit for bit,
 #                                           a second A/B round, and 3-D with the window at
-#                                           cells of h against cells of 2h/3 (new_win_r3).
+#                                           cells of h against cells of 2h/3 (new_win_r3) and
+#                                           the buffered loop at cells of 2h/3 (new_buf_r3).
 #                                           Logs go to $OUT (or DIR/out).
 #                                           BATCH_SHORT=1: gpu-check, one A/B round (base,
 #                                           new_win or prev, new), the buffered loop's check and
@@ -83,6 +85,7 @@ case $cmd in
     wrapper new_whole new SPHYRNA_GPU_WINDOW=0
     wrapper new_win_r3 new SPHYRNA_GPU_WINDOW=1 SPHYRNA_GPU_REACH=3
     wrapper new_buf new SPHYRNA_GPU_WINDOW=1 SPHYRNA_GPU_PAIRS=buffered
+    wrapper new_buf_r3 new SPHYRNA_GPU_WINDOW=1 SPHYRNA_GPU_PAIRS=buffered SPHYRNA_GPU_REACH=3
     echo "$(git describe --always --dirty) against $base${4:+ (prev: $4)}" >"$dir/builds.txt"
     du -sh "$dir"
     mib=$(($(du -sk "$dir" | cut -f1) / 1024 + $(git ls-files -z | xargs -0 du -ck 2>/dev/null | tail -1 | cut -f1) / 1024))
@@ -146,7 +149,7 @@ case $cmd in
         # The emulator gives the lock step's bits; so must the card (its ptxas contracts both
         # copies of r_ij alike, or not).
         step "lock step against buffered, bit for bit"
-        BITWISE_CASES="DamBreak2D|WaveFlume2D" timeout 100 scripts/gpu-bitwise-ab.sh "$dir/new_win" "$dir/new_buf" /tmp/bwbuf >"$out/bitwise_buf.txt" 2>&1 || true
+        BITWISE_CASES="DamBreak2D|WaveFlume2D|Spheric2" timeout 120 scripts/gpu-bitwise-ab.sh "$dir/new_win" "$dir/new_buf" /tmp/bwbuf >"$out/bitwise_buf.txt" 2>&1 || true
         cat "$out/bitwise_buf.txt"
       fi
     }
@@ -165,9 +168,10 @@ case $cmd in
     buf_round 150
     bitwise 120
     ab 2 240 base new "$second"
-    # Cells of 2h/3 in 3-D: scripts/warp-model.py gives 3 % fewer warp-instructions than
-    # cells of h with the loop of fb3d652 onwards (1,487 against 1,539 a particle).
-    AB_CASES=Spheric2 ab 3 150 new_win new_win_r3
+    # 3-D: cells of h against cells of 2h/3, in the lock step and in the buffered loop with
+    # the warp's flushes (scripts/warp-model.py with the counts of the sixteenth session:
+    # 1,465, 1,481 and 1,324 warp-instructions a particle and fluid list).
+    AB_CASES=Spheric2 ab 3 220 new_win new_win_r3 new_buf_r3
     step done
     ;;
   *)

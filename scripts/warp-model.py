@@ -17,7 +17,11 @@ warp-instructions per particle, against the ideal without divergence, for:
             a candidate, keeps each neighbour in one of the lane's SLOTS slots; a lane whose
             free slots might not hold its next row, and every lane at the end of the list,
             runs the body over its slots, FLUSH instructions a neighbour (the warp as long
-            as its longest flush); WALK and FLUSH from scripts/sass-count.sh on a _buf kernel.
+            as its longest flush); WALK and FLUSH from scripts/sass-count.sh on a _buf kernel;
+  warpflush   the same with the flush taken by the whole warp (a vote) whenever one lane's
+            free slots might not hold its next row: each lane runs the body over its own
+            slots, the warp as long as the fullest lane (cuda/sph.cu since the sixteenth
+            session; in 2-D the slots seldom fill before the end, and it equals walkflush).
 Usage: scripts/warp-model.py [--dim 2|3] [--reach R] [--cand C] [--body B] [--warps N]
                              [--walk W] [--flush F] [--slots S]
 """
@@ -77,7 +81,7 @@ def hit(i, j):
 
 inner = [i for i in range(len(P)) if all(r <= C[i][d] < nc[d] - r for d in ((0, 1, 2) if D3 else (0, 2)))]
 warps = sorted(set(i - i % 32 for i in inner)); random.shuffle(warps); warps = warps[:a.warps]
-tot = dict(lockstep=0, buffered=0, whilewhile=0, walkflush=0)
+tot = dict(lockstep=0, buffered=0, whilewhile=0, walkflush=0, warpflush=0)
 ncand = npair = iters = bodyit = 0
 for w0 in warps:
     lanes = list(range(w0, w0 + 32)); R = [rows(i) for i in lanes]; nrow = len(R[0])
@@ -120,7 +124,7 @@ for w0 in warps:
             j = [j[l] + found[l] for l in range(32)]
     while any(buf):
         tot['buffered'] += a.body + 6; buf = [max(b - 1, 0) for b in buf]
-    # walkflush (one list; a row longer than the slots, which the lattice never has, is left out)
+    # walkflush, the per-lane flushes of the fourteenth session (one list; a row longer than the slots, which the lattice never has, is left out)
     cnt = [0] * 32
     for q in range(nrow):
         rr = [R[l][q] for l in range(32)]
@@ -133,6 +137,17 @@ for w0 in warps:
         for l in range(32):
             if rr[l]: cnt[l] += sum(hit(lanes[l], j) for j in range(*rr[l]))
     tot['walkflush'] += max(cnt) * a.flush + 5
+    cnt = [0] * 32
+    for q in range(nrow):
+        rr = [R[l][q] for l in range(32)]
+        ln = [(x[1] - x[0]) if x else 0 for x in rr]
+        if any(cnt[l] + ln[l] > a.slots for l in range(32)):
+            tot['warpflush'] += max(cnt) * a.flush + 5 + 4
+            cnt = [0] * 32
+        tot['warpflush'] += ROW + 3 + max(ln) * a.walk
+        for l in range(32):
+            if rr[l]: cnt[l] += sum(hit(lanes[l], j) for j in range(*rr[l]))
+    tot['warpflush'] += max(cnt) * a.flush + 5
 n = 32 * len(warps)
 ideal = (ncand * a.cand + npair * a.body) / 32 / n + nrow * ROW / 32
 print(f"{a.dim}-D, cells of 2h/{a.reach}: {ncand / n:.0f} candidates and {npair / n:.0f} neighbours a particle; "

@@ -74,12 +74,14 @@ fn gpu_check_passes_on_the_kernel_emulator() {
     eprintln!("built without CUDA (no nvcc): the emulated gpu-check needs the PTX; skipped");
 }
 
-/// The buffered 2-D pair loop (cuda/sph.cu `for_neighbours_buffered`, SPHYRNA_GPU_PAIRS) must
-/// give the lock step's results bit for bit: each lane meets the same neighbours in the same
-/// order. The emulator is built with 12 slots a lane instead of 40, so that all three of its
-/// paths run (a row into free slots, a flush before a row that might not fit, a row longer
-/// than the slots walked as in the lock step), on the dam break (Verlet, artificial
-/// viscosity, DDT 2) and the wave flume (Symplectic, laminar viscosity, DDT 3, piston).
+/// The buffered pair loop (cuda/sph.cu `for_neighbours_buffered`, SPHYRNA_GPU_PAIRS) must give
+/// the lock step's results bit for bit: each lane meets the same neighbours in the same order,
+/// whenever its warp flushes. The emulator is built with 12 slots a lane instead of 40, so that
+/// all three of its paths run (a row into free slots, a warp's flush before a row that might
+/// not fit one lane's slots, a row longer than the slots walked as in the lock step), on the
+/// dam break (Verlet, artificial viscosity, DDT 2), the wave flume (Symplectic, laminar
+/// viscosity, DDT 3, piston) and SPHERIC-2 in 3-D with cells of 2h/3 (Symplectic, DDT 3),
+/// as the 3-D loop is meant to run.
 #[cfg(sphyrna_cuda)]
 #[test]
 fn buffered_pair_loop_gives_the_lock_steps_results_bit_for_bit() {
@@ -88,9 +90,10 @@ fn buffered_pair_loop_gives_the_lock_steps_results_bit_for_bit() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let tmp = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
     let emu = tmp.join("emu-slots12");
-    for (case, dp, tmax) in [
-        ("DamBreak2D", "0.02", "0.1"),
-        ("WaveFlume2D", "0.04", "0.2"),
+    for (case, dp, tmax, reach) in [
+        ("DamBreak2D", "0.02", "0.1", "2"),
+        ("WaveFlume2D", "0.04", "0.2", "2"),
+        ("Spheric2", "0.04", "0.01", "3"),
     ] {
         let mut parts = Vec::new();
         for pairs in ["lockstep", "buffered"] {
@@ -104,6 +107,7 @@ fn buffered_pair_loop_gives_the_lock_steps_results_bit_for_bit() {
                 .env("EMU_DIR", &emu)
                 .env("EMU_CXXFLAGS", "-DPAIR_SLOTS=12")
                 .env("SPHYRNA_GPU_PAIRS", pairs)
+                .env("SPHYRNA_GPU_REACH", reach)
                 .output()
                 .expect("scripts/emu-gpu.sh runs");
             assert!(
@@ -113,7 +117,7 @@ fn buffered_pair_loop_gives_the_lock_steps_results_bit_for_bit() {
             );
             let log = std::fs::read_to_string(out_dir.join("Run.out")).unwrap();
             assert_eq!(
-                log.contains("_2d_buf"),
+                log.contains("d_buf"),
                 pairs == "buffered",
                 "{case} with {pairs} ran the other kernel:\n{log}"
             );

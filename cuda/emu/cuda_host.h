@@ -50,7 +50,10 @@ inline float emu_approx_rcp(float x) { return 1.f / x; }
 
 // Warp collectives and the block barrier (driver.cpp): the calling fiber waits until every
 // running lane of its warp (every running thread of its block) has arrived.
-enum EmuOp { EMU_SHFL_DOWN, EMU_SHFL_UP, EMU_REDUCE_MIN, EMU_REDUCE_MAX };
+// EMU_ANY is __any_sync(__activemask(), ...): it completes among the lanes that wait on it
+// once every running lane of the warp waits on some collective (lanes waiting elsewhere are
+// not active at the vote); the others complete only when every running lane waits on them.
+enum EmuOp { EMU_SHFL_DOWN, EMU_SHFL_UP, EMU_REDUCE_MIN, EMU_REDUCE_MAX, EMU_ANY };
 uint64_t emu_warp_op(EmuOp op, uint64_t bits, unsigned arg);
 void emu_syncthreads();
 inline void __syncthreads() { emu_syncthreads(); }
@@ -67,6 +70,9 @@ template <class T> inline T __shfl_down_sync(unsigned, T v, unsigned o) { return
 template <class T> inline T __shfl_up_sync(unsigned, T v, unsigned o) { return emu_shfl(EMU_SHFL_UP, v, o); }
 inline int __reduce_min_sync(unsigned, int v) { return (int)(int64_t)emu_warp_op(EMU_REDUCE_MIN, (uint64_t)(int64_t)v, 0); }
 inline int __reduce_max_sync(unsigned, int v) { return (int)(int64_t)emu_warp_op(EMU_REDUCE_MAX, (uint64_t)(int64_t)v, 0); }
+// The mask is the voting lanes themselves (see EMU_ANY): __activemask is its only use.
+inline unsigned __activemask() { return 0xffffffffu; }
+inline int __any_sync(unsigned, int pred) { return emu_warp_op(EMU_ANY, pred != 0, 0) != 0; }
 
 // Atomics, relaxed (the kernels order nothing by them).
 template <class T> inline T atomicAdd(T* p, T v) { return std::atomic_ref<T>(*p).fetch_add(v, std::memory_order_relaxed); }

@@ -98,38 +98,46 @@ void yield(State s) {
 }
 
 // Completes the collective of the warp of lanes [first, first + n) if every running lane
-// waits on it; returns whether it did.
+// waits on it, or the vote (EMU_ANY) of the lanes that wait on one once every running lane
+// waits on some collective; returns whether it did.
 bool resolve_warp(size_t first, size_t n) {
     Fiber* f = &blk.fibers[first];
     const Fiber* waiting = nullptr;
+    bool vote = false;
     for (size_t l = 0; l < n; l++) {
         if (f[l].state == READY || f[l].state == WAIT_BLOCK) return false;
-        if (f[l].state == WAIT_WARP && !waiting) waiting = &f[l];
+        if (f[l].state != WAIT_WARP) continue;
+        if (!waiting) waiting = &f[l];
+        vote |= f[l].op == EMU_ANY;
     }
     if (!waiting) return false;
-    const EmuOp op = waiting->op;
+    const EmuOp op = vote ? EMU_ANY : waiting->op;
     int64_t lo = INT64_MAX, hi = INT64_MIN;
+    uint64_t any = 0;
     for (size_t l = 0; l < n; l++) {
-        if (f[l].state != WAIT_WARP) continue;
+        if (f[l].state != WAIT_WARP || (vote && f[l].op != EMU_ANY)) continue;
         if (f[l].op != op) {
             std::fprintf(stderr, "kernel emulator: lanes of one warp wait on different collectives\n");
             std::abort();
         }
         lo = std::min(lo, (int64_t)f[l].val);
         hi = std::max(hi, (int64_t)f[l].val);
+        any |= f[l].val;
     }
+    const auto in_op = [&](size_t l) { return f[l].state == WAIT_WARP && f[l].op == op; };
     for (size_t l = 0; l < n; l++) {
-        if (f[l].state != WAIT_WARP) continue;
+        if (!in_op(l)) continue;
         const size_t o = f[l].arg;
         switch (op) {
-            case EMU_SHFL_DOWN: f[l].result = l + o < n && f[l + o].state == WAIT_WARP ? f[l + o].val : f[l].val; break;
-            case EMU_SHFL_UP: f[l].result = l >= o && f[l - o].state == WAIT_WARP ? f[l - o].val : f[l].val; break;
+            case EMU_SHFL_DOWN: f[l].result = l + o < n && in_op(l + o) ? f[l + o].val : f[l].val; break;
+            case EMU_SHFL_UP: f[l].result = l >= o && in_op(l - o) ? f[l - o].val : f[l].val; break;
             case EMU_REDUCE_MIN: f[l].result = (uint64_t)lo; break;
             case EMU_REDUCE_MAX: f[l].result = (uint64_t)hi; break;
+            case EMU_ANY: f[l].result = any != 0; break;
         }
     }
     for (size_t l = 0; l < n; l++)
-        if (f[l].state == WAIT_WARP) f[l].state = READY;
+        if (in_op(l)) f[l].state = READY;
     return true;
 }
 

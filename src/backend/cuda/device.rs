@@ -218,9 +218,9 @@ pub fn mp_variant_names(s: &Setup, csf: bool) -> [String; 4] {
 
 /// The fluid kernels' pair loop (cuda/sph.cu): `for_neighbours`, where a warp runs the pair
 /// body whenever one lane has a neighbour, or `for_neighbours_buffered`, where the candidate
-/// walk only keeps the neighbours' indices in shared memory and the body runs over them
-/// afterwards (2-D only: in 3-D a lane's neighbours outgrow the shared memory; BENCHMARKS.md,
-/// fourteenth session). Same sums in the same order.
+/// walk only keeps the neighbours' indices in shared memory and the warp runs the body over
+/// them afterwards, its lanes together (BENCHMARKS.md, fourteenth and sixteenth sessions; in
+/// 3-D it is meant for cells of 2h/3, `SPHYRNA_GPU_REACH=3`). Same sums in the same order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PairLoop {
     LockStep,
@@ -231,15 +231,10 @@ pub enum PairLoop {
 /// step by default: the buffered loop passes gpu-check on the kernel emulator and gives the
 /// same results bit for bit, but its speed-up is a model's (scripts/warp-model.py), not yet
 /// measured on a card.
-fn pair_loop(s: &Setup) -> Result<PairLoop> {
+fn pair_loop() -> Result<PairLoop> {
     match std::env::var("SPHYRNA_GPU_PAIRS").as_deref() {
         Err(_) | Ok("lockstep") => Ok(PairLoop::LockStep),
-        // 3-D keeps the lock step (the start-up log names the kernel that runs).
-        Ok("buffered") => Ok(if s.data2d {
-            PairLoop::Buffered
-        } else {
-            PairLoop::LockStep
-        }),
+        Ok("buffered") => Ok(PairLoop::Buffered),
         Ok(v) => Err(Error::Run(format!(
             "SPHYRNA_GPU_PAIRS={v}: expected lockstep or buffered"
         ))),
@@ -373,7 +368,7 @@ impl CudaBackend {
             )));
         }
         let m = load_module(&ctx)?;
-        let (fluid, bound) = variant_names(&s, pair_loop(&s)?);
+        let (fluid, bound) = variant_names(&s, pair_loop()?);
         let mut kernels = format!("{bound}, {fluid}");
         let sigs = ptx_signatures(PTX);
         let lf = |n: &str| Kernel::load(&m, &sigs, n);
