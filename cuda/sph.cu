@@ -151,10 +151,11 @@ __device__ __forceinline__ void cell_of(const SphParams& p, double x, double y, 
 // Sort keys of particles [first, np): the window cell index, or ncells for excluded particles
 // and (bound != 0, the boundary sort) for boundary particles outside the window, which then
 // are in no cell: no fluid particle is within 2h of them (the window's margin). Counts per
-// key by atomics (the order within a cell is fixed afterwards by id). bbox (6 ints, may be
-// null) receives the fluid's extent in full-grid cells: min x, y, z, then max x, y, z.
+// key by atomics into begin[key + 1] (the begin array, zeroed, serves as the counts: see
+// scan_blocks and scatter; the order within a cell is fixed afterwards by id). bbox (6 ints,
+// may be null) receives the fluid's extent in full-grid cells: min x, y, z, then max x, y, z.
 extern "C" __global__ void cell_keys(const SphParams p, unsigned first, int bound, const double* pos,
-                                     const unsigned char* out, unsigned* key, unsigned* count, int* bbox) {
+                                     const unsigned char* out, unsigned* key, unsigned* begin, int* bbox) {
     unsigned i = first + blockIdx.x * blockDim.x + threadIdx.x;
     const bool valid = i < p.np;
     bool fluid = false;
@@ -168,7 +169,7 @@ extern "C" __global__ void cell_keys(const SphParams p, unsigned first, int boun
             fluid = i >= p.npb;
         }
         key[i - first] = k;
-        atomicAdd(&count[k], 1u);
+        atomicAdd(&begin[k + 1], 1u);
     }
     if (bbox == nullptr) return;  // uniform: a kernel argument
     // One atomic per warp and bound.
@@ -218,13 +219,19 @@ __device__ __forceinline__ unsigned block_inclusive_scan(unsigned v, unsigned& t
     return x;
 }
 
-// Exclusive scan, level 1: each block of 1024 scans its counts into begin and writes its
-// total.
-extern "C" __global__ void scan_blocks(unsigned n, const unsigned* count, unsigned* begin, unsigned* block_sum) {
+// The counting sort keeps one array a cell, begin (nkeys + 1 entries): cell_keys counts key k
+// into begin[k + 1]; the scan turns begin[1..=nkeys] into the exclusive prefix sums, so that
+// begin[k + 1] = start of key k, and sets begin[0] = start of key 0; the scatter's atomics then
+// advance begin[k + 1] past key k's particles, which leaves begin[k + 1] = start of key k + 1.
+// After the scatter, key k holds [begin[k], begin[k + 1]), and no cursor array is needed.
+//
+// Exclusive scan, level 1: each block of 1024 scans its part of begin[1..=n] in place and
+// writes its total.
+extern "C" __global__ void scan_blocks(unsigned n, unsigned* begin, unsigned* block_sum) {
     unsigned t = threadIdx.x, i = blockIdx.x * 1024 + t;
-    unsigned v = i < n ? count[i] : 0, total;
-    unsigned x = block_inclusive_scan(v, total);
-    if (i < n) begin[i] = x - v;
+    unsigned v = i < n ? begin[i + 1] : 0, total;
+    unsigned x = block_inclusive_scan(v, total);  // synchronises the block: all reads are done
+    if (i < n) begin[i + 1] = x - v;
     if (t == 0) block_sum[blockIdx.x] = total;
 }
 // Level 2: one block scans the block totals in chunks of 1024 (any number of blocks).
@@ -238,24 +245,20 @@ extern "C" __global__ void scan_sums(unsigned nblocks, unsigned* block_sum) {
         carry += total;
     }
 }
-// Level 3: add the block offsets and the absolute base; also the cursor for the scatter.
-// begin[n] = end = the particle count.
-extern "C" __global__ void scan_add(unsigned n, unsigned base, unsigned end, const unsigned* block_sum, unsigned* begin,
-                                    unsigned* cursor) {
+// Level 3: add the block offsets and the absolute base: begin[k + 1] = start of key k, and
+// begin[0] = base.
+extern "C" __global__ void scan_add(unsigned n, unsigned base, const unsigned* block_sum, unsigned* begin) {
     unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
-    if (i < n) {
-        unsigned b = begin[i] + block_sum[i / 1024] + base;
-        begin[i] = b;
-        cursor[i] = b;
-    }
-    if (i == n) begin[n] = end;
+    if (i < n) begin[i + 1] += block_sum[i / 1024] + base;
+    if (i == 0) begin[0] = base;
 }
 
-// Scatter: slot of particle i in the new order; perm[slot] = i.
-extern "C" __global__ void scatter(unsigned first, unsigned n, const unsigned* key, unsigned* cursor, unsigned* perm) {
+// Scatter: slot of particle i in the new order; perm[slot] = i. Advances begin[key + 1] from
+// the start of key to the start of key + 1.
+extern "C" __global__ void scatter(unsigned first, unsigned n, const unsigned* key, unsigned* begin, unsigned* perm) {
     unsigned t = blockIdx.x * blockDim.x + threadIdx.x;
     if (t >= n) return;
-    unsigned slot = atomicAdd(&cursor[key[t]], 1u);
+    unsigned slot = atomicAdd(&begin[key[t] + 1], 1u);
     perm[slot] = first + t;
 }
 

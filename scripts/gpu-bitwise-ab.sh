@@ -27,12 +27,13 @@ for c in "DamBreak2D 0.01 0.02" "Spheric2 0.04 0.05" "Droplet2D 0.0005 0.002" "D
   for f in "$out/$1_a"/data/Part_*.bi4; do
     cmp -s "$f" "$out/$1_b/data/$(basename "$f")" || same=0
   done
-  # Files that differ may hold the same particles in another order: compare by id.
+  # Files that differ may hold the same particles in another order, or differ only in header
+  # items (cpualloc, the device bytes, changes with the arrays): compare by id.
   if ((!same)) && "$a" partdiff "$out/$1_a" "$out/$1_b" >"$out/$1.partdiff" 2>&1; then same=2; fi
   steps_a=$(tail -1 "$out/$1_a/Run.csv" | cut -d';' -f11)
   case $same in
     1) echo "SAME   $1 dp=$2 t=$3 ($steps_a steps)" ;;
-    2) echo "SAME   $1 dp=$2 t=$3 ($steps_a steps; same values, particles in another order)" ;;
+    2) echo "SAME   $1 dp=$2 t=$3 ($steps_a steps; same values by id; the bytes differ: particle order or header items such as cpualloc)" ;;
     *) echo "DIFFER $1 dp=$2 t=$3 ($(grep -c DIFFER "$out/$1.partdiff" 2>/dev/null || echo ?) Part files by id)"; status=1 ;;
   esac
 done

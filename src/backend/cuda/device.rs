@@ -32,12 +32,13 @@ const PER_PARTICLE: f64 = (24 * 2 + 16 * 3 + 4 * 3 + 2) as f64 + 12.0 / BS_FORCE
 
 /// Device bytes of a run of `np` particles and `nc` cells: the per-particle arrays, the
 /// two-phase ones (`mp`: `Some(csf)`; phase 1 byte, pressure and viscous-dt term 4 each, with
-/// surface tension the colour 8 and its gradient 16), and the per-cell arrays (counts, begin of
-/// the boundary and of the fluid cells, the scan's block sums).
+/// surface tension the colour 8 and its gradient 16), and the per-cell arrays (begin of the
+/// boundary and of the fluid cells, which also serve as the counting sort's counts and
+/// cursors, and the scan's block sums).
 fn device_bytes(np: usize, nc: usize, mp: Option<bool>) -> usize {
     let mp_bytes = mp.map_or(0, |csf| 9 + if csf { 8 + 16 } else { 0 });
     (np as f64 * (PER_PARTICLE + mp_bytes as f64)).ceil() as usize
-        + 4 * (3 * (nc + 2) + (nc + 1).div_ceil(1024))
+        + 4 * (2 * (nc + 2) + (nc + 1).div_ceil(1024))
 }
 
 /// The acceleration buffer (24 bytes a particle, f64 x 3) as its two parts during a
@@ -294,7 +295,8 @@ pub struct CudaBackend {
     viscdt: CudaSlice<f32>,
     key: CudaSlice<u32>,
     perm: CudaSlice<u32>,
-    count: CudaSlice<u32>,
+    /// Begin of each cell's boundary and fluid particles (the counting sort's counts and
+    /// cursors on the way: cuda/sph.cu scan_blocks).
     begin_b: CudaSlice<u32>,
     begin_f: CudaSlice<u32>,
     block_sum: CudaSlice<u32>,
@@ -501,7 +503,6 @@ impl CudaBackend {
             viscdt: af(if s.mp.is_some() { np } else { 1 })?,
             key: a32(np)?,
             perm: st.clone_htod(&perm_h).map_err(cu)?,
-            count: a32(nc + 1)?,
             begin_b: a32(nc + 2)?,
             begin_f: a32(nc + 2)?,
             block_sum: a32(nblocks)?,
@@ -550,9 +551,14 @@ impl CudaBackend {
         let nkeys = nc + 1;
         let mut p = self.p;
         p.np = last as u32;
-        let (first_u, last_u, n_u, nkeys_u) = (first as u32, last as u32, n as u32, nkeys as u32);
+        let (first_u, n_u, nkeys_u) = (first as u32, n as u32, nkeys as u32);
         let st = self.stream.clone();
-        st.memset_zeros(&mut self.count).map_err(cu)?;
+        let begin = if bound {
+            &mut self.begin_b
+        } else {
+            &mut self.begin_f
+        };
+        st.memset_zeros(begin).map_err(cu)?;
         if n > 0 {
             let bound_i = bound as i32;
             let null = 0u64;
@@ -563,7 +569,7 @@ impl CudaBackend {
                 .arg(&self.pos)
                 .arg(&self.out)
                 .arg(&mut self.key)
-                .arg(&mut self.count);
+                .arg(&mut *begin);
             match self.window.as_mut() {
                 Some(w) if !bound => l.arg(&mut w.bbox),
                 _ => l.arg(&null),
@@ -578,10 +584,7 @@ impl CudaBackend {
         };
         let nblocks = nkeys.div_ceil(1024) as u32;
         let mut l = self.f.scan_blocks.args(&st);
-        l.arg(&nkeys_u)
-            .arg(&self.count)
-            .arg(&mut *begin)
-            .arg(&mut self.block_sum);
+        l.arg(&nkeys_u).arg(&mut *begin).arg(&mut self.block_sum);
         unsafe {
             l.launch(LaunchConfig {
                 grid_dim: (nblocks, 1, 1),
@@ -601,20 +604,23 @@ impl CudaBackend {
         let mut l = self.f.scan_add.args(&st);
         l.arg(&nkeys_u)
             .arg(&first_u)
-            .arg(&last_u)
             .arg(&self.block_sum)
-            .arg(&mut *begin)
-            .arg(&mut self.count);
-        unsafe { l.launch(cfg(nkeys + 1, BS)) }?;
+            .arg(&mut *begin);
+        unsafe { l.launch(cfg(nkeys, BS)) }?;
         self.mark("sort: scan")?;
         if n == 0 {
             return Ok(());
         }
+        let begin = if bound {
+            &mut self.begin_b
+        } else {
+            &mut self.begin_f
+        };
         let mut l = self.f.scatter.args(&st);
         l.arg(&first_u)
             .arg(&n_u)
             .arg(&self.key)
-            .arg(&mut self.count)
+            .arg(&mut *begin)
             .arg(&mut self.perm);
         unsafe { l.launch(cfg(n, BS)) }?;
         self.mark("sort: scatter")?;
