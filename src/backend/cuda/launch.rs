@@ -280,13 +280,20 @@ mod tests {
         (always + rest.matches(".arg(").count(), mp)
     }
 
-    /// Every launch in device.rs passes as many arguments as the PTX entries it may launch
+    /// Every launch in device/ passes as many arguments as the PTX entries it may launch
     /// declare parameters, counted from the source, so that CI (which has no GPU) catches a
     /// host and kernel that disagree, as d262a69's did. The sizes are checked at run time
     /// (`Launch::launch`).
     #[test]
-    fn every_launch_in_device_rs_passes_its_kernels_parameter_count() {
-        let src = include_str!("device.rs");
+    fn every_launch_in_device_passes_its_kernels_parameter_count() {
+        let src = concat!(
+            include_str!("device/mod.rs"),
+            include_str!("device/cells.rs"),
+            include_str!("device/checks.rs"),
+            include_str!("device/flume.rs"),
+            include_str!("device/kernels.rs"),
+            include_str!("device/memory.rs"),
+        );
         let sigs = ptx_signatures(super::super::device::PTX);
         // Funcs fields loaded under a literal name.
         let mut field = HashMap::new();
@@ -371,14 +378,14 @@ mod tests {
                 assert_eq!(
                     have,
                     Some(want),
-                    "kernel {k}: PTX parameters against the {want} arguments device.rs passes at `{expr}`"
+                    "kernel {k}: PTX parameters against the {want} arguments device/ passes at `{expr}`"
                 );
                 checked += 1;
             }
         }
         assert_eq!(
             sites, 30,
-            "launch sites found in device.rs (update when adding one)"
+            "launch sites found in device/ (update when adding one)"
         );
         assert!(checked > 100, "{checked} kernel launches checked");
     }

@@ -1,0 +1,322 @@
+//! The cell grid on the device: the search reach, the window of cells fitted to the fluid,
+//! and the counting sort by cell, boundary first, with the gathers that follow it and the
+//! cell-relative positions (numerics.md B1, B3).
+
+use super::{BS, CudaBackend, cfg, cu};
+use crate::backend::{Excluded, Setup};
+use crate::error::{Error, Result};
+use crate::integrator::OutMotive;
+use crate::neighbour::window::{self, CellWindow, WindowMargins};
+use cudarc::driver::{CudaSlice, LaunchConfig};
+
+/// `SPHYRNA_GPU_REACH=N` (benchmarks): cells of 2h/N with a (2N + 1)^d search on the GPU
+/// instead of the default of `setup::CELL_REACH`.
+pub(super) fn gpu_reach_override() -> Result<Option<usize>> {
+    match std::env::var("SPHYRNA_GPU_REACH") {
+        Err(_) => Ok(None),
+        Ok(v) => match v.trim().parse::<usize>() {
+            Ok(r) if (1..=4).contains(&r) => Ok(Some(r)),
+            _ => Err(Error::Run(format!(
+                "SPHYRNA_GPU_REACH={v}: expected 1, 2, 3 or 4 (cells of 2h/N)"
+            ))),
+        },
+    }
+}
+
+/// The cell window of the sort (src/neighbour/window.rs) and the fluid extent measured by the
+/// last sort, in full-grid cells.
+pub(super) struct WindowState {
+    pub(super) w: CellWindow,
+    pub(super) full: [usize; 3],
+    pub(super) margins: WindowMargins,
+    /// Six ints on the device: min x, y, z and max x, y, z of the fluid's cells.
+    pub(super) bbox: CudaSlice<i32>,
+    pub(super) extent: Option<([i32; 3], [i32; 3])>,
+    /// Window changes so far (each re-sorts the boundary).
+    pub(super) changes: u64,
+}
+
+/// Cells of room the window keeps on each side beyond its margin.
+const WINDOW_SLACK: i32 = 16;
+
+/// Whether the sort uses a cell window unless `SPHYRNA_GPU_WINDOW` says otherwise. On since
+/// `gpu-check` and `gpu-bitwise-ab.sh` (window against whole grid: SAME on all six cases)
+/// passed on the kernel emulator (cuda/emu; BENCHMARKS.md, thirteenth session), which found
+/// the one fault of the window path (a clipped row before the array, cuda/sph.cu
+/// for_neighbours). Not yet run on a card.
+const WINDOW_DEFAULT: bool = true;
+
+/// The initial window: fitted to the fluid of `pos[npb..]` (`SPHYRNA_GPU_WINDOW=1`), or None:
+/// the whole grid (`SPHYRNA_GPU_WINDOW=0`); unset: `WINDOW_DEFAULT`.
+pub(super) fn initial_window(
+    s: &Setup,
+    pos: &[[f64; 3]],
+    npb: usize,
+) -> Result<Option<(CellWindow, WindowMargins)>> {
+    let on = match std::env::var("SPHYRNA_GPU_WINDOW") {
+        Ok(v) if v == "0" => false,
+        Ok(v) if v == "1" => true,
+        Ok(v) => {
+            return Err(Error::Run(format!(
+                "SPHYRNA_GPU_WINDOW={v}: expected 0 (whole grid) or 1 (window fitted to the fluid)"
+            )));
+        }
+        Err(_) => WINDOW_DEFAULT,
+    };
+    if !on {
+        return Ok(None);
+    }
+    let g = &s.grid;
+    let m = WindowMargins::new(g.size, 2.0 * s.h, s.limits.mov_limit2.sqrt(), WINDOW_SLACK);
+    let mut lo = [i32::MAX; 3];
+    let mut hi = [-1i32; 3];
+    for p in &pos[npb.min(pos.len())..] {
+        let c = g.coords(p);
+        for a in 0..3 {
+            lo[a] = lo[a].min(c[a] as i32);
+            hi[a] = hi[a].max(c[a] as i32);
+        }
+    }
+    let w = match window::extent([lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]]) {
+        Some((lo, hi)) => window::fit(lo, hi, g.n, m),
+        None => CellWindow::full(g.n),
+    };
+    Ok(Some((w, m)))
+}
+
+impl CudaBackend {
+    /// Counting sort by cell of [first, np) (boundary at start-up, fluid every step) with the
+    /// order within a cell fixed by particle id, so runs are reproducible bit for bit.
+    fn sort_range(&mut self, first: usize, bound: bool) -> Result<()> {
+        let np = self.np();
+        let last = if bound { self.p.npb as usize } else { np };
+        let n = last - first;
+        let nc = self.p.ncells as usize;
+        let nkeys = nc + 1;
+        let mut p = self.p;
+        p.np = last as u32;
+        let (first_u, n_u, nkeys_u) = (first as u32, n as u32, nkeys as u32);
+        let st = self.stream.clone();
+        let begin = if bound {
+            &mut self.begin_b
+        } else {
+            &mut self.begin_f
+        };
+        st.memset_zeros(begin).map_err(cu)?;
+        if n > 0 {
+            let bound_i = bound as i32;
+            let null = 0u64;
+            let mut l = self.f.cell_keys.args(&st);
+            l.arg(&p)
+                .arg(&first_u)
+                .arg(&bound_i)
+                .arg(&self.pos)
+                .arg(&self.out)
+                .arg(&mut self.key)
+                .arg(&mut *begin);
+            match self.window.as_mut() {
+                Some(w) if !bound => l.arg(&mut w.bbox),
+                _ => l.arg(&null),
+            };
+            unsafe { l.launch(cfg(n, BS)) }?;
+        }
+        self.mark("sort: cell keys")?;
+        let begin = if bound {
+            &mut self.begin_b
+        } else {
+            &mut self.begin_f
+        };
+        let nblocks = nkeys.div_ceil(1024) as u32;
+        let mut l = self.f.scan_blocks.args(&st);
+        l.arg(&nkeys_u).arg(&mut *begin).arg(&mut self.block_sum);
+        unsafe {
+            l.launch(LaunchConfig {
+                grid_dim: (nblocks, 1, 1),
+                block_dim: (1024, 1, 1),
+                shared_mem_bytes: 0,
+            })
+        }?;
+        let mut l = self.f.scan_sums.args(&st);
+        l.arg(&nblocks).arg(&mut self.block_sum);
+        unsafe {
+            l.launch(LaunchConfig {
+                grid_dim: (1, 1, 1),
+                block_dim: (1024, 1, 1),
+                shared_mem_bytes: 0,
+            })
+        }?;
+        let mut l = self.f.scan_add.args(&st);
+        l.arg(&nkeys_u)
+            .arg(&first_u)
+            .arg(&self.block_sum)
+            .arg(&mut *begin);
+        unsafe { l.launch(cfg(nkeys, BS)) }?;
+        self.mark("sort: scan")?;
+        if n == 0 {
+            return Ok(());
+        }
+        let begin = if bound {
+            &mut self.begin_b
+        } else {
+            &mut self.begin_f
+        };
+        let mut l = self.f.scatter.args(&st);
+        l.arg(&first_u)
+            .arg(&n_u)
+            .arg(&self.key)
+            .arg(&mut *begin)
+            .arg(&mut self.perm);
+        unsafe { l.launch(cfg(n, BS)) }?;
+        self.mark("sort: scatter")?;
+        let begin = if bound { &self.begin_b } else { &self.begin_f };
+        let mut l = self.f.sort_cells.args(&st);
+        l.arg(&nkeys_u)
+            .arg(begin)
+            .arg(&self.idp)
+            .arg(&mut self.perm);
+        unsafe { l.launch(cfg(nkeys, BS)) }?;
+        self.mark("sort: order in cells")?;
+        self.gather_all()?;
+        self.mark("sort: gathers + cell positions")
+    }
+
+    /// Reorders every per-particle array by `perm` over [0, np) (the identity outside the
+    /// range just sorted) and writes the cell-relative positions. The scratch buffers are
+    /// arrays that are dead at this point of a step, which then swap roles with the array
+    /// gathered: the cell positions (16 bytes a particle, rewritten here) for the velocities,
+    /// then the old velocity buffer for the previous ones; the accelerations (24 bytes a
+    /// particle, written by the next interaction) for the positions, with the cell positions
+    /// into the old buffer of the previous velocities; the sort keys for the ids; only the
+    /// flags have a scratch of their own. Each swap keeps buffer sizes with their roles.
+    fn gather_all(&mut self) -> Result<()> {
+        let st = self.stream.clone();
+        let nn = self.p.np;
+        let c = cfg(nn as usize, BS);
+        macro_rules! gather {
+            ($func:expr, $arr:expr, $scratch:expr) => {{
+                let mut l = $func.args(&st);
+                l.arg(&0u32)
+                    .arg(&nn)
+                    .arg(&self.perm)
+                    .arg(&$arr)
+                    .arg(&mut $scratch);
+                unsafe { l.launch(c) }?;
+                std::mem::swap(&mut $arr, &mut $scratch);
+            }};
+        }
+        gather!(self.f.gather_f4, self.velrho, self.posc);
+        gather!(self.f.gather_f4, self.prev, self.posc);
+        let mut l = self.f.gather_pos_cell.args(&st);
+        l.arg(&self.p)
+            .arg(&self.perm)
+            .arg(&self.pos)
+            .arg(&mut self.acear)
+            .arg(&mut self.posc);
+        unsafe { l.launch(c) }?;
+        std::mem::swap(&mut self.pos, &mut self.acear);
+        let mut l = self.f.gather_id_out.args(&st);
+        l.arg(&0u32)
+            .arg(&nn)
+            .arg(&self.perm)
+            .arg(&self.idp)
+            .arg(&mut self.key)
+            .arg(&self.out)
+            .arg(&mut self.s_u8);
+        unsafe { l.launch(c) }?;
+        std::mem::swap(&mut self.idp, &mut self.key);
+        std::mem::swap(&mut self.out, &mut self.s_u8);
+        if let Some(m) = self.mp.as_mut() {
+            gather!(self.f.gather_u8, m.phase, self.s_u8);
+        }
+        Ok(())
+    }
+
+    /// `perm` = identity over [0, np): a sort permutes only its own range.
+    fn reset_perm(&mut self) -> Result<()> {
+        let np = self.p.np;
+        let mut l = self.f.fill_identity.args(&self.stream);
+        l.arg(&np).arg(&mut self.perm);
+        unsafe { l.launch(cfg(np as usize, BS)) }?;
+        Ok(())
+    }
+
+    /// Sort (boundary too at start-up and whenever bodies move), drop excluded particles,
+    /// cell-relative positions.
+    pub(super) fn sort(&mut self, init: bool) -> Result<()> {
+        let mut bound = init || !self.motion.is_empty();
+        // A new window re-indexes the cells: the boundary is sorted again.
+        if let Some(w) = self.window.as_mut()
+            && let Some((lo, hi)) = w.extent
+            && let Some(n) = window::refit(w.w, lo, hi, w.full, w.margins)
+        {
+            w.w = n;
+            w.changes += 1;
+            self.p.set_window(n);
+            bound = true;
+        }
+        if bound {
+            self.reset_perm()?;
+            self.sort_range(0, true)?;
+            self.reset_perm()?;
+        }
+        if let Some(w) = self.window.as_mut() {
+            let mut l = self.f.reset_bbox.args(&self.stream);
+            l.arg(&mut w.bbox);
+            unsafe { l.launch(cfg(32, 32)) }?;
+        }
+        if bound || self.window.is_some() {
+            self.mark("sort: identity + bbox")?;
+        }
+        let npb = self.p.npb as usize;
+        self.sort_range(npb, false)?;
+        // Excluded particles sit in the last bucket, after begin_f[ncells].
+        let nc = self.p.ncells as usize;
+        let mut first_out = [0u32; 1];
+        self.stream
+            .memcpy_dtoh(&self.begin_f.slice(nc..nc + 1), &mut first_out)
+            .map_err(cu)?;
+        let keep = first_out[0] as usize;
+        if let Some(w) = self.window.as_mut() {
+            let mut bb = [0i32; 6];
+            self.stream.memcpy_dtoh(&w.bbox, &mut bb).map_err(cu)?;
+            w.extent = window::extent(bb);
+        }
+        if keep < self.np() {
+            self.take_excluded(keep)?;
+            self.p.np = keep as u32;
+        }
+        self.mark("sort: exclusion")?;
+        Ok(())
+    }
+
+    /// Copies the excluded tail [keep, np) to the host for PartOut.
+    fn take_excluded(&mut self, keep: usize) -> Result<()> {
+        let np = self.np();
+        let st = &self.stream;
+        let pos = st
+            .clone_dtoh(&self.pos.slice(3 * keep..3 * np))
+            .map_err(cu)?;
+        let vr = st
+            .clone_dtoh(&self.velrho.slice(4 * keep..4 * np))
+            .map_err(cu)?;
+        let idp = st.clone_dtoh(&self.idp.slice(keep..np)).map_err(cu)?;
+        let out = st.clone_dtoh(&self.out.slice(keep..np)).map_err(cu)?;
+        for k in 0..np - keep {
+            self.excluded.push(Excluded {
+                idp: idp[k],
+                pos: [pos[3 * k], pos[3 * k + 1], pos[3 * k + 2]],
+                vel: [vr[4 * k], vr[4 * k + 1], vr[4 * k + 2]],
+                rho: vr[4 * k + 3],
+                motive: match out[k] {
+                    1 => OutMotive::Position,
+                    2 => OutMotive::Density,
+                    _ => OutMotive::Movement,
+                },
+            });
+        }
+        // Clear the flags of the slots that are reused.
+        st.memset_zeros(&mut self.out.slice_mut(keep..np))
+            .map_err(cu)?;
+        Ok(())
+    }
+}

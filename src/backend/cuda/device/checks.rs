@@ -1,0 +1,60 @@
+//! The CUDA twins of the pair terms on random inputs, for `gpu-check` to compare with the CPU
+//! functions of the same names.
+
+use super::kernels::load_module;
+use super::{BS, PTX, cfg, cu};
+use crate::backend::cuda::launch::{Kernel, ptx_signatures};
+use crate::backend::cuda::params::DampingZones;
+use crate::error::{Error, Result};
+use crate::physics::KernelConsts;
+use cudarc::driver::CudaContext;
+
+/// Runs a pair-term check kernel `name(consts, n, in, out)` on rows of 8 inputs and returns
+/// `nout` outputs per row.
+fn run_check_kernel<T: crate::backend::cuda::launch::ByValue>(
+    name: &str,
+    consts: T,
+    input: &[f32],
+    nout: usize,
+    device: usize,
+) -> Result<Vec<f32>> {
+    if !crate::backend::cuda::driver_present() {
+        return Err(Error::Run(
+            "no CUDA driver (libcuda) on this machine".into(),
+        ));
+    }
+    let ctx = CudaContext::new(device).map_err(cu)?;
+    let st = ctx.default_stream();
+    let m = load_module(&ctx)?;
+    let f = Kernel::load(&m, &ptx_signatures(PTX), name)?;
+    let n = input.len() / 8;
+    let din = st.clone_htod(input).map_err(cu)?;
+    let mut dout = st.alloc_zeros::<f32>(nout * n).map_err(cu)?;
+    let n_u = n as u32;
+    let mut l = f.args(&st);
+    l.arg(&consts).arg(&n_u).arg(&din).arg(&mut dout);
+    unsafe { l.launch(cfg(n, BS)) }?;
+    st.clone_dtoh(&dout).map_err(cu)
+}
+
+/// Evaluates every CUDA pair-term twin on `n` random input rows (8 floats each, layout of
+/// `pair_terms_check` in cuda/sph.cu); returns 11 outputs per row.
+pub fn gpu_pair_terms(k: KernelConsts, input: &[f32], device: usize) -> Result<Vec<f32>> {
+    run_check_kernel("pair_terms_check", k, input, 11, device)
+}
+
+/// Evaluates the two-phase CUDA twins on random rows (8 floats each, layout of
+/// `mp_pair_terms_check` in cuda/multiphase.cuh); returns 13 outputs per row.
+pub fn gpu_mp_pair_terms(
+    m: crate::physics::multiphase::MpConsts,
+    input: &[f32],
+    device: usize,
+) -> Result<Vec<f32>> {
+    run_check_kernel("mp_pair_terms_check", m, input, 13, device)
+}
+
+/// Evaluates the CUDA `damping_factor` twin for zone 0 of `z` on rows of 8 floats
+/// (x, dt, unused...); returns the 3 component factors per row.
+pub fn gpu_damping_factors(z: DampingZones, input: &[f32], device: usize) -> Result<Vec<f32>> {
+    run_check_kernel("damping_check", z, input, 3, device)
+}

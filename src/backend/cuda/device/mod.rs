@@ -1,0 +1,609 @@
+//! Device state and the step sequence of the CUDA backend (numerics.md A18, Part B): the
+//! interaction passes, the dt reduction and the updates. `kernels` picks and loads the PTX
+//! variants a case uses, `cells` sorts the particles by cell, `flume` moves bodies, damps and
+//! samples the gauges, `memory` counts what a run allocates, and `checks` runs the CUDA twins
+//! of the pair terms for `gpu-check`.
+
+mod cells;
+mod checks;
+mod flume;
+mod kernels;
+mod memory;
+
+pub use checks::{gpu_damping_factors, gpu_mp_pair_terms, gpu_pair_terms};
+
+use super::params::{DampingZones, SphParams};
+use super::profile::PhaseTimer;
+use crate::backend::{Backend, Excluded, MaxZLine, PointSums, Setup, Snapshot};
+use crate::case::params::StepAlgorithm;
+use crate::error::{Error, Result};
+use cells::{WindowState, gpu_reach_override, initial_window};
+use cudarc::driver::{CudaContext, CudaSlice, CudaStream, LaunchConfig};
+use kernels::Funcs;
+use memory::{device_bytes, pterms_split};
+use std::sync::Arc;
+
+pub(super) const PTX: &str = include_str!(env!("SPHYRNA_PTX_PATH"));
+/// Threads per block: interaction kernels (numerics.md B7) and the rest.
+const BS_FORCES: u32 = 128;
+const BS: u32 = 256;
+const REDUCE_BLOCKS: u32 = 512;
+
+pub(super) fn cu(e: cudarc::driver::DriverError) -> Error {
+    Error::Run(format!("CUDA: {e}"))
+}
+
+/// Partials of the dt reduction: one per block of the force kernels (fluid and boundary
+/// blocks of `BS_FORCES`), at least `REDUCE_BLOCKS` (reduce_dt).
+fn partial_blocks(np: usize) -> usize {
+    (np.div_ceil(BS_FORCES as usize) + 1).max(REDUCE_BLOCKS as usize)
+}
+
+fn cfg(n: usize, bs: u32) -> LaunchConfig {
+    LaunchConfig {
+        grid_dim: ((n as u32).div_ceil(bs).max(1), 1, 1),
+        block_dim: (bs, 1, 1),
+        shared_mem_bytes: 0,
+    }
+}
+
+/// Two-phase device arrays: phase (sorted with the particles), and with surface tension the
+/// smoothed colour (C, mark) and grad C.
+struct MpArrays {
+    consts: crate::physics::multiphase::MpConsts,
+    csf: bool,
+    phase: CudaSlice<u8>,
+    press: CudaSlice<f32>,
+    colour: CudaSlice<f32>,
+    gradc: CudaSlice<f32>,
+}
+
+pub struct CudaBackend {
+    s: Setup,
+    p: SphParams,
+    name: String,
+    stream: Arc<CudaStream>,
+    f: Funcs,
+    pos: CudaSlice<f64>,
+    velrho: CudaSlice<f32>,
+    /// Verlet n-1 state, or the Symplectic state n (velocity and density).
+    prev: CudaSlice<f32>,
+    idp: CudaSlice<u32>,
+    out: CudaSlice<u8>,
+    posc: CudaSlice<f32>,
+    /// Accelerations and drho/dt (float4), in a buffer of 24 bytes a particle: it is also the
+    /// scratch of the position gather and swaps roles with `pos`; its last third holds the
+    /// pressure terms of a single-phase interaction (`pterms_split`).
+    acear: CudaSlice<f64>,
+    /// Viscous-dt terms (two-phase only; the single-phase force kernels reduce them per block).
+    viscdt: CudaSlice<f32>,
+    key: CudaSlice<u32>,
+    perm: CudaSlice<u32>,
+    /// Begin of each cell's boundary and fluid particles (the counting sort's counts and
+    /// cursors on the way: cuda/sph.cu scan_blocks).
+    begin_b: CudaSlice<u32>,
+    begin_f: CudaSlice<u32>,
+    block_sum: CudaSlice<u32>,
+    partial: CudaSlice<f32>,
+    result: CudaSlice<f32>,
+    s_u8: CudaSlice<u8>,
+    time: f64,
+    verlet_count: u32,
+    dt_next: f64,
+    excluded: Vec<Excluded>,
+    dt_modif: u64,
+    np0: usize,
+    mp: Option<MpArrays>,
+    /// Interaction kernels this run launches (logged at start-up).
+    kernels: String,
+    /// Moving bodies and the displacement applied so far; the boundary is re-sorted after
+    /// each move.
+    motion: crate::motion::Motion,
+    damping_zones: Option<DampingZones>,
+    /// The cell window (None: the whole grid, `SPHYRNA_GPU_WINDOW=0`).
+    window: Option<WindowState>,
+    /// Cells of the full grid (the per-cell arrays are sized for it).
+    nc_full: usize,
+    /// Device time per phase of a step by CUDA events (`SPHYRNA_PROFILE=1`; each kernel of
+    /// the sort is a phase of its own).
+    prof: Option<PhaseTimer>,
+}
+
+impl CudaBackend {
+    pub fn new(
+        s: Setup,
+        snap: Snapshot,
+        npb: usize,
+        time: f64,
+        dt_next: Option<f64>,
+        device: usize,
+    ) -> Result<Self> {
+        if !super::driver_present() {
+            return Err(Error::Run(
+                "no CUDA driver (libcuda) on this machine; run with --cpu".into(),
+            ));
+        }
+        let ctx = CudaContext::new(device).map_err(cu)?;
+        let name = ctx.name().map_err(cu)?;
+        let stream = ctx.default_stream();
+        let np = snap.idp.len();
+        let mut s = s;
+        if let Some(r) = gpu_reach_override()? {
+            s.grid = crate::neighbour::CellGrid::new(
+                s.limits.map_min,
+                s.limits.map_max,
+                2.0 * s.h,
+                r,
+                s.data2d,
+            );
+        }
+        let mut p = SphParams::new(&s, npb, np)?;
+        let nc = p.ncells as usize;
+        let win = initial_window(&s, &snap.pos, npb)?;
+        if let Some((w, _)) = win {
+            p.set_window(w);
+        }
+        let need = device_bytes(np, nc, s.mp.map(|m| m.csf()));
+        let (free, total) = cudarc::driver::result::mem_get_info().map_err(cu)?;
+        if need > free {
+            return Err(Error::Run(format!(
+                "the case needs {} MiB of device memory, {} MiB of {} MiB are free on {name}",
+                need >> 20,
+                free >> 20,
+                total >> 20
+            )));
+        }
+        let (f, kernels) = Funcs::load(&ctx, &s)?;
+        let pos_h: Vec<f64> = snap.pos.iter().flatten().copied().collect();
+        let vr_h: Vec<f32> = (0..np)
+            .flat_map(|i| [snap.vel[i][0], snap.vel[i][1], snap.vel[i][2], snap.rho[i]])
+            .collect();
+        let st = &stream;
+        let a32 = |n: usize| st.alloc_zeros::<u32>(n.max(1)).map_err(cu);
+        let af = |n: usize| st.alloc_zeros::<f32>(n.max(1)).map_err(cu);
+        let perm_h: Vec<u32> = (0..np as u32).collect();
+        let nblocks = (nc + 1).div_ceil(1024);
+        let mp = match &s.mp {
+            Some(m) => {
+                let ph: Vec<u8> = snap
+                    .idp
+                    .iter()
+                    .map(|&id| s.phase_of_id[id as usize])
+                    .collect();
+                let csf = m.csf();
+                let n_csf = if csf { np } else { 0 };
+                Some(MpArrays {
+                    consts: *m,
+                    csf,
+                    phase: st.clone_htod(&ph).map_err(cu)?,
+                    press: af(np)?,
+                    colour: af(2 * n_csf)?,
+                    gradc: af(4 * n_csf)?,
+                })
+            }
+            None => None,
+        };
+        let window = match win {
+            Some((w, margins)) => Some(WindowState {
+                w,
+                full: s.grid.n,
+                margins,
+                bbox: st.alloc_zeros::<i32>(6).map_err(cu)?,
+                extent: None,
+                changes: 0,
+            }),
+            None => None,
+        };
+        let mut b = CudaBackend {
+            window,
+            nc_full: nc,
+            mp,
+            kernels,
+            motion: crate::motion::Motion::new(s.bodies.clone(), time),
+            damping_zones: (!s.damping.is_empty()).then(|| DampingZones::new(&s.damping)),
+            pos: st.clone_htod(&pos_h).map_err(cu)?,
+            velrho: st.clone_htod(&vr_h).map_err(cu)?,
+            prev: st.clone_htod(&vr_h).map_err(cu)?,
+            idp: st.clone_htod(&snap.idp).map_err(cu)?,
+            out: st.alloc_zeros::<u8>(np.max(1)).map_err(cu)?,
+            posc: af(4 * np)?,
+            acear: st.alloc_zeros::<f64>(3 * np.max(1)).map_err(cu)?,
+            viscdt: af(if s.mp.is_some() { np } else { 1 })?,
+            key: a32(np)?,
+            perm: st.clone_htod(&perm_h).map_err(cu)?,
+            begin_b: a32(nc + 2)?,
+            begin_f: a32(nc + 2)?,
+            block_sum: a32(nblocks)?,
+            partial: af(3 * partial_blocks(np))?,
+            result: af(4)?,
+            s_u8: st.alloc_zeros::<u8>(np.max(1)).map_err(cu)?,
+            time,
+            verlet_count: 0,
+            dt_next: dt_next.unwrap_or(s.dt_ini),
+            excluded: Vec::new(),
+            dt_modif: 0,
+            np0: np,
+            prof: match std::env::var_os("SPHYRNA_PROFILE") {
+                Some(_) => Some(PhaseTimer::new(&stream)?),
+                None => None,
+            },
+            name,
+            f,
+            stream,
+            p,
+            s,
+        };
+        b.sort(true)?;
+        Ok(b)
+    }
+
+    fn np(&self) -> usize {
+        self.p.np as usize
+    }
+
+    /// With profiling on, books the device work queued since the previous mark to `phase`.
+    fn mark(&mut self, phase: &'static str) -> Result<()> {
+        match self.prof.as_mut() {
+            Some(p) => p.mark(&self.stream, phase),
+            None => Ok(()),
+        }
+    }
+
+    /// Interaction (boundary and fluid kernels) and the fused dt reduction; returns
+    /// (max |a|, max |v|, max viscous-dt term).
+    fn interaction(&mut self) -> Result<(f64, f64, f64)> {
+        let npb = self.p.npb as usize;
+        let nf = self.np() - npb;
+        if self.mp.is_some() {
+            self.interaction_mp(npb, nf)?;
+            self.mark("interaction")?;
+            self.reduce()
+        } else {
+            // The force kernels reduce the dt terms per block themselves.
+            let blocks = self.interaction_single(npb, nf)?;
+            self.mark("interaction")?;
+            self.reduce_partials(blocks)
+        }
+    }
+
+    /// The two-phase kernels (numerics.md Part C): with surface tension the colour and
+    /// colour-gradient passes, then boundary continuity and the two-phase forces.
+    fn interaction_mp(&mut self, npb: usize, nf: usize) -> Result<()> {
+        let st = self.stream.clone();
+        let (Some(m), Some(f)) = (self.mp.as_mut(), self.f.mp.as_ref()) else {
+            return Ok(());
+        };
+        let c = m.consts;
+        let mut l = f.press.args(&st);
+        l.arg(&self.p)
+            .arg(&c)
+            .arg(&self.velrho)
+            .arg(&m.phase)
+            .arg(&mut m.press);
+        unsafe { l.launch(cfg(npb + nf, BS)) }?;
+        if m.csf && nf > 0 {
+            let mut l = f.colour.args(&st);
+            l.arg(&self.p)
+                .arg(&c)
+                .arg(&self.posc)
+                .arg(&m.phase)
+                .arg(&self.begin_f)
+                .arg(&mut m.colour);
+            unsafe { l.launch(cfg(nf, BS_FORCES)) }?;
+            let mut l = f.gradient.args(&st);
+            l.arg(&self.p)
+                .arg(&c)
+                .arg(&self.posc)
+                .arg(&self.velrho)
+                .arg(&m.phase)
+                .arg(&self.begin_f)
+                .arg(&m.colour)
+                .arg(&mut m.gradc);
+            unsafe { l.launch(cfg(nf, BS_FORCES)) }?;
+        }
+        if npb > 0 {
+            let mut l = f.bound.args(&st);
+            l.arg(&self.p)
+                .arg(&c)
+                .arg(&self.posc)
+                .arg(&self.velrho)
+                .arg(&m.phase)
+                .arg(&self.begin_f)
+                .arg(&mut self.acear)
+                .arg(&mut self.viscdt);
+            unsafe { l.launch(cfg(npb, BS_FORCES)) }?;
+        }
+        if nf > 0 {
+            let mut l = f.fluid.args(&st);
+            l.arg(&self.p)
+                .arg(&c)
+                .arg(&self.posc)
+                .arg(&self.velrho)
+                .arg(&m.phase)
+                .arg(&self.begin_b)
+                .arg(&self.begin_f)
+                .arg(&m.press)
+                .arg(&m.gradc)
+                .arg(&mut self.acear)
+                .arg(&mut self.viscdt);
+            unsafe { l.launch(cfg(nf, BS_FORCES)) }?;
+        }
+        Ok(())
+    }
+
+    /// The single-phase force kernels, each block of which writes the maxima of its particles'
+    /// dt terms to `partial` (fluid blocks first, then the boundary's); returns the number of
+    /// blocks.
+    fn interaction_single(&mut self, npb: usize, nf: usize) -> Result<u32> {
+        let st = self.stream.clone();
+        let blocks_f = nf.div_ceil(BS_FORCES as usize);
+        let blocks_b = npb.div_ceil(BS_FORCES as usize);
+        if nf > 0 {
+            // (p_j, 1/rho_j) of every particle, 8 bytes each, in the last third of the
+            // acceleration buffer: its 24 bytes a particle are the position gather's scratch,
+            // and the accelerations (float4) fill only the first 16 (`pterms_split`).
+            let (mut ace, mut pterms) = pterms_split(&mut self.acear);
+            let mut l = self.f.pressure_terms.args(&st);
+            l.arg(&self.p).arg(&self.velrho).arg(&mut pterms);
+            unsafe { l.launch(cfg(npb + nf, BS)) }?;
+            let mut l = self.f.fluid.args(&st);
+            l.arg(&self.p)
+                .arg(&self.posc)
+                .arg(&self.velrho)
+                .arg(&self.begin_b)
+                .arg(&self.begin_f)
+                .arg(&mut pterms)
+                .arg(&mut ace)
+                .arg(&mut self.partial);
+            unsafe { l.launch(cfg(nf, BS_FORCES)) }?;
+        }
+        if npb > 0 {
+            let mut part_b = self.partial.slice_mut(3 * blocks_f..);
+            let mut l = self.f.bound.args(&st);
+            l.arg(&self.p)
+                .arg(&self.posc)
+                .arg(&self.velrho)
+                .arg(&self.begin_f)
+                .arg(&mut self.acear)
+                .arg(&mut part_b);
+            unsafe { l.launch(cfg(npb, BS_FORCES)) }?;
+        }
+        Ok((blocks_f + blocks_b) as u32)
+    }
+
+    /// The dt reduction over the arrays (two-phase kernels); returns (max |a|, max |v|, max
+    /// viscous-dt term).
+    fn reduce(&mut self) -> Result<(f64, f64, f64)> {
+        let st = self.stream.clone();
+        let blocks = (self.np() as u32).div_ceil(BS).clamp(1, REDUCE_BLOCKS);
+        let mut l = self.f.reduce_dt.args(&st);
+        l.arg(&self.p)
+            .arg(&self.acear)
+            .arg(&self.velrho)
+            .arg(&self.viscdt)
+            .arg(&mut self.partial);
+        unsafe {
+            l.launch(LaunchConfig {
+                grid_dim: (blocks, 1, 1),
+                block_dim: (BS, 1, 1),
+                shared_mem_bytes: 0,
+            })
+        }?;
+        self.reduce_partials(blocks)
+    }
+
+    /// The second stage of the dt reduction over `blocks` partials, and its copy to the host;
+    /// returns (max |a|, max |v|, max viscous-dt term).
+    fn reduce_partials(&mut self, blocks: u32) -> Result<(f64, f64, f64)> {
+        let st = self.stream.clone();
+        let mut l = self.f.reduce_partials.args(&st);
+        l.arg(&blocks).arg(&self.partial).arg(&mut self.result);
+        unsafe {
+            l.launch(LaunchConfig {
+                grid_dim: (1, 1, 1),
+                block_dim: (BS, 1, 1),
+                shared_mem_bytes: 0,
+            })
+        }?;
+        let mut r = [0f32; 4];
+        st.memcpy_dtoh(&self.result, &mut r).map_err(cu)?;
+        self.mark("reduction + dt copy")?;
+        Ok(((r[0] as f64).sqrt(), (r[1] as f64).sqrt(), r[2] as f64))
+    }
+
+    fn compute_dt(&mut self, amax: f64, vmax: f64, visc: f64) -> Result<f64> {
+        let (dt, modified) = match self.s.choose_dt(amax, vmax, visc) {
+            Ok(r) => r,
+            Err(m) => return Err(self.diagnose(&format!("{m} on the GPU"))),
+        };
+        self.dt_modif += modified as u64;
+        Ok(dt)
+    }
+
+    /// Copies the particles and accelerations back and names the first non-finite particle.
+    fn diagnose(&self, what: &str) -> Error {
+        let np = self.np();
+        // The float4 accelerations fill the first 16 bytes a particle of the f64 buffer.
+        let ace: Vec<[f32; 4]> = self
+            .stream
+            .clone_dtoh(&self.acear.slice(0..2 * np))
+            .map(|v| {
+                v.chunks_exact(2)
+                    .map(|c| {
+                        let (a, b) = (c[0].to_bits(), c[1].to_bits());
+                        let f = |u: u64| f32::from_bits(u as u32);
+                        [f(a), f(a >> 32), f(b), f(b >> 32)]
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        crate::backend::diagnose_unstable(what, self.time, &Backend::snapshot(self), &ace)
+    }
+
+    fn step_verlet(&mut self, nsteps: u32) -> Result<f64> {
+        let (a, v, c) = self.interaction()?;
+        let dt = self.compute_dt(a, v, c)?;
+        self.verlet_count += 1;
+        let euler = self.verlet_count >= nsteps;
+        if euler {
+            self.verlet_count = 0;
+        }
+        let euler_i = euler as i32;
+        let np_now = self.np();
+        let mut l = self.f.update_verlet.args(&self.stream);
+        l.arg(&self.p)
+            .arg(&dt)
+            .arg(&euler_i)
+            .arg(&self.acear)
+            .arg(&mut self.pos)
+            .arg(&mut self.velrho)
+            .arg(&mut self.prev)
+            .arg(&mut self.out);
+        unsafe { l.launch(cfg(np_now, BS)) }?;
+        self.damp(dt)?;
+        self.move_bodies(self.time + dt)?;
+        self.mark("update")?;
+        self.time += dt;
+        self.sort(false)?;
+        Ok(dt)
+    }
+
+    fn step_symplectic(&mut self) -> Result<f64> {
+        let dt = self.dt_next;
+        let (a, v, c) = self.interaction()?;
+        let dt_pre = self.compute_dt(a, v, c)?;
+        let np_now = self.np();
+        let mut l = self.f.update_sym_pre.args(&self.stream);
+        l.arg(&self.p)
+            .arg(&dt)
+            .arg(&self.acear)
+            .arg(&mut self.pos)
+            .arg(&mut self.velrho)
+            .arg(&mut self.prev);
+        unsafe { l.launch(cfg(np_now, BS)) }?;
+        self.move_bodies(self.time + 0.5 * dt)?;
+        self.mark("update")?;
+        self.sort(false)?;
+        let (a, v, c) = self.interaction()?;
+        let dt_cor = self.compute_dt(a, v, c)?;
+        let np_now = self.np();
+        let mut l = self.f.update_sym_cor.args(&self.stream);
+        l.arg(&self.p)
+            .arg(&dt)
+            .arg(&self.acear)
+            .arg(&mut self.pos)
+            .arg(&mut self.velrho)
+            .arg(&self.prev)
+            .arg(&mut self.out);
+        unsafe { l.launch(cfg(np_now, BS)) }?;
+        self.damp(dt)?;
+        self.move_bodies(self.time + dt)?;
+        self.mark("update")?;
+        self.time += dt;
+        self.dt_next = if self.s.dt_fixed > 0.0 {
+            self.s.dt_fixed
+        } else {
+            dt_pre.min(dt_cor)
+        };
+        self.sort(false)?;
+        Ok(dt)
+    }
+}
+
+impl Backend for CudaBackend {
+    fn describe(&self) -> String {
+        let (free, total) = cudarc::driver::result::mem_get_info().unwrap_or((0, 0));
+        let cells = match &self.window {
+            Some(w) => format!(
+                "cell window fitted to the fluid, {} of {} cells now",
+                w.w.ncells(),
+                self.nc_full
+            ),
+            None => format!("all {} cells", self.nc_full),
+        };
+        format!(
+            "GPU {} ({} MiB, {} MiB free), PTX compute_90; Kernels: {}; {cells}",
+            self.name,
+            total >> 20,
+            free >> 20,
+            self.kernels
+        )
+    }
+    fn step(&mut self) -> Result<f64> {
+        match self.s.step {
+            StepAlgorithm::Verlet { steps } => self.step_verlet(steps),
+            StepAlgorithm::Symplectic => self.step_symplectic(),
+        }
+    }
+    fn time(&self) -> f64 {
+        self.time
+    }
+    fn np(&self) -> usize {
+        self.p.np as usize
+    }
+    fn snapshot(&self) -> Snapshot {
+        let np = self.p.np as usize;
+        let st = &self.stream;
+        let pos = st
+            .clone_dtoh(&self.pos.slice(0..3 * np))
+            .unwrap_or_default();
+        let vr = st
+            .clone_dtoh(&self.velrho.slice(0..4 * np))
+            .unwrap_or_default();
+        let idp = st.clone_dtoh(&self.idp.slice(0..np)).unwrap_or_default();
+        Snapshot {
+            idp,
+            pos: pos.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
+            vel: vr.chunks_exact(4).map(|c| [c[0], c[1], c[2]]).collect(),
+            rho: vr.chunks_exact(4).map(|c| c[3]).collect(),
+        }
+    }
+    fn drain_excluded(&mut self) -> Vec<Excluded> {
+        std::mem::take(&mut self.excluded)
+    }
+    fn next_dt(&self) -> f64 {
+        self.dt_next
+    }
+    fn memory_bytes(&self) -> usize {
+        device_bytes(self.np0, self.nc_full, self.mp.as_ref().map(|m| m.csf))
+    }
+    fn ncells(&self) -> usize {
+        self.nc_full
+    }
+    fn dt_modified(&self) -> u64 {
+        self.dt_modif
+    }
+    fn sample_points(&mut self, points: &[[f64; 3]]) -> Result<Vec<PointSums>> {
+        self.point_sums(points)
+    }
+    fn max_z(&mut self, lines: &[MaxZLine]) -> Result<Vec<f64>> {
+        self.max_z_of_lines(lines)
+    }
+    fn boundary_forces(&mut self, ranges: &[(u32, u32)]) -> Result<Vec<[f64; 3]>> {
+        self.forces_on_blocks(ranges)
+    }
+    fn profile(&self) -> Option<String> {
+        let p = match self.prof.as_ref()?.totals() {
+            Ok(p) => p,
+            Err(e) => return Some(format!("GPU phases: {e}")),
+        };
+        let tot: f64 = p.iter().map(|e| e.1).sum::<f64>().max(1e-12);
+        let parts: Vec<String> = p
+            .iter()
+            .map(|(n, x)| format!("{n} {:.1} %", 100.0 * x / tot))
+            .collect();
+        let win = self.window.as_ref().map_or(String::new(), |w| {
+            format!(
+                "; cell window {} of {} cells at the end, {} changes",
+                w.w.ncells(),
+                self.nc_full,
+                w.changes
+            )
+        });
+        Some(format!(
+            "GPU phases (CUDA events): {} of {:.3} s{win}",
+            parts.join(", "),
+            tot
+        ))
+    }
+}
