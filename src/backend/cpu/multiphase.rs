@@ -3,7 +3,8 @@
 //! pass: (1) the smoothed colour C and the interface mark, (2) the colour gradient; the
 //! curvature and the CSF force are accumulated in the force pass itself.
 
-use super::{CHUNK, NbBuf, Particle, nan_max, neighbours, rel};
+use super::neighbours::{NbBuf, neighbours, rel};
+use super::{CHUNK, Particle, nan_max};
 use crate::backend::Setup;
 use crate::case::params::{DensityDiffusion, ViscoKind};
 use crate::neighbour::cells::CellList;

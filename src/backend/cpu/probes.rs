@@ -1,7 +1,8 @@
 //! Gauge sampling on the CPU: kernel sums at points and the highest liquid particle near a
 //! line, read from the cell-sorted fluid (no copy of the particle arrays).
 
-use super::{CpuBackend, NbBuf, neighbours, rel};
+use super::CpuBackend;
+use super::neighbours::{NbBuf, neighbours, rel};
 use crate::backend::{MaxZLine, PointSums, is_liquid};
 use crate::case::params::KernelKind;
 use crate::physics::eos::tait_pressure;

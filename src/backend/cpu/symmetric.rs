@@ -16,8 +16,9 @@
 //! parallel, then the odd ones. Each particle receives its contributions in an order fixed
 //! by the particle order alone, so results do not depend on the thread count.
 
-use super::{LANES, Lane, Lanes, NbBuf, PairSums, Particle, ZERO_LANE, batched_neighbours};
-use super::{fluid_boundary_terms, lane_max, lane_sum};
+use super::Particle;
+use super::boundary::{PairSums, fluid_boundary_terms, lane_max, lane_sum};
+use super::neighbours::{LANES, Lane, Lanes, NbBuf, ZERO_LANE, batched_neighbours};
 use crate::backend::Setup;
 use crate::neighbour::cells::{CellList, layer_start};
 use crate::physics::PairConsts;
