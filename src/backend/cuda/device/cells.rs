@@ -97,12 +97,18 @@ impl CudaBackend {
         p.np = last as u32;
         let (first_u, n_u, nkeys_u) = (first as u32, n as u32, nkeys as u32);
         let st = self.stream.clone();
-        let begin = if bound {
-            &mut self.begin_b
-        } else {
-            &mut self.begin_f
-        };
-        st.memset_zeros(begin).map_err(cu)?;
+        // The begin array of this sort (boundary or fluid); a macro, as `self.mark` between the
+        // launches needs all of self.
+        macro_rules! begin {
+            () => {
+                if bound {
+                    &mut self.begin_b
+                } else {
+                    &mut self.begin_f
+                }
+            };
+        }
+        st.memset_zeros(begin!()).map_err(cu)?;
         if n > 0 {
             let bound_i = bound as i32;
             let null = 0u64;
@@ -113,7 +119,7 @@ impl CudaBackend {
                 .arg(&self.pos)
                 .arg(&self.out)
                 .arg(&mut self.key)
-                .arg(&mut *begin);
+                .arg(begin!());
             match self.window.as_mut() {
                 Some(w) if !bound => l.arg(&mut w.bbox),
                 _ => l.arg(&null),
@@ -121,14 +127,9 @@ impl CudaBackend {
             unsafe { l.launch(cfg(n, BS)) }?;
         }
         self.mark("sort: cell keys")?;
-        let begin = if bound {
-            &mut self.begin_b
-        } else {
-            &mut self.begin_f
-        };
         let nblocks = nkeys.div_ceil(1024) as u32;
         let mut l = self.f.scan_blocks.args(&st);
-        l.arg(&nkeys_u).arg(&mut *begin).arg(&mut self.block_sum);
+        l.arg(&nkeys_u).arg(begin!()).arg(&mut self.block_sum);
         unsafe {
             l.launch(LaunchConfig {
                 grid_dim: (nblocks, 1, 1),
@@ -149,29 +150,23 @@ impl CudaBackend {
         l.arg(&nkeys_u)
             .arg(&first_u)
             .arg(&self.block_sum)
-            .arg(&mut *begin);
+            .arg(begin!());
         unsafe { l.launch(cfg(nkeys, BS)) }?;
         self.mark("sort: scan")?;
         if n == 0 {
             return Ok(());
         }
-        let begin = if bound {
-            &mut self.begin_b
-        } else {
-            &mut self.begin_f
-        };
         let mut l = self.f.scatter.args(&st);
         l.arg(&first_u)
             .arg(&n_u)
             .arg(&self.key)
-            .arg(&mut *begin)
+            .arg(begin!())
             .arg(&mut self.perm);
         unsafe { l.launch(cfg(n, BS)) }?;
         self.mark("sort: scatter")?;
-        let begin = if bound { &self.begin_b } else { &self.begin_f };
         let mut l = self.f.sort_cells.args(&st);
         l.arg(&nkeys_u)
-            .arg(begin)
+            .arg(&*begin!())
             .arg(&self.idp)
             .arg(&mut self.perm);
         unsafe { l.launch(cfg(nkeys, BS)) }?;
