@@ -1,4 +1,5 @@
-//! Compiles the CUDA kernels of `cuda/` to PTX and embeds them (issue: CUDA backend).
+//! Compiles the CUDA kernels of `cuda/` to PTX and to a fat binary with sm_90 machine code,
+//! and embeds both (issue: CUDA backend).
 //!
 //! nvcc is looked up in `$NVCC`, `$CUDA_HOME/bin`, `PATH`, and `.cuda/nvidia/cu13/bin` (the
 //! toolkit `scripts/install-cuda.sh` installs from PyPI). Without nvcc the build succeeds
@@ -54,12 +55,34 @@ fn main() {
         .arg(&out)
         .status();
     match status {
+        Ok(s) if s.success() => {}
+        Ok(s) => panic!("nvcc failed on cuda/sph.cu ({s}): the CUDA kernels do not compile"),
+        Err(e) => panic!("could not run {}: {e}", nvcc.display()),
+    }
+    // The module the driver loads: a fat binary with the machine code (SASS) for sm_90
+    // (H100, H200) and the PTX for any later card. From PTX alone the driver compiles the
+    // whole module at every start (ptxas takes about 30 s on its 6 MB), which a sweep of
+    // short runs pays each run. The PTX text stays embedded as well, for the launch check
+    // of the kernels' parameters (backend/cuda/launch.rs).
+    let fatbin = out.with_extension("fatbin");
+    let status = Command::new(&nvcc)
+        .args([
+            "-fatbin",
+            "-gencode",
+            "arch=compute_90,code=[sm_90,compute_90]",
+        ])
+        .arg(&out)
+        .arg("-o")
+        .arg(&fatbin)
+        .status();
+    match status {
         Ok(s) if s.success() => {
             println!("cargo::rustc-cfg=sphyrna_cuda");
             println!("cargo::rustc-env=SPHYRNA_PTX_PATH={}", out.display());
+            println!("cargo::rustc-env=SPHYRNA_FATBIN_PATH={}", fatbin.display());
             println!("cargo::rustc-env=SPHYRNA_NVCC={}", nvcc.display());
         }
-        Ok(s) => panic!("nvcc failed on cuda/sph.cu ({s}): the CUDA kernels do not compile"),
+        Ok(s) => panic!("nvcc -fatbin failed on the PTX of cuda/sph.cu ({s})"),
         Err(e) => panic!("could not run {}: {e}", nvcc.display()),
     }
 }

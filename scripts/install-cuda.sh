@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs nvcc 13.0 from PyPI into .cuda/ (git-ignored), where build.rs finds it. Needs
-# python3 with pip; no GPU needed (PTX is compiled for compute_90 and JIT-loaded by the driver).
+# python3 with pip; no GPU needed (build.rs compiles the kernels to sm_90 machine code and
+# compute_90 PTX, which the driver compiles for other cards).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [[ -x .cuda/nvidia/cu13/bin/nvcc ]]; then

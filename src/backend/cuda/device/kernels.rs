@@ -1,7 +1,7 @@
 //! Which kernels a run loads: one PTX variant per (kernel, viscosity, density diffusion,
 //! dimension, pair loop), so a case runs only the code it uses (numerics.md B6).
 
-use super::{PTX, cu};
+use super::{FATBIN, PTX, cu};
 use crate::backend::Setup;
 use crate::backend::cuda::launch::{Kernel, ptx_signatures};
 use crate::case::params::{DensityDiffusion, KernelKind, ViscoKind};
@@ -132,8 +132,11 @@ pub fn variant_names(s: &Setup, pairs: PairLoop) -> (String, String) {
     )
 }
 
+/// The module from the embedded fat binary: the driver runs its sm_90 code on an H100 or
+/// H200 as it is and compiles its PTX only for other cards.
 pub(super) fn load_module(ctx: &Arc<CudaContext>) -> Result<Arc<cudarc::driver::CudaModule>> {
-    ctx.load_module(Ptx::from_src(PTX)).map_err(cu)
+    ctx.load_module(Ptx::from_binary(FATBIN.to_vec()))
+        .map_err(cu)
 }
 
 impl Funcs {

@@ -23,7 +23,10 @@ use kernels::Funcs;
 use memory::{device_bytes, pterms_split};
 use std::sync::Arc;
 
+/// The kernels' PTX (read for their parameter lists) and the fat binary the driver loads
+/// (sm_90 machine code, and the PTX for later cards: build.rs).
 pub(super) const PTX: &str = include_str!(env!("SPHYRNA_PTX_PATH"));
+pub(super) const FATBIN: &[u8] = include_bytes!(env!("SPHYRNA_FATBIN_PATH"));
 /// Threads per block: interaction kernels (numerics.md B7) and the rest.
 const BS_FORCES: u32 = 128;
 const BS: u32 = 256;
@@ -522,7 +525,7 @@ impl Backend for CudaBackend {
             None => format!("all {} cells", self.nc_full),
         };
         format!(
-            "GPU {} ({} MiB, {} MiB free), PTX compute_90; Kernels: {}; {cells}",
+            "GPU {} ({} MiB, {} MiB free), sm_90 code + compute_90 PTX; Kernels: {}; {cells}",
             self.name,
             total >> 20,
             free >> 20,
