@@ -148,9 +148,27 @@ __device__ __forceinline__ void cell_of(const SphParams& p, double x, double y, 
     window_cell(p, gx, gy, gz, cx, cy, cz);
 }
 
-// Sort keys of particles [first, np): the window cell index, or ncells for excluded particles
-// and (bound != 0, the boundary sort) for boundary particles outside the window, which then
-// are in no cell: no fluid particle is within 2h of them (the window's margin). Counts per
+// Rank of full-grid cell (gx, gy, gz), outside the window, among the full grid's cells outside
+// the window in the grid's order (x fastest): its linear index less the window cells before
+// it. The boundary sort keys such a cell ncells + 1 + rank, so that each is a bucket of its
+// own after the window's cells (keys up to the full grid's count): a single bucket for all of
+// them, ordered by id with one thread, took minutes for SPHERIC-2 at 4 M particles, whose
+// fluid fills a corner of the tank (nineteenth session, H200).
+__device__ __forceinline__ unsigned outside_rank(const SphParams& p, int gx, int gy, int gz) {
+    const unsigned lin = (unsigned)gx + (unsigned)p.gn[0] * ((unsigned)gy + (unsigned)p.gn[1] * (unsigned)gz);
+    const int x = gx - p.cell_off[0], y = gy - p.cell_off[1], z = gz - p.cell_off[2];
+    unsigned before = (unsigned)min(max(z, 0), p.ncz) * (unsigned)(p.ncx * p.ncy);  // whole layers
+    if (z >= 0 && z < p.ncz) {
+        before += (unsigned)min(max(y, 0), p.ncy) * (unsigned)p.ncx;  // whole rows of its layer
+        if (y >= 0 && y < p.ncy) before += (unsigned)min(max(x, 0), p.ncx);
+    }
+    return lin - before;
+}
+
+// Sort keys of particles [first, np): the window cell index, or ncells for excluded particles;
+// (bound != 0, the boundary sort) a boundary particle outside the window gets ncells + 1 +
+// outside_rank of its cell, after the window's cells, and is then in no cell of the
+// neighbour search: no fluid particle is within 2h of it (the window's margin). Counts per
 // key by atomics into begin[key + 1] (the begin array, zeroed, serves as the counts: see
 // scan_blocks and scatter; the order within a cell is fixed afterwards by id). bbox (6 ints,
 // may be null) receives the fluid's extent in full-grid cells: min x, y, z, then max x, y, z.
@@ -166,24 +184,42 @@ extern "C" __global__ void cell_keys(const SphParams p, unsigned first, int boun
             global_cell(p, pos[3 * i], pos[3 * i + 1], pos[3 * i + 2], gx, gy, gz);
             int cx, cy, cz;
             if (window_cell(p, gx, gy, gz, cx, cy, cz) || !bound) k = cx + p.ncx * (cy + p.ncy * cz);
+            else k = p.ncells + 1 + outside_rank(p, gx, gy, gz);
             fluid = i >= p.npb;
         }
         key[i - first] = k;
         atomicAdd(&begin[k + 1], 1u);
     }
     if (bbox == nullptr) return;  // uniform: a kernel argument
-    // One atomic per warp and bound.
+    // The block's extent (warp reductions, then one warp over the warps' results), and an
+    // atomic only where it would change bbox: the six words are one L2 line, whose atomics
+    // the card serialises, so one atomic per warp and bound (0.77 M a step at 4 M
+    // particles) cost about a quarter of the 2-D step on the H100 (nineteenth session).
+    __shared__ int warp_box[6][32];
     const int big = 0x7fffffff;
-    int lo[3] = {fluid ? gx : big, fluid ? gy : big, fluid ? gz : big};
-    int hi[3] = {fluid ? gx : -1, fluid ? gy : -1, fluid ? gz : -1};
+    int b[6] = {fluid ? gx : big, fluid ? gy : big, fluid ? gz : big, fluid ? gx : -1, fluid ? gy : -1, fluid ? gz : -1};
+    const unsigned lane = threadIdx.x & 31, w = threadIdx.x >> 5, nw = (blockDim.x + 31) >> 5;
     for (int a = 0; a < 3; a++) {
-        lo[a] = __reduce_min_sync(0xffffffffu, lo[a]);
-        hi[a] = __reduce_max_sync(0xffffffffu, hi[a]);
+        b[a] = __reduce_min_sync(0xffffffffu, b[a]);
+        b[3 + a] = __reduce_max_sync(0xffffffffu, b[3 + a]);
     }
-    if ((threadIdx.x & 31) == 0 && lo[0] != big) {
-        for (int a = 0; a < 3; a++) {
-            atomicMin(&bbox[a], lo[a]);
-            atomicMax(&bbox[3 + a], hi[a]);
+    if (lane == 0)
+        for (int a = 0; a < 6; a++) warp_box[a][w] = b[a];
+    __syncthreads();
+    if (w != 0) return;
+    for (int a = 0; a < 6; a++) b[a] = lane < nw ? warp_box[a][lane] : (a < 3 ? big : -1);
+    for (int a = 0; a < 3; a++) {
+        b[a] = __reduce_min_sync(0xffffffffu, b[a]);
+        b[3 + a] = __reduce_max_sync(0xffffffffu, b[3 + a]);
+    }
+    if (lane < 6 && b[0] != big) {
+        // Lane a settles bound a; a plain read first skips the atomic once bbox holds it.
+        const int v = b[lane];
+        volatile int* t = bbox + lane;
+        if (lane < 3) {
+            if (v < *t) atomicMin(bbox + lane, v);
+        } else if (v > *t) {
+            atomicMax(bbox + lane, v);
         }
     }
 }
@@ -262,18 +298,47 @@ extern "C" __global__ void scatter(unsigned first, unsigned n, const unsigned* k
     perm[slot] = first + t;
 }
 
-// Deterministic order within each cell (the atomics above are not): sort each cell's range
-// of perm by particle id. Cells hold a few tens of particles; insertion sort.
-extern "C" __global__ void sort_cells_by_id(unsigned nkeys, const unsigned* begin, const unsigned* idp, unsigned* perm) {
-    unsigned c = blockIdx.x * blockDim.x + threadIdx.x;
-    if (c >= nkeys) return;
-    unsigned b = begin[c], e = begin[c + 1];
+// Deterministic order within each cell (the atomics above are not): each cell's range of
+// perm sorted by particle id, one thread a cell.
+//
+// Up to N particles (cells of h hold about 2 in 2-D, at most 4 in the dam break at 4 M, and
+// about 8 in 3-D at h = 2 dp): the cell's indices and ids are loaded
+// into registers (independent loads, no chain), each particle's slot is its rank, the number
+// of smaller ids in the cell (ids are unique), and the indices are written to their slots.
+template <int N>
+__device__ __forceinline__ void sort_cell_by_rank(unsigned b, unsigned n, const unsigned* idp, unsigned* perm) {
+    unsigned v[N], id[N];
+#pragma unroll
+    for (int k = 0; k < N; k++) {
+        v[k] = k < n ? perm[b + k] : 0u;
+        id[k] = k < n ? idp[v[k]] : 0xffffffffu;
+    }
+#pragma unroll
+    for (int k = 0; k < N; k++) {
+        unsigned r = 0;
+#pragma unroll
+        for (int m = 0; m < N; m++) r += id[m] < id[k];
+        if (k < n) perm[b + r] = v[k];
+    }
+}
+// Larger buckets (cells of 2h/3 or coarser, a step's excluded particles): insertion sort in
+// place, with one thread; no bucket holds many (see outside_rank).
+__device__ void sort_cell_by_insertion(unsigned b, unsigned e, const unsigned* idp, unsigned* perm) {
     for (unsigned i = b + 1; i < e; i++) {
         unsigned v = perm[i], id = idp[v];
         unsigned j = i;
         while (j > b && idp[perm[j - 1]] > id) { perm[j] = perm[j - 1]; j--; }
         perm[j] = v;
     }
+}
+extern "C" __global__ void sort_cells_by_id(unsigned nkeys, const unsigned* begin, const unsigned* idp, unsigned* perm) {
+    unsigned c = blockIdx.x * blockDim.x + threadIdx.x;
+    if (c >= nkeys) return;
+    const unsigned b = begin[c], n = begin[c + 1] - b;
+    if (n < 2) return;
+    if (n <= 8) sort_cell_by_rank<8>(b, n, idp, perm);
+    else if (n <= 16) sort_cell_by_rank<16>(b, n, idp, perm);
+    else sort_cell_by_insertion(b, b + n, idp, perm);
 }
 
 // Gathers: dst[i] = src[perm[i]] for i in [first, first + n).

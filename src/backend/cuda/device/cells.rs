@@ -91,8 +91,14 @@ impl CudaBackend {
         let np = self.np();
         let last = if bound { self.p.npb as usize } else { np };
         let n = last - first;
-        let nc = self.p.ncells as usize;
-        let nkeys = nc + 1;
+        // Keys: the window's cells, then the excluded (fluid); the boundary's particles outside
+        // the window take keys after those, one a full-grid cell (cuda/sph.cu outside_rank),
+        // up to the full grid's count.
+        let nkeys = if bound {
+            self.nc_full + 1
+        } else {
+            self.p.ncells as usize + 1
+        };
         let mut p = self.p;
         p.np = last as u32;
         let (first_u, n_u, nkeys_u) = (first as u32, n as u32, nkeys as u32);
