@@ -74,6 +74,30 @@ fn gpu_check_passes_on_the_kernel_emulator() {
     eprintln!("built without CUDA (no nvcc): the emulated gpu-check needs the PTX; skipped");
 }
 
+/// `sphyrna run` of a shipped case on the GPU path of the kernel emulator in `emu` (its own
+/// build folder, as EMU_CXXFLAGS differ), with extra environment `env`.
+#[cfg(sphyrna_cuda)]
+fn emulated_run(
+    case: &str,
+    dp: &str,
+    tmax: &str,
+    out_dir: &std::path::Path,
+    emu: &std::path::Path,
+    env: &[(&str, &str)],
+) -> std::process::Output {
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let _ = std::fs::remove_dir_all(out_dir);
+    std::process::Command::new(root.join("scripts/emu-gpu.sh"))
+        .arg(env!("CARGO_BIN_EXE_sphyrna"))
+        .args(["run", &format!("{}/cases/{case}_Def.xml", root.display())])
+        .arg(out_dir)
+        .args(["--gpu", "--dp", dp, "--tmax", tmax, "--tout", tmax, "-q"])
+        .env("EMU_DIR", emu)
+        .envs(env.iter().copied())
+        .output()
+        .expect("scripts/emu-gpu.sh runs")
+}
+
 /// The buffered pair loop (cuda/sph.cu `for_neighbours_buffered`, SPHYRNA_GPU_PAIRS) must give
 /// the lock step's results bit for bit: each lane meets the same neighbours in the same order,
 /// whenever its warp flushes. The emulator is built with 12 slots a lane instead of 40, so that
@@ -85,10 +109,7 @@ fn gpu_check_passes_on_the_kernel_emulator() {
 #[cfg(sphyrna_cuda)]
 #[test]
 fn buffered_pair_loop_gives_the_lock_steps_results_bit_for_bit() {
-    use std::path::PathBuf;
-    use std::process::Command;
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let tmp = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    let tmp = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
     let emu = tmp.join("emu-slots12");
     for (case, dp, tmax, reach) in [
         ("DamBreak2D", "0.02", "0.1", "2"),
@@ -98,18 +119,12 @@ fn buffered_pair_loop_gives_the_lock_steps_results_bit_for_bit() {
         let mut parts = Vec::new();
         for pairs in ["lockstep", "buffered"] {
             let out_dir = tmp.join(format!("pairs-{case}-{pairs}"));
-            let _ = std::fs::remove_dir_all(&out_dir);
-            let out = Command::new(root.join("scripts/emu-gpu.sh"))
-                .arg(env!("CARGO_BIN_EXE_sphyrna"))
-                .args(["run", &format!("{}/cases/{case}_Def.xml", root.display())])
-                .arg(&out_dir)
-                .args(["--gpu", "--dp", dp, "--tmax", tmax, "--tout", tmax, "-q"])
-                .env("EMU_DIR", &emu)
-                .env("EMU_CXXFLAGS", "-DPAIR_SLOTS=12")
-                .env("SPHYRNA_GPU_PAIRS", pairs)
-                .env("SPHYRNA_GPU_REACH", reach)
-                .output()
-                .expect("scripts/emu-gpu.sh runs");
+            let env = [
+                ("EMU_CXXFLAGS", "-DPAIR_SLOTS=12"),
+                ("SPHYRNA_GPU_PAIRS", pairs),
+                ("SPHYRNA_GPU_REACH", reach),
+            ];
+            let out = emulated_run(case, dp, tmax, &out_dir, &emu, &env);
             assert!(
                 out.status.success(),
                 "{case} with {pairs}: {}",
@@ -128,4 +143,55 @@ fn buffered_pair_loop_gives_the_lock_steps_results_bit_for_bit() {
             "{case}: the buffered pair loop changed Part_0001.bi4"
         );
     }
+}
+
+/// The sort's buckets stay small when the cell window leaves boundary particles outside it
+/// (SPHERIC-2: the fluid fills one corner of the tank). Such particles once shared one
+/// bucket, which the order-in-cells kernel sorts with one thread: at 4 M particles a run did
+/// not finish its first step in minutes (nineteenth session, H200). Each full-grid cell
+/// outside the window is a bucket of its own now (cuda/sph.cu `outside_rank`).
+#[cfg(sphyrna_cuda)]
+#[test]
+fn boundary_outside_the_cell_window_is_sorted_in_small_buckets() {
+    let tmp = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    let out_dir = tmp.join("buckets-Spheric2");
+    let env = [("SPHYRNA_GPU_WINDOW", "1"), ("SPHYRNA_PROFILE", "1")];
+    let out = emulated_run(
+        "Spheric2",
+        "0.04",
+        "0.002",
+        &out_dir,
+        &tmp.join("emu"),
+        &env,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let log = std::fs::read_to_string(out_dir.join("Run.out")).unwrap();
+    let line = log
+        .lines()
+        .find(|l| l.contains("GPU phases"))
+        .unwrap_or_else(|| panic!("no GPU phases line in:\n{log}"));
+    let numbers_after = |key: &str| -> Vec<usize> {
+        let rest = &line[line.find(key).unwrap_or_else(|| panic!("{key} in {line}")) + key.len()..];
+        rest.split(|c: char| !c.is_ascii_digit())
+            .filter(|s| !s.is_empty())
+            .take(2)
+            .map(|s| s.parse().unwrap())
+            .collect()
+    };
+    // The window leaves cells out (else there is nothing to test).
+    let w = numbers_after("cell window ");
+    assert!(w[0] < w[1], "the window covers the whole grid: {line}");
+    // Cells of h = 2 dp hold 8 fluid particles, boundary cells about as many; with the
+    // boundary outside the window in one bucket, this run had 2,992 in it.
+    let b = numbers_after("at most ");
+    assert!(
+        b[0] <= 32 && b[1] <= 32,
+        "a sort bucket holds {} fluid or {} boundary particles: {line}",
+        b[0],
+        b[1]
+    );
 }

@@ -2,6 +2,11 @@
 //! the stream at the end of each phase, and a phase's time is the device time between its
 //! event and the one before, so the stream is not stopped after each phase. The events are
 //! read in batches (reading one waits for it, and the run goes on in between).
+//!
+//! Unsynchronised, a phase's time also holds any wait of the card for the host to queue the
+//! phase's kernels (after the step's dt copy, say), so a short kernel that follows a wait can
+//! look long. `SPHYRNA_PROFILE=sync` waits for the stream at each mark instead: each phase
+//! then costs its kernels plus one launch latency, an upper bound for the short ones.
 
 use super::device::cu;
 use crate::error::Result;
@@ -18,6 +23,8 @@ pub(super) struct PhaseTimer {
     pending: Vec<(&'static str, CudaEvent)>,
     /// Seconds per phase, in order of first use.
     totals: Vec<(&'static str, f64)>,
+    /// Wait for the stream at each mark (`SPHYRNA_PROFILE=sync`).
+    sync: bool,
 }
 
 /// Books to `totals` the device time of each of `pending`'s phases, the first measured from
@@ -40,16 +47,20 @@ fn book(
 }
 
 impl PhaseTimer {
-    pub(super) fn new(st: &CudaStream) -> Result<Self> {
+    pub(super) fn new(st: &CudaStream, sync: bool) -> Result<Self> {
         Ok(Self {
             last: record(st)?,
             pending: Vec::with_capacity(BATCH),
             totals: Vec::new(),
+            sync,
         })
     }
 
     /// Ends `phase`: the work queued on `st` since the previous mark is booked to it.
     pub(super) fn mark(&mut self, st: &CudaStream, phase: &'static str) -> Result<()> {
+        if self.sync {
+            st.synchronize().map_err(cu)?;
+        }
         self.pending.push((phase, record(st)?));
         if self.pending.len() >= BATCH {
             book(&mut self.totals, &self.last, &self.pending)?;

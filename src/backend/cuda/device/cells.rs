@@ -170,13 +170,15 @@ impl CudaBackend {
             .arg(&mut self.perm);
         unsafe { l.launch(cfg(n, BS)) }?;
         self.mark("sort: scatter")?;
-        let mut l = self.f.sort_cells.args(&st);
-        l.arg(&nkeys_u)
-            .arg(&*begin!())
-            .arg(&self.idp)
-            .arg(&mut self.perm);
-        unsafe { l.launch(cfg(nkeys, BS)) }?;
-        self.mark("sort: order in cells")?;
+        if self.cell_order {
+            let mut l = self.f.sort_cells.args(&st);
+            l.arg(&nkeys_u)
+                .arg(&*begin!())
+                .arg(&self.idp)
+                .arg(&mut self.perm);
+            unsafe { l.launch(cfg(nkeys, BS)) }?;
+            self.mark("sort: order in cells")?;
+        }
         self.gather_all()?;
         self.mark("sort: gathers + cell positions")
     }

@@ -107,8 +107,11 @@ pub struct CudaBackend {
     window: Option<WindowState>,
     /// Cells of the full grid (the per-cell arrays are sized for it).
     nc_full: usize,
-    /// Device time per phase of a step by CUDA events (`SPHYRNA_PROFILE=1`; each kernel of
-    /// the sort is a phase of its own).
+    /// Order within a cell by id after the sort (`SPHYRNA_GPU_CELL_ORDER=0` skips it, for
+    /// benchmarks only: the atomics' order then varies from run to run).
+    cell_order: bool,
+    /// Device time per phase of a step by CUDA events (`SPHYRNA_PROFILE=1`, or `=sync` to
+    /// wait for the stream at each phase's end; each kernel of the sort is a phase of its own).
     prof: Option<PhaseTimer>,
 }
 
@@ -200,6 +203,7 @@ impl CudaBackend {
         let mut b = CudaBackend {
             window,
             nc_full: nc,
+            cell_order: std::env::var_os("SPHYRNA_GPU_CELL_ORDER").is_none_or(|v| v != "0"),
             mp,
             kernels,
             motion: crate::motion::Motion::new(s.bodies.clone(), time),
@@ -227,7 +231,7 @@ impl CudaBackend {
             dt_modif: 0,
             np0: np,
             prof: match std::env::var_os("SPHYRNA_PROFILE") {
-                Some(_) => Some(PhaseTimer::new(&stream)?),
+                Some(v) => Some(PhaseTimer::new(&stream, v == "sync")?),
                 None => None,
             },
             name,
@@ -603,8 +607,22 @@ impl Backend for CudaBackend {
                 w.changes
             )
         });
+        // The most particles in one bucket of the last fluid and boundary sorts (a crowded
+        // bucket makes the order-in-cells kernel, one thread a bucket, slow: tests/gpu_emulated.rs).
+        let most = |b: &CudaSlice<u32>, nkeys: usize| {
+            self.stream
+                .clone_dtoh(&b.slice(0..nkeys + 1))
+                .ok()
+                .and_then(|b| b.windows(2).map(|w| w[1].wrapping_sub(w[0])).max())
+                .unwrap_or(0)
+        };
+        let crowd = format!(
+            "; at most {} fluid and {} boundary particles in a sort bucket",
+            most(&self.begin_f, self.p.ncells as usize + 1),
+            most(&self.begin_b, self.nc_full + 1)
+        );
         Some(format!(
-            "GPU phases (CUDA events): {} of {:.3} s{win}",
+            "GPU phases (CUDA events): {} of {:.3} s{win}{crowd}",
             parts.join(", "),
             tot
         ))
