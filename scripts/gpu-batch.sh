@@ -101,6 +101,9 @@ case $cmd in
   run)
     out=${OUT:-$dir/out}
     mkdir -p "$out"
+    # Builds before 3143a02 carry PTX only, which the driver compiles at every start (16.6 s
+    # on the H100) unless its cache holds the result: give it room for several builds.
+    export CUDA_CACHE_PATH=${CUDA_CACHE_PATH:-/tmp/sphyrna-cuda-cache} CUDA_CACHE_MAXSIZE=${CUDA_CACHE_MAXSIZE:-4294967296}
     exec > >(tee -a "$out/log.txt") 2>&1
     cat "$dir/builds.txt" 2>/dev/null || true
     nvidia-smi --query-gpu=name,memory.total,driver_version,clocks.max.sm --format=csv,noheader || true
