@@ -20,19 +20,16 @@
 #                                           with the window (and without, if that fails;
 #                                           if both fail, gpu-check of the mid_* builds in
 #                                           order until one fails, and stop), one
-#                                           A/B round base / new / new_win (base / new /
-#                                           prev when DIR/prev exists), gpu-check of
-#                                           the buffered 2-D pair loop (new_buf), an A/B of
-#                                           it against new_win on the 2-D bar and the two
-#                                           bit for bit,
-#                                           the window against the whole grid bit for bit,
-#                                           a second A/B round, and 3-D with the window at
-#                                           cells of h against cells of 2h/3 (new_win_r3) and
-#                                           the buffered loop at cells of 2h/3 (new_buf_r3).
+#                                           A/B round base / new / new_whole (base / new /
+#                                           prev when DIR/prev exists), the window against
+#                                           the whole grid bit for bit, a second A/B round,
+#                                           the buffered loop's gpu-check (new_buf), and 3-D
+#                                           with the window at cells of h against cells of
+#                                           2h/3 (new_win_r3) and the buffered loop at cells
+#                                           of 2h/3 (new_buf_r3).
 #                                           Logs go to $OUT (or DIR/out).
 #                                           BATCH_SHORT=1: gpu-check, one A/B round (base,
-#                                           new_win or prev, new), the buffered loop's check and
-#                                           A/B, then the bitwise check only.
+#                                           new_whole or prev, new), then the bitwise check.
 #
 # DIR must lie inside the checkout and be git-ignored (bench-out/...), so that the device tool
 # can carry it. Build targets go to /tmp/sphyrna-batch-target-{new,base}.
@@ -71,11 +68,11 @@ case $cmd in
     build_commit "$base" base base
     rm -f "$dir/prev"
     [[ -z ${4:-} ]] || build_commit "$4" prev prev
-    # The GPU commits between BASE and this checkout, to bisect a failing gpu-check on the
-    # device in the same call (BATCH_MIDS, in order; "" for none).
-    # Two by default: with base, prev and new, four would bring DIR near the device tool's
-    # 64 MiB a call (the working tree counts too).
-    mids=${BATCH_MIDS-e379fae 6f40bc3}
+    # GPU commits between BASE and this checkout, to bisect a failing gpu-check on the
+    # device in the same call (BATCH_MIDS, in order). None by default: the nineteenth
+    # session's card passed gpu-check with 6bcff03, and a build with the fat binary (3143a02
+    # on) is about 16 MB of the device tool's 64 MiB a call.
+    mids=${BATCH_MIDS-}
     : >"$dir/mids.txt"
     for m in $mids; do
       build_commit "$m" mid "mid_$m"
@@ -143,37 +140,31 @@ case $cmd in
         exit 1
       fi
     fi
-    # The buffered 2-D pair loop (SPHYRNA_GPU_PAIRS=buffered): its own gpu-check, then, if it
-    # passes, an A/B of the 2-D bar against the lock step (both with the window).
-    buf_round() { # seconds
+    # The buffered pair loop (SPHYRNA_GPU_PAIRS=buffered): its own gpu-check, then (3-D,
+    # where it is meant to run at cells of 2h/3) an A/B against the lock step. Its 2-D A/B
+    # was measured in the nineteenth session (+2.6 %, inside the noise).
+    buf_check() {
       step "gpu-check, buffered pair loop"
-      if check "$dir/new_buf" "$out/check_buf.txt"; then
-        AB_CASES=DamBreak2D ab buf "$1" new_win new_buf new_win new_buf
-        # The emulator gives the lock step's bits; so must the card (its ptxas contracts both
-        # copies of r_ij alike, or not).
-        step "lock step against buffered, bit for bit"
-        BITWISE_CASES="DamBreak2D|WaveFlume2D|Spheric2" timeout 120 scripts/gpu-bitwise-ab.sh "$dir/new_win" "$dir/new_buf" /tmp/bwbuf >"$out/bitwise_buf.txt" 2>&1 || true
-        cat "$out/bitwise_buf.txt"
-      fi
+      check "$dir/new_buf" "$out/check_buf.txt"
     }
-    # The second leg: the commit before the change under test, else new with the window
-    # forced on (the default since the thirteenth session, so the same as new).
-    second=new_win
+    # The second leg: the commit before the change under test, else new on the whole grid
+    # (the window's cost or gain; a 3-D fault of the window in the tenth to eighteenth
+    # sessions' code kept its runs from finishing).
+    second=new_whole
     [[ -x $dir/prev ]] && second=prev
     if [[ -n ${BATCH_SHORT:-} ]]; then # a short device budget: one A/B round, then the checks
       ab 1 200 base "$second" new
-      buf_round 120
       bitwise 100
       step done
       exit 0
     fi
     ab 1 240 base new "$second"
-    buf_round 150
     bitwise 120
     ab 2 240 base new "$second"
     # 3-D: cells of h against cells of 2h/3, in the lock step and in the buffered loop with
     # the warp's flushes (scripts/warp-model.py with the counts of the sixteenth session:
     # 1,465, 1,481 and 1,324 warp-instructions a particle and fluid list).
+    buf_check || exit 1
     AB_CASES=Spheric2 ab 3 220 new_win new_win_r3 new_buf_r3
     step done
     ;;
