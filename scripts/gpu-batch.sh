@@ -26,7 +26,8 @@
 #                                           the buffered loop's gpu-check (new_buf), and 3-D
 #                                           with the window at cells of h against cells of
 #                                           2h/3 (new_win_r3) and the buffered loop at cells
-#                                           of 2h/3 (new_buf_r3).
+#                                           of 2h/3 (new_buf_r3), and a 2-D profile without
+#                                           the order in cells.
 #                                           Logs go to $OUT (or DIR/out).
 #                                           BATCH_SHORT=1: gpu-check, one A/B round (base,
 #                                           new_whole or prev, new), then the bitwise check.
@@ -166,6 +167,13 @@ case $cmd in
     # 1,465, 1,481 and 1,324 warp-instructions a particle and fluid list).
     buf_check || exit 1
     AB_CASES=Spheric2 ab 3 220 new_win new_win_r3 new_buf_r3
+    # The event profile books about 0.8 ms a 2-D step to the order in cells, which a run
+    # without that kernel does not save (nineteenth session): without it, does the time move
+    # to the next phase (the profile's attribution) or go (the kernel, slow only profiled)?
+    step "2-D profile without the order in cells"
+    SPHYRNA_GPU_CELL_ORDER=0 SPHYRNA_PROFILE=1 timeout 60 "$dir/new" run cases/DamBreak2D_Def.xml /tmp/prof_noorder \
+      --gpu --dp 0.0007 --tmax 0.005 --tout 0.005 -q >/dev/null 2>&1
+    grep 'GPU phases' /tmp/prof_noorder/Run.out | tee "$out/profile_noorder.txt"
     step done
     ;;
   *)
