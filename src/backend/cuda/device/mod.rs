@@ -25,8 +25,8 @@ use std::sync::Arc;
 
 /// The kernels' PTX (read for their parameter lists) and the fat binary the driver loads
 /// (sm_90 machine code, and the PTX for later cards: build.rs).
-pub(super) const PTX: &str = include_str!(env!("SPHYRNA_PTX_PATH"));
-pub(super) const FATBIN: &[u8] = include_bytes!(env!("SPHYRNA_FATBIN_PATH"));
+pub(super) static PTX: &str = include_str!(env!("SPHYRNA_PTX_PATH"));
+pub(super) static FATBIN: &[u8] = include_bytes!(env!("SPHYRNA_FATBIN_PATH"));
 /// Threads per block: interaction kernels (numerics.md B7) and the rest.
 const BS_FORCES: u32 = 128;
 const BS: u32 = 256;
