@@ -151,9 +151,9 @@ __device__ __forceinline__ void cell_of(const SphParams& p, double x, double y, 
 // Rank of full-grid cell (gx, gy, gz), outside the window, among the full grid's cells outside
 // the window in the grid's order (x fastest): its linear index less the window cells before
 // it. The boundary sort keys such a cell ncells + 1 + rank, so that each is a bucket of its
-// own after the window's cells (keys up to the full grid's count): a single bucket for all of
-// them, ordered by id with one thread, took minutes for SPHERIC-2 at 4 M particles, whose
-// fluid fills a corner of the tank (nineteenth session, H200).
+// own after the window's cells (keys up to the full grid's count). With a single bucket for
+// all of them, ordered by id with one thread, SPHERIC-2 (whose fluid fills a corner of the
+// tank) did not finish its first step in 80 s at 4 M particles (nineteenth session, H200).
 __device__ __forceinline__ unsigned outside_rank(const SphParams& p, int gx, int gy, int gz) {
     const unsigned lin = (unsigned)gx + (unsigned)p.gn[0] * ((unsigned)gy + (unsigned)p.gn[1] * (unsigned)gz);
     const int x = gx - p.cell_off[0], y = gy - p.cell_off[1], z = gz - p.cell_off[2];

@@ -148,7 +148,7 @@ fn buffered_pair_loop_gives_the_lock_steps_results_bit_for_bit() {
 /// The sort's buckets stay small when the cell window leaves boundary particles outside it
 /// (SPHERIC-2: the fluid fills one corner of the tank). Such particles once shared one
 /// bucket, which the order-in-cells kernel sorts with one thread: at 4 M particles a run did
-/// not finish its first step in minutes (nineteenth session, H200). Each full-grid cell
+/// not finish its first step in 80 s (nineteenth session, H200). Each full-grid cell
 /// outside the window is a bucket of its own now (cuda/sph.cu `outside_rank`).
 #[cfg(sphyrna_cuda)]
 #[test]
