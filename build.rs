@@ -42,8 +42,8 @@ fn main() {
         return;
     };
     let out = PathBuf::from(std::env::var("OUT_DIR").unwrap()).join("sph.ptx");
-    let status = Command::new(&nvcc)
-        .args(["-ptx", "-arch=compute_90", "-O3", "-std=c++17", "-Icuda"])
+    let mut ptx = Command::new(&nvcc);
+    ptx.args(["-ptx", "-arch=compute_90", "-O3", "-std=c++17", "-Icuda"])
         // Extra flags for benchmark builds of kernel variants (e.g. -DFORCES_MIN_BLOCKS=6).
         .args(
             std::env::var("SPHYRNA_NVCC_FLAGS")
@@ -52,37 +52,35 @@ fn main() {
         )
         .arg("cuda/sph.cu")
         .arg("-o")
-        .arg(&out)
-        .status();
-    match status {
-        Ok(s) if s.success() => {}
-        Ok(s) => panic!("nvcc failed on cuda/sph.cu ({s}): the CUDA kernels do not compile"),
-        Err(e) => panic!("could not run {}: {e}", nvcc.display()),
-    }
+        .arg(&out);
+    run(ptx, "nvcc on cuda/sph.cu (the CUDA kernels do not compile)");
     // The module the driver loads: a fat binary with the machine code (SASS) for sm_90
     // (H100, H200) and the PTX for any later card. From PTX alone the driver compiles the
     // whole module at every start (ptxas takes about 30 s on its 6 MB), which a sweep of
     // short runs pays each run. The PTX text stays embedded as well, for the launch check
     // of the kernels' parameters (backend/cuda/launch.rs).
     let fatbin = out.with_extension("fatbin");
-    let status = Command::new(&nvcc)
-        .args([
-            "-fatbin",
-            "-gencode",
-            "arch=compute_90,code=[sm_90,compute_90]",
-        ])
-        .arg(&out)
-        .arg("-o")
-        .arg(&fatbin)
-        .status();
-    match status {
-        Ok(s) if s.success() => {
-            println!("cargo::rustc-cfg=sphyrna_cuda");
-            println!("cargo::rustc-env=SPHYRNA_PTX_PATH={}", out.display());
-            println!("cargo::rustc-env=SPHYRNA_FATBIN_PATH={}", fatbin.display());
-            println!("cargo::rustc-env=SPHYRNA_NVCC={}", nvcc.display());
-        }
-        Ok(s) => panic!("nvcc -fatbin failed on the PTX of cuda/sph.cu ({s})"),
-        Err(e) => panic!("could not run {}: {e}", nvcc.display()),
+    let mut fat = Command::new(&nvcc);
+    fat.args([
+        "-fatbin",
+        "-gencode",
+        "arch=compute_90,code=[sm_90,compute_90]",
+    ])
+    .arg(&out)
+    .arg("-o")
+    .arg(&fatbin);
+    run(fat, "nvcc -fatbin on the PTX of cuda/sph.cu");
+    println!("cargo::rustc-cfg=sphyrna_cuda");
+    println!("cargo::rustc-env=SPHYRNA_PTX_PATH={}", out.display());
+    println!("cargo::rustc-env=SPHYRNA_FATBIN_PATH={}", fatbin.display());
+    println!("cargo::rustc-env=SPHYRNA_NVCC={}", nvcc.display());
+}
+
+/// Runs `cmd`; a failure ends the build with `what` (a kernel that does not compile fails it).
+fn run(mut cmd: Command, what: &str) {
+    match cmd.status() {
+        Ok(s) if s.success() => {}
+        Ok(s) => panic!("{what} failed ({s})"),
+        Err(e) => panic!("could not run {what}: {e}"),
     }
 }
