@@ -85,20 +85,25 @@ pub(super) fn initial_window(
 }
 
 impl CudaBackend {
+    /// Keys of the boundary (`bound`) or fluid sort: the window's cells, then the excluded
+    /// (fluid); the boundary's particles outside the window take keys after those, one a
+    /// full-grid cell (cuda/sph.cu outside_rank), up to the full grid's count. Its begin array
+    /// has one entry more.
+    pub(super) fn sort_keys(&self, bound: bool) -> usize {
+        if bound {
+            self.nc_full + 1
+        } else {
+            self.p.ncells as usize + 1
+        }
+    }
+
     /// Counting sort by cell of [first, np) (boundary at start-up, fluid every step) with the
     /// order within a cell fixed by particle id, so runs are reproducible bit for bit.
     fn sort_range(&mut self, first: usize, bound: bool) -> Result<()> {
         let np = self.np();
         let last = if bound { self.p.npb as usize } else { np };
         let n = last - first;
-        // Keys: the window's cells, then the excluded (fluid); the boundary's particles outside
-        // the window take keys after those, one a full-grid cell (cuda/sph.cu outside_rank),
-        // up to the full grid's count.
-        let nkeys = if bound {
-            self.nc_full + 1
-        } else {
-            self.p.ncells as usize + 1
-        };
+        let nkeys = self.sort_keys(bound);
         let mut p = self.p;
         p.np = last as u32;
         let (first_u, n_u, nkeys_u) = (first as u32, n as u32, nkeys as u32);

@@ -618,8 +618,8 @@ impl Backend for CudaBackend {
         };
         let crowd = format!(
             "; at most {} fluid and {} boundary particles in a sort bucket",
-            most(&self.begin_f, self.p.ncells as usize + 1),
-            most(&self.begin_b, self.nc_full + 1)
+            most(&self.begin_f, self.sort_keys(false)),
+            most(&self.begin_b, self.sort_keys(true))
         );
         Some(format!(
             "GPU phases (CUDA events): {} of {:.3} s{win}{crowd}",
