@@ -44,7 +44,7 @@ fn main() {
     let out = PathBuf::from(std::env::var("OUT_DIR").unwrap()).join("sph.ptx");
     let mut ptx = Command::new(&nvcc);
     ptx.args(["-ptx", "-arch=compute_90", "-O3", "-std=c++17", "-Icuda"])
-        // Extra flags for benchmark builds of kernel variants (e.g. -DFORCES_MIN_BLOCKS=6).
+        // Extra flags for benchmark builds of kernel variants (e.g. -DFORCES_MIN_BLOCKS_3D=9).
         .args(
             std::env::var("SPHYRNA_NVCC_FLAGS")
                 .unwrap_or_default()

@@ -423,6 +423,29 @@ __device__ __forceinline__ void for_rows(const SphParams& p, const unsigned* beg
         }
 }
 
+// near[c] = whether any row of boundary cells that a fluid particle of window cell c walks
+// (for_rows: reach cells each way, before the 3-D clip) holds a boundary particle; one thread
+// a window cell, after each boundary sort. A fluid particle of a cell with near[c] = 0 has no
+// boundary candidate, so fluid_forces skips its boundary walk (the row loop's begin loads and
+// clip) with the same result: in the 2-D dam break at 4 M particles nearly every particle,
+// in SPHERIC-2 most of them.
+extern "C" __global__ void mark_near_boundary(const SphParams p, const unsigned* begin_b, unsigned char* near) {
+    const unsigned c = blockIdx.x * blockDim.x + threadIdx.x;
+    if (c >= p.ncells) return;
+    const int cx = c % p.ncx, cy = (c / p.ncx) % p.ncy, cz = c / (p.ncx * p.ncy);
+    const int r = p.reach;
+    const int x0 = max(cx - r, 0), x1 = min(cx + r, p.ncx - 1);
+    const int y0 = max(cy - r, 0), y1 = min(cy + r, p.ncy - 1);
+    const int z0 = max(cz - r, 0), z1 = min(cz + r, p.ncz - 1);
+    bool any = false;
+    for (int z = z0; z <= z1 && !any; z++)
+        for (int y = y0; y <= y1 && !any; y++) {
+            const unsigned row = p.ncx * (y + p.ncy * z);
+            any = begin_b[row + x0] != begin_b[row + x1 + 1];
+        }
+    near[c] = any;
+}
+
 // Distance along one axis from a particle at c (relative to its cell's corner) to the cell
 // slab a cells away (a < 0: below), cells of edge L; 0 inside the slab.
 __device__ __forceinline__ float slab_gap(float c, int a, float L) {
@@ -626,13 +649,15 @@ extern "C" __global__ void pressure_terms(const SphParams p, const float4* velrh
 
 // Fluid particle i: continuity, pressure (Colagrossi-Landrini form), viscosity, density
 // diffusion (numerics.md A4, A6, A7); gather only, no atomics. Writes (a, drho/dt) and
-// returns the particle's dt terms (its largest viscous-dt term among them). pterms: the
+// returns the particle's dt terms (its largest viscous-dt term among them). near_b: the
+// cells with boundary candidates (mark_near_boundary). pterms: the
 // neighbours' (p_j, 1/rho_j) of pressure_terms. BUF: the pair loop, for_neighbours (0) or
 // for_neighbours_buffered with BUF slots a lane in `slots` (this thread's first slot).
 template <int KERNEL, int VISCO, int DDT, bool D3, int BUF>
 __device__ __forceinline__ DtTerms fluid_forces(const SphParams& p, unsigned i, const float4* __restrict__ posc,
                                                 const float4* __restrict__ velrho, const unsigned* __restrict__ begin_b,
-                                                const unsigned* __restrict__ begin_f, const float2* __restrict__ pterms,
+                                                const unsigned* __restrict__ begin_f,
+                                                const unsigned char* __restrict__ near_b, const float2* __restrict__ pterms,
                                                 float4* __restrict__ acear, unsigned* slots) {
     const float4 pi = posc[i], vi = velrho[i];
     int cx, cy, cz;
@@ -677,8 +702,9 @@ __device__ __forceinline__ DtTerms fluid_forces(const SphParams& p, unsigned i, 
             diff += density_diffusion(1.f, vol_j, vi.w, vj.w, rho_h, fac * r2, inv_r2eta2);  // x ddt_kh_cs0 below
         }
     };
-    for_pairs<D3, BUF>(p, begin_b, posc, pi, cx, cy, cz, slots,
-                       [&](unsigned j, float dx, float dy, float dz, float r2) { pair(j, true, dx, dy, dz, r2); });
+    if (near_b[cx + p.ncx * (cy + p.ncy * cz)])  // else no boundary candidate (mark_near_boundary)
+        for_pairs<D3, BUF>(p, begin_b, posc, pi, cx, cy, cz, slots,
+                           [&](unsigned j, float dx, float dy, float dz, float r2) { pair(j, true, dx, dy, dz, r2); });
     // The boundary sums carry their mass; the fluid sums below are taken with mass 1.
     const float inv_mf = 1.f / p.mass_fluid;
     ax *= inv_mf; ay *= inv_mf; az *= inv_mf; cont *= inv_mf;
@@ -719,27 +745,39 @@ __device__ float bound_continuity(const SphParams& p, unsigned i, const float4* 
     return bound_continuity_with<KERNEL, D3>(p, posc, velrho, begin_f, acear, i, [&](unsigned) { return p.mass_fluid; });
 }
 
-// Force kernels: blocks of 128 (BS_FORCES in device.rs), at least FORCES_MIN_BLOCKS of them
-// resident per SM, which caps the registers at 65536 / (128 FORCES_MIN_BLOCKS). With 8 (64
-// registers, full occupancy) ptxas also keeps the candidate loop free of spills and forms the
-// candidate addresses from the index (BENCHMARKS.md, tenth session).
-#ifndef FORCES_MIN_BLOCKS
-#define FORCES_MIN_BLOCKS 8
+// Force kernels: blocks of 128 (BS_FORCES in device.rs), at least MINB of them resident per
+// SM, which caps the registers at 65536 / (128 MINB) and sets how many warps an SM holds to
+// hide the latency of the candidate loads: 8 blocks, 64 registers and 32 warps; 10 blocks,
+// 48 registers and 40 warps. With 8 ptxas keeps the bar cases' loops (Wendland, artificial
+// viscosity) free of spills and forms the candidate addresses from the index (BENCHMARKS.md,
+// tenth session; laminar and cubic 3-D variants spill 4 to 20 bytes). The lock-step 2-D
+// kernels run with 10 (FORCES_MIN_BLOCKS_2D): the bar's 2-D kernel still needs no spill
+// (laminar and cubic 2-D variants 4 to 20 bytes), and it ran 1.5 % and 1.3 % faster in two
+// rounds on the H200 (twentieth session). The 3-D kernels keep 8 (FORCES_MIN_BLOCKS_3D)
+// unless measured otherwise: at 10 most of them spill 70 to 160 bytes. The buffered loops
+// keep 8 (their slots take 20 KB of shared memory a block).
+#ifndef FORCES_MIN_BLOCKS_2D
+#define FORCES_MIN_BLOCKS_2D 10
 #endif
+#ifndef FORCES_MIN_BLOCKS_3D
+#define FORCES_MIN_BLOCKS_3D 8
+#endif
+#define FORCES_MIN_BLOCKS_BUF 8
 // Each block also writes the maxima of the dt terms of its particles to partial[3 blockIdx.x]
 // (the fused reduction, block_max3), so no pass over the arrays follows.
 // BUF > 0: the buffered pair loop with BUF slots a thread (BUF x 512 bytes of shared memory a
 // block); every variant comes in both forms (`..._2d` and `..._2d_buf`, `..._3d` and
 // `..._3d_buf`; SPHYRNA_GPU_PAIRS).
-#define FLUID_VARIANT(NAME, K, V, D, D3, BUF)                                                                \
-    extern "C" __global__ void __launch_bounds__(FORCES_BLOCK, FORCES_MIN_BLOCKS)                            \
+#define FLUID_VARIANT(NAME, K, V, D, D3, BUF, MINB)                                                          \
+    extern "C" __global__ void __launch_bounds__(FORCES_BLOCK, MINB)                                         \
         NAME(const SphParams p, const float4* posc, const float4* velrho, const unsigned* begin_b,           \
-             const unsigned* begin_f, const float2* pterms, float4* acear, float* partial) {                 \
+             const unsigned* begin_f, const unsigned char* near_b, const float2* pterms, float4* acear,      \
+             float* partial) {                                                                               \
         __shared__ unsigned slots[BUF > 0 ? BUF * FORCES_BLOCK : 1];                                         \
         const unsigned i = p.npb + blockIdx.x * blockDim.x + threadIdx.x;                                    \
         DtTerms t = {0.f, 0.f, 0.f};                                                                         \
-        if (i < p.np) t = fluid_forces<K, V, D, D3, BUF>(p, i, posc, velrho, begin_b, begin_f, pterms,       \
-                                                         acear, slots + threadIdx.x);                        \
+        if (i < p.np) t = fluid_forces<K, V, D, D3, BUF>(p, i, posc, velrho, begin_b, begin_f, near_b,       \
+                                                         pterms, acear, slots + threadIdx.x);                \
         block_max3(t, partial + 3 * blockIdx.x);                                                             \
     }
 // Slots a thread of the buffered 2-D pair loop: 20 KB of shared memory a block (160 KB for the
@@ -752,11 +790,11 @@ __device__ float bound_continuity(const SphParams& p, unsigned i, const float4* 
 #ifndef PAIR_SLOTS
 #define PAIR_SLOTS 40
 #endif
-#define FLUID_DIMS(K, KN, V, VN, D)                                                   \
-    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_2d, K, V, D, false, 0)          \
-    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_2d_buf, K, V, D, false, PAIR_SLOTS) \
-    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_3d, K, V, D, true, 0)          \
-    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_3d_buf, K, V, D, true, PAIR_SLOTS)
+#define FLUID_DIMS(K, KN, V, VN, D)                                                                          \
+    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_2d, K, V, D, false, 0, FORCES_MIN_BLOCKS_2D)               \
+    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_2d_buf, K, V, D, false, PAIR_SLOTS, FORCES_MIN_BLOCKS_BUF) \
+    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_3d, K, V, D, true, 0, FORCES_MIN_BLOCKS_3D)                \
+    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_3d_buf, K, V, D, true, PAIR_SLOTS, FORCES_MIN_BLOCKS_BUF)
 #define FLUID_DDT(K, KN, V, VN) FLUID_DIMS(K, KN, V, VN, 0) FLUID_DIMS(K, KN, V, VN, 1) \
     FLUID_DIMS(K, KN, V, VN, 2) FLUID_DIMS(K, KN, V, VN, 3)
 FLUID_DDT(K_WENDLAND, wendland, V_ARTIFICIAL, artificial)

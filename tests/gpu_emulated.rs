@@ -195,3 +195,35 @@ fn boundary_outside_the_cell_window_is_sorted_in_small_buckets() {
         b[1]
     );
 }
+
+/// Fluid particles of cells without boundary candidates skip their boundary walk (cuda/sph.cu
+/// `mark_near_boundary`); the skip must change no result: the same Part file bit for bit as
+/// with every cell flagged (`SPHYRNA_GPU_NEAR_BOUNDARY=0`), on the dam break (2-D, the
+/// fluid against three walls) and SPHERIC-2 (3-D, with the obstacle and the cell window,
+/// whose re-fits re-mark the cells).
+#[cfg(sphyrna_cuda)]
+#[test]
+fn skipping_the_boundary_walk_away_from_walls_changes_no_result() {
+    let tmp = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    for (case, dp, tmax) in [("DamBreak2D", "0.02", "0.1"), ("Spheric2", "0.04", "0.02")] {
+        let mut parts = Vec::new();
+        for near in ["1", "0"] {
+            let out_dir = tmp.join(format!("near-{case}-{near}"));
+            let env = [
+                ("SPHYRNA_GPU_NEAR_BOUNDARY", near),
+                ("SPHYRNA_GPU_WINDOW", "1"),
+            ];
+            let out = emulated_run(case, dp, tmax, &out_dir, &tmp.join("emu"), &env);
+            assert!(
+                out.status.success(),
+                "{case} with SPHYRNA_GPU_NEAR_BOUNDARY={near}: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            parts.push(std::fs::read(out_dir.join("data/Part_0001.bi4")).unwrap());
+        }
+        assert!(
+            parts[0] == parts[1],
+            "{case}: skipping the boundary walk changed Part_0001.bi4"
+        );
+    }
+}

@@ -119,7 +119,10 @@ impl CudaBackend {
                 }
             };
         }
-        st.memset_zeros(begin!()).map_err(cu)?;
+        // The counts of this sort's keys only: the array holds the full grid's cells, of
+        // which a window sort uses its own (2.1 M of 12.2 M in the 2-D dam break at 4 M).
+        st.memset_zeros(&mut begin!().slice_mut(0..nkeys + 1))
+            .map_err(cu)?;
         if n > 0 {
             let bound_i = bound as i32;
             let null = 0u64;
@@ -239,6 +242,19 @@ impl CudaBackend {
         Ok(())
     }
 
+    /// The window cells whose fluid particles have boundary candidates (`near_b`), after a
+    /// boundary sort; single-phase runs only (the two-phase kernels do not read it), unless
+    /// `SPHYRNA_GPU_NEAR_BOUNDARY=0` set every flag.
+    fn mark_near_boundary(&mut self) -> Result<()> {
+        if !self.mark_near_b {
+            return Ok(());
+        }
+        let mut l = self.f.mark_near_boundary.args(&self.stream);
+        l.arg(&self.p).arg(&self.begin_b).arg(&mut self.near_b);
+        unsafe { l.launch(cfg(self.p.ncells as usize, BS)) }?;
+        Ok(())
+    }
+
     /// `perm` = identity over [0, np): a sort permutes only its own range.
     fn reset_perm(&mut self) -> Result<()> {
         let np = self.p.np;
@@ -266,6 +282,7 @@ impl CudaBackend {
             self.reset_perm()?;
             self.sort_range(0, true)?;
             self.reset_perm()?;
+            self.mark_near_boundary()?;
         }
         if let Some(w) = self.window.as_mut() {
             let mut l = self.f.reset_bbox.args(&self.stream);

@@ -22,6 +22,7 @@ pub(super) struct Funcs {
     pub(super) scan_add: Kernel,
     pub(super) scatter: Kernel,
     pub(super) sort_cells: Kernel,
+    pub(super) mark_near_boundary: Kernel,
     pub(super) gather_f4: Kernel,
     pub(super) gather_pos_cell: Kernel,
     pub(super) gather_id_out: Kernel,
@@ -91,9 +92,9 @@ pub enum PairLoop {
 }
 
 /// The pair loop unless `SPHYRNA_GPU_PAIRS` (`lockstep` or `buffered`) says otherwise. Lock
-/// step by default: the buffered loop passes gpu-check on the kernel emulator and gives the
-/// same results bit for bit, but its speed-up is a model's (scripts/warp-model.py), not yet
-/// measured on a card.
+/// step by default: the buffered loop passes gpu-check and gives the same results bit for bit
+/// in 2-D, but it was no faster on the cards (H100, 2-D: +2.6 %, inside the noise; H200, 3-D
+/// at cells of 2h/3: -10 %; BENCHMARKS.md, nineteenth and twentieth sessions).
 pub(super) fn pair_loop() -> Result<PairLoop> {
     match std::env::var("SPHYRNA_GPU_PAIRS").as_deref() {
         Err(_) | Ok("lockstep") => Ok(PairLoop::LockStep),
@@ -133,10 +134,56 @@ pub fn variant_names(s: &Setup, pairs: PairLoop) -> (String, String) {
 }
 
 /// The module from the embedded fat binary: the driver runs its sm_90 code on an H100 or
-/// H200 as it is and compiles its PTX only for other cards.
+/// H200 as it is and compiles its PTX only for other cards. `SPHYRNA_GPU_MODULE=FILE`
+/// (benchmarks) loads a fat binary or cubin, or a PTX file (`.ptx`), instead: kernel variants
+/// built from `cuda/sph.cu` with other `-D` flags (scripts/gpu-variant.sh), timed against the
+/// embedded kernels with one binary. The launches are checked against the embedded PTX's
+/// signatures, so the variant's must be the same: a PTX file's own, or for a binary those of
+/// `FILE.entries` (its PTX's `.entry` declarations, which scripts/gpu-variant.sh writes).
 pub(super) fn load_module(ctx: &Arc<CudaContext>) -> Result<Arc<cudarc::driver::CudaModule>> {
-    ctx.load_module(Ptx::from_binary(FATBIN.to_vec()))
-        .map_err(cu)
+    let image = match std::env::var_os("SPHYRNA_GPU_MODULE") {
+        None => Ptx::from_binary(FATBIN.to_vec()),
+        Some(f) => variant_module(&std::path::PathBuf::from(f))?,
+    };
+    ctx.load_module(image).map_err(cu)
+}
+
+/// The kernel variant at `path`, once its kernels' parameters are found to match this
+/// binary's.
+fn variant_module(path: &std::path::Path) -> Result<Ptx> {
+    let what = |e: String| Error::Run(format!("SPHYRNA_GPU_MODULE={}: {e}", path.display()));
+    let read = |p: &std::path::Path| {
+        std::fs::read(p).map_err(|e| what(format!("cannot read {}: {e}", p.display())))
+    };
+    let bytes = read(path)?;
+    let is_ptx = path.extension().is_some_and(|e| e == "ptx");
+    let entries = if is_ptx {
+        bytes.clone()
+    } else {
+        let mut e = path.as_os_str().to_owned();
+        e.push(".entries");
+        read(std::path::Path::new(&e))?
+    };
+    let entries =
+        String::from_utf8(entries).map_err(|_| what("its PTX entries are not text".into()))?;
+    let (want, got) = (ptx_signatures(PTX), ptx_signatures(&entries));
+    if want != got {
+        let mut names: Vec<&String> = want
+            .keys()
+            .chain(got.keys())
+            .filter(|n| want.get(*n) != got.get(*n))
+            .collect();
+        names.sort();
+        return Err(what(format!(
+            "its kernels' parameters differ from this binary's ({}); build it from this checkout's cuda/sph.cu",
+            names.first().map_or("", |n| n.as_str())
+        )));
+    }
+    Ok(if is_ptx {
+        Ptx::from_src(entries)
+    } else {
+        Ptx::from_binary(bytes)
+    })
 }
 
 impl Funcs {
@@ -158,6 +205,7 @@ impl Funcs {
             scan_add: lf("scan_add")?,
             scatter: lf("scatter")?,
             sort_cells: lf("sort_cells_by_id")?,
+            mark_near_boundary: lf("mark_near_boundary")?,
             gather_f4: lf("gather_f4")?,
             gather_pos_cell: lf("gather_pos_cell")?,
             gather_id_out: lf("gather_id_out")?,

@@ -15,11 +15,13 @@ pub(super) const PER_PARTICLE: f64 = (24 * 2 + 16 * 3 + 4 * 3 + 2) as f64 + 12.0
 /// two-phase ones (`mp`: `Some(csf)`; phase 1 byte, pressure and viscous-dt term 4 each, with
 /// surface tension the colour 8 and its gradient 16), and the per-cell arrays (begin of the
 /// boundary and of the fluid cells, which also serve as the counting sort's counts and
-/// cursors, and the scan's block sums).
+/// cursors, and the scan's block sums; single-phase, the near-boundary flag, 1 byte).
 pub(super) fn device_bytes(np: usize, nc: usize, mp: Option<bool>) -> usize {
     let mp_bytes = mp.map_or(0, |csf| 9 + if csf { 8 + 16 } else { 0 });
+    let near_b = if mp.is_none() { nc } else { 1 };
     (np as f64 * (PER_PARTICLE + mp_bytes as f64)).ceil() as usize
         + 4 * (2 * (nc + 2) + (nc + 1).div_ceil(1024))
+        + near_b
 }
 
 /// The acceleration buffer (24 bytes a particle, f64 x 3) as its two parts during a

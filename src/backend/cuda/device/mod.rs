@@ -86,6 +86,13 @@ pub struct CudaBackend {
     /// cursors on the way: cuda/sph.cu scan_blocks).
     begin_b: CudaSlice<u32>,
     begin_f: CudaSlice<u32>,
+    /// Whether a window cell's fluid particles have boundary candidates (cuda/sph.cu
+    /// mark_near_boundary), one byte a cell of the full grid; single-phase runs only (one
+    /// byte otherwise: the two-phase kernels walk the boundary cells of every particle).
+    /// With `SPHYRNA_GPU_NEAR_BOUNDARY=0` (benchmarks, tests) every flag is 1, and every
+    /// fluid particle walks its boundary cells.
+    near_b: CudaSlice<u8>,
+    mark_near_b: bool,
     block_sum: CudaSlice<u32>,
     partial: CudaSlice<f32>,
     result: CudaSlice<f32>,
@@ -200,6 +207,8 @@ impl CudaBackend {
             }),
             None => None,
         };
+        let mark_near_b = s.mp.is_none()
+            && std::env::var_os("SPHYRNA_GPU_NEAR_BOUNDARY").is_none_or(|v| v != "0");
         let mut b = CudaBackend {
             window,
             nc_full: nc,
@@ -220,6 +229,14 @@ impl CudaBackend {
             perm: st.clone_htod(&perm_h).map_err(cu)?,
             begin_b: a32(nc + 2)?,
             begin_f: a32(nc + 2)?,
+            near_b: if s.mp.is_some() {
+                st.alloc_zeros::<u8>(1).map_err(cu)?
+            } else if mark_near_b {
+                st.alloc_zeros::<u8>(nc.max(1)).map_err(cu)?
+            } else {
+                st.clone_htod(&vec![1u8; nc.max(1)]).map_err(cu)?
+            },
+            mark_near_b,
             block_sum: a32(nblocks)?,
             partial: af(3 * partial_blocks(np))?,
             result: af(4)?,
@@ -359,6 +376,7 @@ impl CudaBackend {
                 .arg(&self.velrho)
                 .arg(&self.begin_b)
                 .arg(&self.begin_f)
+                .arg(&self.near_b)
                 .arg(&mut pterms)
                 .arg(&mut ace)
                 .arg(&mut self.partial);
@@ -528,8 +546,12 @@ impl Backend for CudaBackend {
             ),
             None => format!("all {} cells", self.nc_full),
         };
+        let code = match std::env::var_os("SPHYRNA_GPU_MODULE") {
+            Some(f) => format!("kernels from {} (SPHYRNA_GPU_MODULE)", f.to_string_lossy()),
+            None => "sm_90 code + compute_90 PTX".to_string(),
+        };
         format!(
-            "GPU {} ({} MiB, {} MiB free), sm_90 code + compute_90 PTX; Kernels: {}; {cells}",
+            "GPU {} ({} MiB, {} MiB free), {code}; Kernels: {}; {cells}",
             self.name,
             total >> 20,
             free >> 20,
