@@ -427,8 +427,9 @@ __device__ __forceinline__ void for_rows(const SphParams& p, const unsigned* beg
 // (for_rows: reach cells each way, before the 3-D clip) holds a boundary particle; one thread
 // a window cell, after each boundary sort. A fluid particle of a cell with near[c] = 0 has no
 // boundary candidate, so fluid_forces skips its boundary walk (the row loop's begin loads and
-// clip) with the same result: in the 2-D dam break at 4 M particles nearly every particle,
-// in SPHERIC-2 most of them.
+// clip) with the same result. Cells flagged 0 are all but those within reach + 1 cells of a
+// wall: at the start, about 99 % of the fluid's cells in the 2-D dam break at 4 M particles
+// and about 80 % in SPHERIC-2 (estimates from the fluid's extent in cells).
 extern "C" __global__ void mark_near_boundary(const SphParams p, const unsigned* begin_b, unsigned char* near) {
     const unsigned c = blockIdx.x * blockDim.x + threadIdx.x;
     if (c >= p.ncells) return;
@@ -752,10 +753,12 @@ __device__ float bound_continuity(const SphParams& p, unsigned i, const float4* 
 // viscosity) free of spills and forms the candidate addresses from the index (BENCHMARKS.md,
 // tenth session; laminar and cubic 3-D variants spill 4 to 20 bytes). The lock-step 2-D
 // kernels run with 10 (FORCES_MIN_BLOCKS_2D): the bar's 2-D kernel still needs no spill
-// (laminar and cubic 2-D variants 4 to 20 bytes), and it ran 1.5 % and 1.3 % faster in two
-// rounds on the H200 (twentieth session). The 3-D kernels keep 8 (FORCES_MIN_BLOCKS_3D)
-// unless measured otherwise: at 10 most of them spill 70 to 160 bytes. The buffered loops
-// keep 8 (their slots take 20 KB of shared memory a block).
+// (laminar and cubic 2-D variants 4 to 20 bytes), and it ran 1.3 to 1.7 % faster in four
+// rounds on the H200 (twentieth session). The 3-D kernels keep 8 (FORCES_MIN_BLOCKS_3D):
+// at 9 (56 registers, no spill) the bar's 3-D kernel ran 2 to 4 % slower, at 10 (20 bytes
+// of spill) 0.3 to 2.7 % faster in four rounds, not yet with the near-boundary flags, while
+// most other 3-D variants spill 70 to 160 bytes there.
+// The buffered loops keep 8 (their slots take 20 KB of shared memory a block).
 #ifndef FORCES_MIN_BLOCKS_2D
 #define FORCES_MIN_BLOCKS_2D 10
 #endif
