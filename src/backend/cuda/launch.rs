@@ -384,7 +384,7 @@ mod tests {
             }
         }
         assert_eq!(
-            sites, 30,
+            sites, 31,
             "launch sites found in device/ (update when adding one)"
         );
         assert!(checked > 100, "{checked} kernel launches checked");
