@@ -751,19 +751,26 @@ __device__ float bound_continuity(const SphParams& p, unsigned i, const float4* 
 // hide the latency of the candidate loads: 8 blocks, 64 registers and 32 warps; 10 blocks,
 // 48 registers and 40 warps. With 8 ptxas keeps the bar cases' loops (Wendland, artificial
 // viscosity) free of spills and forms the candidate addresses from the index (BENCHMARKS.md,
-// tenth session; laminar and cubic 3-D variants spill 4 to 20 bytes). The lock-step 2-D
-// kernels run with 10 (FORCES_MIN_BLOCKS_2D): the bar's 2-D kernel still needs no spill
-// (laminar and cubic 2-D variants 4 to 20 bytes), and it ran 1.3 to 1.7 % faster in four
-// rounds on the H200 (twentieth session). The 3-D kernels keep 8 (FORCES_MIN_BLOCKS_3D):
-// at 9 (56 registers, no spill) the bar's 3-D kernel ran 2 to 4 % slower, at 10 (20 bytes
-// of spill) 0.3 to 2.7 % faster in four rounds, not yet with the near-boundary flags, while
-// most other 3-D variants spill 70 to 160 bytes there.
-// The buffered loops keep 8 (their slots take 20 KB of shared memory a block).
+// tenth session; laminar and cubic 3-D variants spill 4 to 20 bytes). Measured on the H200
+// (twentieth session; cells of 2h/3 and the buffered loop aside):
+// - the lock-step 2-D kernels run with 10 (FORCES_MIN_BLOCKS_2D): the 2-D dam break's
+//   kernel needs no spill there (laminar and cubic 2-D variants 4 to 20 bytes), and it ran
+//   1.3 to 1.7 % faster in four rounds;
+// - the 3-D Wendland, artificial-viscosity kernels (SPHERIC-2's) run with 10
+//   (FORCES_MIN_BLOCKS_3D_FAST): 28 bytes of spill stores, and 0.3 to 2.7 % faster in six
+//   rounds (2.5 % in both with the near-boundary flags); at 9 (56 registers, no spill), 2 to
+//   4 % slower;
+// - the other 3-D kernels keep 8 (FORCES_MIN_BLOCKS_3D): at 10 they spill 70 to 160 bytes,
+//   untimed;
+// - the buffered loops keep 8 (their slots take 20 KB of shared memory a block).
 #ifndef FORCES_MIN_BLOCKS_2D
 #define FORCES_MIN_BLOCKS_2D 10
 #endif
 #ifndef FORCES_MIN_BLOCKS_3D
 #define FORCES_MIN_BLOCKS_3D 8
+#endif
+#ifndef FORCES_MIN_BLOCKS_3D_FAST
+#define FORCES_MIN_BLOCKS_3D_FAST 10
 #endif
 #define FORCES_MIN_BLOCKS_BUF 8
 // Each block also writes the maxima of the dt terms of its particles to partial[3 blockIdx.x]
@@ -793,17 +800,18 @@ __device__ float bound_continuity(const SphParams& p, unsigned i, const float4* 
 #ifndef PAIR_SLOTS
 #define PAIR_SLOTS 40
 #endif
-#define FLUID_DIMS(K, KN, V, VN, D)                                                                          \
+// MB3: the lock-step 3-D kernels' blocks an SM.
+#define FLUID_DIMS(K, KN, V, VN, D, MB3)                                                                     \
     FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_2d, K, V, D, false, 0, FORCES_MIN_BLOCKS_2D)               \
     FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_2d_buf, K, V, D, false, PAIR_SLOTS, FORCES_MIN_BLOCKS_BUF) \
-    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_3d, K, V, D, true, 0, FORCES_MIN_BLOCKS_3D)                \
+    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_3d, K, V, D, true, 0, MB3)                                 \
     FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_3d_buf, K, V, D, true, PAIR_SLOTS, FORCES_MIN_BLOCKS_BUF)
-#define FLUID_DDT(K, KN, V, VN) FLUID_DIMS(K, KN, V, VN, 0) FLUID_DIMS(K, KN, V, VN, 1) \
-    FLUID_DIMS(K, KN, V, VN, 2) FLUID_DIMS(K, KN, V, VN, 3)
-FLUID_DDT(K_WENDLAND, wendland, V_ARTIFICIAL, artificial)
-FLUID_DDT(K_WENDLAND, wendland, V_LAMINAR, laminar)
-FLUID_DDT(K_CUBIC, cubic, V_ARTIFICIAL, artificial)
-FLUID_DDT(K_CUBIC, cubic, V_LAMINAR, laminar)
+#define FLUID_DDT(K, KN, V, VN, MB3) FLUID_DIMS(K, KN, V, VN, 0, MB3) FLUID_DIMS(K, KN, V, VN, 1, MB3) \
+    FLUID_DIMS(K, KN, V, VN, 2, MB3) FLUID_DIMS(K, KN, V, VN, 3, MB3)
+FLUID_DDT(K_WENDLAND, wendland, V_ARTIFICIAL, artificial, FORCES_MIN_BLOCKS_3D_FAST)
+FLUID_DDT(K_WENDLAND, wendland, V_LAMINAR, laminar, FORCES_MIN_BLOCKS_3D)
+FLUID_DDT(K_CUBIC, cubic, V_ARTIFICIAL, artificial, FORCES_MIN_BLOCKS_3D)
+FLUID_DDT(K_CUBIC, cubic, V_LAMINAR, laminar, FORCES_MIN_BLOCKS_3D)
 
 // With the boundary's viscous-dt maxima in partial[3 blockIdx.x] (|a| and |v| count fluid only).
 #define BOUND_VARIANT(NAME, K, D3)                                                                        \
