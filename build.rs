@@ -42,6 +42,8 @@ fn main() {
         return;
     };
     let out = PathBuf::from(std::env::var("OUT_DIR").unwrap()).join("sph.ptx");
+    // scripts/gpu-variant.sh compiles benchmark variants with these same steps and flags:
+    // a change here goes there too.
     let mut ptx = Command::new(&nvcc);
     ptx.args(["-ptx", "-arch=compute_90", "-O3", "-std=c++17", "-Icuda"])
         // Extra flags for benchmark builds of kernel variants (e.g. -DFORCES_MIN_BLOCKS_3D=9).

@@ -408,9 +408,10 @@ template <int KERNEL> PHYS float kw(float r, const KernelConsts& k) {
     return KERNEL == K_WENDLAND ? wendland_w(r, k) : cubic_spline_w(r, k);
 }
 
-// Loops over the rows of cells around (cx, cy, cz) of one cell list: f(j) for each candidate.
-template <typename F>
-__device__ __forceinline__ void for_rows(const SphParams& p, const unsigned* begin, int cx, int cy, int cz, F f) {
+// Loops over the rows of cells around (cx, cy, cz) of one cell list, reach cells each way:
+// row(b, e) for each row's range [b, e) of particles.
+template <typename Row>
+__device__ __forceinline__ void for_row_ranges(const SphParams& p, const unsigned* begin, int cx, int cy, int cz, Row row_fn) {
     const int r = p.reach;
     int x0 = max(cx - r, 0), x1 = min(cx + r, p.ncx - 1);
     int y0 = max(cy - r, 0), y1 = min(cy + r, p.ncy - 1);
@@ -418,13 +419,19 @@ __device__ __forceinline__ void for_rows(const SphParams& p, const unsigned* beg
     for (int z = z0; z <= z1; z++)
         for (int y = y0; y <= y1; y++) {
             unsigned row = p.ncx * (y + p.ncy * z);
-            unsigned b = begin[row + x0], e = begin[row + x1 + 1];
-            for (unsigned j = b; j < e; j++) f(j);
+            row_fn(begin[row + x0], begin[row + x1 + 1]);
         }
+}
+// f(j) for each candidate of those rows.
+template <typename F>
+__device__ __forceinline__ void for_rows(const SphParams& p, const unsigned* begin, int cx, int cy, int cz, F f) {
+    for_row_ranges(p, begin, cx, cy, cz, [&](unsigned b, unsigned e) {
+        for (unsigned j = b; j < e; j++) f(j);
+    });
 }
 
 // near[c] = whether any row of boundary cells that a fluid particle of window cell c walks
-// (for_rows: reach cells each way, before the 3-D clip) holds a boundary particle; one thread
+// (for_row_ranges: reach cells each way, before the 3-D clip) holds a boundary particle; one thread
 // a window cell, after each boundary sort. A fluid particle of a cell with near[c] = 0 has no
 // boundary candidate, so fluid_forces skips its boundary walk (the row loop's begin loads and
 // clip) with the same result. Cells flagged 0 are all but those within reach + 1 cells of a
@@ -434,16 +441,8 @@ extern "C" __global__ void mark_near_boundary(const SphParams p, const unsigned*
     const unsigned c = blockIdx.x * blockDim.x + threadIdx.x;
     if (c >= p.ncells) return;
     const int cx = c % p.ncx, cy = (c / p.ncx) % p.ncy, cz = c / (p.ncx * p.ncy);
-    const int r = p.reach;
-    const int x0 = max(cx - r, 0), x1 = min(cx + r, p.ncx - 1);
-    const int y0 = max(cy - r, 0), y1 = min(cy + r, p.ncy - 1);
-    const int z0 = max(cz - r, 0), z1 = min(cz + r, p.ncz - 1);
     bool any = false;
-    for (int z = z0; z <= z1 && !any; z++)
-        for (int y = y0; y <= y1 && !any; y++) {
-            const unsigned row = p.ncx * (y + p.ncy * z);
-            any = begin_b[row + x0] != begin_b[row + x1 + 1];
-        }
+    for_row_ranges(p, begin_b, cx, cy, cz, [&](unsigned b, unsigned e) { any |= b != e; });
     near[c] = any;
 }
 
