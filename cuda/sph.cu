@@ -459,9 +459,9 @@ __device__ __forceinline__ float slab_gap(float c, int a, float L) {
 // 3-D the rows are clipped to the support: a row is skipped when its slab lies beyond 2h, and
 // its x range is cut to the cells within sqrt((2h)^2 - gap^2), a third fewer candidates at
 // reach 2. The clip radius carries a margin of 1e-4 in r^2 (far above float rounding), so it
-// drops only candidates that the r^2 test rejects. In 2-D the clip saves 14 % of the
-// candidates and costs more than that per row (measured, BENCHMARKS.md), so 2-D keeps the full
-// rows.
+// drops only candidates that the r^2 test rejects. In 2-D the clip saves 14 to 20 % of the
+// candidates and costs more than that per row: measured slower at cells of h, 2h/3 and 2h/4
+// (BENCHMARKS.md, fifth and twenty-first sessions), so 2-D keeps the full rows.
 template <bool D3, typename Row>
 __device__ __forceinline__ void for_candidate_rows(const SphParams& p, const unsigned* __restrict__ begin, const float4& pi,
                                                    int cx, int cy, int cz, Row row_fn) {

@@ -37,6 +37,7 @@ ap.add_argument('--warps', type=int, default=30)
 ap.add_argument('--walk', type=float, default=18.0, help='walkflush: instructions a candidate')
 ap.add_argument('--flush', type=float, default=83.5, help='walkflush: instructions a neighbour')
 ap.add_argument('--slots', type=int, default=40, help='walkflush: slots a lane')
+ap.add_argument('--clip2d', action='store_true', help='2-D: clip the rows to the support as in 3-D (ROW_CLIP_2D)')
 a = ap.parse_args()
 D3 = a.dim == 3
 ROW = a.row if a.row is not None else (35 if D3 else 12)
@@ -66,7 +67,7 @@ def rows(i):
     for z in range(max(cz - r, 0), min(cz + r, nc[2] - 1) + 1):
         for y in (range(max(cy - r, 0), min(cy + r, nc[1] - 1) + 1) if D3 else [0]):
             xa, xb = max(cx - r, 0), min(cx + r, nc[0] - 1)
-            if D3:
+            if D3 or a.clip2d:
                 g2 = gap(rel[2], z - cz) ** 2 + gap(rel[1], y - cy) ** 2
                 if g2 > R2 * 1.0001: out.append(None); continue
                 ext = math.sqrt(R2 * 1.0001 - g2)

@@ -9,7 +9,8 @@ use crate::physics::{MOV_LIMIT_COEF, PairConsts};
 
 /// Cells of h with a 5 x 5 (x 5) search (DualSPHysics's `CellMode half`): 42 % fewer
 /// candidate pairs than cells of 2h in 3-D (numerics.md B2). Measured as fast on the 2-core
-/// CPU and faster on the GPU (BENCHMARKS.md).
+/// CPU and faster on the GPU (BENCHMARKS.md). The GPU uses cells of 2h/3 in 2-D
+/// (`GPU_REACH_2D` of src/backend/cuda/device/cells.rs).
 pub const CELL_REACH: usize = 2;
 
 #[derive(Debug, Clone)]

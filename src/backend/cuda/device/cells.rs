@@ -9,13 +9,26 @@ use crate::integrator::OutMotive;
 use crate::neighbour::window::{self, CellWindow, WindowMargins};
 use cudarc::driver::{CudaSlice, LaunchConfig};
 
-/// `SPHYRNA_GPU_REACH=N` (benchmarks): cells of 2h/N with a (2N + 1)^d search on the GPU
-/// instead of the default of `setup::CELL_REACH`.
-pub(super) fn gpu_reach_override() -> Result<Option<usize>> {
+/// The GPU's search reach in 2-D: cells of 2h/3 with a 7 x 7 search. At the 2-D dam break's
+/// h = 1.41 dp a cell then holds about one particle, and the lanes of a warp, which walk their
+/// rows in lock step, find their neighbours in step more often than with cells of h: the
+/// pair body runs in 66 % of the candidate loop's iterations with 68 % of the lanes busy,
+/// against 80 % and 49 % (scripts/warp-model.py), and the 2-D dam break at 4 M particles ran
+/// 8 % faster on the H200 (BENCHMARKS.md, twenty-first session). 3-D keeps cells of h
+/// (`setup::CELL_REACH`): cells of 2h/3 gained 1 % there and break the 3-D memory bar.
+pub(super) const GPU_REACH_2D: usize = 3;
+
+/// The GPU's search reach (cells of 2h/N, a (2N + 1)^d search): `SPHYRNA_GPU_REACH=N`
+/// (benchmarks), else `GPU_REACH_2D` in 2-D and `setup::CELL_REACH` in 3-D.
+pub(super) fn gpu_reach(data2d: bool) -> Result<usize> {
     match std::env::var("SPHYRNA_GPU_REACH") {
-        Err(_) => Ok(None),
+        Err(_) => Ok(if data2d {
+            GPU_REACH_2D
+        } else {
+            crate::backend::setup::CELL_REACH
+        }),
         Ok(v) => match v.trim().parse::<usize>() {
-            Ok(r) if (1..=4).contains(&r) => Ok(Some(r)),
+            Ok(r) if (1..=4).contains(&r) => Ok(r),
             _ => Err(Error::Run(format!(
                 "SPHYRNA_GPU_REACH={v}: expected 1, 2, 3 or 4 (cells of 2h/N)"
             ))),

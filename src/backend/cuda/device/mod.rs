@@ -17,7 +17,7 @@ use super::profile::PhaseTimer;
 use crate::backend::{Backend, Excluded, MaxZLine, PointSums, Setup, Snapshot};
 use crate::case::params::StepAlgorithm;
 use crate::error::{Error, Result};
-use cells::{WindowState, gpu_reach_override, initial_window};
+use cells::{WindowState, gpu_reach, initial_window};
 use cudarc::driver::{CudaContext, CudaSlice, CudaStream, LaunchConfig};
 use kernels::Funcs;
 use memory::{device_bytes, pterms_split};
@@ -141,7 +141,8 @@ impl CudaBackend {
         let stream = ctx.default_stream();
         let np = snap.idp.len();
         let mut s = s;
-        if let Some(r) = gpu_reach_override()? {
+        let r = gpu_reach(s.data2d)?;
+        if r != s.grid.reach {
             s.grid = crate::neighbour::CellGrid::new(
                 s.limits.map_min,
                 s.limits.map_max,
@@ -538,13 +539,24 @@ impl CudaBackend {
 impl Backend for CudaBackend {
     fn describe(&self) -> String {
         let (free, total) = cudarc::driver::result::mem_get_info().unwrap_or((0, 0));
+        let g = &self.s.grid;
+        let side = 2 * g.reach + 1;
+        let search = if self.s.data2d {
+            format!("{side} x {side}")
+        } else {
+            format!("{side} x {side} x {side}")
+        };
         let cells = match &self.window {
             Some(w) => format!(
-                "cell window fitted to the fluid, {} of {} cells now",
+                "cells of 2h/{} ({search} search), a window fitted to the fluid, {} of {} cells now",
+                g.reach,
                 w.w.ncells(),
                 self.nc_full
             ),
-            None => format!("all {} cells", self.nc_full),
+            None => format!(
+                "cells of 2h/{} ({search} search), all {} cells",
+                g.reach, self.nc_full
+            ),
         };
         let code = match std::env::var_os("SPHYRNA_GPU_MODULE") {
             Some(f) => format!("kernels from {} (SPHYRNA_GPU_MODULE)", f.to_string_lossy()),
