@@ -42,12 +42,17 @@ pub(super) struct WindowState {
     pub(super) w: CellWindow,
     pub(super) full: [usize; 3],
     pub(super) margins: WindowMargins,
-    /// Six ints on the device: min x, y, z and max x, y, z of the fluid's cells.
-    pub(super) bbox: CudaSlice<i32>,
+    /// `BBOX_WORDS` words on the device: min x, y, z and max x, y, z of the fluid's cells
+    /// (`int` to the kernels), then the first excluded particle of the last sort, copied there
+    /// on the device so that one copy to the host brings both.
+    pub(super) bbox: CudaSlice<u32>,
     pub(super) extent: Option<([i32; 3], [i32; 3])>,
     /// Window changes so far (each re-sorts the boundary).
     pub(super) changes: u64,
 }
+
+/// Words of `WindowState::bbox`: the fluid's extent (6) and the first excluded particle.
+pub(super) const BBOX_WORDS: usize = 7;
 
 /// Cells of room the window keeps on each side beyond its margin.
 const WINDOW_SLACK: i32 = 16;
@@ -307,18 +312,23 @@ impl CudaBackend {
         }
         let npb = self.p.npb as usize;
         self.sort_range(npb, false)?;
-        // Excluded particles sit in the last bucket, after begin_f[ncells].
+        // Excluded particles sit in the last bucket, after begin_f[ncells]. With a window, that
+        // count joins the fluid's extent on the device, and one copy (one wait for the card a
+        // sort instead of two) brings both.
         let nc = self.p.ncells as usize;
-        let mut first_out = [0u32; 1];
-        self.stream
-            .memcpy_dtoh(&self.begin_f.slice(nc..nc + 1), &mut first_out)
-            .map_err(cu)?;
-        let keep = first_out[0] as usize;
-        if let Some(w) = self.window.as_mut() {
-            let mut bb = [0i32; 6];
+        let first_out = self.begin_f.slice(nc..nc + 1);
+        let keep = if let Some(w) = self.window.as_mut() {
+            let mut tail = w.bbox.slice_mut(BBOX_WORDS - 1..BBOX_WORDS);
+            self.stream.memcpy_dtod(&first_out, &mut tail).map_err(cu)?;
+            let mut bb = [0u32; BBOX_WORDS];
             self.stream.memcpy_dtoh(&w.bbox, &mut bb).map_err(cu)?;
-            w.extent = window::extent(bb);
-        }
+            w.extent = window::extent(std::array::from_fn(|a| bb[a] as i32));
+            bb[BBOX_WORDS - 1] as usize
+        } else {
+            let mut one = [0u32; 1];
+            self.stream.memcpy_dtoh(&first_out, &mut one).map_err(cu)?;
+            one[0] as usize
+        };
         if keep < self.np() {
             self.take_excluded(keep)?;
             self.p.np = keep as u32;

@@ -202,7 +202,7 @@ impl CudaBackend {
                 w,
                 full: s.grid.n,
                 margins,
-                bbox: st.alloc_zeros::<i32>(6).map_err(cu)?,
+                bbox: st.alloc_zeros::<u32>(cells::BBOX_WORDS).map_err(cu)?,
                 extent: None,
                 changes: 0,
             }),
