@@ -22,8 +22,19 @@ warp-instructions per particle, against the ideal without divergence, for:
             free slots might not hold its next row: each lane runs the body over its own
             slots, the warp as long as the fullest lane (cuda/sph.cu since the sixteenth
             session; in 2-D the slots seldom fill before the end, and it equals walkflush).
+  warppp      a warp a particle (not built; a design to count before building it): the lanes
+            compute the particle's row bounds side by side (one ROW), scan the row lengths and
+            pack the rows that are not empty (SCAN instructions), then walk its candidates 32 at
+            a time as one list (each lane one candidate, coalesced), at CAND + MAP + QUEUE a
+            warp-iteration: MAP finds the lane's row (a vote of the rows that start in the
+            iteration, a popcount, the row's offsets by shuffle), QUEUE ballots the neighbours
+            into a ring queue in shared memory; the pair body then runs on 32 queued pairs at
+            once (BODY + QBODY, the queue read), fully used but for the last round; at the
+            end the warp reduces its six sums (REDUCE) and runs the particle's own loads and
+            EOS once (OWN). Rows and candidates as in lockstep, so the same sums in another order.
 Usage: scripts/warp-model.py [--dim 2|3] [--reach R] [--cand C] [--body B] [--warps N]
-                             [--walk W] [--flush F] [--slots S]
+                             [--walk W] [--flush F] [--slots S] [--h H] [--clip2d]
+                             [--map X] [--queue Q] [--qbody B] [--scan S] [--reduce R] [--own O]
 """
 import argparse, math, random
 
@@ -37,12 +48,19 @@ ap.add_argument('--warps', type=int, default=30)
 ap.add_argument('--walk', type=float, default=18.0, help='walkflush: instructions a candidate')
 ap.add_argument('--flush', type=float, default=83.5, help='walkflush: instructions a neighbour')
 ap.add_argument('--slots', type=int, default=40, help='walkflush: slots a lane')
+ap.add_argument('--map', type=float, default=14, help='warppp: row lookup, instructions a warp-iteration')
+ap.add_argument('--queue', type=float, default=6, help='warppp: ballot and queue write, a warp-iteration')
+ap.add_argument('--qbody', type=float, default=4, help='warppp: queue read, a body round')
+ap.add_argument('--scan', type=float, default=23, help='warppp: scan and packing of the rows, a list')
+ap.add_argument('--reduce', type=float, default=60, help='warppp: the six sums reduced over the warp, a particle')
+ap.add_argument('--own', type=float, default=30, help="warppp: the particle's own loads and EOS, a particle")
+ap.add_argument('--h', type=float, default=None, help='h / dp (default 2.0 in 3-D, 1.41 in 2-D: the bar cases)')
 ap.add_argument('--clip2d', action='store_true', help='2-D: clip the rows to the support as in 3-D (ROW_CLIP_2D)')
 a = ap.parse_args()
 D3 = a.dim == 3
 ROW = a.row if a.row is not None else (35 if D3 else 12)
 random.seed(1)
-h = 2.0 if D3 else 1.41  # h / dp of the bar cases
+h = a.h if a.h is not None else (2.0 if D3 else 1.41)  # h / dp (default: the bar cases)
 R2 = (2 * h) ** 2
 L = 2 * h / a.reach
 nx, ny, nz = (48, 24, 24) if D3 else (160, 1, 160)
@@ -82,14 +100,19 @@ def hit(i, j):
 
 inner = [i for i in range(len(P)) if all(r <= C[i][d] < nc[d] - r for d in ((0, 1, 2) if D3 else (0, 2)))]
 warps = sorted(set(i - i % 32 for i in inner)); random.shuffle(warps); warps = warps[:a.warps]
-tot = dict(lockstep=0, buffered=0, whilewhile=0, walkflush=0, warpflush=0)
+tot = dict(lockstep=0, buffered=0, whilewhile=0, walkflush=0, warpflush=0, warppp=0)
 ncand = npair = iters = bodyit = 0
 for w0 in warps:
     lanes = list(range(w0, w0 + 32)); R = [rows(i) for i in lanes]; nrow = len(R[0])
     for l, i in enumerate(lanes):
+        nc_i = np_i = 0
         for rr in R[l]:
             if rr:
-                ncand += rr[1] - rr[0]; npair += sum(hit(i, j) for j in range(*rr))
+                nc_i += rr[1] - rr[0]; np_i += sum(hit(i, j) for j in range(*rr))
+        ncand += nc_i; npair += np_i
+        # warppp: this particle has the warp to itself
+        tot['warppp'] += (ROW * math.ceil(nrow / 32) + a.scan + math.ceil(nc_i / 32) * (a.cand + a.map + a.queue)
+                               + math.ceil(np_i / 32) * (a.body + a.qbody) + a.reduce + a.own)
     buf = [0] * 32
     for q in range(nrow):
         rr = [R[l][q] for l in range(32)]

@@ -6,6 +6,9 @@
 #   new, new_r3  main's build (6d2b0e0), and with SPHYRNA_GPU_REACH=3: fin without the one copy
 #   fin_r2     fin with SPHYRNA_GPU_REACH=2 (cells of h in 2-D, as main before)
 #   fin_mb8, fin_mb12  fin with mb8.fatbin / mb12.fatbin (-DFORCES_MIN_BLOCKS_2D=8 / 12)
+# Never ran (no machine came). To prepare it: fin = this session's release build; new = the
+# build of 6d2b0e0 and new_r3 its wrapper with SPHYRNA_GPU_REACH=3; mb8.fatbin and mb12.fatbin
+# from scripts/gpu-variant.sh bench-out/s21/mbN.fatbin -DFORCES_MIN_BLOCKS_2D=N.
 set -uo pipefail
 D=${1:-bench-out/s21}
 O=${OUT:-$D/out}; mkdir -p "$O"
