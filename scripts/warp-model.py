@@ -55,7 +55,7 @@ ap.add_argument('--scan', type=float, default=23, help='warppp: scan and packing
 ap.add_argument('--reduce', type=float, default=60, help='warppp: the six sums reduced over the warp, a particle')
 ap.add_argument('--own', type=float, default=30, help="warppp: the particle's own loads and EOS, a particle")
 ap.add_argument('--h', type=float, default=None, help='h / dp (default 2.0 in 3-D, 1.41 in 2-D: the bar cases)')
-ap.add_argument('--clip2d', action='store_true', help='2-D: clip the rows to the support as in 3-D (ROW_CLIP_2D)')
+ap.add_argument('--clip2d', action='store_true', help='2-D: clip the rows to the support as in 3-D (measured slower on a card in the twenty-first session, not in cuda/sph.cu)')
 a = ap.parse_args()
 D3 = a.dim == 3
 ROW = a.row if a.row is not None else (35 if D3 else 12)

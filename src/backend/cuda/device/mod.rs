@@ -546,17 +546,14 @@ impl Backend for CudaBackend {
         } else {
             format!("{side} x {side} x {side}")
         };
+        let grid = format!("cells of 2h/{} ({search} search)", g.reach);
         let cells = match &self.window {
             Some(w) => format!(
-                "cells of 2h/{} ({search} search), a window fitted to the fluid, {} of {} cells now",
-                g.reach,
+                "{grid}, a window fitted to the fluid, {} of {} cells now",
                 w.w.ncells(),
                 self.nc_full
             ),
-            None => format!(
-                "cells of 2h/{} ({search} search), all {} cells",
-                g.reach, self.nc_full
-            ),
+            None => format!("{grid}, all {} cells", self.nc_full),
         };
         let code = match std::env::var_os("SPHYRNA_GPU_MODULE") {
             Some(f) => format!("kernels from {} (SPHYRNA_GPU_MODULE)", f.to_string_lossy()),
