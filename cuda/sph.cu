@@ -697,7 +697,10 @@ __device__ __forceinline__ DtTerms fluid_forces(const SphParams& p, unsigned i, 
         if (D3) ay -= sp * dy;
         az -= sp * dz;
         visc = fmaxf(visc, vdotr * inv_r2eta2);
-        if (DDT != DDT_NONE && !bound && !((DDT == DDT_MOLTENI || DDT == DDT_FOURTAKAS) && near_bound)) {
+        // Fluid pairs only. Molteni and Fourtakas drop the diffusion of a particle near a
+        // boundary: near_bound is settled by the boundary walk before the fluid walk, and the
+        // sum is then not used (below), so it is not tested a pair (2 instructions a pair).
+        if (DDT != DDT_NONE && !bound) {
             float rho_h = DDT == DDT_MOLTENI ? 0.f : fourtakas_hydrostatic_density(p.ddt_gz * dz, p.rho0, p.inv_gamma);
             diff += density_diffusion(1.f, vol_j, vi.w, vj.w, rho_h, fac * r2, inv_r2eta2);  // x ddt_kh_cs0 below
         }
@@ -845,10 +848,26 @@ extern "C" __global__ void reduce_dt(const SphParams p, const float4* acear, con
     }
     block_max3(t, partial + 3 * blockIdx.x);
 }
+// The one block reads RP_UNROLL partials a thread before it takes their maxima, so that the
+// loads of a thread are in flight together: the partials are in L2, and one block with one load
+// in flight a thread waits one L2 latency for each of its n / blockDim partials (128 of them
+// for the 2-D dam break's 32 K force blocks at 4 M particles: about 18 us a step at an L2
+// latency of 140 ns, an estimate). The maxima are taken in the same order, so the same bits.
+#ifndef RP_UNROLL
+#define RP_UNROLL 8
+#endif
 extern "C" __global__ void reduce_partials(unsigned n, const float* partial, float* result) {
     DtTerms t = {0.f, 0.f, 0.f};
-    for (unsigned i = threadIdx.x; i < n; i += blockDim.x) {
-        t.a = nan_max(t.a, partial[3 * i]); t.v = nan_max(t.v, partial[3 * i + 1]); t.c = nan_max(t.c, partial[3 * i + 2]);
+    for (unsigned i0 = threadIdx.x; i0 < n; i0 += RP_UNROLL * blockDim.x) {
+        float a[RP_UNROLL], v[RP_UNROLL], c[RP_UNROLL];
+#pragma unroll
+        for (int k = 0; k < RP_UNROLL; k++) {
+            const unsigned i = i0 + k * blockDim.x;
+            const bool in = i < n;
+            a[k] = in ? partial[3 * i] : 0.f; v[k] = in ? partial[3 * i + 1] : 0.f; c[k] = in ? partial[3 * i + 2] : 0.f;
+        }
+#pragma unroll
+        for (int k = 0; k < RP_UNROLL; k++) { t.a = nan_max(t.a, a[k]); t.v = nan_max(t.v, v[k]); t.c = nan_max(t.c, c[k]); }
     }
     block_max3(t, result);
 }
