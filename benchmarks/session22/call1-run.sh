@@ -12,7 +12,10 @@
 #   b275       the ninth session's build (275cc1c), for the ratio to earlier cards
 # Inputs: fin = release build of 6102cf0, new = of 6d2b0e0, b275 = of 275cc1c (each via a git
 # worktree and cargo build --release with NVCC set); mb12.fatbin = scripts/gpu-variant.sh
-# bench-out/s22/mb12.fatbin -DFORCES_MIN_BLOCKS_2D=12; rp.fatbin = gpu-variant.sh of the dev tree.
+# bench-out/s22/mb12.fatbin -DFORCES_MIN_BLOCKS_2D=12; nb.fatbin = gpu-variant.sh at 7aa2cf1 (main's
+# kernels since); rp.fatbin = at 6102cf0 with 7aa2cf1's reduce_partials hunk only; nobbox.fatbin =
+# at 7aa2cf1 with "#ifdef KEYS_NO_BBOX return; #endif" after cell_keys' "if (bbox == nullptr)
+# return;", built with -DKEYS_NO_BBOX. Never ran: no machine came (BENCHMARKS.md).
 set -uo pipefail
 D=${1:-bench-out/s22}
 O=${OUT:-$D/out}; mkdir -p "$O"
