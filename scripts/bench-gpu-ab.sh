@@ -6,7 +6,8 @@
 # One CSV row per run: build;case;dp;particles;steps;wall_s;particle_steps_per_s;card.
 # Usage: scripts/bench-gpu-ab.sh BIN_A BIN_B [BIN_C ...]   (run directories: $AB_OUT, default
 # bench-out/ab; rounds of alternation: $AB_ROUNDS, default 2; cases: $AB_CASES, default
-# "DamBreak2D Spheric2", either alone for one bar)
+# "DamBreak2D Spheric2", either alone for one bar, or any shipped case as NAME:DP:TMAX, e.g.
+# WaveFlume2D:0.01:2; $AB_PROFILE=0 skips the closing profile runs)
 set -euo pipefail
 (($# >= 2 && $# <= 8)) || { echo "usage: $0 BIN_A BIN_B [BIN_C ...] (2 to 8 builds)" >&2; exit 2; }
 bins=("$@")
@@ -16,8 +17,13 @@ rounds=${AB_ROUNDS:-2}
 declare -A spec=([DamBreak2D]="DamBreak2D 0.0007 0.005" [Spheric2]="Spheric2 0.006 0.01")
 cases=()
 for c in ${AB_CASES:-DamBreak2D Spheric2}; do
-  [[ -n ${spec[$c]:-} ]] || { echo "AB_CASES: unknown case $c (DamBreak2D, Spheric2)" >&2; exit 2; }
-  cases+=("${spec[$c]}")
+  if [[ $c == *:*:* ]]; then
+    cases+=("${c//:/ }")
+  elif [[ -n ${spec[$c]:-} ]]; then
+    cases+=("${spec[$c]}")
+  else
+    echo "AB_CASES: unknown case $c (DamBreak2D, Spheric2, or NAME:DP:TMAX)" >&2; exit 2
+  fi
 done
 mkdir -p "$out"
 card=$(nvidia-smi --query-gpu=name --format=csv,noheader | head -1 || echo unknown)
@@ -35,6 +41,7 @@ for c in "${cases[@]}"; do
     for i in "${!bins[@]}"; do run "${labels[$i]}" "${bins[$i]}" "$1" "$2" "$3"; done
   done
 done
+[[ ${AB_PROFILE:-1} == 0 ]] && exit 0
 last=${bins[-1]} lab=${labels[$((${#bins[@]} - 1))]}
 for c in "${cases[@]}"; do
   set -- $c

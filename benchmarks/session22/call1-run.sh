@@ -18,20 +18,14 @@
 # return;", built with -DKEYS_NO_BBOX. Never ran: no machine came (BENCHMARKS.md).
 set -uo pipefail
 D=${1:-bench-out/s22}
-O=${OUT:-$D/out}; mkdir -p "$O"
-exec > >(tee -a "$O/log.txt") 2>&1
+source benchmarks/call-lib.sh
 export CUDA_CACHE_PATH=/tmp/sphyrna-cuda-cache CUDA_CACHE_MAXSIZE=4294967296  # b275 carries PTX only
-t0=$(date +%s); step() { echo "=== $1 at $(($(date +%s) - t0)) s"; }
-nvidia-smi --query-gpu=name,memory.total,driver_version,clocks.max.sm --format=csv,noheader
-w() { local b=$1 n=$2; shift 2; printf '#!/usr/bin/env bash\n%s exec "$(dirname "$0")/%s" "$@"\n' "$*" "$b" >"$D/$n"; chmod +x "$D/$n"; }
 w fin fin_r2 SPHYRNA_GPU_REACH=2
 w new new_r3 SPHYRNA_GPU_REACH=3
 w fin fin_mb12 'SPHYRNA_GPU_MODULE="$(dirname "$0")/mb12.fatbin"'
 w fin fin_rp 'SPHYRNA_GPU_MODULE="$(dirname "$0")/rp.fatbin"'
 w fin fin_nb 'SPHYRNA_GPU_MODULE="$(dirname "$0")/nb.fatbin"'
 w fin fin_nobbox 'SPHYRNA_GPU_MODULE="$(dirname "$0")/nobbox.fatbin"'
-check() { timeout 120 "$D/$1" gpu-check --cases-dir cases >"$O/check_$1.txt" 2>&1
-  echo "$1: PASS $(grep -c PASS "$O/check_$1.txt"), FAIL $(grep -c FAIL "$O/check_$1.txt")"; grep -E 'FAIL|rror' "$O/check_$1.txt" | head -5; }
 step "gpu-check fin_nb"; check fin_nb
 step "bitwise: one copy a sort (fin) against two (new_r3); nb (rp + near-boundary test) against fin"
 BITWISE_CASES="DamBreak2D|Spheric2" timeout 40 scripts/gpu-bitwise-ab.sh $D/new_r3 $D/fin /tmp/bw >"$O/bitwise.txt" 2>&1; cat "$O/bitwise.txt"
@@ -41,20 +35,11 @@ AB_CASES=DamBreak2D AB_ROUNDS=1 AB_OUT=/tmp/ab1 timeout 90 scripts/bench-gpu-ab.
 step "3-D A/B: b275 fin fin_nb"
 AB_CASES=Spheric2 AB_ROUNDS=1 AB_OUT=/tmp/ab3 timeout 90 scripts/bench-gpu-ab.sh $D/b275 $D/fin $D/fin_nb >"$O/ab3d.txt" 2>&1; cat "$O/ab3d.txt"
 step "probe: the phases of fin_nobbox (2-D, event profile; fin_nb profiled in round 1)"
-for b in fin_nobbox; do
-  SPHYRNA_PROFILE=1 timeout 40 $D/$b run cases/DamBreak2D_Def.xml /tmp/pr_$b --gpu --dp 0.0007 --tmax 0.005 --tout 0.005 -q >/dev/null 2>&1
-  echo "$b: $(grep -E 'GPU phases' /tmp/pr_$b/Run.out)"; tail -1 /tmp/pr_$b/Run.csv
-done | tee "$O/probe.txt"
+SPHYRNA_PROFILE=1 timeout 40 $D/fin_nobbox run cases/DamBreak2D_Def.xml /tmp/pr_nobbox --gpu --dp 0.0007 --tmax 0.005 --tout 0.005 -q >/dev/null 2>&1
+{ echo "fin_nobbox: $(grep -E 'GPU phases' /tmp/pr_nobbox/Run.out)"; tail -1 /tmp/pr_nobbox/Run.csv; } | tee "$O/probe.txt"
 step "2-D A/B round 2 (reversed)"
 AB_CASES=DamBreak2D AB_ROUNDS=1 AB_OUT=/tmp/ab2 timeout 90 scripts/bench-gpu-ab.sh $D/fin_nb $D/fin $D/fin_rp $D/fin_mb12 $D/new_r3 $D/fin_r2 >"$O/ab2d_2.txt" 2>&1; cat "$O/ab2d_2.txt"
 step "other 2-D cases: cells of h (fin_r2) against 2h/3 (fin)"
-echo "build;case;dp;particles;steps;wall_s;particle_steps_per_s"
-for c in "WaveFlume2D 0.01 2" "DeckImpact2D_Air 0.01 0.3" "DamBreakAir2D 0.00346 0.002" "Droplet2D 0.00025 0.01"; do
-  set -- $c
-  for b in fin_r2 fin; do
-    d=/tmp/oc/${b}_$1; timeout 40 $D/$b run cases/$1_Def.xml $d --gpu --dp $2 --tmax $3 --tout $3 -q >/dev/null 2>&1
-    IFS=';' read -ra f <<<"$(tail -1 $d/Run.csv)"; np=${f[3]//,/}; st=${f[10]//,/}
-    echo "$b;$1;$2;$np;$st;${f[4]};$(python3 -c "print(f'{$np*$st/${f[4]}:.4e}')")"
-  done
-done | tee "$O/other2d.txt"
+AB_CASES="WaveFlume2D:0.01:2 DeckImpact2D_Air:0.01:0.3 DamBreakAir2D:0.00346:0.002 Droplet2D:0.00025:0.01" \
+  AB_ROUNDS=1 AB_PROFILE=0 AB_OUT=/tmp/oc timeout 200 scripts/bench-gpu-ab.sh $D/fin_r2 $D/fin >"$O/other2d.txt" 2>&1; cat "$O/other2d.txt"
 step done

@@ -5,16 +5,11 @@
 # fluid pair body) against fin (6102cf0), and the two bars' cases, A/B. Same inputs as call 1.
 set -uo pipefail
 D=${1:-bench-out/s22}
-O=${OUT:-$D/out}; mkdir -p "$O"
-exec > >(tee -a "$O/log.txt") 2>&1
-t0=$(date +%s); step() { echo "=== $1 at $(($(date +%s) - t0)) s"; }
-nvidia-smi --query-gpu=name,memory.total,driver_version,clocks.max.sm --format=csv,noheader
-w() { local b=$1 n=$2; shift 2; printf '#!/usr/bin/env bash\n%s exec "$(dirname "$0")/%s" "$@"\n' "$*" "$b" >"$D/$n"; chmod +x "$D/$n"; }
+source benchmarks/call-lib.sh
 w fin fin_r2 SPHYRNA_GPU_REACH=2
 w fin fin_nb 'SPHYRNA_GPU_MODULE="$(dirname "$0")/nb.fatbin"'
 step "gpu-check fin_nb"
-timeout 60 $D/fin_nb gpu-check --cases-dir cases >"$O/check_fin_nb.txt" 2>&1
-echo "fin_nb: PASS $(grep -c PASS "$O/check_fin_nb.txt"), FAIL $(grep -c FAIL "$O/check_fin_nb.txt")"; grep -E 'FAIL|rror' "$O/check_fin_nb.txt" | head -5
+check fin_nb
 step "bitwise fin against fin_nb"
 BITWISE_CASES="DamBreak2D|Spheric2" timeout 40 scripts/gpu-bitwise-ab.sh $D/fin $D/fin_nb /tmp/bwnb >"$O/bitwise_nb.txt" 2>&1; cat "$O/bitwise_nb.txt"
 step "2-D A/B"
