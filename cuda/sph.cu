@@ -165,39 +165,12 @@ __device__ __forceinline__ unsigned outside_rank(const SphParams& p, int gx, int
     return lin - before;
 }
 
-// Sort keys of particles [first, np): the window cell index, or ncells for excluded particles;
-// (bound != 0, the boundary sort) a boundary particle outside the window gets ncells + 1 +
-// outside_rank of its cell, after the window's cells, and is then in no cell of the
-// neighbour search: no fluid particle is within 2h of it (the window's margin). Counts per
-// key by atomics into begin[key + 1] (the begin array, zeroed, serves as the counts: see
-// scan_blocks and scatter; the order within a cell is fixed afterwards by id). bbox (6 ints,
-// may be null) receives the fluid's extent in full-grid cells: min x, y, z, then max x, y, z.
-extern "C" __global__ void cell_keys(const SphParams p, unsigned first, int bound, const double* pos,
-                                     const unsigned char* out, unsigned* key, unsigned* begin, int* bbox) {
-    unsigned i = first + blockIdx.x * blockDim.x + threadIdx.x;
-    const bool valid = i < p.np;
-    bool fluid = false;
-    int gx = 0, gy = 0, gz = 0;
-    if (valid) {
-        unsigned k = p.ncells;
-        if (!out[i]) {
-            global_cell(p, pos[3 * i], pos[3 * i + 1], pos[3 * i + 2], gx, gy, gz);
-            int cx, cy, cz;
-            if (window_cell(p, gx, gy, gz, cx, cy, cz) || !bound) k = cx + p.ncx * (cy + p.ncy * cz);
-            else k = p.ncells + 1 + outside_rank(p, gx, gy, gz);
-            fluid = i >= p.npb;
-        }
-        key[i - first] = k;
-        atomicAdd(&begin[k + 1], 1u);
-    }
-    if (bbox == nullptr) return;  // uniform: a kernel argument
-    // The block's extent (warp reductions, then one warp over the warps' results), and an
-    // atomic only where it would change bbox: the six words are one L2 line, whose atomics
-    // the card serialises, so one atomic per warp and bound (0.77 M a step at 4 M
-    // particles) cost about a quarter of the 2-D step on the H100 (nineteenth session).
+// The extent of a set of cells, b = min x, y, z, then max x, y, z (empty: min 0x7fffffff,
+// max -1, the identity of both), over the block: on warp 0, lane a < 6 gets bound a in mine.
+// Every thread of the block must call it; returns true on warp 0.
+__device__ __forceinline__ bool block_box(int b[6], int& mine) {
     __shared__ int warp_box[6][32];
     const int big = 0x7fffffff;
-    int b[6] = {fluid ? gx : big, fluid ? gy : big, fluid ? gz : big, fluid ? gx : -1, fluid ? gy : -1, fluid ? gz : -1};
     const unsigned lane = threadIdx.x & 31, w = threadIdx.x >> 5, nw = (blockDim.x + 31) >> 5;
     for (int a = 0; a < 3; a++) {
         b[a] = __reduce_min_sync(0xffffffffu, b[a]);
@@ -206,26 +179,96 @@ extern "C" __global__ void cell_keys(const SphParams p, unsigned first, int boun
     if (lane == 0)
         for (int a = 0; a < 6; a++) warp_box[a][w] = b[a];
     __syncthreads();
-    if (w != 0) return;
+    if (w != 0) return false;
     for (int a = 0; a < 6; a++) b[a] = lane < nw ? warp_box[a][lane] : (a < 3 ? big : -1);
     for (int a = 0; a < 3; a++) {
         b[a] = __reduce_min_sync(0xffffffffu, b[a]);
         b[3 + a] = __reduce_max_sync(0xffffffffu, b[3 + a]);
     }
-    if (lane < 6 && b[0] != big) {
-        // Lane a settles bound a; a plain read first skips the atomic once bbox holds it.
-        const int v = b[lane];
-        volatile int* t = bbox + lane;
-        if (lane < 3) {
-            if (v < *t) atomicMin(bbox + lane, v);
-        } else if (v > *t) {
-            atomicMax(bbox + lane, v);
-        }
-    }
+    mine = b[0];  // every lane holds all six; selects, not an indexed (local-memory) read
+#pragma unroll
+    for (int a = 1; a < 6; a++) mine = lane == (unsigned)a ? b[a] : mine;
+    return true;
 }
-// bbox = empty (the identity of min and max).
-extern "C" __global__ void reset_bbox(int* bbox) {
-    if (threadIdx.x < 3) { bbox[threadIdx.x] = 0x7fffffff; bbox[3 + threadIdx.x] = -1; }
+
+// The sort key of a particle at (x, y, z) that is not excluded, and its full-grid cell: its
+// window cell's index; in the boundary sort (bound), a particle outside the window gets
+// ncells + 1 + outside_rank of its cell (see cell_keys). cell_keys and the update kernels (which
+// key the fluid as they move it) both call it, so that both give the same keys.
+__device__ __forceinline__ unsigned sort_key(const SphParams& p, bool bound, double x, double y, double z, int& gx, int& gy,
+                                             int& gz) {
+    global_cell(p, x, y, z, gx, gy, gz);
+    int cx, cy, cz;
+    if (window_cell(p, gx, gy, gz, cx, cy, cz) || !bound) return cx + p.ncx * (cy + p.ncy * cz);
+    return p.ncells + 1 + outside_rank(p, gx, gy, gz);
+}
+
+// The extent of the block's fluid particles in full-grid cells (fluid: the thread's particle is
+// one, not excluded, in cell (gx, gy, gz)) to box + 6 blockIdx.x, when box is not null. Every
+// thread of the block must call it.
+__device__ __forceinline__ void store_block_box(bool fluid, int gx, int gy, int gz, int* box) {
+    if (box == nullptr) return;  // uniform: a kernel argument
+    // A plain store a block, no atomics: the fluid's extent as one box updated by atomics
+    // (one L2 line, whose atomics the card serialises) cost about a quarter of the 2-D step
+    // at one atomic per warp and bound (nineteenth session, H100), and about 3 % at one read
+    // of it a block and an atomic where that changed it (twenty-third session, H100: the
+    // keys without the extent, a probe).
+    const int big = 0x7fffffff;
+    int b[6] = {fluid ? gx : big, fluid ? gy : big, fluid ? gz : big, fluid ? gx : -1, fluid ? gy : -1, fluid ? gz : -1};
+    int mine;
+    if (block_box(b, mine) && threadIdx.x < 6) box[6 * blockIdx.x + threadIdx.x] = mine;
+}
+
+// Sort keys of particles [first, np): the window cell index, or ncells for excluded particles;
+// (bound != 0, the boundary sort) a boundary particle outside the window gets ncells + 1 +
+// outside_rank of its cell, after the window's cells, and is then in no cell of the
+// neighbour search: no fluid particle is within 2h of it (the window's margin). Counts per
+// key by atomics into begin[key + 1] (the begin array, zeroed, serves as the counts: see
+// scan_blocks and scatter; the order within a cell is fixed afterwards by id). box (may be
+// null) receives the extent of the block's fluid particles in full-grid cells, 6 ints at
+// box + 6 blockIdx.x (block_box; reduce_boxes takes the whole fluid's).
+extern "C" __global__ void cell_keys(const SphParams p, unsigned first, int bound, const double* pos,
+                                     const unsigned char* out, unsigned* key, unsigned* begin, int* box) {
+    unsigned i = first + blockIdx.x * blockDim.x + threadIdx.x;
+    const bool valid = i < p.np;
+    bool fluid = false;
+    int gx = 0, gy = 0, gz = 0;
+    if (valid) {
+        unsigned k = p.ncells;
+        if (!out[i]) {
+            k = sort_key(p, bound, pos[3 * i], pos[3 * i + 1], pos[3 * i + 2], gx, gy, gz);
+            fluid = i >= p.npb;
+        }
+        key[i - first] = k;
+        atomicAdd(&begin[k + 1], 1u);
+    }
+    store_block_box(fluid, gx, gy, gz, box);
+}
+
+// The fluid's extent over the n block boxes of cell_keys, into bbox[0..6] (min x, y, z, then
+// max x, y, z; empty: 0x7fffffff and -1), and bbox[6] = *first_out (the first excluded
+// particle, begin[ncells] of the fluid sort), so that one copy to the host brings both. One
+// block; each thread has RB_UNROLL boxes in flight (the boxes are in L2; see reduce_partials).
+#ifndef RB_UNROLL
+#define RB_UNROLL 4
+#endif
+extern "C" __global__ void reduce_boxes(unsigned n, const int* box, const unsigned* first_out, int* bbox) {
+    const int big = 0x7fffffff;
+    int b[6] = {big, big, big, -1, -1, -1};
+    for (unsigned i0 = threadIdx.x; i0 < n; i0 += RB_UNROLL * blockDim.x) {
+        int v[RB_UNROLL][6];
+#pragma unroll
+        for (int k = 0; k < RB_UNROLL; k++) {
+            const unsigned i = i0 + k * blockDim.x;
+#pragma unroll
+            for (int a = 0; a < 6; a++) v[k][a] = i < n ? box[6 * i + a] : (a < 3 ? big : -1);
+        }
+#pragma unroll
+        for (int k = 0; k < RB_UNROLL; k++)
+            for (int a = 0; a < 3; a++) { b[a] = min(b[a], v[k][a]); b[3 + a] = max(b[3 + a], v[k][3 + a]); }
+    }
+    int mine;
+    if (block_box(b, mine) && threadIdx.x < 7) bbox[threadIdx.x] = threadIdx.x < 6 ? mine : (int)*first_out;
 }
 
 // Inclusive scan of v over a block of 1024 threads (warp shuffles, then one warp over the
@@ -883,11 +926,11 @@ __device__ __forceinline__ unsigned char out_motive(const SphParams& p, double x
     return 0;
 }
 
-// Verlet: leapfrog or (euler != 0) Euler velocity and density, second-order position.
-extern "C" __global__ void update_verlet(const SphParams p, double dt, int euler, const float4* acear, double* pos,
-                                         float4* velrho, float4* velrho_m1, unsigned char* out) {
-    unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
-    if (i >= p.np) return;
+// Verlet: leapfrog or (euler != 0) Euler velocity and density, second-order position, of
+// particle i < np. Returns whether it is fluid, with its new position and exclusion flag.
+__device__ __forceinline__ bool verlet_particle(const SphParams& p, unsigned i, double dt, int euler, const float4* acear,
+                                                double* pos, float4* velrho, float4* velrho_m1, unsigned char* out,
+                                                double& x, double& y, double& z, unsigned char& o) {
     float4 v = velrho[i], m = velrho_m1[i], a = acear[i];
     float f = (float)(euler ? dt : 2.0 * dt);
     if (i < p.npb) {
@@ -895,7 +938,7 @@ extern "C" __global__ void update_verlet(const SphParams p, double dt, int euler
         velrho_m1[i] = v;
         v.w = fmaxf(prev + f * a.w, p.rho0);
         velrho[i] = v;
-        return;
+        return false;
     }
     float gx = a.x + p.gravity[0], gy = a.y + p.gravity[1], gz = a.z + p.gravity[2];
     double ddx = dt * v.x + 0.5 * dt * dt * gx, ddy = dt * v.y + 0.5 * dt * dt * gy, ddz = dt * v.z + 0.5 * dt * dt * gz;
@@ -903,36 +946,77 @@ extern "C" __global__ void update_verlet(const SphParams p, double dt, int euler
     float4 n = make_float4(pv.x + f * gx, pv.y + f * gy, pv.z + f * gz, pv.w + f * a.w);
     velrho_m1[i] = v;
     velrho[i] = n;
-    double x = pos[3 * i] + ddx, y = pos[3 * i + 1] + ddy, z = pos[3 * i + 2] + ddz;
+    x = pos[3 * i] + ddx; y = pos[3 * i + 1] + ddy; z = pos[3 * i + 2] + ddz;
     pos[3 * i] = x; pos[3 * i + 1] = y; pos[3 * i + 2] = z;
-    out[i] = out_motive(p, x, y, z, ddx, ddy, ddz, n.w);
+    o = out_motive(p, x, y, z, ddx, ddy, ddz, n.w);
+    out[i] = o;
+    return true;
+}
+// The tail of an update kernel that keys the fluid for the sort that follows (key not null):
+// the sort key of fluid particle i at its new position (x, y, z) with exclusion flag o, as
+// cell_keys would find them (sort_key: key[i - npb], counted in begin, zeroed before), and the
+// blocks' fluid extents to box (may be null): the sort then reads no positions for its keys
+// (cells.rs, fluid_keys_in_update). The update's blocks cover [0, np); every thread of a block
+// must call it.
+__device__ __forceinline__ void key_moved_fluid(const SphParams& p, unsigned i, bool fluid, double x, double y, double z,
+                                                unsigned char o, unsigned* key, unsigned* begin, int* box) {
+    if (key == nullptr) return;  // uniform: a kernel argument
+    int gx = 0, gy = 0, gz = 0;
+    if (fluid) {
+        const unsigned k = o ? p.ncells : sort_key(p, false, x, y, z, gx, gy, gz);
+        key[i - p.npb] = k;
+        atomicAdd(&begin[k + 1], 1u);
+    }
+    store_block_box(fluid && !o, gx, gy, gz, box);
+}
+// The Verlet update of every particle, and with key not null the fluid's sort keys
+// (key_moved_fluid).
+extern "C" __global__ void update_verlet(const SphParams p, double dt, int euler, const float4* acear, double* pos,
+                                         float4* velrho, float4* velrho_m1, unsigned char* out, unsigned* key,
+                                         unsigned* begin, int* box) {
+    const unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
+    double x = 0.0, y = 0.0, z = 0.0;
+    unsigned char o = 0;
+    const bool fluid = i < p.np && verlet_particle(p, i, dt, euler, acear, pos, velrho, velrho_m1, out, x, y, z, o);
+    key_moved_fluid(p, i, fluid, x, y, z, o, key, begin, box);
 }
 
-// Symplectic predictor: saves velocity and density of state n, then half steps.
-extern "C" __global__ void update_symplectic_pre(const SphParams p, double dt, const float4* acear, double* pos,
-                                                 float4* velrho, float4* velrho_pre) {
-    unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
-    if (i >= p.np) return;
+// Symplectic predictor of particle i < np: saves velocity and density of state n, then half
+// steps. Returns whether it is fluid, with its new position (the predictor excludes none).
+__device__ __forceinline__ bool symplectic_pre_particle(const SphParams& p, unsigned i, double dt, const float4* acear,
+                                                        double* pos, float4* velrho, float4* velrho_pre, double& x,
+                                                        double& y, double& z) {
     float4 v = velrho[i], a = acear[i];
-    double x = pos[3 * i], y = pos[3 * i + 1], z = pos[3 * i + 2];
     velrho_pre[i] = v;
     float hf = (float)(0.5 * dt);
     if (i < p.npb) {
         v.w = fmaxf(v.w + hf * a.w, p.rho0);
         velrho[i] = v;
-        return;
+        return false;
     }
     double hdt = 0.5 * dt;
-    pos[3 * i] = x + hdt * v.x; pos[3 * i + 1] = y + hdt * v.y; pos[3 * i + 2] = z + hdt * v.z;
+    x = pos[3 * i] + hdt * v.x; y = pos[3 * i + 1] + hdt * v.y; z = pos[3 * i + 2] + hdt * v.z;
+    pos[3 * i] = x; pos[3 * i + 1] = y; pos[3 * i + 2] = z;
     velrho[i] = make_float4(v.x + hf * (a.x + p.gravity[0]), v.y + hf * (a.y + p.gravity[1]), v.z + hf * (a.z + p.gravity[2]),
                             v.w + hf * a.w);
+    return true;
 }
-
-// Symplectic corrector.
-extern "C" __global__ void update_symplectic_cor(const SphParams p, double dt, const float4* acear, double* pos,
-                                                 float4* velrho, const float4* velrho_pre, unsigned char* out) {
-    unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
-    if (i >= p.np) return;
+// The Symplectic predictor of every particle, and with key not null the fluid's sort keys
+// (key_moved_fluid).
+extern "C" __global__ void update_symplectic_pre(const SphParams p, double dt, const float4* acear, double* pos,
+                                                 float4* velrho, float4* velrho_pre, unsigned* key, unsigned* begin,
+                                                 int* box) {
+    const unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
+    double x = 0.0, y = 0.0, z = 0.0;
+    const bool fluid = i < p.np && symplectic_pre_particle(p, i, dt, acear, pos, velrho, velrho_pre, x, y, z);
+    key_moved_fluid(p, i, fluid, x, y, z, 0, key, begin, box);
+}
+// Symplectic corrector of particle i < np. Returns whether it is fluid, with its new position
+// and exclusion flag.
+__device__ __forceinline__ bool symplectic_cor_particle(const SphParams& p, unsigned i, double dt, const float4* acear,
+                                                        double* pos, float4* velrho, const float4* velrho_pre,
+                                                        unsigned char* out, double& x, double& y, double& z,
+                                                        unsigned char& o) {
     float4 vh = velrho[i], vn = velrho_pre[i], a = acear[i];
     float f = (float)dt;
     float eps = -a.w / vh.w * f;
@@ -940,16 +1024,29 @@ extern "C" __global__ void update_symplectic_cor(const SphParams p, double dt, c
     if (i < p.npb) {
         vn.w = fmaxf(rho1, p.rho0);
         velrho[i] = vn;
-        return;
+        return false;
     }
     float4 v1 = make_float4(vn.x + f * (a.x + p.gravity[0]), vn.y + f * (a.y + p.gravity[1]), vn.z + f * (a.z + p.gravity[2]), rho1);
     double ddx = 0.5 * dt * ((double)vn.x + (double)v1.x), ddy = 0.5 * dt * ((double)vn.y + (double)v1.y),
            ddz = 0.5 * dt * ((double)vn.z + (double)v1.z);
     // r^{n+1} = r^{n+1/2} + dt/2 v^{n+1} (= r^n + dt/2 (v^n + v^{n+1}); r^n is not kept).
-    double x = pos[3 * i] + 0.5 * dt * v1.x, y = pos[3 * i + 1] + 0.5 * dt * v1.y, z = pos[3 * i + 2] + 0.5 * dt * v1.z;
+    x = pos[3 * i] + 0.5 * dt * v1.x; y = pos[3 * i + 1] + 0.5 * dt * v1.y; z = pos[3 * i + 2] + 0.5 * dt * v1.z;
     pos[3 * i] = x; pos[3 * i + 1] = y; pos[3 * i + 2] = z;
     velrho[i] = v1;
-    out[i] = out_motive(p, x, y, z, ddx, ddy, ddz, rho1);
+    o = out_motive(p, x, y, z, ddx, ddy, ddz, rho1);
+    out[i] = o;
+    return true;
+}
+// The Symplectic corrector of every particle, and with key not null the fluid's sort keys
+// (key_moved_fluid).
+extern "C" __global__ void update_symplectic_cor(const SphParams p, double dt, const float4* acear, double* pos,
+                                                 float4* velrho, const float4* velrho_pre, unsigned char* out,
+                                                 unsigned* key, unsigned* begin, int* box) {
+    const unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
+    double x = 0.0, y = 0.0, z = 0.0;
+    unsigned char o = 0;
+    const bool fluid = i < p.np && symplectic_cor_particle(p, i, dt, acear, pos, velrho, velrho_pre, out, x, y, z, o);
+    key_moved_fluid(p, i, fluid, x, y, z, o, key, begin, box);
 }
 
 #include "multiphase.cuh"

@@ -98,6 +98,23 @@ fn emulated_run(
         .expect("scripts/emu-gpu.sh runs")
 }
 
+/// The profile's line ("GPU phases ...", Run.out in `out_dir`) of an `emulated_run` with
+/// `SPHYRNA_PROFILE=1`, which must have succeeded.
+#[cfg(sphyrna_cuda)]
+fn profile_line(out: std::process::Output, out_dir: &std::path::Path) -> String {
+    assert!(
+        out.status.success(),
+        "{}: {}",
+        out_dir.display(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let log = std::fs::read_to_string(out_dir.join("Run.out")).unwrap();
+    log.lines()
+        .find(|l| l.contains("GPU phases"))
+        .unwrap_or_else(|| panic!("no GPU phases line in:\n{log}"))
+        .to_string()
+}
+
 /// The buffered pair loop (cuda/sph.cu `for_neighbours_buffered`, SPHYRNA_GPU_PAIRS) must give
 /// the lock step's results bit for bit: each lane meets the same neighbours in the same order,
 /// whenever its warp flushes. The emulator is built with 12 slots a lane instead of 40, so that
@@ -164,16 +181,8 @@ fn boundary_outside_the_cell_window_is_sorted_in_small_buckets() {
         &tmp.join("emu"),
         &env,
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let log = std::fs::read_to_string(out_dir.join("Run.out")).unwrap();
-    let line = log
-        .lines()
-        .find(|l| l.contains("GPU phases"))
-        .unwrap_or_else(|| panic!("no GPU phases line in:\n{log}"));
+    let line = profile_line(out, &out_dir);
+    let line = line.as_str();
     let numbers_after = |key: &str| -> Vec<usize> {
         let rest = &line[line.find(key).unwrap_or_else(|| panic!("{key} in {line}")) + key.len()..];
         rest.split(|c: char| !c.is_ascii_digit())
@@ -224,6 +233,70 @@ fn skipping_the_boundary_walk_away_from_walls_changes_no_result() {
         assert!(
             parts[0] == parts[1],
             "{case}: skipping the boundary walk changed Part_0001.bi4"
+        );
+    }
+}
+
+/// The update writes the fluid's sort keys and counts where no boundary sort comes first
+/// (cells.rs `fluid_keys_in_update`); the sort must then find what `cell_keys` finds: the same
+/// Part file bit for bit as with `SPHYRNA_GPU_KEYS_IN_UPDATE=0`. On the dam break (Verlet,
+/// with the cell window at one cell of slack, so that the fluid's spreading moves it within
+/// the run: those steps' sorts come after a boundary sort and are keyed by `cell_keys`, so
+/// both paths run in one run) and SPHERIC-2 (3-D, Symplectic: the predictor and the
+/// corrector both key). The profile's line says how many sorts the update keyed.
+#[cfg(sphyrna_cuda)]
+#[test]
+fn keying_the_fluid_in_the_update_changes_no_result() {
+    let tmp = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    for (case, dp, tmax, moves) in [
+        ("DamBreak2D", "0.02", "0.1", true),
+        ("Spheric2", "0.04", "0.02", false),
+    ] {
+        let mut parts = Vec::new();
+        for keys in ["1", "0"] {
+            let out_dir = tmp.join(format!("keys-{case}-{keys}"));
+            let env = [
+                ("SPHYRNA_GPU_KEYS_IN_UPDATE", keys),
+                ("SPHYRNA_GPU_WINDOW", "1"),
+                ("SPHYRNA_GPU_WINDOW_SLACK", "1"),
+                ("SPHYRNA_PROFILE", "1"),
+            ];
+            let out = emulated_run(case, dp, tmax, &out_dir, &tmp.join("emu"), &env);
+            let line = profile_line(out, &out_dir);
+            // "...; cell window A of B cells at the end, C changes; ...; K of S fluid sorts
+            // keyed by the update"
+            let last: Vec<u64> = line[line.rfind("; ").unwrap() + 2..]
+                .split(' ')
+                .filter_map(|w| w.parse().ok())
+                .collect();
+            let (keyed, sorts) = (last[0], last[1]);
+            let changes: u64 = line[..line.find(" changes").expect("window changes in the line")]
+                .rsplit(' ')
+                .next()
+                .and_then(|w| w.parse().ok())
+                .expect("a number of window changes");
+            if keys == "1" {
+                assert!(
+                    !moves || changes > 0,
+                    "{case}: the window never moved: {line}"
+                );
+                // Every sort but the first and those after a window change.
+                assert_eq!(
+                    keyed + changes + 1,
+                    sorts,
+                    "{case}: {keyed} of {sorts} sorts keyed, {changes} window changes: {line}"
+                );
+            } else {
+                assert_eq!(
+                    keyed, 0,
+                    "{case} keyed with SPHYRNA_GPU_KEYS_IN_UPDATE=0: {line}"
+                );
+            }
+            parts.push(std::fs::read(out_dir.join("data/Part_0001.bi4")).unwrap());
+        }
+        assert!(
+            parts[0] == parts[1],
+            "{case}: keying the fluid in the update changed Part_0001.bi4"
         );
     }
 }

@@ -277,7 +277,9 @@ mod tests {
             always += 1;
             rest.replace_range(at..open + b.len(), "");
         }
-        (always + rest.matches(".arg(").count(), mp)
+        // keys_args! (device/mod.rs) pushes three arguments.
+        let keys = 3 * rest.matches("keys_args!(").count();
+        (always + keys + rest.matches(".arg(").count(), mp)
     }
 
     /// Every launch in device/ passes as many arguments as the PTX entries it may launch

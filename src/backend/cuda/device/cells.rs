@@ -2,12 +2,12 @@
 //! and the counting sort by cell, boundary first, with the gathers that follow it and the
 //! cell-relative positions (numerics.md B1, B3).
 
-use super::{BS, CudaBackend, cfg, cu};
+use super::{BS, CudaBackend, blocks_of_1024, cfg, cu};
 use crate::backend::{Excluded, Setup};
 use crate::error::{Error, Result};
 use crate::integrator::OutMotive;
 use crate::neighbour::window::{self, CellWindow, WindowMargins};
-use cudarc::driver::{CudaSlice, LaunchConfig};
+use cudarc::driver::CudaSlice;
 
 /// The GPU's search reach in 2-D: cells of 2h/3 with a 7 x 7 search. At the 2-D dam break's
 /// h = 1.41 dp a cell then holds about one particle, and the lanes of a warp, which walk their
@@ -21,17 +21,32 @@ pub(super) const GPU_REACH_2D: usize = 3;
 /// The GPU's search reach (cells of 2h/N, a (2N + 1)^d search): `SPHYRNA_GPU_REACH=N`
 /// (benchmarks), else `GPU_REACH_2D` in 2-D and `setup::CELL_REACH` in 3-D.
 pub(super) fn gpu_reach(data2d: bool) -> Result<usize> {
-    match std::env::var("SPHYRNA_GPU_REACH") {
-        Err(_) => Ok(if data2d {
-            GPU_REACH_2D
-        } else {
-            crate::backend::setup::CELL_REACH
-        }),
-        Ok(v) => match v.trim().parse::<usize>() {
-            Ok(r) if (1..=4).contains(&r) => Ok(r),
-            _ => Err(Error::Run(format!(
-                "SPHYRNA_GPU_REACH={v}: expected 1, 2, 3 or 4 (cells of 2h/N)"
-            ))),
+    let default = if data2d {
+        GPU_REACH_2D
+    } else {
+        crate::backend::setup::CELL_REACH
+    };
+    env_number(
+        "SPHYRNA_GPU_REACH",
+        default,
+        |r| (1..=4).contains(r),
+        "1, 2, 3 or 4 (cells of 2h/N)",
+    )
+}
+
+/// The number in the environment variable `name`, or `default` where it is unset; a value
+/// that does not parse or fails `ok` is an error naming the variable and what it expects.
+fn env_number<T: std::str::FromStr>(
+    name: &str,
+    default: T,
+    ok: impl Fn(&T) -> bool,
+    expected: &str,
+) -> Result<T> {
+    match std::env::var(name) {
+        Err(_) => Ok(default),
+        Ok(v) => match v.trim().parse::<T>() {
+            Ok(n) if ok(&n) => Ok(n),
+            _ => Err(Error::Run(format!("{name}={v}: expected {expected}"))),
         },
     }
 }
@@ -43,9 +58,13 @@ pub(super) struct WindowState {
     pub(super) full: [usize; 3],
     pub(super) margins: WindowMargins,
     /// `BBOX_WORDS` words on the device: min x, y, z and max x, y, z of the fluid's cells
-    /// (`int` to the kernels), then the first excluded particle of the last sort, copied there
-    /// on the device so that one copy to the host brings both.
+    /// (`int` to the kernels), then the first excluded particle of the last sort, both
+    /// written by `reduce_boxes`, so that one copy to the host brings both.
     pub(super) bbox: CudaSlice<u32>,
+    /// The fluid's extent a block of the fluid sort's `cell_keys` (`BOX_WORDS` each), which
+    /// `reduce_boxes` reduces into `bbox`; or of the update kernel's blocks, when the update
+    /// keyed the fluid (`fluid_keys_in_update`).
+    pub(super) boxes: CudaSlice<u32>,
     pub(super) extent: Option<([i32; 3], [i32; 3])>,
     /// Window changes so far (each re-sorts the boundary).
     pub(super) changes: u64,
@@ -54,8 +73,27 @@ pub(super) struct WindowState {
 /// Words of `WindowState::bbox`: the fluid's extent (6) and the first excluded particle.
 pub(super) const BBOX_WORDS: usize = 7;
 
-/// Cells of room the window keeps on each side beyond its margin.
+/// Words of a block's extent in `WindowState::boxes`.
+pub(super) const BOX_WORDS: usize = 6;
+
+/// `WindowState::boxes` of a run of `np` particles: one box a block of `cell_keys`.
+pub(super) fn box_words(np: usize) -> usize {
+    BOX_WORDS * np.div_ceil(BS as usize)
+}
+
+/// Cells of room the window keeps on each side beyond its margin, unless
+/// `SPHYRNA_GPU_WINDOW_SLACK=N` says otherwise (tests: a small slack makes the window move
+/// within a short run).
 const WINDOW_SLACK: i32 = 16;
+
+fn window_slack() -> Result<i32> {
+    env_number(
+        "SPHYRNA_GPU_WINDOW_SLACK",
+        WINDOW_SLACK,
+        |&n| n >= 0,
+        "a number of cells, 0 or more",
+    )
+}
 
 /// Whether the sort uses a cell window unless `SPHYRNA_GPU_WINDOW` says otherwise. On since
 /// `gpu-check` and `gpu-bitwise-ab.sh` (window against whole grid: SAME on all six cases)
@@ -85,7 +123,12 @@ pub(super) fn initial_window(
         return Ok(None);
     }
     let g = &s.grid;
-    let m = WindowMargins::new(g.size, 2.0 * s.h, s.limits.mov_limit2.sqrt(), WINDOW_SLACK);
+    let m = WindowMargins::new(
+        g.size,
+        2.0 * s.h,
+        s.limits.mov_limit2.sqrt(),
+        window_slack()?,
+    );
     let mut lo = [i32::MAX; 3];
     let mut hi = [-1i32; 3];
     for p in &pos[npb.min(pos.len())..] {
@@ -115,9 +158,45 @@ impl CudaBackend {
         }
     }
 
+    /// Whether the update (Verlet, Symplectic predictor or corrector) can write the fluid's
+    /// sort keys and counts, as `cell_keys` would from the positions it writes (cuda/sph.cu
+    /// sort_key, the same function): the update has the positions and exclusion flags in
+    /// registers, so the sort does not read them again (25 bytes a particle) and has one
+    /// kernel less. Only where no boundary sort comes first, as that sort writes its own keys
+    /// into `key` and its gathers use `key` as a scratch: no moving bodies, and the window
+    /// stays as it is (`window::refit` of the last sort's extent, which the sort then finds
+    /// the same). `SPHYRNA_GPU_KEYS_IN_UPDATE=0` keys every sort in `cell_keys` (the A/B).
+    pub(super) fn fluid_keys_in_update(&self) -> bool {
+        if !self.keys_in_update || !self.motion.is_empty() {
+            return false;
+        }
+        match &self.window {
+            Some(w) => match w.extent {
+                Some((lo, hi)) => window::refit(w.w, lo, hi, w.full, w.margins).is_none(),
+                None => true,
+            },
+            None => true,
+        }
+    }
+
+    /// Whether the update about to be launched keys the fluid (`fluid_keys_in_update`); if
+    /// so, zeroes the fluid sort's counts (its begin array, dead after the interaction). The
+    /// launch then passes `keys_args!`.
+    pub(super) fn prepare_keyed_update(&mut self) -> Result<bool> {
+        if !self.fluid_keys_in_update() {
+            return Ok(false);
+        }
+        let nkeys = self.sort_keys(false);
+        self.stream
+            .memset_zeros(&mut self.begin_f.slice_mut(0..nkeys + 1))
+            .map_err(cu)?;
+        Ok(true)
+    }
+
     /// Counting sort by cell of [first, np) (boundary at start-up, fluid every step) with the
-    /// order within a cell fixed by particle id, so runs are reproducible bit for bit.
-    fn sort_range(&mut self, first: usize, bound: bool) -> Result<()> {
+    /// order within a cell fixed by particle id, so runs are reproducible bit for bit. keyed:
+    /// the fluid's keys and counts are already written (by the update kernel).
+    fn sort_range(&mut self, first: usize, bound: bool, keyed: bool) -> Result<()> {
         let np = self.np();
         let last = if bound { self.p.npb as usize } else { np };
         let n = last - first;
@@ -139,9 +218,11 @@ impl CudaBackend {
         }
         // The counts of this sort's keys only: the array holds the full grid's cells, of
         // which a window sort uses its own (2.1 M of 12.2 M in the 2-D dam break at 4 M).
-        st.memset_zeros(&mut begin!().slice_mut(0..nkeys + 1))
-            .map_err(cu)?;
-        if n > 0 {
+        if !keyed {
+            st.memset_zeros(&mut begin!().slice_mut(0..nkeys + 1))
+                .map_err(cu)?;
+        }
+        if n > 0 && !keyed {
             let bound_i = bound as i32;
             let null = 0u64;
             let mut l = self.f.cell_keys.args(&st);
@@ -153,7 +234,7 @@ impl CudaBackend {
                 .arg(&mut self.key)
                 .arg(begin!());
             match self.window.as_mut() {
-                Some(w) if !bound => l.arg(&mut w.bbox),
+                Some(w) if !bound => l.arg(&mut w.boxes),
                 _ => l.arg(&null),
             };
             unsafe { l.launch(cfg(n, BS)) }?;
@@ -162,22 +243,10 @@ impl CudaBackend {
         let nblocks = nkeys.div_ceil(1024) as u32;
         let mut l = self.f.scan_blocks.args(&st);
         l.arg(&nkeys_u).arg(begin!()).arg(&mut self.block_sum);
-        unsafe {
-            l.launch(LaunchConfig {
-                grid_dim: (nblocks, 1, 1),
-                block_dim: (1024, 1, 1),
-                shared_mem_bytes: 0,
-            })
-        }?;
+        unsafe { l.launch(blocks_of_1024(nblocks)) }?;
         let mut l = self.f.scan_sums.args(&st);
         l.arg(&nblocks).arg(&mut self.block_sum);
-        unsafe {
-            l.launch(LaunchConfig {
-                grid_dim: (1, 1, 1),
-                block_dim: (1024, 1, 1),
-                shared_mem_bytes: 0,
-            })
-        }?;
+        unsafe { l.launch(blocks_of_1024(1)) }?;
         let mut l = self.f.scan_add.args(&st);
         l.arg(&nkeys_u)
             .arg(&first_u)
@@ -284,7 +353,7 @@ impl CudaBackend {
 
     /// Sort (boundary too at start-up and whenever bodies move), drop excluded particles,
     /// cell-relative positions.
-    pub(super) fn sort(&mut self, init: bool) -> Result<()> {
+    pub(super) fn sort(&mut self, init: bool, keyed: bool) -> Result<()> {
         let mut bound = init || !self.motion.is_empty();
         // A new window re-indexes the cells: the boundary is sorted again.
         if let Some(w) = self.window.as_mut()
@@ -298,28 +367,41 @@ impl CudaBackend {
         }
         if bound {
             self.reset_perm()?;
-            self.sort_range(0, true)?;
+            self.sort_range(0, true, false)?;
             self.reset_perm()?;
             self.mark_near_boundary()?;
-        }
-        if let Some(w) = self.window.as_mut() {
-            let mut l = self.f.reset_bbox.args(&self.stream);
-            l.arg(&mut w.bbox);
-            unsafe { l.launch(cfg(32, 32)) }?;
-        }
-        if bound || self.window.is_some() {
-            self.mark("sort: identity + bbox")?;
+            self.mark("sort: identity")?;
         }
         let npb = self.p.npb as usize;
-        self.sort_range(npb, false)?;
+        // A boundary sort overwrites the update's keys (fluid_keys_in_update rules it out;
+        // were it to come, cell_keys would count and key the fluid again).
+        let keyed = keyed && !bound;
+        self.sort_range(npb, false, keyed)?;
+        self.fluid_sorts += 1;
+        self.keyed_sorts += keyed as u64;
         // Excluded particles sit in the last bucket, after begin_f[ncells]. With a window, that
-        // count joins the fluid's extent on the device, and one copy (one wait for the card a
-        // sort instead of two) brings both.
+        // count joins the fluid's extent on the device (reduce_boxes, over the boxes of the
+        // fluid sort's blocks), and one copy (one wait for the card a sort instead of two)
+        // brings both.
         let nc = self.p.ncells as usize;
+        // One box a block of the kernel that keyed the fluid: the update's over [0, np), or
+        // cell_keys' over the fluid [npb, np).
+        let keyed_range = if keyed { self.np() } else { self.np() - npb };
+        let nboxes = keyed_range.div_ceil(BS as usize) as u32;
+        if let Some(w) = self.window.as_mut() {
+            let first_out = self.begin_f.slice(nc..nc + 1);
+            let mut l = self.f.reduce_boxes.args(&self.stream);
+            l.arg(&nboxes)
+                .arg(&w.boxes)
+                .arg(&first_out)
+                .arg(&mut w.bbox);
+            unsafe { l.launch(blocks_of_1024(1)) }?;
+        }
+        if self.window.is_some() {
+            self.mark("sort: fluid extent")?;
+        }
         let first_out = self.begin_f.slice(nc..nc + 1);
         let keep = if let Some(w) = self.window.as_mut() {
-            let mut tail = w.bbox.slice_mut(BBOX_WORDS - 1..BBOX_WORDS);
-            self.stream.memcpy_dtod(&first_out, &mut tail).map_err(cu)?;
             let mut bb = [0u32; BBOX_WORDS];
             self.stream.memcpy_dtoh(&w.bbox, &mut bb).map_err(cu)?;
             w.extent = window::extent(std::array::from_fn(|a| bb[a] as i32));

@@ -1,15 +1,17 @@
 //! Device memory: what a run allocates, counted as the run logs it, and the buffer that
 //! holds two roles.
 
-use super::BS_FORCES;
+use super::{BS, BS_FORCES};
 use cudarc::driver::{CudaSlice, CudaViewMut};
 
 /// Device bytes per particle: pos and acear (24 each; acear is the position gather's scratch
 /// and, during a single-phase interaction, also holds the pressure terms: `pterms_split`),
 /// velrho, prev and posc (16 each; the scratch of the velocity gathers), idp, key (also the
-/// ids' scratch) and perm (4 each), the exclusion flag and its scratch (1 each), and the dt
-/// reduction's partials (12 bytes a block of `BS_FORCES`). Two-phase arrays come on top.
-pub(super) const PER_PARTICLE: f64 = (24 * 2 + 16 * 3 + 4 * 3 + 2) as f64 + 12.0 / BS_FORCES as f64;
+/// ids' scratch) and perm (4 each), the exclusion flag and its scratch (1 each), the dt
+/// reduction's partials (12 bytes a block of `BS_FORCES`) and the cell window's block extents
+/// (24 bytes a block of `BS`, `cells::box_words`). Two-phase arrays come on top.
+pub(super) const PER_PARTICLE: f64 =
+    (24 * 2 + 16 * 3 + 4 * 3 + 2) as f64 + 12.0 / BS_FORCES as f64 + 24.0 / BS as f64;
 
 /// Device bytes of a run of `np` particles and `nc` cells: the per-particle arrays, the
 /// two-phase ones (`mp`: `Some(csf)`; phase 1 byte, pressure and viscous-dt term 4 each, with

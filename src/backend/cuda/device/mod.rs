@@ -4,6 +4,26 @@
 //! samples the gauges, `memory` counts what a run allocates, and `checks` runs the CUDA twins
 //! of the pair terms for `gpu-check`.
 
+/// The update kernels' last three arguments (cuda/sph.cu key_moved_fluid): the fluid's sort
+/// keys, the fluid sort's counts and the blocks' fluid extents when the update keys the
+/// fluid (`$keyed`, from `prepare_keyed_update`), else null pointers (`$null`, a `&0u64`).
+macro_rules! keys_args {
+    ($self:ident, $l:ident, $keyed:expr, $null:expr) => {
+        match $keyed {
+            true => $l.arg(&mut $self.key),
+            false => $l.arg($null),
+        };
+        match $keyed {
+            true => $l.arg(&mut $self.begin_f),
+            false => $l.arg($null),
+        };
+        match $self.window.as_mut() {
+            Some(w) if $keyed => $l.arg(&mut w.boxes),
+            _ => $l.arg($null),
+        };
+    };
+}
+
 mod cells;
 mod checks;
 mod flume;
@@ -40,6 +60,15 @@ pub(super) fn cu(e: cudarc::driver::DriverError) -> Error {
 /// blocks of `BS_FORCES`), at least `REDUCE_BLOCKS` (reduce_dt).
 fn partial_blocks(np: usize) -> usize {
     (np.div_ceil(BS_FORCES as usize) + 1).max(REDUCE_BLOCKS as usize)
+}
+
+/// `nblocks` blocks of 1024 threads: the scan's kernels and `reduce_boxes` (one block).
+fn blocks_of_1024(nblocks: u32) -> LaunchConfig {
+    LaunchConfig {
+        grid_dim: (nblocks, 1, 1),
+        block_dim: (1024, 1, 1),
+        shared_mem_bytes: 0,
+    }
 }
 
 fn cfg(n: usize, bs: u32) -> LaunchConfig {
@@ -117,6 +146,11 @@ pub struct CudaBackend {
     /// Order within a cell by id after the sort (`SPHYRNA_GPU_CELL_ORDER=0` skips it, for
     /// benchmarks only: the atomics' order then varies from run to run).
     cell_order: bool,
+    /// Whether the update kernels may key the fluid for the sort (`fluid_keys_in_update`).
+    keys_in_update: bool,
+    /// Fluid sorts so far, and those of them keyed by the update (the profile's line).
+    fluid_sorts: u64,
+    keyed_sorts: u64,
     /// Device time per phase of a step by CUDA events (`SPHYRNA_PROFILE=1`, or `=sync` to
     /// wait for the stream at each phase's end; each kernel of the sort is a phase of its own).
     prof: Option<PhaseTimer>,
@@ -203,6 +237,7 @@ impl CudaBackend {
                 full: s.grid.n,
                 margins,
                 bbox: st.alloc_zeros::<u32>(cells::BBOX_WORDS).map_err(cu)?,
+                boxes: a32(cells::box_words(np))?,
                 extent: None,
                 changes: 0,
             }),
@@ -214,6 +249,9 @@ impl CudaBackend {
             window,
             nc_full: nc,
             cell_order: std::env::var_os("SPHYRNA_GPU_CELL_ORDER").is_none_or(|v| v != "0"),
+            keys_in_update: std::env::var_os("SPHYRNA_GPU_KEYS_IN_UPDATE").is_none_or(|v| v != "0"),
+            fluid_sorts: 0,
+            keyed_sorts: 0,
             mp,
             kernels,
             motion: crate::motion::Motion::new(s.bodies.clone(), time),
@@ -258,7 +296,7 @@ impl CudaBackend {
             p,
             s,
         };
-        b.sort(true)?;
+        b.sort(true, false)?;
         Ok(b)
     }
 
@@ -476,6 +514,8 @@ impl CudaBackend {
         }
         let euler_i = euler as i32;
         let np_now = self.np();
+        let keyed = self.prepare_keyed_update()?;
+        let null = 0u64;
         let mut l = self.f.update_verlet.args(&self.stream);
         l.arg(&self.p)
             .arg(&dt)
@@ -485,12 +525,13 @@ impl CudaBackend {
             .arg(&mut self.velrho)
             .arg(&mut self.prev)
             .arg(&mut self.out);
+        keys_args!(self, l, keyed, &null);
         unsafe { l.launch(cfg(np_now, BS)) }?;
         self.damp(dt)?;
         self.move_bodies(self.time + dt)?;
         self.mark("update")?;
         self.time += dt;
-        self.sort(false)?;
+        self.sort(false, keyed)?;
         Ok(dt)
     }
 
@@ -499,6 +540,8 @@ impl CudaBackend {
         let (a, v, c) = self.interaction()?;
         let dt_pre = self.compute_dt(a, v, c)?;
         let np_now = self.np();
+        let keyed = self.prepare_keyed_update()?;
+        let null = 0u64;
         let mut l = self.f.update_sym_pre.args(&self.stream);
         l.arg(&self.p)
             .arg(&dt)
@@ -506,13 +549,16 @@ impl CudaBackend {
             .arg(&mut self.pos)
             .arg(&mut self.velrho)
             .arg(&mut self.prev);
+        keys_args!(self, l, keyed, &null);
         unsafe { l.launch(cfg(np_now, BS)) }?;
         self.move_bodies(self.time + 0.5 * dt)?;
         self.mark("update")?;
-        self.sort(false)?;
+        self.sort(false, keyed)?;
         let (a, v, c) = self.interaction()?;
         let dt_cor = self.compute_dt(a, v, c)?;
         let np_now = self.np();
+        let keyed = self.prepare_keyed_update()?;
+        let null = 0u64;
         let mut l = self.f.update_sym_cor.args(&self.stream);
         l.arg(&self.p)
             .arg(&dt)
@@ -521,6 +567,7 @@ impl CudaBackend {
             .arg(&mut self.velrho)
             .arg(&self.prev)
             .arg(&mut self.out);
+        keys_args!(self, l, keyed, &null);
         unsafe { l.launch(cfg(np_now, BS)) }?;
         self.damp(dt)?;
         self.move_bodies(self.time + dt)?;
@@ -531,7 +578,7 @@ impl CudaBackend {
         } else {
             dt_pre.min(dt_cor)
         };
-        self.sort(false)?;
+        self.sort(false, keyed)?;
         Ok(dt)
     }
 }
@@ -652,8 +699,12 @@ impl Backend for CudaBackend {
             most(&self.begin_f, self.sort_keys(false)),
             most(&self.begin_b, self.sort_keys(true))
         );
+        let keyed = format!(
+            "; {} of {} fluid sorts keyed by the update",
+            self.keyed_sorts, self.fluid_sorts
+        );
         Some(format!(
-            "GPU phases (CUDA events): {} of {:.3} s{win}{crowd}",
+            "GPU phases (CUDA events): {} of {:.3} s{win}{crowd}{keyed}",
             parts.join(", "),
             tot
         ))
