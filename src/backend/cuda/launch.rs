@@ -87,6 +87,18 @@ impl Kernel {
         })
     }
 
+    /// Asks the driver for `pct` % of each SM's unified L1 and shared memory as shared memory
+    /// while this kernel runs (`CU_FUNC_ATTRIBUTE_PREFERRED_SHARED_MEMORY_CARVEOUT`, a hint the
+    /// driver may override to fit the kernel's own shared memory; 0: the most L1).
+    pub(super) fn prefer_shared_carveout(&self, pct: i32) -> Result<()> {
+        self.f
+            .set_attribute(
+                cudarc::driver::sys::CUfunction_attribute::CU_FUNC_ATTRIBUTE_PREFERRED_SHARED_MEMORY_CARVEOUT,
+                pct,
+            )
+            .map_err(|e| Error::Run(format!("CUDA kernel {}: shared-memory carveout {pct} %: {e}", self.name)))
+    }
+
     /// A launch of this kernel on `st`.
     pub(super) fn args<'a>(&'a self, st: &'a CudaStream) -> Launch<'a> {
         Launch {

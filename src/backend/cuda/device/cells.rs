@@ -36,7 +36,7 @@ pub(super) fn gpu_reach(data2d: bool) -> Result<usize> {
 
 /// The number in the environment variable `name`, or `default` where it is unset; a value
 /// that does not parse or fails `ok` is an error naming the variable and what it expects.
-fn env_number<T: std::str::FromStr>(
+pub(super) fn env_number<T: std::str::FromStr>(
     name: &str,
     default: T,
     ok: impl Fn(&T) -> bool,

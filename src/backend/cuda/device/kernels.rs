@@ -105,6 +105,19 @@ pub(super) fn pair_loop() -> Result<PairLoop> {
     }
 }
 
+/// `SPHYRNA_GPU_CARVEOUT=N` (benchmarks): the force kernels ask for N % of each SM's unified
+/// L1 and shared memory as shared memory (0: the most L1 for the candidates' loads), instead of
+/// leaving the split to the driver. Changes no result.
+fn force_carveout() -> Result<Option<i32>> {
+    let n = super::cells::env_number(
+        "SPHYRNA_GPU_CARVEOUT",
+        -1,
+        |n| (-1..=100).contains(n),
+        "a percentage, 0 to 100",
+    )?;
+    Ok((n >= 0).then_some(n))
+}
+
 /// Kernel variant names: one PTX function per (kernel, viscosity, DDT, dimension, pair loop),
 /// so a case runs only the code it uses (numerics.md B6).
 pub fn variant_names(s: &Setup, pairs: PairLoop) -> (String, String) {
@@ -267,6 +280,11 @@ impl Funcs {
         }
         if !s.damping.is_empty() {
             kernels += ", damping";
+        }
+        if let Some(pct) = force_carveout()? {
+            f.fluid.prefer_shared_carveout(pct)?;
+            f.bound.prefer_shared_carveout(pct)?;
+            kernels += &format!(" (shared-memory carveout {pct} %)");
         }
         Ok((f, kernels))
     }
