@@ -32,7 +32,7 @@ warp-instructions per particle, against the ideal without divergence, for:
             once (BODY + QBODY, the queue read), fully used but for the last round; at the
             end the warp reduces its six sums (REDUCE) and runs the particle's own loads and
             EOS once (OWN). Rows and candidates as in lockstep, so the same sums in another order.
-Usage: scripts/warp-model.py [--dim 2|3] [--reach R] [--cand C] [--body B] [--warps N]
+Usage: scripts/warp-model.py [--dim 2|3] [--reach R] [--reachx RX] [--cand C] [--body B] [--warps N]
                              [--walk W] [--flush F] [--slots S] [--h H] [--clip2d]
                              [--map X] [--queue Q] [--qbody B] [--scan S] [--reduce R] [--own O]
 """
@@ -54,6 +54,7 @@ ap.add_argument('--qbody', type=float, default=4, help='warppp: queue read, a bo
 ap.add_argument('--scan', type=float, default=23, help='warppp: scan and packing of the rows, a list')
 ap.add_argument('--reduce', type=float, default=60, help='warppp: the six sums reduced over the warp, a particle')
 ap.add_argument('--own', type=float, default=30, help="warppp: the particle's own loads and EOS, a particle")
+ap.add_argument('--reachx', type=int, default=None, help='3-D: cells of 2h/REACHX along x only (the rows), 2h/REACH across; not in cuda/sph.cu (a design, twenty-fourth session)')
 ap.add_argument('--h', type=float, default=None, help='h / dp (default 2.0 in 3-D, 1.41 in 2-D: the bar cases)')
 ap.add_argument('--clip2d', action='store_true', help='2-D: clip the rows to the support as in 3-D (measured slower on a card in the twenty-first session, not in cuda/sph.cu)')
 a = ap.parse_args()
@@ -63,11 +64,13 @@ random.seed(1)
 h = a.h if a.h is not None else (2.0 if D3 else 1.41)  # h / dp (default: the bar cases)
 R2 = (2 * h) ** 2
 L = 2 * h / a.reach
+RX = a.reachx or a.reach
+LX = 2 * h / RX
 nx, ny, nz = (48, 24, 24) if D3 else (160, 1, 160)
 pts = [((i + .5) + random.uniform(-.05, .05), ((j + .5) + random.uniform(-.05, .05)) if D3 else 0.,
         (k + .5) + random.uniform(-.05, .05)) for k in range(nz) for j in range(ny) for i in range(nx)]
-nc = (int(nx / L) + 1, int(ny / L) + 1 if D3 else 1, int(nz / L) + 1)
-cell = lambda p: (int(p[0] / L), int(p[1] / L) if D3 else 0, int(p[2] / L))
+nc = (int(nx / LX) + 1, int(ny / L) + 1 if D3 else 1, int(nz / L) + 1)
+cell = lambda p: (int(p[0] / LX), int(p[1] / L) if D3 else 0, int(p[2] / L))
 order = sorted(range(len(pts)), key=lambda i: (cell(pts[i])[2], cell(pts[i])[1], cell(pts[i])[0], i))
 P = [pts[i] for i in order]
 C = [cell(p) for p in P]
@@ -79,17 +82,17 @@ r = a.reach
 def rows(i):
     """The candidate range of each row of lane i (None: the row is clipped away)."""
     p, (cx, cy, cz) = P[i], C[i]
-    rel = (p[0] - cx * L, p[1] - cy * L, p[2] - cz * L)
+    rel = (p[0] - cx * LX, p[1] - cy * L, p[2] - cz * L)
     gap = lambda c, o: max(0., o * L - c, c - (o + 1) * L)
     out = []
     for z in range(max(cz - r, 0), min(cz + r, nc[2] - 1) + 1):
         for y in (range(max(cy - r, 0), min(cy + r, nc[1] - 1) + 1) if D3 else [0]):
-            xa, xb = max(cx - r, 0), min(cx + r, nc[0] - 1)
+            xa, xb = max(cx - RX, 0), min(cx + RX, nc[0] - 1)
             if D3 or a.clip2d:
                 g2 = gap(rel[2], z - cz) ** 2 + gap(rel[1], y - cy) ** 2
                 if g2 > R2 * 1.0001: out.append(None); continue
                 ext = math.sqrt(R2 * 1.0001 - g2)
-                xa = max(xa, cx + math.floor((rel[0] - ext) / L)); xb = min(xb, cx + math.floor((rel[0] + ext) / L))
+                xa = max(xa, cx + math.floor((rel[0] - ext) / LX)); xb = min(xb, cx + math.floor((rel[0] + ext) / LX))
             row = nc[0] * (y + nc[1] * z)
             out.append((begin[row + xa], begin[row + xb + 1]))
     return out
@@ -98,8 +101,12 @@ def hit(i, j):
     if i == j: return False
     return sum((P[i][k] - P[j][k]) ** 2 for k in range(3)) <= R2
 
-inner = [i for i in range(len(P)) if all(r <= C[i][d] < nc[d] - r for d in ((0, 1, 2) if D3 else (0, 2)))]
-warps = sorted(set(i - i % 32 for i in inner)); random.shuffle(warps); warps = warps[:a.warps]
+rr_ = (RX, r, r)
+inner = [i for i in range(len(P)) if all(rr_[d] <= C[i][d] < nc[d] - rr_[d] for d in ((0, 1, 2) if D3 else (0, 2)))]
+inner_set = set(inner)
+# warps whose 32 lanes all lie inside (a warp can wrap to the next row of cells, nearer a face)
+warps = sorted(w for w in set(i - i % 32 for i in inner) if all(i in inner_set for i in range(w, w + 32)))
+random.shuffle(warps); warps = warps[:a.warps]
 tot = dict(lockstep=0, buffered=0, whilewhile=0, walkflush=0, warpflush=0, warppp=0)
 ncand = npair = iters = bodyit = 0
 for w0 in warps:
@@ -174,7 +181,7 @@ for w0 in warps:
     tot['warpflush'] += max(cnt) * a.flush + 5
 n = 32 * len(warps)
 ideal = (ncand * a.cand + npair * a.body) / 32 / n + nrow * ROW / 32
-print(f"{a.dim}-D, cells of 2h/{a.reach}: {ncand / n:.0f} candidates and {npair / n:.0f} neighbours a particle; "
+print(f"{a.dim}-D, cells of 2h/{a.reach}" + (f" (2h/{RX} along x)" if RX != a.reach else "") + f": {ncand / n:.0f} candidates and {npair / n:.0f} neighbours a particle; "
       f"miss {a.cand}, body {a.body} instructions")
 print(f"lockstep: body runs in {bodyit / iters:.2f} of the iterations, lane use in the body {npair / (32 * bodyit):.2f}")
 for k, v in tot.items():
