@@ -10,8 +10,10 @@ one block of 67 instructions, the candidate test one of 18 plus the loop's 4.
 
 Usage: scripts/ncu-sass-blocks.py SASS.csv[.gz] [N_BLOCKS]
 """
+import csv
 import gzip
-import csv,sys
+import sys
+
 op = gzip.open if sys.argv[1].endswith('.gz') else open
 rows=list(csv.reader(op(sys.argv[1], 'rt')))
 # first kernel's table only

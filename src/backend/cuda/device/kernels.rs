@@ -106,13 +106,14 @@ pub(super) fn pair_loop() -> Result<PairLoop> {
 }
 
 /// `SPHYRNA_GPU_CARVEOUT=N` (benchmarks): the force kernels ask for N % of each SM's unified
-/// L1 and shared memory as shared memory (0: the most L1 for the candidates' loads), instead of
-/// leaving the split to the driver. Changes no result.
+/// L1 and shared memory as shared memory instead of leaving the split to the driver. Changes
+/// no result. The driver's own split was the fastest on an H100 in SPHERIC-2: 100 % (the
+/// least L1) ran 12 % slower, 0 % 27 % slower (BENCHMARKS.md, twenty-fourth session).
 fn force_carveout() -> Result<Option<i32>> {
     let n = super::cells::env_number(
         "SPHYRNA_GPU_CARVEOUT",
         -1,
-        |n| (-1..=100).contains(n),
+        |n| (0..=100).contains(n),
         "a percentage, 0 to 100",
     )?;
     Ok((n >= 0).then_some(n))
