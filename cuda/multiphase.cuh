@@ -108,7 +108,7 @@ __device__ void colour_smooth(const SphParams& p, const MpParams& m, const float
     }
     float scw = 0.f, sw = 0.f;
     bool mixed = false;
-    for_neighbours<D3>(p, begin_f, posc, pi, cx, cy, cz, [&](unsigned j, float dx, float dy, float dz, float r2) {
+    for_neighbours<D3, false>(p, begin_f, posc, pi, cx, cy, cz, [&](unsigned j, float dx, float dy, float dz, float r2) {
         float w = kw<KERNEL>(sqrtf(r2), p.kernel);
         float cj = m.phases[phase[j]].colour;
         scw += cj * w;
@@ -133,7 +133,7 @@ __device__ void colour_gradient(const SphParams& p, const MpParams& m, const flo
     unpack_cell(p, pi.w, cx, cy, cz);
     const float2 ci = colour[i];
     float gx = 0.f, gy = 0.f, gz = 0.f;
-    for_neighbours<D3>(p, begin_f, posc, pi, cx, cy, cz, [&](unsigned j, float dx, float dy, float dz, float r2) {
+    for_neighbours<D3, false>(p, begin_f, posc, pi, cx, cy, cz, [&](unsigned j, float dx, float dy, float dz, float r2) {
         const float cj = colour[j].x;
         if (cj == ci.x) return;  // the term is exactly zero: skip the loads and arithmetic
         float fac = kfac<KERNEL>(sqrtf(r2), p.kernel);
@@ -225,9 +225,9 @@ __device__ void fluid_forces_mp(const SphParams& p, const MpParams& m, const flo
             }
         }
     };
-    for_neighbours<D3>(p, begin_b, posc, pi, cx, cy, cz,
+    for_neighbours<D3, false>(p, begin_b, posc, pi, cx, cy, cz,
                        [&](unsigned j, float dx, float dy, float dz, float r2) { pair(j, true, dx, dy, dz, r2); });
-    for_neighbours<D3>(p, begin_f, posc, pi, cx, cy, cz,
+    for_neighbours<D3, false>(p, begin_f, posc, pi, cx, cy, cz,
                        [&](unsigned j, float dx, float dy, float dz, float r2) { pair(j, false, dx, dy, dz, r2); });
     float drho = vi.w * cont;
     if (ddt_on && !(ddt_off_nb && near_bound)) drho += diff;
@@ -252,7 +252,7 @@ __device__ void bound_continuity_mp(const SphParams& p, const MpParams& m, const
                                     float* __restrict__ viscdt) {
     const unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
     if (i >= p.npb) return;
-    viscdt[i] = bound_continuity_with<KERNEL, D3>(p, posc, velrho, begin_f, acear, i,
+    viscdt[i] = bound_continuity_with<KERNEL, D3, false>(p, posc, velrho, begin_f, acear, i,
                                                   [&](unsigned j) { return m.phases[phase[j]].mass; });
 }
 

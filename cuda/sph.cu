@@ -126,7 +126,7 @@ extern "C" __global__ void pair_terms_check(const KernelConsts k, unsigned n, co
 // the kernels see the window of them that holds the fluid (src/neighbour/window.rs): ncx x
 // ncy x ncz cells from cell_off. Cell coordinates below are window coordinates.
 __device__ __forceinline__ void global_cell(const SphParams& p, double x, double y, double z, int& gx, int& gy, int& gz) {
-    gx = min(max((int)((x - p.map_min[0]) / p.cell_size), 0), p.gn[0] - 1);
+    gx = min(max((int)((x - p.map_min[0]) / p.cell_size_x), 0), p.gn[0] - 1);
     gy = min(max((int)((y - p.map_min[1]) / p.cell_size), 0), p.gn[1] - 1);
     gz = min(max((int)((z - p.map_min[2]) / p.cell_size), 0), p.gn[2] - 1);
 }
@@ -411,7 +411,7 @@ __device__ __forceinline__ float4 cell_position(const SphParams& p, double x, do
     unsigned code = (unsigned)cx | ((unsigned)cy << p.bits_x) | ((unsigned)cz << (p.bits_x + p.bits_y));
     // The corner from the full-grid cell index: the same double as without a window.
     const int gx = cx + p.cell_off[0], gy = cy + p.cell_off[1], gz = cz + p.cell_off[2];
-    return make_float4((float)(x - (p.map_min[0] + gx * p.cell_size)), (float)(y - (p.map_min[1] + gy * p.cell_size)),
+    return make_float4((float)(x - (p.map_min[0] + gx * p.cell_size_x)), (float)(y - (p.map_min[1] + gy * p.cell_size)),
                        (float)(z - (p.map_min[2] + gz * p.cell_size)), __uint_as_float(code));
 }
 // The position gather, one pass: pos_dst[i] = pos[perm[i]] and posc[i] its cell-relative
@@ -455,8 +455,8 @@ template <int KERNEL> PHYS float kw(float r, const KernelConsts& k) {
 // row(b, e) for each row's range [b, e) of particles.
 template <typename Row>
 __device__ __forceinline__ void for_row_ranges(const SphParams& p, const unsigned* begin, int cx, int cy, int cz, Row row_fn) {
-    const int r = p.reach;
-    int x0 = max(cx - r, 0), x1 = min(cx + r, p.ncx - 1);
+    const int r = p.reach, rx = p.reach_x;
+    int x0 = max(cx - rx, 0), x1 = min(cx + rx, p.ncx - 1);
     int y0 = max(cy - r, 0), y1 = min(cy + r, p.ncy - 1);
     int z0 = max(cz - r, 0), z1 = min(cz + r, p.ncz - 1);
     for (int z = z0; z <= z1; z++)
@@ -495,6 +495,14 @@ __device__ __forceinline__ float slab_gap(float c, int a, float L) {
     return fmaxf(0.f, fmaxf((float)a * L - c, c - (float)(a + 1) * L));
 }
 
+// The cells' edge and reach along x, the rows' axis: their own (AX, cells finer along x,
+// SPHYRNA_GPU_REACH_X) or those across (the default cells: one edge for the compiler to hold
+// in the pair loop, two instructions a candidate fewer in 3-D).
+template <bool AX> __device__ __forceinline__ float edge_x(const SphParams& p) {
+    return (float)(AX ? p.cell_size_x : p.cell_size);
+}
+template <bool AX> __device__ __forceinline__ int reach_x(const SphParams& p) { return AX ? p.reach_x : p.reach; }
+
 // The candidate rows of the particle at pi (cell-relative position, cell (cx, cy, cz)) in one
 // cell list: row(b, e, qy, qz) for each row of cells (fixed y, z) that can hold a neighbour,
 // [b, e) its contiguous range of particles and (qy, qz) = p_i + (c_i - c_row) L its y and z
@@ -505,13 +513,13 @@ __device__ __forceinline__ float slab_gap(float c, int a, float L) {
 // drops only candidates that the r^2 test rejects. In 2-D the clip saves 14 to 20 % of the
 // candidates and costs more than that per row: measured slower at cells of h, 2h/3 and 2h/4
 // (BENCHMARKS.md, fifth and twenty-first sessions), so 2-D keeps the full rows.
-template <bool D3, typename Row>
+template <bool D3, bool AX, typename Row>
 __device__ __forceinline__ void for_candidate_rows(const SphParams& p, const unsigned* __restrict__ begin, const float4& pi,
                                                    int cx, int cy, int cz, Row row_fn) {
-    const int r = p.reach;
-    const float L = (float)p.cell_size, inv_l = 1.f / L;
+    const int r = p.reach, rx = reach_x<AX>(p);
+    const float L = (float)p.cell_size, inv_lx = 1.f / edge_x<AX>(p);
     const float clip2 = p.fourh2 * 1.0001f;
-    const int x0 = max(cx - r, 0), x1 = min(cx + r, p.ncx - 1);
+    const int x0 = max(cx - rx, 0), x1 = min(cx + rx, p.ncx - 1);
     const int y0 = D3 ? max(cy - r, 0) : 0, y1 = D3 ? min(cy + r, p.ncy - 1) : 0;
     const int z0 = max(cz - r, 0), z1 = min(cz + r, p.ncz - 1);
     for (int z = z0; z <= z1; z++) {
@@ -523,8 +531,8 @@ __device__ __forceinline__ void for_candidate_rows(const SphParams& p, const uns
                 const float g2 = gz * gz + gy * gy;
                 if (g2 > clip2) continue;
                 const float ext = sqrtf(clip2 - g2);
-                xa = max(x0, cx + (int)floorf((pi.x - ext) * inv_l));
-                xb = min(x1, cx + (int)floorf((pi.x + ext) * inv_l));
+                xa = max(x0, cx + (int)floorf((pi.x - ext) * inv_lx));
+                xb = min(x1, cx + (int)floorf((pi.x + ext) * inv_lx));
                 // A boundary particle outside the cell window sits in the window's edge cell
                 // but far from it: its clipped range can end before it starts, and
                 // begin[row + xb + 1] would then lie before the array (row 0).
@@ -537,15 +545,16 @@ __device__ __forceinline__ void for_candidate_rows(const SphParams& p, const uns
 }
 
 // r_ij = (dx, dy, dz) = (p_i - p_j) + (c_i - c_j) L in float (numerics.md B3) and r^2, for a
-// candidate pj of the row with offsets (qy, qz); cxm = 2^23 + c_i,x.
+// candidate pj of the row with offsets (qy, qz); cxm = 2^23 + c_i,x; along x the cells' edge
+// is edge_x<AX>.
 struct PairGeometry { float dx, dy, dz, r2; };
-template <bool D3>
+template <bool D3, bool AX>
 __device__ __forceinline__ PairGeometry pair_geometry(const SphParams& p, const float4& pi, const float4& pj, float cxm,
                                                       float qy, float qz) {
-    const float L = (float)p.cell_size;
+    const float Lx = edge_x<AX>(p);
     // 2^23 + c_j,x as a float, exactly (one bit operation): c_i,x - c_j,x = cxm - jxm.
     const float jxm = __uint_as_float((__float_as_uint(pj.w) & ((1u << p.bits_x) - 1u)) | 0x4b000000u);
-    const float dx = (pi.x - pj.x) + (cxm - jxm) * L;
+    const float dx = (pi.x - pj.x) + (cxm - jxm) * Lx;
     const float dy = D3 ? qy - pj.y : 0.f;
     const float dz = qz - pj.z;
     return {dx, dy, dz, dx * dx + dy * dy + dz * dz};
@@ -556,11 +565,11 @@ __device__ __forceinline__ bool in_support(const SphParams& p, float r2) { retur
 
 // f(j, dx, dy, dz, r2) for every neighbour j in the candidates [b, e) of one row (offsets qy,
 // qz; cxm = 2^23 + c_i,x).
-template <bool D3, typename F>
+template <bool D3, bool AX, typename F>
 __device__ __forceinline__ void for_row_neighbours(const SphParams& p, const float4* __restrict__ posc, const float4& pi,
                                                    float cxm, unsigned b, unsigned e, float qy, float qz, F f) {
     for (unsigned j = b; j < e; j++) {
-        const PairGeometry g = pair_geometry<D3>(p, pi, __ldg(posc + j), cxm, qy, qz);
+        const PairGeometry g = pair_geometry<D3, AX>(p, pi, __ldg(posc + j), cxm, qy, qz);
         if (in_support(p, g.r2)) f(j, g.dx, g.dy, g.dz, g.r2);
     }
 }
@@ -568,13 +577,13 @@ __device__ __forceinline__ void for_row_neighbours(const SphParams& p, const flo
 // Neighbours of the particle at pi in one cell list: f(j, dx, dy, dz, r2) for every j with
 // ALMOST_ZERO <= r2 <= (2h)^2, in the order of for_candidate_rows. A warp runs its lanes' rows
 // in lock step and the pair body whenever one lane has a neighbour.
-template <bool D3, typename F>
+template <bool D3, bool AX, typename F>
 __device__ __forceinline__ void for_neighbours(const SphParams& p, const unsigned* __restrict__ begin,
                                                const float4* __restrict__ posc, const float4& pi, int cx, int cy, int cz,
                                                F f) {
     const float cxm = 8388608.f + (float)cx;
-    for_candidate_rows<D3>(p, begin, pi, cx, cy, cz, [&](unsigned b, unsigned e, float qy, float qz) {
-        for_row_neighbours<D3>(p, posc, pi, cxm, b, e, qy, qz, f);
+    for_candidate_rows<D3, AX>(p, begin, pi, cx, cy, cz, [&](unsigned b, unsigned e, float qy, float qz) {
+        for_row_neighbours<D3, AX>(p, posc, pi, cxm, b, e, qy, qz, f);
     });
 }
 
@@ -616,20 +625,20 @@ __device__ __forceinline__ void for_neighbours_buffered(const SphParams& p, cons
             unpack_cell(p, pj.w, jx, jy, jz);
             if (!D3) jy = 0;
             const PairGeometry g =
-                pair_geometry<D3>(p, pi, pj, cxm, pi.y + (float)(cy - jy) * L, pi.z + (float)(cz - jz) * L);
+                pair_geometry<D3, true>(p, pi, pj, cxm, pi.y + (float)(cy - jy) * L, pi.z + (float)(cz - jz) * L);
             f(j, g.dx, g.dy, g.dz, g.r2);
         }
         n = 0;
     };
-    for_candidate_rows<D3>(p, begin, pi, cx, cy, cz, [&](unsigned b, unsigned e, float qy, float qz) {
+    for_candidate_rows<D3, true>(p, begin, pi, cx, cy, cz, [&](unsigned b, unsigned e, float qy, float qz) {
         if (e - b > BUF) {  // no room in any case: this row as in for_neighbours
             flush();
-            for_row_neighbours<D3>(p, posc, pi, cxm, b, e, qy, qz, f);
+            for_row_neighbours<D3, true>(p, posc, pi, cxm, b, e, qy, qz, f);
             return;
         }
         if (warp_any(n + (e - b) > BUF)) flush();
         for (unsigned j = b; j < e; j++) {
-            const PairGeometry g = pair_geometry<D3>(p, pi, __ldg(posc + j), cxm, qy, qz);
+            const PairGeometry g = pair_geometry<D3, true>(p, pi, __ldg(posc + j), cxm, qy, qz);
             slots[n * FORCES_BLOCK] = j;
             n += in_support(p, g.r2);
         }
@@ -638,11 +647,11 @@ __device__ __forceinline__ void for_neighbours_buffered(const SphParams& p, cons
 }
 
 // for_neighbours (BUF = 0) or for_neighbours_buffered with BUF slots a lane.
-template <bool D3, int BUF, typename F>
+template <bool D3, int BUF, bool AX, typename F>
 __device__ __forceinline__ void for_pairs(const SphParams& p, const unsigned* __restrict__ begin,
                                           const float4* __restrict__ posc, const float4& pi, int cx, int cy, int cz,
                                           unsigned* slots, F f) {
-    if constexpr (BUF == 0) for_neighbours<D3>(p, begin, posc, pi, cx, cy, cz, f);
+    if constexpr (BUF == 0) for_neighbours<D3, AX>(p, begin, posc, pi, cx, cy, cz, f);
     else for_neighbours_buffered<D3, BUF>(p, begin, posc, pi, cx, cy, cz, slots, f);
 }
 
@@ -696,7 +705,7 @@ extern "C" __global__ void pressure_terms(const SphParams p, const float4* velrh
 // cells with boundary candidates (mark_near_boundary). pterms: the
 // neighbours' (p_j, 1/rho_j) of pressure_terms. BUF: the pair loop, for_neighbours (0) or
 // for_neighbours_buffered with BUF slots a lane in `slots` (this thread's first slot).
-template <int KERNEL, int VISCO, int DDT, bool D3, int BUF>
+template <int KERNEL, int VISCO, int DDT, bool D3, int BUF, bool AX>
 __device__ __forceinline__ DtTerms fluid_forces(const SphParams& p, unsigned i, const float4* __restrict__ posc,
                                                 const float4* __restrict__ velrho, const unsigned* __restrict__ begin_b,
                                                 const unsigned* __restrict__ begin_f,
@@ -749,12 +758,12 @@ __device__ __forceinline__ DtTerms fluid_forces(const SphParams& p, unsigned i, 
         }
     };
     if (near_b[cx + p.ncx * (cy + p.ncy * cz)])  // else no boundary candidate (mark_near_boundary)
-        for_pairs<D3, BUF>(p, begin_b, posc, pi, cx, cy, cz, slots,
+        for_pairs<D3, BUF, AX>(p, begin_b, posc, pi, cx, cy, cz, slots,
                            [&](unsigned j, float dx, float dy, float dz, float r2) { pair(j, true, dx, dy, dz, r2); });
     // The boundary sums carry their mass; the fluid sums below are taken with mass 1.
     const float inv_mf = 1.f / p.mass_fluid;
     ax *= inv_mf; ay *= inv_mf; az *= inv_mf; cont *= inv_mf;
-    for_pairs<D3, BUF>(p, begin_f, posc, pi, cx, cy, cz, slots,
+    for_pairs<D3, BUF, AX>(p, begin_f, posc, pi, cx, cy, cz, slots,
                        [&](unsigned j, float dx, float dy, float dz, float r2) { pair(j, false, dx, dy, dz, r2); });
     const float mf = p.mass_fluid;
     ax *= mf; ay *= mf; az *= mf; cont *= mf;
@@ -766,7 +775,7 @@ __device__ __forceinline__ DtTerms fluid_forces(const SphParams& p, unsigned i, 
 }
 // DBC boundary particle i: continuity from fluid neighbours (numerics.md A4, A11.1);
 // mass_of(j) is the neighbour's mass (one fluid mass, or per phase in multiphase.cuh).
-template <int KERNEL, bool D3, typename Mass>
+template <int KERNEL, bool D3, bool AX, typename Mass>
 __device__ __forceinline__ float bound_continuity_with(const SphParams& p, const float4* __restrict__ posc,
                                                       const float4* __restrict__ velrho, const unsigned* __restrict__ begin_f,
                                                       float4* __restrict__ acear, unsigned i, Mass mass_of) {
@@ -774,7 +783,7 @@ __device__ __forceinline__ float bound_continuity_with(const SphParams& p, const
     int cx, cy, cz;
     unpack_cell(p, pi.w, cx, cy, cz);
     float sum = 0.f, visc = 0.f;
-    for_neighbours<D3>(p, begin_f, posc, pi, cx, cy, cz, [&](unsigned j, float dx, float dy, float dz, float r2) {
+    for_neighbours<D3, AX>(p, begin_f, posc, pi, cx, cy, cz, [&](unsigned j, float dx, float dy, float dz, float r2) {
         const float4 vj = velrho[j];
         float fac = kfac<KERNEL>(sqrt_rn(r2), p.kernel);
         float vdotr = (vi.x - vj.x) * dx + (D3 ? (vi.y - vj.y) * dy : 0.f) + (vi.z - vj.z) * dz;
@@ -784,11 +793,11 @@ __device__ __forceinline__ float bound_continuity_with(const SphParams& p, const
     acear[i] = make_float4(0.f, 0.f, 0.f, vi.w * sum);
     return visc;
 }
-template <int KERNEL, bool D3>
+template <int KERNEL, bool D3, bool AX>
 __device__ float bound_continuity(const SphParams& p, unsigned i, const float4* __restrict__ posc,
                                   const float4* __restrict__ velrho, const unsigned* __restrict__ begin_f,
                                   float4* __restrict__ acear) {
-    return bound_continuity_with<KERNEL, D3>(p, posc, velrho, begin_f, acear, i, [&](unsigned) { return p.mass_fluid; });
+    return bound_continuity_with<KERNEL, D3, AX>(p, posc, velrho, begin_f, acear, i, [&](unsigned) { return p.mass_fluid; });
 }
 
 // Force kernels: blocks of 128 (BS_FORCES in device.rs), at least MINB of them resident per
@@ -823,7 +832,7 @@ __device__ float bound_continuity(const SphParams& p, unsigned i, const float4* 
 // BUF > 0: the buffered pair loop with BUF slots a thread (BUF x 512 bytes of shared memory a
 // block); every variant comes in both forms (`..._2d` and `..._2d_buf`, `..._3d` and
 // `..._3d_buf`; SPHYRNA_GPU_PAIRS).
-#define FLUID_VARIANT(NAME, K, V, D, D3, BUF, MINB)                                                          \
+#define FLUID_VARIANT(NAME, K, V, D, D3, BUF, AX, MINB)                                                          \
     extern "C" __global__ void __launch_bounds__(FORCES_BLOCK, MINB)                                         \
         NAME(const SphParams p, const float4* posc, const float4* velrho, const unsigned* begin_b,           \
              const unsigned* begin_f, const unsigned char* near_b, const float2* pterms, float4* acear,      \
@@ -831,7 +840,7 @@ __device__ float bound_continuity(const SphParams& p, unsigned i, const float4* 
         __shared__ unsigned slots[BUF > 0 ? BUF * FORCES_BLOCK : 1];                                         \
         const unsigned i = p.npb + blockIdx.x * blockDim.x + threadIdx.x;                                    \
         DtTerms t = {0.f, 0.f, 0.f};                                                                         \
-        if (i < p.np) t = fluid_forces<K, V, D, D3, BUF>(p, i, posc, velrho, begin_b, begin_f, near_b,       \
+        if (i < p.np) t = fluid_forces<K, V, D, D3, BUF, AX>(p, i, posc, velrho, begin_b, begin_f, near_b,       \
                                                          pterms, acear, slots + threadIdx.x);                \
         block_max3(t, partial + 3 * blockIdx.x);                                                             \
     }
@@ -846,11 +855,15 @@ __device__ float bound_continuity(const SphParams& p, unsigned i, const float4* 
 #define PAIR_SLOTS 40
 #endif
 // MB3: the lock-step 3-D kernels' blocks an SM.
+// `..._ax`: the lock step for cells finer along x (SPHYRNA_GPU_REACH_X; the buffered loops take
+// either cells).
 #define FLUID_DIMS(K, KN, V, VN, D, MB3)                                                                     \
-    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_2d, K, V, D, false, 0, FORCES_MIN_BLOCKS_2D)               \
-    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_2d_buf, K, V, D, false, PAIR_SLOTS, FORCES_MIN_BLOCKS_BUF) \
-    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_3d, K, V, D, true, 0, MB3)                                 \
-    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_3d_buf, K, V, D, true, PAIR_SLOTS, FORCES_MIN_BLOCKS_BUF)
+    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_2d, K, V, D, false, 0, false, FORCES_MIN_BLOCKS_2D)               \
+    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_2d_ax, K, V, D, false, 0, true, FORCES_MIN_BLOCKS_2D)             \
+    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_2d_buf, K, V, D, false, PAIR_SLOTS, true, FORCES_MIN_BLOCKS_BUF) \
+    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_3d, K, V, D, true, 0, false, MB3)                                 \
+    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_3d_ax, K, V, D, true, 0, true, MB3)                               \
+    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_3d_buf, K, V, D, true, PAIR_SLOTS, true, FORCES_MIN_BLOCKS_BUF)
 #define FLUID_DDT(K, KN, V, VN, MB3) FLUID_DIMS(K, KN, V, VN, 0, MB3) FLUID_DIMS(K, KN, V, VN, 1, MB3) \
     FLUID_DIMS(K, KN, V, VN, 2, MB3) FLUID_DIMS(K, KN, V, VN, 3, MB3)
 FLUID_DDT(K_WENDLAND, wendland, V_ARTIFICIAL, artificial, FORCES_MIN_BLOCKS_3D_FAST)
@@ -859,18 +872,22 @@ FLUID_DDT(K_CUBIC, cubic, V_ARTIFICIAL, artificial, FORCES_MIN_BLOCKS_3D)
 FLUID_DDT(K_CUBIC, cubic, V_LAMINAR, laminar, FORCES_MIN_BLOCKS_3D)
 
 // With the boundary's viscous-dt maxima in partial[3 blockIdx.x] (|a| and |v| count fluid only).
-#define BOUND_VARIANT(NAME, K, D3)                                                                        \
+#define BOUND_VARIANT(NAME, K, D3, AX)                                                                    \
     extern "C" __global__ void NAME(const SphParams p, const float4* posc, const float4* velrho,          \
                                     const unsigned* begin_f, float4* acear, float* partial) {             \
         const unsigned i = blockIdx.x * blockDim.x + threadIdx.x;                                         \
         DtTerms t = {0.f, 0.f, 0.f};                                                                      \
-        if (i < p.npb) t.c = fmaxf(0.f, bound_continuity<K, D3>(p, i, posc, velrho, begin_f, acear));     \
+        if (i < p.npb) t.c = fmaxf(0.f, bound_continuity<K, D3, AX>(p, i, posc, velrho, begin_f, acear)); \
         block_max3(t, partial + 3 * blockIdx.x);                                                          \
     }
-BOUND_VARIANT(bound_continuity_wendland_2d, K_WENDLAND, false)
-BOUND_VARIANT(bound_continuity_wendland_3d, K_WENDLAND, true)
-BOUND_VARIANT(bound_continuity_cubic_2d, K_CUBIC, false)
-BOUND_VARIANT(bound_continuity_cubic_3d, K_CUBIC, true)
+BOUND_VARIANT(bound_continuity_wendland_2d, K_WENDLAND, false, false)
+BOUND_VARIANT(bound_continuity_wendland_2d_ax, K_WENDLAND, false, true)
+BOUND_VARIANT(bound_continuity_wendland_3d, K_WENDLAND, true, false)
+BOUND_VARIANT(bound_continuity_wendland_3d_ax, K_WENDLAND, true, true)
+BOUND_VARIANT(bound_continuity_cubic_2d, K_CUBIC, false, false)
+BOUND_VARIANT(bound_continuity_cubic_2d_ax, K_CUBIC, false, true)
+BOUND_VARIANT(bound_continuity_cubic_3d, K_CUBIC, true, false)
+BOUND_VARIANT(bound_continuity_cubic_3d_ax, K_CUBIC, true, true)
 
 // ---------------------------------------------------------------- fused reduction
 // One pass over the particles of the pass (the force kernels' own blocks, or reduce_dt over

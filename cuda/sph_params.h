@@ -14,7 +14,8 @@ typedef struct KernelConsts {
 typedef struct SphParams {
     double map_min[3];   /* lower corner of the cell grid and domain */
     double map_max[3];   /* upper corner of the domain (exclusion) */
-    double cell_size;    /* cell edge: 2h / reach */
+    double cell_size;    /* cell edge across the rows (y, z): 2h / reach */
+    double cell_size_x;  /* cell edge along the rows (x): 2h / reach_x */
     double mov_limit2;   /* (0.9 cell)^2, largest displacement per step squared */
     KernelConsts kernel;
     float h, fourh2, eta2, cs0, rho0, b, gamma, inv_gamma;
@@ -27,7 +28,8 @@ typedef struct SphParams {
     unsigned int npb;    /* boundary particles (first in the arrays) */
     unsigned int np;     /* particles in the arrays */
     int data2d;
-    int reach;           /* cells searched on each side (support 2h = reach cells) */
+    int reach;           /* cells searched on each side across the rows (support 2h = reach cells) */
+    int reach_x;         /* the same along x: 2h = reach_x cells of cell_size_x */
     int cell_off[3];     /* cell window (ncx x ncy x ncz cells): its first cell in the full grid */
     int gn[3];           /* cells per axis of the full grid over the domain */
 } SphParams;

@@ -36,8 +36,9 @@ fn params_match_the_c_header() {
         FIELDS,
         "cuda/sph_params.h and src/backend/cuda/params.rs differ"
     );
-    // 8 doubles, 3 + 14 + 3 + 2 floats, 3 + 5 + 2 + 6 ints: 216 bytes, no padding.
-    assert_eq!(std::mem::size_of::<SphParams>(), 216);
+    // 9 doubles, 3 + 14 + 3 + 2 floats, 3 + 5 + 3 + 6 ints: 228 bytes, padded to 232 for the
+    // doubles' alignment, in C as in Rust.
+    assert_eq!(std::mem::size_of::<SphParams>(), 232);
     assert_eq!(std::mem::align_of::<SphParams>(), 8);
 }
 

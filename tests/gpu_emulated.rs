@@ -8,6 +8,22 @@
 #[cfg(sphyrna_cuda)]
 #[test]
 fn gpu_check_passes_on_the_kernel_emulator() {
+    emulated_gpu_check(&[]);
+}
+
+/// The same with cells finer along x (SPHYRNA_GPU_REACH_X=4: the `_ax` force kernels, a cell
+/// edge and a reach per axis in the sort, the window and the traversal), which the
+/// single-phase cases then run; the two-phase ones keep cells of one edge.
+#[cfg(sphyrna_cuda)]
+#[test]
+fn gpu_check_passes_with_cells_finer_along_x() {
+    emulated_gpu_check(&[("SPHYRNA_GPU_REACH_X", "4")]);
+}
+
+/// `sphyrna gpu-check` on the emulator with extra environment `env`: no FAIL, every check
+/// ran, and each case's whole run within 1e-2 of the bar.
+#[cfg(sphyrna_cuda)]
+fn emulated_gpu_check(env: &[(&str, &str)]) {
     use std::path::PathBuf;
     use std::process::Command;
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
@@ -18,6 +34,7 @@ fn gpu_check_passes_on_the_kernel_emulator() {
         .arg("--cases-dir")
         .arg(root.join("cases"))
         .env("EMU_DIR", &emu)
+        .envs(env.iter().copied())
         .output()
         .expect("scripts/emu-gpu.sh runs");
     let stdout = String::from_utf8_lossy(&out.stdout);
@@ -25,7 +42,7 @@ fn gpu_check_passes_on_the_kernel_emulator() {
     let fails: Vec<&str> = stdout.lines().filter(|l| l.starts_with("FAIL")).collect();
     assert!(
         out.status.success() && fails.is_empty(),
-        "gpu-check on the emulator failed ({}):\n{}\n{stderr}",
+        "gpu-check on the emulator with {env:?} failed ({}):\n{}\n{stderr}",
         out.status,
         fails.join("\n")
     );

@@ -10,10 +10,15 @@ use rayon::prelude::*;
 #[derive(Debug, Clone)]
 pub struct CellGrid {
     pub min: [f64; 3],
+    /// Cell edge across the rows (y and z).
     pub size: f64,
     pub n: [usize; 3],
     /// Cells searched on each side: the support 2h spans `reach` cells.
     pub reach: usize,
+    /// Cell edge and reach along x, the rows' axis: `size` and `reach` unless the grid is
+    /// finer along x (`with_x_reach`, the GPU's 3-D cells).
+    pub size_x: f64,
+    pub reach_x: usize,
 }
 
 impl CellGrid {
@@ -33,7 +38,22 @@ impl CellGrid {
             size,
             n,
             reach,
+            size_x: size,
+            reach_x: reach,
         }
+    }
+    /// The same grid with cells of `support / reach_x` along x (the rows of the search), up
+    /// to `max_x`: the row ends come closer to the support without more rows.
+    pub fn with_x_reach(mut self, max_x: f64, support: f64, reach_x: usize) -> Self {
+        self.size_x = support / reach_x as f64;
+        self.reach_x = reach_x;
+        self.n[0] = (((max_x - self.min[0]) / self.size_x).floor() as usize + 1).max(1);
+        self
+    }
+    /// Cell edge along axis `k`.
+    #[inline(always)]
+    pub fn edge(&self, k: usize) -> f64 {
+        if k == 0 { self.size_x } else { self.size }
     }
     pub fn ncells(&self) -> usize {
         self.n[0] * self.n[1] * self.n[2]
@@ -41,7 +61,7 @@ impl CellGrid {
     #[inline(always)]
     pub fn coords(&self, p: &[f64; 3]) -> [usize; 3] {
         std::array::from_fn(|k| {
-            let c = ((p[k] - self.min[k]) / self.size) as isize;
+            let c = ((p[k] - self.min[k]) / self.edge(k)) as isize;
             c.clamp(0, self.n[k] as isize - 1) as usize
         })
     }
@@ -106,10 +126,10 @@ impl CellList {
 /// The first and last cell coordinates of the search around cell `c`, clamped to the grid.
 #[inline(always)]
 fn stencil(grid: &CellGrid, c: [usize; 3]) -> ([usize; 3], [usize; 3]) {
-    let r = grid.reach;
+    let r = |k: usize| if k == 0 { grid.reach_x } else { grid.reach };
     (
-        std::array::from_fn(|k| c[k].saturating_sub(r)),
-        std::array::from_fn(|k| (c[k] + r).min(grid.n[k] - 1)),
+        std::array::from_fn(|k| c[k].saturating_sub(r(k))),
+        std::array::from_fn(|k| (c[k] + r(k)).min(grid.n[k] - 1)),
     )
 }
 
@@ -166,4 +186,22 @@ pub fn for_each_forward_row(
 pub fn layer_start(grid: &CellGrid, list: &CellList, z: usize) -> usize {
     let cell = (grid.n[0] * grid.n[1] * z).min(grid.ncells());
     list.begin[cell] as usize
+}
+
+#[cfg(test)]
+mod tests {
+    use super::CellGrid;
+
+    /// Cells finer along x only: x gets `reach_x` cells of 2h/reach_x, y and z keep theirs, and
+    /// a position's cell follows each axis's edge.
+    #[test]
+    fn a_grid_finer_along_x_keeps_its_cells_across() {
+        let g = CellGrid::new([0.0; 3], [1.0, 0.5, 0.25], 0.1, 2, false);
+        let f = g.clone().with_x_reach(1.0, 0.1, 4);
+        assert_eq!((g.n, f.n), ([21, 11, 6], [41, 11, 6]));
+        assert_eq!((f.edge(0), f.edge(1), f.edge(2)), (0.025, 0.05, 0.05));
+        assert_eq!((f.reach_x, f.reach), (4, 2));
+        assert_eq!(f.coords(&[0.26, 0.26, 0.01]), [10, 5, 0]);
+        assert_eq!(g.coords(&[0.26, 0.26, 0.01]), [5, 5, 0]);
+    }
 }

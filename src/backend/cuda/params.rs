@@ -10,6 +10,7 @@ pub struct SphParams {
     pub map_min: [f64; 3],
     pub map_max: [f64; 3],
     pub cell_size: f64,
+    pub cell_size_x: f64,
     pub mov_limit2: f64,
     pub kernel: KernelConsts,
     pub h: f32,
@@ -39,6 +40,7 @@ pub struct SphParams {
     pub np: u32,
     pub data2d: i32,
     pub reach: i32,
+    pub reach_x: i32,
     /// The cell window (`ncx` x `ncy` x `ncz` cells): its first cell in the full grid.
     pub cell_off: [i32; 3],
     /// Cells per axis of the full grid.
@@ -50,6 +52,7 @@ pub const FIELDS: &[&str] = &[
     "map_min",
     "map_max",
     "cell_size",
+    "cell_size_x",
     "mov_limit2",
     "kernel",
     "h",
@@ -79,6 +82,7 @@ pub const FIELDS: &[&str] = &[
     "np",
     "data2d",
     "reach",
+    "reach_x",
     "cell_off",
     "gn",
 ];
@@ -144,6 +148,7 @@ impl SphParams {
             map_min: s.limits.map_min,
             map_max: s.limits.map_max,
             cell_size: g.size,
+            cell_size_x: g.size_x,
             mov_limit2: s.limits.mov_limit2,
             kernel: c.kernel,
             h: c.h,
@@ -174,6 +179,7 @@ impl SphParams {
             np: np as u32,
             data2d: s.data2d as i32,
             reach: g.reach as i32,
+            reach_x: g.reach_x as i32,
             cell_off: [0; 3],
             gn: g.n.map(|v| v as i32),
         })

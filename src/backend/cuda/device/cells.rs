@@ -34,6 +34,19 @@ pub(super) fn gpu_reach(data2d: bool) -> Result<usize> {
     )
 }
 
+/// The GPU's search reach along x, the rows' axis (cells of 2h/N along x, 2h/`reach` across):
+/// `SPHYRNA_GPU_REACH_X=N` (benchmarks; single-phase runs), else `reach`. Finer cells along x
+/// bring the rows' ends closer to the support without adding rows; in 2-D the rows' axis is x
+/// too. The lock-step force kernels then run their `_ax` variants, which hold the second edge.
+pub(super) fn gpu_reach_x(reach: usize) -> Result<usize> {
+    env_number(
+        "SPHYRNA_GPU_REACH_X",
+        reach,
+        |r| (1..=8).contains(r),
+        "1 to 8 (cells of 2h/N along x)",
+    )
+}
+
 /// The number in the environment variable `name`, or `default` where it is unset; a value
 /// that does not parse or fails `ok` is an error naming the variable and what it expects.
 pub(super) fn env_number<T: std::str::FromStr>(
@@ -123,8 +136,9 @@ pub(super) fn initial_window(
         return Ok(None);
     }
     let g = &s.grid;
+    // In cells of the smaller edge on every axis: wide enough along each.
     let m = WindowMargins::new(
-        g.size,
+        g.size.min(g.size_x),
         2.0 * s.h,
         s.limits.mov_limit2.sqrt(),
         window_slack()?,

@@ -134,16 +134,20 @@ pub fn variant_names(s: &Setup, pairs: PairLoop) -> (String, String) {
         DensityDiffusion::FourtakasFull => 3,
     };
     let dim = if s.data2d { "2d" } else { "3d" };
+    // Cells finer along x (SPHYRNA_GPU_REACH_X) run the `_ax` lock step; the buffered loops
+    // take either cells.
+    let ax = if s.grid.reach_x != s.grid.reach {
+        "_ax"
+    } else {
+        ""
+    };
+    let fluid = match pairs {
+        PairLoop::Buffered => "_buf",
+        PairLoop::LockStep => ax,
+    };
     (
-        format!(
-            "fluid_forces_{k}_{v}_ddt{d}_{dim}{}",
-            if pairs == PairLoop::Buffered {
-                "_buf"
-            } else {
-                ""
-            }
-        ),
-        format!("bound_continuity_{k}_{dim}"),
+        format!("fluid_forces_{k}_{v}_ddt{d}_{dim}{fluid}"),
+        format!("bound_continuity_{k}_{dim}{ax}"),
     )
 }
 

@@ -37,7 +37,7 @@ use super::profile::PhaseTimer;
 use crate::backend::{Backend, Excluded, MaxZLine, PointSums, Setup, Snapshot};
 use crate::case::params::StepAlgorithm;
 use crate::error::{Error, Result};
-use cells::{WindowState, gpu_reach, initial_window};
+use cells::{WindowState, gpu_reach, gpu_reach_x, initial_window};
 use cudarc::driver::{CudaContext, CudaSlice, CudaStream, LaunchConfig};
 use kernels::Funcs;
 use memory::{device_bytes, pterms_split};
@@ -176,14 +176,18 @@ impl CudaBackend {
         let np = snap.idp.len();
         let mut s = s;
         let r = gpu_reach(s.data2d)?;
-        if r != s.grid.reach {
+        // The two-phase kernels take cells of one edge: SPHYRNA_GPU_REACH_X is for single-phase
+        // runs (the start-up line names the cells).
+        let rx = if s.mp.is_some() { r } else { gpu_reach_x(r)? };
+        if r != s.grid.reach || rx != s.grid.reach_x {
             s.grid = crate::neighbour::CellGrid::new(
                 s.limits.map_min,
                 s.limits.map_max,
                 2.0 * s.h,
                 r,
                 s.data2d,
-            );
+            )
+            .with_x_reach(s.limits.map_max[0], 2.0 * s.h, rx);
         }
         let mut p = SphParams::new(&s, npb, np)?;
         let nc = p.ncells as usize;
@@ -587,13 +591,18 @@ impl Backend for CudaBackend {
     fn describe(&self) -> String {
         let (free, total) = cudarc::driver::result::mem_get_info().unwrap_or((0, 0));
         let g = &self.s.grid;
-        let side = 2 * g.reach + 1;
+        let (side, side_x) = (2 * g.reach + 1, 2 * g.reach_x + 1);
         let search = if self.s.data2d {
-            format!("{side} x {side}")
+            format!("{side_x} x {side}")
         } else {
-            format!("{side} x {side} x {side}")
+            format!("{side_x} x {side} x {side}")
         };
-        let grid = format!("cells of 2h/{} ({search} search)", g.reach);
+        let along_x = if g.reach_x != g.reach {
+            format!(", 2h/{} along x", g.reach_x)
+        } else {
+            String::new()
+        };
+        let grid = format!("cells of 2h/{}{along_x} ({search} search)", g.reach);
         let cells = match &self.window {
             Some(w) => format!(
                 "{grid}, a window fitted to the fluid, {} of {} cells now",
