@@ -2,8 +2,8 @@
 # Twenty-fourth session, call 5: cells finer along x only (SPHYRNA_GPU_REACH_X, new this
 # session: a cell edge and a reach per axis). Builds in $D:
 #   new  as in calls 1 to 4 (f1c6b90's kernels plus the carveout knob)
-#   ax   f1c6b90 with benchmarks/session24/cells-along-x.patch applied (git apply), release
-#        build, stripped (default: the same cells as new)
+#   ax   main with SPHYRNA_GPU_REACH_X (the commit after 7361fa9), release build, stripped
+#        (default: the same cells and the same SASS as new)
 # NOT RUN: the device tool refused it (too little device time left to start a machine).
 set -uo pipefail
 D=${1:-bench-out/s24}
