@@ -410,8 +410,6 @@ impl CudaBackend {
                 .arg(&first_out)
                 .arg(&mut w.bbox);
             unsafe { l.launch(blocks_of_1024(1)) }?;
-        }
-        if self.window.is_some() {
             self.mark("sort: fluid extent")?;
         }
         let first_out = self.begin_f.slice(nc..nc + 1);
