@@ -54,7 +54,7 @@ ap.add_argument('--qbody', type=float, default=4, help='warppp: queue read, a bo
 ap.add_argument('--scan', type=float, default=23, help='warppp: scan and packing of the rows, a list')
 ap.add_argument('--reduce', type=float, default=60, help='warppp: the six sums reduced over the warp, a particle')
 ap.add_argument('--own', type=float, default=30, help="warppp: the particle's own loads and EOS, a particle")
-ap.add_argument('--reachx', type=int, default=None, help='3-D: cells of 2h/REACHX along x only (the rows), 2h/REACH across; not in cuda/sph.cu (a design, twenty-fourth session)')
+ap.add_argument('--reachx', type=int, default=None, help='3-D: cells of 2h/REACHX along x only (the rows), 2h/REACH across (SPHYRNA_GPU_REACH_X; 4 is the GPU's 3-D default since the twenty-fifth session)')
 ap.add_argument('--h', type=float, default=None, help='h / dp (default 2.0 in 3-D, 1.41 in 2-D: the bar cases)')
 ap.add_argument('--clip2d', action='store_true', help='2-D: clip the rows to the support as in 3-D (measured slower on a card in the twenty-first session, not in cuda/sph.cu)')
 a = ap.parse_args()

@@ -11,13 +11,15 @@ fn gpu_check_passes_on_the_kernel_emulator() {
     emulated_gpu_check(&[]);
 }
 
-/// The same with cells finer along x (SPHYRNA_GPU_REACH_X=4: the `_ax` force kernels, a cell
-/// edge and a reach per axis in the sort, the window and the traversal), which the
-/// single-phase cases then run; the two-phase ones keep cells of one edge.
+/// The same with cells of one edge in 3-D (SPHYRNA_GPU_REACH_X=2: cells of h along x too),
+/// where SPHERIC-2 runs the plain lock-step force kernels instead of the `_ax` variants of
+/// the default grid (cells of 2h/4 along x). The 2-D single-phase cases then run cells of h
+/// along x and 2h/3 across (the `_ax` kernels, coarser along x); the two-phase cases keep
+/// cells of one edge either way.
 #[cfg(sphyrna_cuda)]
 #[test]
-fn gpu_check_passes_with_cells_finer_along_x() {
-    emulated_gpu_check(&[("SPHYRNA_GPU_REACH_X", "4")]);
+fn gpu_check_passes_with_cells_of_one_edge_in_3d() {
+    emulated_gpu_check(&[("SPHYRNA_GPU_REACH_X", "2")]);
 }
 
 /// `sphyrna gpu-check` on the emulator with extra environment `env`: no FAIL, every check

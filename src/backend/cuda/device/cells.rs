@@ -6,6 +6,7 @@ use super::{BS, CudaBackend, blocks_of_1024, cfg, cu};
 use crate::backend::{Excluded, Setup};
 use crate::error::{Error, Result};
 use crate::integrator::OutMotive;
+use crate::neighbour::CellGrid;
 use crate::neighbour::window::{self, CellWindow, WindowMargins};
 use cudarc::driver::CudaSlice;
 
@@ -20,7 +21,7 @@ pub(super) const GPU_REACH_2D: usize = 3;
 
 /// The GPU's search reach (cells of 2h/N, a (2N + 1)^d search): `SPHYRNA_GPU_REACH=N`
 /// (benchmarks), else `GPU_REACH_2D` in 2-D and `setup::CELL_REACH` in 3-D.
-pub(super) fn gpu_reach(data2d: bool) -> Result<usize> {
+fn gpu_reach(data2d: bool) -> Result<usize> {
     let default = if data2d {
         GPU_REACH_2D
     } else {
@@ -34,16 +35,50 @@ pub(super) fn gpu_reach(data2d: bool) -> Result<usize> {
     )
 }
 
+/// The GPU's search reach along x in 3-D single-phase runs: cells of 2h/4 along x and of h
+/// across (a 9 x 5 x 5 search). The rows' ends come closer to the support without more rows,
+/// so fewer candidates a neighbour; on SPHERIC-2 at 4.19 M particles this ran 12 % faster
+/// than cells of h on an H100 (2.80 to 2.85e8 against 2.50 to 2.53e8 particle-steps/s) at
+/// 118.8 device bytes a particle, under the bar of 120; 2h/3 along x was 6 % slower
+/// (BENCHMARKS.md, twenty-fifth session).
+const GPU_REACH_X_3D: usize = 4;
+
 /// The GPU's search reach along x, the rows' axis (cells of 2h/N along x, 2h/`reach` across):
-/// `SPHYRNA_GPU_REACH_X=N` (benchmarks; single-phase runs), else `reach`. Finer cells along x
-/// bring the rows' ends closer to the support without adding rows; in 2-D the rows' axis is x
-/// too. The lock-step force kernels then run their `_ax` variants, which hold the second edge.
-pub(super) fn gpu_reach_x(reach: usize) -> Result<usize> {
+/// `SPHYRNA_GPU_REACH_X=N` (benchmarks), else `GPU_REACH_X_3D` (or `reach`, if finer) in 3-D
+/// and `reach` in 2-D. Two-phase runs keep cells of one edge (their kernels take one). Where
+/// the edges differ, the lock-step force kernels run their `_ax` variants, which hold both.
+fn gpu_reach_x(reach: usize, data2d: bool, multiphase: bool) -> Result<usize> {
+    if multiphase {
+        return Ok(reach);
+    }
+    let default = if data2d {
+        reach
+    } else {
+        reach.max(GPU_REACH_X_3D)
+    };
     env_number(
         "SPHYRNA_GPU_REACH_X",
-        reach,
+        default,
         |r| (1..=8).contains(r),
         "1 to 8 (cells of 2h/N along x)",
+    )
+}
+
+/// The GPU's cell grid of `s`: cells of 2h/`gpu_reach` across and 2h/`gpu_reach_x` along x,
+/// over the case's domain (the CPU's grid, `s.grid`, keeps cells of h).
+pub(super) fn gpu_grid(s: &Setup) -> Result<CellGrid> {
+    let r = gpu_reach(s.data2d)?;
+    let rx = gpu_reach_x(r, s.data2d, s.mp.is_some())?;
+    if r == s.grid.reach && rx == s.grid.reach_x {
+        return Ok(s.grid.clone());
+    }
+    let support = 2.0 * s.h;
+    Ok(
+        CellGrid::new(s.limits.map_min, s.limits.map_max, support, r, s.data2d).with_x_reach(
+            s.limits.map_max[0],
+            support,
+            rx,
+        ),
     )
 }
 

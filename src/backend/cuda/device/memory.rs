@@ -45,8 +45,9 @@ mod tests {
     use std::path::Path;
 
     /// The CUDA issue's memory bar: at most 120 device bytes a particle for the 3-D SPHERIC-2
-    /// case at about 4 M particles (dp 0.006), every array counted as `device_bytes` counts it
-    /// (the figure the GPU run logs and BENCHMARKS.md quotes).
+    /// case at about 4 M particles (dp 0.006) on the GPU's default grid (`gpu_grid`: cells of
+    /// 2h/4 along x), every array counted as `device_bytes` counts it (the figure the GPU run
+    /// logs and BENCHMARKS.md quotes).
     #[test]
     fn spheric2_at_4m_particles_fits_120_device_bytes_a_particle() {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/Spheric2_Def.xml");
@@ -58,7 +59,9 @@ mod tests {
         let np = c.np();
         assert!((4_000_000..4_400_000).contains(&np), "{np} particles");
         let s = Setup::new(&c);
-        let per = device_bytes(np, s.grid.ncells(), None) as f64 / np as f64;
+        let grid = super::super::cells::gpu_grid(&s).expect("the default grid");
+        assert!(grid.size_x < grid.size, "the default grid is finer along x");
+        let per = device_bytes(np, grid.ncells(), None) as f64 / np as f64;
         assert!(per <= 120.0, "{per:.1} device bytes a particle (bar 120)");
         assert!(per > 100.0, "{per:.1}: the count misses arrays");
     }

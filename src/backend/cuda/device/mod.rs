@@ -37,7 +37,7 @@ use super::profile::PhaseTimer;
 use crate::backend::{Backend, Excluded, MaxZLine, PointSums, Setup, Snapshot};
 use crate::case::params::StepAlgorithm;
 use crate::error::{Error, Result};
-use cells::{WindowState, gpu_reach, gpu_reach_x, initial_window};
+use cells::{WindowState, gpu_grid, initial_window};
 use cudarc::driver::{CudaContext, CudaSlice, CudaStream, LaunchConfig};
 use kernels::Funcs;
 use memory::{device_bytes, pterms_split};
@@ -175,20 +175,7 @@ impl CudaBackend {
         let stream = ctx.default_stream();
         let np = snap.idp.len();
         let mut s = s;
-        let r = gpu_reach(s.data2d)?;
-        // The two-phase kernels take cells of one edge: SPHYRNA_GPU_REACH_X is for single-phase
-        // runs (the start-up line names the cells).
-        let rx = if s.mp.is_some() { r } else { gpu_reach_x(r)? };
-        if r != s.grid.reach || rx != s.grid.reach_x {
-            s.grid = crate::neighbour::CellGrid::new(
-                s.limits.map_min,
-                s.limits.map_max,
-                2.0 * s.h,
-                r,
-                s.data2d,
-            )
-            .with_x_reach(s.limits.map_max[0], 2.0 * s.h, rx);
-        }
+        s.grid = gpu_grid(&s)?;
         let mut p = SphParams::new(&s, npb, np)?;
         let nc = p.ncells as usize;
         let win = initial_window(&s, &snap.pos, npb)?;
