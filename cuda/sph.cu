@@ -23,6 +23,7 @@ PHYS float approx_rcp(float x) { return emu_approx_rcp(x); }
 PHYS float approx_rsqrt(float x) { float y; asm("rsqrt.approx.ftz.f32 %0, %1;" : "=f"(y) : "f"(x)); return y; }
 PHYS float approx_rcp(float x) { float y; asm("rcp.approx.ftz.f32 %0, %1;" : "=f"(y) : "f"(x)); return y; }
 #endif
+#ifndef SPHYRNA_APPROX_MATH
 /// sqrt(x), correctly rounded, for normal x.
 PHYS float sqrt_rn(float x) {
     float y = approx_rsqrt(x);
@@ -41,6 +42,14 @@ PHYS float div_rn(float a, float b) {
     float q = fmaf(a, r, 0.f);
     return fmaf(r, fmaf(-b, q, a), q);
 }
+#else
+// -DSPHYRNA_APPROX_MATH (a benchmark variant, scripts/gpu-variant.sh): the special-function
+// unit's approximations without the Newton corrections (within 2 ulp instead of correctly
+// rounded), 1 to 2 instructions each instead of 3 to 5.
+PHYS float sqrt_rn(float x) { return x * approx_rsqrt(x); }
+PHYS float rcp_rn(float x) { return approx_rcp(x); }
+PHYS float div_rn(float a, float b) { return a * approx_rcp(b); }
+#endif
 
 // ---------------------------------------------------------------- pair terms (twins)
 PHYS float wendland_w(float r, const KernelConsts& k) {
