@@ -505,10 +505,13 @@ __device__ __forceinline__ float slab_gap(float c, int a, float L) {
 }
 
 // The cells' edge and reach along x, the rows' axis: their own (AX, cells finer along x,
-// SPHYRNA_GPU_REACH_X) or those across (the default cells: one edge for the compiler to hold
-// in the pair loop, two instructions a candidate fewer in 3-D).
+// SPHYRNA_GPU_REACH_X) or those across (cells of one edge: one edge for the compiler to hold
+// in the pair loop, two instructions a candidate fewer in 3-D). The AX edge is the float
+// parameter edge_x, which the loop reads as an operand where the compiler does not hold it
+// (cell_size_x, a double, was converted in every iteration: 24 instructions a 3-D miss
+// against 22 with one edge).
 template <bool AX> __device__ __forceinline__ float edge_x(const SphParams& p) {
-    return (float)(AX ? p.cell_size_x : p.cell_size);
+    return AX ? p.edge_x : (float)p.cell_size;
 }
 template <bool AX> __device__ __forceinline__ int reach_x(const SphParams& p) { return AX ? p.reach_x : p.reach; }
 

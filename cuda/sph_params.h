@@ -32,6 +32,7 @@ typedef struct SphParams {
     int reach_x;         /* the same along x: 2h = reach_x cells of cell_size_x */
     int cell_off[3];     /* cell window (ncx x ncy x ncz cells): its first cell in the full grid */
     int gn[3];           /* cells per axis of the full grid over the domain */
+    float edge_x;        /* cell_size_x rounded to float: the pair loops' edge along x */
 } SphParams;
 
 /* Two-phase model (numerics.md Part C): constants of one phase (src/physics/multiphase.rs

@@ -36,8 +36,9 @@ fn params_match_the_c_header() {
         FIELDS,
         "cuda/sph_params.h and src/backend/cuda/params.rs differ"
     );
-    // 9 doubles, 3 + 14 + 3 + 2 floats, 3 + 5 + 3 + 6 ints: 228 bytes, padded to 232 for the
-    // doubles' alignment, in C as in Rust.
+    // 9 doubles, 3 + 14 + 3 + 2 floats, 3 + 5 + 3 + 6 ints and the float edge_x: 232 bytes,
+    // a multiple of the doubles' alignment (edge_x fills what was the tail padding), in C as
+    // in Rust.
     assert_eq!(std::mem::size_of::<SphParams>(), 232);
     assert_eq!(std::mem::align_of::<SphParams>(), 8);
 }

@@ -45,6 +45,8 @@ pub struct SphParams {
     pub cell_off: [i32; 3],
     /// Cells per axis of the full grid.
     pub gn: [i32; 3],
+    /// `cell_size_x` rounded to float: the pair loops' edge along x.
+    pub edge_x: f32,
 }
 
 /// Field names in declaration order (checked against the C header by a test).
@@ -85,6 +87,7 @@ pub const FIELDS: &[&str] = &[
     "reach_x",
     "cell_off",
     "gn",
+    "edge_x",
 ];
 
 /// Field names of `MpParams` (the Rust `MpConsts`) and `PhaseConsts` in declaration order.
@@ -182,6 +185,7 @@ impl SphParams {
             reach_x: g.reach_x as i32,
             cell_off: [0; 3],
             gn: g.n.map(|v| v as i32),
+            edge_x: g.size_x as f32,
         })
     }
 

@@ -15,8 +15,9 @@ use cudarc::driver::CudaSlice;
 /// rows in lock step, find their neighbours in step more often than with cells of h: the
 /// pair body runs in 66 % of the candidate loop's iterations with 68 % of the lanes busy,
 /// against 80 % and 49 % (scripts/warp-model.py), and the 2-D dam break at 4 M particles ran
-/// 8 % faster on the H200 (BENCHMARKS.md, twenty-first session). 3-D keeps cells of h
-/// (`setup::CELL_REACH`): cells of 2h/3 gained 1 % there and break the 3-D memory bar.
+/// 8 % faster on the H200 (BENCHMARKS.md, twenty-first session). 3-D keeps cells of h across
+/// the rows (`setup::CELL_REACH`; along x `GPU_REACH_X_3D`): cells of 2h/3 on every axis gained
+/// 1 % there and break the 3-D memory bar.
 pub(super) const GPU_REACH_2D: usize = 3;
 
 /// The GPU's search reach (cells of 2h/N, a (2N + 1)^d search): `SPHYRNA_GPU_REACH=N`
