@@ -844,17 +844,43 @@ __device__ float bound_continuity(const SphParams& p, unsigned i, const float4* 
 // BUF > 0: the buffered pair loop with BUF slots a thread (BUF x 512 bytes of shared memory a
 // block); every variant comes in both forms (`..._2d` and `..._2d_buf`, `..._3d` and
 // `..._3d_buf`; SPHYRNA_GPU_PAIRS).
+// -DSPHYRNA_CLOCK_PROBE (a diagnostic variant, scripts/gpu-variant.sh): thread 0 of a fluid
+// kernel's first and last blocks prints "probe BLOCK SM START_NS END_NS CYCLES" (%globaltimer
+// and clock64 at the block's start and end), so a run shows each launch's time on the device
+// and the SM clock it ran at, without a profiler (BENCHMARKS.md, twenty-fifth session).
+#ifdef SPHYRNA_CLOCK_PROBE
+__device__ __forceinline__ unsigned long long global_ns() {
+    unsigned long long t;
+    asm volatile("mov.u64 %0, %%globaltimer;" : "=l"(t));
+    return t;
+}
+__device__ __forceinline__ unsigned sm_id() {
+    unsigned s;
+    asm volatile("mov.u32 %0, %%smid;" : "=r"(s));
+    return s;
+}
+#define PROBE_START const unsigned long long probe_t0 = global_ns(), probe_c0 = clock64();
+#define PROBE_END                                                                                              \
+    if (threadIdx.x == 0 && (blockIdx.x == 0 || blockIdx.x == gridDim.x - 1))                                  \
+        printf("probe %u %u %llu %llu %llu\n", blockIdx.x, sm_id(), probe_t0, global_ns(),                     \
+               (unsigned long long)clock64() - probe_c0);
+#else
+#define PROBE_START
+#define PROBE_END
+#endif
 #define FLUID_VARIANT(NAME, K, V, D, D3, BUF, AX, MINB)                                                          \
     extern "C" __global__ void __launch_bounds__(FORCES_BLOCK, MINB)                                         \
         NAME(const SphParams p, const float4* posc, const float4* velrho, const unsigned* begin_b,           \
              const unsigned* begin_f, const unsigned char* near_b, const float2* pterms, float4* acear,      \
              float* partial) {                                                                               \
+        PROBE_START                                                                                          \
         __shared__ unsigned slots[BUF > 0 ? BUF * FORCES_BLOCK : 1];                                         \
         const unsigned i = p.npb + blockIdx.x * blockDim.x + threadIdx.x;                                    \
         DtTerms t = {0.f, 0.f, 0.f};                                                                         \
         if (i < p.np) t = fluid_forces<K, V, D, D3, BUF, AX>(p, i, posc, velrho, begin_b, begin_f, near_b,       \
                                                          pterms, acear, slots + threadIdx.x);                \
         block_max3(t, partial + 3 * blockIdx.x);                                                             \
+        PROBE_END                                                                                            \
     }
 // Slots a thread of the buffered 2-D pair loop: 20 KB of shared memory a block (160 KB for the
 // 8 blocks an SM holds). A lane of the 2-D dam break has about 22 fluid neighbours in 5 rows of
