@@ -171,6 +171,9 @@ impl CudaBackend {
             ));
         }
         let ctx = CudaContext::new(device).map_err(cu)?;
+        if let Some(flags) = kernels::host_wait()? {
+            ctx.set_flags(flags).map_err(cu)?;
+        }
         let name = ctx.name().map_err(cu)?;
         let stream = ctx.default_stream();
         let np = snap.idp.len();
