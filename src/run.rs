@@ -48,6 +48,9 @@ pub struct RunSummary {
     pub parts_out: usize,
     pub memory_bytes: usize,
     pub dt_modified: u64,
+    /// Seconds of `wall` spent writing Part files (and flushing gauges), and their number.
+    pub output: f64,
+    pub parts_written: u32,
 }
 
 /// The active formulation with its references, logged at start-up (numerics.md B9.7).
@@ -329,6 +332,7 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
     let mut steps_in_part = 0u64;
     let mut next_out = (cpart + 1) as f64 * tout;
     let mut t_part = Instant::now();
+    let (mut output, mut parts_written) = (0.0f64, 0u32);
     while be.time() < tmax - 1e-12 * tmax.max(1.0) {
         let np = be.np();
         let dt = be.step().map_err(|e| match e {
@@ -364,6 +368,7 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
             nout_total += out.len();
             tally(&mut nout_by, &out);
             excluded.append(&mut out);
+            let t_out = Instant::now();
             write_part(
                 &writer,
                 &case,
@@ -377,6 +382,8 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
             if let Some(g) = &mut gauges {
                 g.flush()?;
             }
+            output += t_out.elapsed().as_secs_f64();
+            parts_written += 1;
             let el = t_part.elapsed().as_secs_f64();
             t_part = Instant::now();
             let rate = el / tout;
@@ -432,6 +439,8 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
         parts_out: nout_total,
         memory_bytes: be.memory_bytes(),
         dt_modified: be.dt_modified(),
+        output,
+        parts_written,
     };
     log.line(format!(
         "Total runtime: {:.3} s ({:.3} s in the time loop)",
@@ -443,6 +452,12 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
         summary.steps,
         summary.particle_steps_per_s,
         wall / summary.physical_time.max(1e-12)
+    ))?;
+    log.line(format!(
+        "Part output in the time loop: {} files in {:.3} s; the steps alone: {:.4e} particle-steps per second",
+        summary.parts_written,
+        summary.output,
+        particle_steps / (wall - summary.output).max(1e-9)
     ))?;
     log.line(format!(
         "Particles excluded: {} (position {}, density {}, movement {})  DtMin applied: {} times  Memory: {} bytes ({:.1} B/particle)",
