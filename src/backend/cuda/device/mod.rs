@@ -614,6 +614,10 @@ impl Backend for CudaBackend {
         )
     }
     fn step(&mut self) -> Result<f64> {
+        // The card's time since the last step's end (the host writing Part files or gauges,
+        // and before the first step the set-up and Part_0000) is a phase of its own, so that
+        // the profile does not book it to the step's first phase.
+        self.mark("between steps (host)")?;
         match self.s.step {
             StepAlgorithm::Verlet { steps } => self.step_verlet(steps),
             StepAlgorithm::Symplectic => self.step_symplectic(),
