@@ -626,7 +626,7 @@ fn write_part(
         npb: case.nbound() as u32,
         mem: be.memory_bytes() as i64,
     };
-    w.write_part(case, &s, &snap, excluded)?;
+    w.write_part(case, &s, snap, excluded)?;
     excluded.clear();
     *acc = PartAcc::default();
     Ok(())

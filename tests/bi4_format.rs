@@ -77,6 +77,14 @@ fn round_trip_of_every_value_and_array_type() {
     let bytes = encode_file(&root);
     let back = decode_bytes(&bytes, "JPartDataBi4").unwrap();
     assert_eq!(back[0], root);
+    // encode_file reserves the file at once: its bound holds (no regrowth of a Part file).
+    assert!(
+        root.encoded_len_bound() + 64 >= bytes.len(),
+        "bound {} for {} bytes",
+        root.encoded_len_bound(),
+        bytes.len()
+    );
+    assert!(demo_item().encoded_len_bound() + 64 >= encode_file(&demo_item()).len());
 }
 
 #[test]

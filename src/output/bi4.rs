@@ -168,6 +168,39 @@ impl Item {
             .map(|(_, _, a)| a)
     }
 
+    /// An upper bound of the bytes `encode` writes for this item and its children: the arrays'
+    /// data plus a generous allowance for names, definitions and values.
+    pub fn encoded_len_bound(&self) -> usize {
+        let names: usize = self.values.iter().map(|(n, _)| n.len() + 64).sum::<usize>()
+            + self
+                .arrays
+                .iter()
+                .map(|(n, _, _)| n.len() + 64)
+                .sum::<usize>();
+        let data: usize = self
+            .arrays
+            .iter()
+            .map(|(_, _, a)| a.len() * elem_size(a.code()).unwrap_or(0))
+            .sum();
+        let text: usize = self
+            .values
+            .iter()
+            .map(|(_, v)| match v {
+                Value::Text(t) => t.len(),
+                _ => 0,
+            })
+            .sum();
+        256 + self.name.len()
+            + names
+            + data
+            + text
+            + self
+                .items
+                .iter()
+                .map(Item::encoded_len_bound)
+                .sum::<usize>()
+    }
+
     /// Serialises the item (definition, values, arrays, children; formats.md §1.4).
     pub fn encode(&self, buf: &mut Vec<u8>) {
         let mut def = Vec::with_capacity(64);
@@ -311,7 +344,10 @@ pub fn header(code: &str) -> [u8; 64] {
 
 /// A single-item file: header (code = root name) and the root item.
 pub fn encode_file(root: &Item) -> Vec<u8> {
-    let mut buf = header(&root.name).to_vec();
+    // One allocation for the whole file: a growing buffer copied a Part file's arrays (100s of
+    // MB at 4 M particles) several times over and faulted in the pages of each copy.
+    let mut buf = Vec::with_capacity(64 + root.encoded_len_bound());
+    buf.extend_from_slice(&header(&root.name));
     root.encode(&mut buf);
     buf
 }

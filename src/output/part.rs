@@ -308,23 +308,24 @@ impl PartWriter {
         &self,
         case: &Case,
         s: &PartStats,
-        snap: &Snapshot,
+        snap: Snapshot,
         out: &[Excluded],
     ) -> Result<()> {
         let mut root = part_root(case, &self.header, false, true);
         let mut part = Item::new(&format!("PART_{:04}", s.cpart));
         part_values(&mut part, s, self.header.symplectic, true);
-        part.array("Idp", Array::Uint(snap.idp.clone()));
+        // The snapshot's arrays move into the item: no copies of 100s of MB at 4 M particles.
+        part.array("Idp", Array::Uint(snap.idp));
         if self.save_pos_double {
-            part.array("Posd", Array::Double3(snap.pos.clone()));
+            part.array("Posd", Array::Double3(snap.pos));
         } else {
             part.array(
                 "Pos",
                 Array::Float3(snap.pos.iter().map(|p| p.map(|c| c as f32)).collect()),
             );
         }
-        part.array("Vel", Array::Float3(snap.vel.clone()))
-            .array("Rhop", Array::Float(snap.rho.clone()));
+        part.array("Vel", Array::Float3(snap.vel))
+            .array("Rhop", Array::Float(snap.rho));
         root.items.push(part);
         write_atomic(&self.part_path(s.cpart), &encode_file(&root))?;
 
