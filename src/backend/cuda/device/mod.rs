@@ -632,18 +632,22 @@ impl Backend for CudaBackend {
     fn snapshot(&self) -> Snapshot {
         let np = self.p.np as usize;
         let st = &self.stream;
-        let pos = st
-            .clone_dtoh(&self.pos.slice(0..3 * np))
-            .unwrap_or_default();
-        let vr = st
-            .clone_dtoh(&self.velrho.slice(0..4 * np))
-            .unwrap_or_default();
-        let idp = st.clone_dtoh(&self.idp.slice(0..np)).unwrap_or_default();
-        Snapshot {
-            idp,
-            pos: pos.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
-            vel: vr.chunks_exact(4).map(|c| [c[0], c[1], c[2]]).collect(),
-            rho: vr.chunks_exact(4).map(|c| c[3]).collect(),
+        // The positions straight into the snapshot's array (no copy of 100 MB at 4 M
+        // particles); velrho through one array of float4.
+        let mut pos = vec![[0f64; 3]; np];
+        let mut vr = vec![[0f32; 4]; np];
+        let copied = st
+            .memcpy_dtoh(&self.pos.slice(0..3 * np), pos.as_flattened_mut())
+            .and_then(|_| st.memcpy_dtoh(&self.velrho.slice(0..4 * np), vr.as_flattened_mut()));
+        let idp = st.clone_dtoh(&self.idp.slice(0..np));
+        match (copied, idp) {
+            (Ok(()), Ok(idp)) => Snapshot {
+                idp,
+                pos,
+                vel: vr.iter().map(|c| [c[0], c[1], c[2]]).collect(),
+                rho: vr.iter().map(|c| c[3]).collect(),
+            },
+            _ => Snapshot::default(),
         }
     }
     fn drain_excluded(&mut self) -> Vec<Excluded> {
