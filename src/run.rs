@@ -11,6 +11,7 @@ use crate::output::bi4::{decode_file, write_atomic};
 use crate::output::csvfmt::{fmt_g, thousands};
 use crate::output::log::RunLog;
 use crate::output::part::{APP_NAME, PartStats, PartWriter, RunHeader, now_string, run_code};
+use crate::output::queue::PartQueue;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -48,7 +49,9 @@ pub struct RunSummary {
     pub parts_out: usize,
     pub memory_bytes: usize,
     pub dt_modified: u64,
-    /// Seconds of `wall` spent writing Part files (and flushing gauges), and their number.
+    /// Seconds of `wall` the loop spent on Part files (taking each snapshot and handing it to
+    /// the writer thread, waiting when one still waited, and at the end for the last file;
+    /// gauge flushes too), and the number of files.
     pub output: f64,
     pub parts_written: u32,
 }
@@ -310,9 +313,11 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
     let mut steps = step0;
     let tout = case.params.time_out;
     let mut tmax = case.params.time_max;
+    // Part files are written on a thread of their own while the run steps on.
+    let mut parts = PartQueue::start(&writer, &case);
     if !opts.restart {
         write_part(
-            &writer,
+            &mut parts,
             &case,
             &*be,
             cpart,
@@ -370,7 +375,7 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
             excluded.append(&mut out);
             let t_out = Instant::now();
             write_part(
-                &writer,
+                &mut parts,
                 &case,
                 &*be,
                 cpart,
@@ -428,6 +433,10 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
         g.flush()?;
         log.line(format!("Gauge rows written: {}", g.rows))?;
     }
+    // The files still being written, the last among them.
+    let t_out = Instant::now();
+    parts.finish()?;
+    output += t_out.elapsed().as_secs_f64();
     let wall = t_loop.elapsed().as_secs_f64();
     let summary = RunSummary {
         np: case.np(),
@@ -581,9 +590,11 @@ impl PartAcc {
     }
 }
 
+/// Hands the PART `cpart` over to the writer thread: the backend's snapshot, the PART's values
+/// and the particles excluded since the previous PART.
 #[allow(clippy::too_many_arguments)]
 fn write_part(
-    w: &PartWriter,
+    parts: &mut PartQueue,
     case: &Case,
     be: &dyn Backend,
     cpart: u32,
@@ -626,10 +637,8 @@ fn write_part(
         npb: case.nbound() as u32,
         mem: be.memory_bytes() as i64,
     };
-    w.write_part(case, &s, snap, excluded)?;
-    excluded.clear();
     *acc = PartAcc::default();
-    Ok(())
+    parts.send(s, snap, std::mem::take(excluded))
 }
 
 fn progress_bar(tmax: f64, t0: f64) -> indicatif::ProgressBar {

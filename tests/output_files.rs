@@ -192,6 +192,23 @@ fn restart_continues_from_the_last_part() {
     std::fs::remove_dir_all(&b).ok();
 }
 
+/// Part files are written on a thread of their own (src/output/queue.rs): a file that cannot
+/// be written ends the run with an error naming it, and the files before it are whole.
+#[test]
+fn a_part_file_that_cannot_be_written_ends_the_run_with_its_name() {
+    let a = out_dir("unwritable");
+    // A directory where the writer puts Part_0002's temporary file.
+    std::fs::create_dir_all(a.join("data/Part_0002.bi4.tmp")).unwrap();
+    let e = run(&opts(&a, 0.05, false)).unwrap_err().to_string();
+    assert!(e.contains("Part_0002.bi4.tmp"), "{e}");
+    for k in 0..2 {
+        let p = sphyrna::post::PartData::read(&a.join(format!("data/Part_{k:04}.bi4")));
+        assert!(p.is_ok(), "Part_{k:04}: {:?}", p.err());
+    }
+    assert!(!a.join("data/Part_0002.bi4").exists());
+    std::fs::remove_dir_all(&a).ok();
+}
+
 #[test]
 fn measure_csv_layout() {
     let out = out_dir("measure");

@@ -5,4 +5,5 @@ pub mod bi4;
 pub mod csvfmt;
 pub mod log;
 pub mod part;
+pub mod queue;
 pub mod vtk;

@@ -172,6 +172,7 @@ pub fn case_bi4(case: &Case) -> Vec<u8> {
 }
 
 /// Writer of the `data/` folder of a run.
+#[derive(Debug, Clone)]
 pub struct PartWriter {
     pub dir: PathBuf,
     header: RunHeader,
@@ -311,7 +312,23 @@ impl PartWriter {
         snap: Snapshot,
         out: &[Excluded],
     ) -> Result<()> {
-        let mut root = part_root(case, &self.header, false, true);
+        self.write_part_in(self.part_file_root(case), s, snap, out)
+    }
+
+    /// The root item of this run's Part files (the case's values, the same in every file).
+    pub fn part_file_root(&self, case: &Case) -> Item {
+        part_root(case, &self.header, false, true)
+    }
+
+    /// `write_part` with the root item of `part_file_root`, so that a thread without the
+    /// case can write (`output::queue`).
+    pub fn write_part_in(
+        &self,
+        mut root: Item,
+        s: &PartStats,
+        snap: Snapshot,
+        out: &[Excluded],
+    ) -> Result<()> {
         let mut part = Item::new(&format!("PART_{:04}", s.cpart));
         part_values(&mut part, s, self.header.symplectic, true);
         // The snapshot's arrays move into the item: no copies of 100s of MB at 4 M particles.
