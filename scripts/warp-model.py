@@ -32,7 +32,7 @@ warp-instructions per particle, against the ideal without divergence, for:
             once (BODY + QBODY, the queue read), fully used but for the last round; at the
             end the warp reduces its six sums (REDUCE) and runs the particle's own loads and
             EOS once (OWN). Rows and candidates as in lockstep, so the same sums in another order.
-Usage: scripts/warp-model.py [--dim 2|3] [--reach R] [--reachx RX] [--cand C] [--body B] [--warps N]
+Usage: scripts/warp-model.py [--dim 2|3] [--reach R] [--reachx RX] [--launch sorted|sub] [--cand C] [--body B] [--warps N]
                              [--walk W] [--flush F] [--slots S] [--h H] [--clip2d]
                              [--map X] [--queue Q] [--qbody B] [--scan S] [--reduce R] [--own O]
 """
@@ -54,7 +54,8 @@ ap.add_argument('--qbody', type=float, default=4, help='warppp: queue read, a bo
 ap.add_argument('--scan', type=float, default=23, help='warppp: scan and packing of the rows, a list')
 ap.add_argument('--reduce', type=float, default=60, help='warppp: the six sums reduced over the warp, a particle')
 ap.add_argument('--own', type=float, default=30, help="warppp: the particle's own loads and EOS, a particle")
-ap.add_argument('--reachx', type=int, default=None, help='3-D: cells of 2h/REACHX along x only (the rows), 2h/REACH across (SPHYRNA_GPU_REACH_X; 4 is the GPU's 3-D default since the twenty-fifth session)')
+ap.add_argument('--reachx', type=int, default=None, help="3-D: cells of 2h/REACHX along x only (the rows), 2h/REACH across (SPHYRNA_GPU_REACH_X; 4 is the GPU's 3-D default since the twenty-fifth session)")
+ap.add_argument('--launch', choices=['sorted', 'sub'], default='sorted', help="the lanes of a warp: 32 consecutive particles of the cell order (sorted, cuda/sph.cu), or of an order by row of cells, then by the particle's lattice place across the row within its cell, then x (sub: SPHYRNA_GPU_LAUNCH_ORDER=1, twenty-fifth session; the model counts instructions, not L1 wavefronts, and on a card sub was 20 %% slower, L1-bound)")
 ap.add_argument('--h', type=float, default=None, help='h / dp (default 2.0 in 3-D, 1.41 in 2-D: the bar cases)')
 ap.add_argument('--clip2d', action='store_true', help='2-D: clip the rows to the support as in 3-D (measured slower on a card in the twenty-first session, not in cuda/sph.cu)')
 a = ap.parse_args()
@@ -105,12 +106,22 @@ rr_ = (RX, r, r)
 inner = [i for i in range(len(P)) if all(rr_[d] <= C[i][d] < nc[d] - rr_[d] for d in ((0, 1, 2) if D3 else (0, 2)))]
 inner_set = set(inner)
 # warps whose 32 lanes all lie inside (a warp can wrap to the next row of cells, nearer a face)
-warps = sorted(w for w in set(i - i % 32 for i in inner) if all(i in inner_set for i in range(w, w + 32)))
+# The launch order: lane t of the kernel runs particle launch[t].
+if a.launch == 'sub':
+    sub = lambda i: (int(P[i][1] - C[i][1] * L), int(P[i][2] - C[i][2] * L))
+    launch = sorted(range(len(P)), key=lambda i: (C[i][2], C[i][1], sub(i), C[i][0], i))
+else:
+    launch = list(range(len(P)))
+# Interior warps: aligned to 32 in the cell order; in the sub order, whose runs of one row and
+# place are shorter than the interior is wide, any 32 consecutive interior lanes of one run.
+starts = range(0, len(P) - 31, 32 if a.launch == 'sorted' else 1)
+warps = sorted(w for w in starts if all(launch[t] in inner_set for t in range(w, w + 32))
+               and (a.launch == 'sorted' or sub(launch[w]) == sub(launch[w + 31])))
 random.shuffle(warps); warps = warps[:a.warps]
 tot = dict(lockstep=0, buffered=0, whilewhile=0, walkflush=0, warpflush=0, warppp=0)
 ncand = npair = iters = bodyit = 0
 for w0 in warps:
-    lanes = list(range(w0, w0 + 32)); R = [rows(i) for i in lanes]; nrow = len(R[0])
+    lanes = launch[w0:w0 + 32]; R = [rows(i) for i in lanes]; nrow = len(R[0])
     for l, i in enumerate(lanes):
         nc_i = np_i = 0
         for rr in R[l]:
