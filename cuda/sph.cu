@@ -844,6 +844,37 @@ __device__ float bound_continuity(const SphParams& p, unsigned i, const float4* 
 // BUF > 0: the buffered pair loop with BUF slots a thread (BUF x 512 bytes of shared memory a
 // block); every variant comes in both forms (`..._2d` and `..._2d_buf`, `..._3d` and
 // `..._3d_buf`; SPHYRNA_GPU_PAIRS).
+// The fluid's launch order in 3-D (SPHYRNA_GPU_LAUNCH_ORDER=1): order[npb..np) lists the fluid
+// particles row of cells by row, and within a row first those in the lower half of their
+// cell in y and z, then upper y, upper z, both upper, each run in the row's order along x. A
+// warp's lanes then sit at the same place of consecutive cells and walk translated
+// neighbourhoods in step, as with one particle a cell (scripts/warp-model.py --launch sub:
+// lanes 99 % busy in the pair body instead of 70 % at cells of 2h/4 along x and h across).
+// Every particle's sums are the same, in the same order: only which thread computes them
+// changes. One thread a row of the window's cells; order is the sort's permutation buffer,
+// dead until the next sort.
+extern "C" __global__ void launch_order(const SphParams p, const unsigned* begin_f, const float4* posc, unsigned* order) {
+    const unsigned r = blockIdx.x * blockDim.x + threadIdx.x;
+    if (r >= (unsigned)(p.ncy * p.ncz)) return;
+    const unsigned b = begin_f[r * p.ncx], e = begin_f[(r + 1) * p.ncx];
+    const float half = 0.5f * (float)p.cell_size;
+    unsigned at[4] = {0u, 0u, 0u, 0u};
+    for (unsigned j = b; j < e; j++) {
+        const float4 q = posc[j];
+        at[(q.y >= half) | ((q.z >= half) << 1)]++;
+    }
+    unsigned run = b;
+    for (int c = 0; c < 4; c++) {
+        const unsigned n = at[c];
+        at[c] = run;
+        run += n;
+    }
+    for (unsigned j = b; j < e; j++) {
+        const float4 q = posc[j];
+        order[at[(q.y >= half) | ((q.z >= half) << 1)]++] = j;
+    }
+}
+
 // -DSPHYRNA_CLOCK_PROBE (a diagnostic variant, scripts/gpu-variant.sh): thread 0 of a fluid
 // kernel's first and last blocks prints "probe BLOCK SM START_NS END_NS CYCLES" (%globaltimer
 // and clock64 at the block's start and end), so a run shows each launch's time on the device
@@ -868,14 +899,16 @@ __device__ __forceinline__ unsigned sm_id() {
 #define PROBE_START
 #define PROBE_END
 #endif
+// order: the fluid's launch order (`launch_order`), or null: thread t runs particle npb + t.
 #define FLUID_VARIANT(NAME, K, V, D, D3, BUF, AX, MINB)                                                          \
     extern "C" __global__ void __launch_bounds__(FORCES_BLOCK, MINB)                                         \
         NAME(const SphParams p, const float4* posc, const float4* velrho, const unsigned* begin_b,           \
              const unsigned* begin_f, const unsigned char* near_b, const float2* pterms, float4* acear,      \
-             float* partial) {                                                                               \
+             float* partial, const unsigned* order) {                                                        \
         PROBE_START                                                                                          \
         __shared__ unsigned slots[BUF > 0 ? BUF * FORCES_BLOCK : 1];                                         \
-        const unsigned i = p.npb + blockIdx.x * blockDim.x + threadIdx.x;                                    \
+        unsigned i = p.npb + blockIdx.x * blockDim.x + threadIdx.x;                                          \
+        if (order != nullptr && i < p.np) i = order[i];                                                      \
         DtTerms t = {0.f, 0.f, 0.f};                                                                         \
         if (i < p.np) t = fluid_forces<K, V, D, D3, BUF, AX>(p, i, posc, velrho, begin_b, begin_f, near_b,       \
                                                          pterms, acear, slots + threadIdx.x);                \

@@ -148,6 +148,10 @@ pub struct CudaBackend {
     cell_order: bool,
     /// Whether the update kernels may key the fluid for the sort (`fluid_keys_in_update`).
     keys_in_update: bool,
+    /// Whether the fluid kernel runs the fluid in the launch order of cuda/sph.cu
+    /// `launch_order` (`SPHYRNA_GPU_LAUNCH_ORDER=1`, 3-D single-phase runs; benchmarks), which
+    /// the sort then writes into `perm`, dead until the next sort. The same results bit for bit.
+    launch_order: bool,
     /// Fluid sorts so far, and those of them keyed by the update (the profile's line).
     fluid_sorts: u64,
     keyed_sorts: u64,
@@ -244,6 +248,9 @@ impl CudaBackend {
             nc_full: nc,
             cell_order: std::env::var_os("SPHYRNA_GPU_CELL_ORDER").is_none_or(|v| v != "0"),
             keys_in_update: std::env::var_os("SPHYRNA_GPU_KEYS_IN_UPDATE").is_none_or(|v| v != "0"),
+            launch_order: !s.data2d
+                && s.mp.is_none()
+                && std::env::var_os("SPHYRNA_GPU_LAUNCH_ORDER").is_some_and(|v| v == "1"),
             fluid_sorts: 0,
             keyed_sorts: 0,
             mp,
@@ -403,6 +410,7 @@ impl CudaBackend {
             let mut l = self.f.pressure_terms.args(&st);
             l.arg(&self.p).arg(&self.velrho).arg(&mut pterms);
             unsafe { l.launch(cfg(npb + nf, BS)) }?;
+            let null = 0u64;
             let mut l = self.f.fluid.args(&st);
             l.arg(&self.p)
                 .arg(&self.posc)
@@ -413,6 +421,10 @@ impl CudaBackend {
                 .arg(&mut pterms)
                 .arg(&mut ace)
                 .arg(&mut self.partial);
+            match self.launch_order {
+                true => l.arg(&self.perm),
+                false => l.arg(&null),
+            };
             unsafe { l.launch(cfg(nf, BS_FORCES)) }?;
         }
         if npb > 0 {
