@@ -398,7 +398,7 @@ mod tests {
             }
         }
         assert_eq!(
-            sites, 31,
+            sites, 32,
             "launch sites found in device/ (update when adding one)"
         );
         assert!(checked > 100, "{checked} kernel launches checked");
