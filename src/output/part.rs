@@ -303,26 +303,15 @@ impl PartWriter {
         self.dir.join(format!("Part_{cpart:04}.bi4"))
     }
 
-    /// Writes `Part_XXXX.bi4`, appends to `PartInfo.ibi4` and, when particles left since the
-    /// previous PART, to `PartOut_000.obi4`.
-    pub fn write_part(
-        &self,
-        case: &Case,
-        s: &PartStats,
-        snap: Snapshot,
-        out: &[Excluded],
-    ) -> Result<()> {
-        self.write_part_in(self.part_file_root(case), s, snap, out)
-    }
-
     /// The root item of this run's Part files (the case's values, the same in every file).
     pub fn part_file_root(&self, case: &Case) -> Item {
         part_root(case, &self.header, false, true)
     }
 
-    /// `write_part` with the root item of `part_file_root`, so that a thread without the
-    /// case can write (`output::queue`).
-    pub fn write_part_in(
+    /// Writes `Part_XXXX.bi4` under `root` (`part_file_root`, so that a thread without the
+    /// case can write: `output::queue`), appends to `PartInfo.ibi4` and, when particles left
+    /// since the previous PART, to `PartOut_000.obi4`.
+    pub fn write_part(
         &self,
         mut root: Item,
         s: &PartStats,

@@ -31,7 +31,7 @@ impl PartQueue {
         let (w, root): (PartWriter, Item) = (w.clone(), w.part_file_root(case));
         let thread = std::thread::spawn(move || {
             for job in rx {
-                w.write_part_in(root.clone(), &job.stats, job.snap, &job.out)?;
+                w.write_part(root.clone(), &job.stats, job.snap, &job.out)?;
             }
             Ok(())
         });
