@@ -120,24 +120,6 @@ fn force_carveout() -> Result<Option<i32>> {
     Ok((n >= 0).then_some(n))
 }
 
-/// How the host thread waits for the card at the step's synchronous copies (the cell window's
-/// extent after each sort, the dt terms after each interaction): `SPHYRNA_GPU_SCHED=spin`,
-/// `yield` or `blocking` (benchmarks: `cuCtxSetFlags`), else the driver's own choice (None).
-/// On an H100 with SPHERIC-2 at 4.19 M particles, spin and yield ran as the driver's choice,
-/// and blocking 12 % slower (BENCHMARKS.md, twenty-fifth session).
-pub(super) fn host_wait() -> Result<Option<cudarc::driver::sys::CUctx_flags>> {
-    use cudarc::driver::sys::CUctx_flags as F;
-    match std::env::var("SPHYRNA_GPU_SCHED").as_deref() {
-        Err(_) | Ok("auto") => Ok(None),
-        Ok("spin") => Ok(Some(F::CU_CTX_SCHED_SPIN)),
-        Ok("yield") => Ok(Some(F::CU_CTX_SCHED_YIELD)),
-        Ok("blocking") => Ok(Some(F::CU_CTX_SCHED_BLOCKING_SYNC)),
-        Ok(v) => Err(Error::Run(format!(
-            "SPHYRNA_GPU_SCHED={v}: expected auto, spin, yield or blocking"
-        ))),
-    }
-}
-
 /// Kernel variant names: one PTX function per (kernel, viscosity, DDT, dimension, pair loop),
 /// so a case runs only the code it uses (numerics.md B6).
 pub fn variant_names(s: &Setup, pairs: PairLoop) -> (String, String) {

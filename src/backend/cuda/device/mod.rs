@@ -160,6 +160,24 @@ pub struct CudaBackend {
     prof: Option<PhaseTimer>,
 }
 
+/// How the host thread waits for the card at the step's synchronous copies (the cell window's
+/// extent after each sort, the dt terms after each interaction): `SPHYRNA_GPU_SCHED=spin`,
+/// `yield` or `blocking` (benchmarks: `cuCtxSetFlags`), else the driver's own choice (None).
+/// On an H100 with SPHERIC-2 at 4.19 M particles, spin and yield ran as the driver's choice,
+/// and blocking 12 % slower (BENCHMARKS.md, twenty-fifth session).
+fn host_wait() -> Result<Option<cudarc::driver::sys::CUctx_flags>> {
+    use cudarc::driver::sys::CUctx_flags as F;
+    match std::env::var("SPHYRNA_GPU_SCHED").as_deref() {
+        Err(_) | Ok("auto") => Ok(None),
+        Ok("spin") => Ok(Some(F::CU_CTX_SCHED_SPIN)),
+        Ok("yield") => Ok(Some(F::CU_CTX_SCHED_YIELD)),
+        Ok("blocking") => Ok(Some(F::CU_CTX_SCHED_BLOCKING_SYNC)),
+        Ok(v) => Err(Error::Run(format!(
+            "SPHYRNA_GPU_SCHED={v}: expected auto, spin, yield or blocking"
+        ))),
+    }
+}
+
 impl CudaBackend {
     pub fn new(
         s: Setup,
@@ -175,7 +193,7 @@ impl CudaBackend {
             ));
         }
         let ctx = CudaContext::new(device).map_err(cu)?;
-        if let Some(flags) = kernels::host_wait()? {
+        if let Some(flags) = host_wait()? {
             ctx.set_flags(flags).map_err(cu)?;
         }
         let name = ctx.name().map_err(cu)?;
