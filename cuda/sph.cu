@@ -844,34 +844,54 @@ __device__ float bound_continuity(const SphParams& p, unsigned i, const float4* 
 // BUF > 0: the buffered pair loop with BUF slots a thread (BUF x 512 bytes of shared memory a
 // block); every variant comes in both forms (`..._2d` and `..._2d_buf`, `..._3d` and
 // `..._3d_buf`; SPHYRNA_GPU_PAIRS).
-// The fluid's launch order in 3-D (SPHYRNA_GPU_LAUNCH_ORDER=1): order[npb..np) lists the fluid
-// particles row of cells by row, and within a row first those in the lower half of their
-// cell in y and z, then upper y, upper z, both upper, each run in the row's order along x. A
-// warp's lanes then sit at the same place of consecutive cells and walk translated
-// neighbourhoods in step, as with one particle a cell (scripts/warp-model.py --launch sub:
-// lanes 99 % busy in the pair body instead of 70 % at cells of 2h/4 along x and h across).
+// The fluid's launch order in 3-D (SPHYRNA_GPU_LAUNCH_ORDER=1 or 2): order[npb..np) lists the
+// fluid particles row of cells by row, and within a row by their place in their cell, each
+// place a run in the row's order along x: with split 1, four places (the lower and upper
+// halves of the cell in y and z: lower y and z, upper y, upper z, both upper); with split 2,
+// two (the halves in z). With four, a warp's lanes sit at the same place of consecutive cells
+// and walk translated neighbourhoods in step, as with one particle a cell
+// (scripts/warp-model.py --launch sub: lanes 99 % busy in the pair body instead of 70 % at
+// cells of 2h/4 along x and h across), but no two lanes share a candidate load; with two,
+// pairs of lanes (the two halves in y of one cell's half) still walk the same candidates.
 // Every particle's sums are the same, in the same order: only which thread computes them
-// changes. One thread a row of the window's cells; order is the sort's permutation buffer,
-// dead until the next sort.
-extern "C" __global__ void launch_order(const SphParams p, const unsigned* begin_f, const float4* posc, unsigned* order) {
-    const unsigned r = blockIdx.x * blockDim.x + threadIdx.x;
-    if (r >= (unsigned)(p.ncy * p.ncz)) return;
+// changes. One warp a row of the window's cells, a stable partition by place (ballots: the
+// places' counts, then each particle's slot); order is the sort's permutation buffer, dead
+// until the next sort.
+__device__ __forceinline__ unsigned cell_place(float4 q, float half, int split) {
+    return split == 2 ? (unsigned)(q.z >= half) : (unsigned)(q.y >= half) | ((unsigned)(q.z >= half) << 1);
+}
+extern "C" __global__ void launch_order(const SphParams p, int split, const unsigned* begin_f, const float4* posc,
+                                        unsigned* order) {
+    const unsigned r = (blockIdx.x * blockDim.x + threadIdx.x) >> 5, lane = threadIdx.x & 31;
+    if (r >= (unsigned)(p.ncy * p.ncz)) return;  // the whole warp: blocks of whole warps
     const unsigned b = begin_f[r * p.ncx], e = begin_f[(r + 1) * p.ncx];
     const float half = 0.5f * (float)p.cell_size;
+    const unsigned places = split == 2 ? 2u : 4u, below = (1u << lane) - 1u;
     unsigned at[4] = {0u, 0u, 0u, 0u};
-    for (unsigned j = b; j < e; j++) {
-        const float4 q = posc[j];
-        at[(q.y >= half) | ((q.z >= half) << 1)]++;
+    for (unsigned j0 = b; j0 < e; j0 += 32) {
+        const unsigned j = j0 + lane;
+        const unsigned c = j < e ? cell_place(posc[j], half, split) : 4u;
+#pragma unroll
+        for (unsigned k = 0; k < 4; k++)
+            if (k < places) at[k] += __popc(__ballot_sync(0xffffffffu, c == k));
     }
     unsigned run = b;
-    for (int c = 0; c < 4; c++) {
-        const unsigned n = at[c];
-        at[c] = run;
+#pragma unroll
+    for (unsigned k = 0; k < 4; k++) {
+        const unsigned n = at[k];
+        at[k] = run;
         run += n;
     }
-    for (unsigned j = b; j < e; j++) {
-        const float4 q = posc[j];
-        order[at[(q.y >= half) | ((q.z >= half) << 1)]++] = j;
+    for (unsigned j0 = b; j0 < e; j0 += 32) {
+        const unsigned j = j0 + lane;
+        const unsigned c = j < e ? cell_place(posc[j], half, split) : 4u;
+#pragma unroll
+        for (unsigned k = 0; k < 4; k++) {
+            if (k >= places) break;
+            const unsigned m = __ballot_sync(0xffffffffu, c == k);
+            if (c == k) order[at[k] + __popc(m & below)] = j;
+            at[k] += __popc(m);
+        }
     }
 }
 

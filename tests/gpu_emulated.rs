@@ -87,26 +87,26 @@ fn emulated_gpu_check(env: &[(&str, &str)]) {
     }
 }
 
-/// The fluid kernel's launch order (cuda/sph.cu `launch_order`, SPHYRNA_GPU_LAUNCH_ORDER=1:
-/// which thread runs which fluid particle) must change no result: every particle meets the
-/// same neighbours in the same order. SPHERIC-2 (3-D, where the order applies); the profile's
-/// line names the kernel's phase only when it runs.
+/// The fluid kernel's launch orders (cuda/sph.cu `launch_order`, SPHYRNA_GPU_LAUNCH_ORDER=1
+/// and 2: which thread runs which fluid particle) must change no result: every particle meets
+/// the same neighbours in the same order. SPHERIC-2 (3-D, where the order applies); the
+/// profile's line names the kernel's phase only when it runs.
 #[cfg(sphyrna_cuda)]
 #[test]
 fn the_launch_order_changes_no_result() {
     let tmp = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
     let mut parts = Vec::new();
-    for on in ["1", "0"] {
+    for on in ["1", "2", "0"] {
         let out_dir = tmp.join(format!("launch-order-{on}"));
         let env = [("SPHYRNA_GPU_LAUNCH_ORDER", on), ("SPHYRNA_PROFILE", "1")];
         let out = emulated_run("Spheric2", "0.04", "0.02", &out_dir, &tmp.join("emu"), &env);
         let line = profile_line(out, &out_dir);
-        assert_eq!(line.contains("sort: launch order"), on == "1", "{line}");
+        assert_eq!(line.contains("sort: launch order"), on != "0", "{line}");
         parts.push(std::fs::read(out_dir.join("data/Part_0001.bi4")).unwrap());
     }
     assert!(
-        parts[0] == parts[1],
-        "the launch order changed Part_0001.bi4"
+        parts[0] == parts[2] && parts[1] == parts[2],
+        "a launch order changed Part_0001.bi4"
     );
 }
 #[cfg(not(sphyrna_cuda))]

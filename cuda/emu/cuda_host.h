@@ -53,7 +53,7 @@ inline float emu_approx_rcp(float x) { return 1.f / x; }
 // EMU_ANY is __any_sync(__activemask(), ...): it completes among the lanes that wait on it
 // once every running lane of the warp waits on some collective (lanes waiting elsewhere are
 // not active at the vote); the others complete only when every running lane waits on them.
-enum EmuOp { EMU_SHFL_DOWN, EMU_SHFL_UP, EMU_REDUCE_MIN, EMU_REDUCE_MAX, EMU_ANY };
+enum EmuOp { EMU_SHFL_DOWN, EMU_SHFL_UP, EMU_REDUCE_MIN, EMU_REDUCE_MAX, EMU_ANY, EMU_BALLOT };
 uint64_t emu_warp_op(EmuOp op, uint64_t bits, unsigned arg);
 void emu_syncthreads();
 inline void __syncthreads() { emu_syncthreads(); }
@@ -73,6 +73,9 @@ inline int __reduce_max_sync(unsigned, int v) { return (int)(int64_t)emu_warp_op
 // The mask is the voting lanes themselves (see EMU_ANY): __activemask is its only use.
 inline unsigned __activemask() { return 0xffffffffu; }
 inline int __any_sync(unsigned, int pred) { return emu_warp_op(EMU_ANY, pred != 0, 0) != 0; }
+// Bit l set for each lane l of the warp whose pred is true; all running lanes take part.
+inline unsigned __ballot_sync(unsigned, int pred) { return (unsigned)emu_warp_op(EMU_BALLOT, pred != 0, 0); }
+inline int __popc(unsigned v) { return __builtin_popcount(v); }
 
 // Atomics, relaxed (the kernels order nothing by them).
 template <class T> inline T atomicAdd(T* p, T v) { return std::atomic_ref<T>(*p).fetch_add(v, std::memory_order_relaxed); }

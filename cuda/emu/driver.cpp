@@ -125,6 +125,9 @@ bool resolve_warp(size_t first, size_t n) {
         any |= f[l].val;
     }
     const auto in_op = [&](size_t l) { return f[l].state == WAIT_WARP && f[l].op == op; };
+    uint64_t ballot = 0;
+    for (size_t l = 0; l < n; l++)
+        if (in_op(l) && f[l].val != 0) ballot |= uint64_t{1} << l;
     for (size_t l = 0; l < n; l++) {
         if (!in_op(l)) continue;
         const size_t o = f[l].arg;
@@ -134,6 +137,7 @@ bool resolve_warp(size_t first, size_t n) {
             case EMU_REDUCE_MIN: f[l].result = (uint64_t)lo; break;
             case EMU_REDUCE_MAX: f[l].result = (uint64_t)hi; break;
             case EMU_ANY: f[l].result = any != 0; break;
+            case EMU_BALLOT: f[l].result = ballot; break;
         }
     }
     for (size_t l = 0; l < n; l++)

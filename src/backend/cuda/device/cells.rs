@@ -464,16 +464,18 @@ impl CudaBackend {
             self.p.np = keep as u32;
         }
         self.mark("sort: exclusion")?;
-        if self.launch_order && self.np() > npb {
+        if self.launch_order != 0 && self.np() > npb {
             // The fluid kernel's launch order, into the permutation buffer (dead until the
             // next sort's scatter rewrites its fluid part; the boundary part stays the identity).
+            // One warp a row of cells.
             let rows = (self.p.ncy * self.p.ncz) as usize;
             let mut l = self.f.launch_order.args(&self.stream);
             l.arg(&self.p)
+                .arg(&self.launch_order)
                 .arg(&self.begin_f)
                 .arg(&self.posc)
                 .arg(&mut self.perm);
-            unsafe { l.launch(cfg(rows, BS)) }?;
+            unsafe { l.launch(cfg(32 * rows, BS)) }?;
             self.mark("sort: launch order")?;
         }
         Ok(())

@@ -148,10 +148,11 @@ pub struct CudaBackend {
     cell_order: bool,
     /// Whether the update kernels may key the fluid for the sort (`fluid_keys_in_update`).
     keys_in_update: bool,
-    /// Whether the fluid kernel runs the fluid in the launch order of cuda/sph.cu
-    /// `launch_order` (`SPHYRNA_GPU_LAUNCH_ORDER=1`, 3-D single-phase runs; benchmarks), which
-    /// the sort then writes into `perm`, dead until the next sort. The same results bit for bit.
-    launch_order: bool,
+    /// The launch order of the fluid kernel: 0, the sort's order; 1 or 2, the order of
+    /// cuda/sph.cu `launch_order` with four or two places a cell (`SPHYRNA_GPU_LAUNCH_ORDER`,
+    /// 3-D single-phase runs; benchmarks), which the sort then writes into `perm`, dead until
+    /// the next sort. The same results bit for bit.
+    launch_order: i32,
     /// Fluid sorts so far, and those of them keyed by the update (the profile's line).
     fluid_sorts: u64,
     keyed_sorts: u64,
@@ -266,9 +267,11 @@ impl CudaBackend {
             nc_full: nc,
             cell_order: std::env::var_os("SPHYRNA_GPU_CELL_ORDER").is_none_or(|v| v != "0"),
             keys_in_update: std::env::var_os("SPHYRNA_GPU_KEYS_IN_UPDATE").is_none_or(|v| v != "0"),
-            launch_order: !s.data2d
-                && s.mp.is_none()
-                && std::env::var_os("SPHYRNA_GPU_LAUNCH_ORDER").is_some_and(|v| v == "1"),
+            launch_order: match std::env::var("SPHYRNA_GPU_LAUNCH_ORDER").as_deref() {
+                Ok("1") if !s.data2d && s.mp.is_none() => 1,
+                Ok("2") if !s.data2d && s.mp.is_none() => 2,
+                _ => 0,
+            },
             fluid_sorts: 0,
             keyed_sorts: 0,
             mp,
@@ -440,8 +443,8 @@ impl CudaBackend {
                 .arg(&mut ace)
                 .arg(&mut self.partial);
             match self.launch_order {
-                true => l.arg(&self.perm),
-                false => l.arg(&null),
+                0 => l.arg(&null),
+                _ => l.arg(&self.perm),
             };
             unsafe { l.launch(cfg(nf, BS_FORCES)) }?;
         }
