@@ -73,6 +73,16 @@ fn main() {
     .arg(&fatbin);
     run(fat, "nvcc -fatbin on the PTX of cuda/sph.cu");
     println!("cargo::rustc-cfg=sphyrna_cuda");
+    // The pair loops' square root and reciprocals (cuda/sph.cu), for the start-up line.
+    let ieee = std::env::var("SPHYRNA_NVCC_FLAGS").is_ok_and(|f| f.contains("-DSPHYRNA_IEEE_MATH"));
+    println!(
+        "cargo::rustc-env=SPHYRNA_GPU_MATH={}",
+        if ieee {
+            "square root and reciprocals correctly rounded (-DSPHYRNA_IEEE_MATH)"
+        } else {
+            "approximate square root and reciprocals (as DualSPHysics's -use_fast_math)"
+        }
+    );
     println!("cargo::rustc-env=SPHYRNA_PTX_PATH={}", out.display());
     println!("cargo::rustc-env=SPHYRNA_FATBIN_PATH={}", fatbin.display());
     println!("cargo::rustc-env=SPHYRNA_NVCC={}", nvcc.display());

@@ -165,6 +165,7 @@ __device__ void fluid_forces_mp(const SphParams& p, const MpParams& m, const flo
     const float press_i = press[i];
     const float inv_rho_i = 1.f / vi.w;
     const bool ddt_on = m.ddt != 0, ddt_hydro = m.ddt >= 2, ddt_off_nb = m.ddt == 1 || m.ddt == 2;
+    const HydroSeries hydro = fourtakas_series(pa.rho0, pa.ddt_gz, pa.inv_gamma);
     float nix = 0.f, niy = 0.f, niz = 0.f;
     bool rel_i = false, mark_i = false;
     float4 gi = make_float4(0.f, 0.f, 0.f, 0.f);
@@ -180,13 +181,13 @@ __device__ void fluid_forces_mp(const SphParams& p, const MpParams& m, const flo
         const int b_ph = bound ? m.bound_phase : phase[j];
         const PhaseConsts& pb = m.phases[b_ph];
         const float4 vj = velrho[j];
-        float r = sqrt_rn(r2);
+        float r = pair_sqrt(r2);
         float fac = kfac<KERNEL>(r, p.kernel);
         float dvx = vi.x - vj.x, dvy = vi.y - vj.y, dvz = vi.z - vj.z;
         float vdotr = dvx * dx + (D3 ? dvy * dy : 0.f) + dvz * dz;
-        float inv_r2eta2 = rcp_rn(r2 + p.eta2);
+        float inv_r2eta2 = pair_rcp(r2 + p.eta2);
         float mass_j = pb.mass;
-        float inv_rho_j = rcp_rn(vj.w);
+        float inv_rho_j = pair_rcp(vj.w);
         float vol_j = mass_j * inv_rho_j;
         cont += vol_j * fac * vdotr;
         float press_j = press[j];
@@ -211,7 +212,7 @@ __device__ void fluid_forces_mp(const SphParams& p, const MpParams& m, const flo
         az -= sp * dz;
         visc = fmaxf(visc, vdotr * inv_r2eta2);
         if (!bound && ddt_on && a_ph == b_ph && !(ddt_off_nb && near_bound)) {
-            float rho_h = ddt_hydro ? fourtakas_hydrostatic_density(pa.ddt_gz * dz, pa.rho0, pa.inv_gamma) : 0.f;
+            float rho_h = ddt_hydro ? fourtakas_hydrostatic_density(dz, hydro) : 0.f;
             diff += density_diffusion(pa.ddt_kh_cs0, vol_j, vi.w, vj.w, rho_h, fac * r2, inv_r2eta2);
         }
         if (CSF && !bound && rel_i) {

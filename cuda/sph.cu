@@ -6,16 +6,19 @@
 #define PHYS __device__ __forceinline__
 #define ALMOST_ZERO 1e-18f
 
-// ---------------------------------------------------------------- IEEE arithmetic, fast path
-// sqrtf, 1/x and x/y compile to the IEEE round-to-nearest operations (sqrt.rn, rcp.rn, div.rn):
-// an approximation by the special-function unit, one Newton correction that rounds correctly,
-// and a guard that sends denormal, infinite and extreme-exponent arguments to a slow
-// subroutine. The pair terms never see such arguments (r^2 >= 1e-18, densities near rho0,
-// r^2 + eta^2 >= eta^2), so the functions below are nvcc's own fast paths without the guard:
-// the results are bit for bit those of sqrtf, 1/x and x/y for normal arguments whose result is
-// normal, in 4 to 6 instructions instead of 10 (BENCHMARKS.md, tenth session). pair_terms_check
-// exercises div_rn (artificial_viscosity_pi); sqrt_rn and rcp_rn are in the pair loops only,
-// so the whole-run comparisons of gpu-check are their check.
+// ---------------------------------------------------------------- square root and reciprocals
+// The pair loops' square root, reciprocal and quotient. By default the special-function unit's
+// approximations (sqrt(x) = x rsqrt(x), 1/x, a (1/b): within 2 ulp), what DualSPHysics's GPU
+// kernels get from its build (-use_fast_math, src/source/Makefile, USE_FAST_MATH=YES): 1 to 2
+// instructions each, 4.5 % faster on SPHERIC-2 at 4 M particles on an H100 (BENCHMARKS.md,
+// twenty-sixth session), and the same bits from run to run. With -DSPHYRNA_IEEE_MATH (at build:
+// SPHYRNA_NVCC_FLAGS=-DSPHYRNA_IEEE_MATH) they round correctly, bit for bit as sqrtf, 1/x and
+// x/y (sqrt.rn, rcp.rn, div.rn), without nvcc's guard that sends denormal, infinite and
+// extreme-exponent arguments to a slow subroutine: the pair terms never see such arguments
+// (r^2 >= 1e-18, densities near rho0, r^2 + eta^2 >= eta^2), so 3 to 5 instructions instead
+// of 10 (BENCHMARKS.md, tenth session). Either way they agree with the CPU's IEEE operations to
+// far better than the 1e-5 of the pair-twin check (pair_terms_check exercises pair_rcp, in
+// artificial_viscosity_pi; the whole-run comparisons of gpu-check cover the rest).
 #ifdef SPHYRNA_EMU  // the kernel emulator (cuda/emu): the same to float rounding
 PHYS float approx_rsqrt(float x) { return emu_approx_rsqrt(x); }
 PHYS float approx_rcp(float x) { return emu_approx_rcp(x); }
@@ -23,32 +26,32 @@ PHYS float approx_rcp(float x) { return emu_approx_rcp(x); }
 PHYS float approx_rsqrt(float x) { float y; asm("rsqrt.approx.ftz.f32 %0, %1;" : "=f"(y) : "f"(x)); return y; }
 PHYS float approx_rcp(float x) { float y; asm("rcp.approx.ftz.f32 %0, %1;" : "=f"(y) : "f"(x)); return y; }
 #endif
-#ifndef SPHYRNA_APPROX_MATH
+#ifdef SPHYRNA_IEEE_MATH
 /// sqrt(x), correctly rounded, for normal x.
-PHYS float sqrt_rn(float x) {
+PHYS float pair_sqrt(float x) {
     float y = approx_rsqrt(x);
     float s = x * y, hy = 0.5f * y;
     return fmaf(fmaf(-s, s, x), hy, s);
 }
 /// 1/x, correctly rounded, for normal x with a normal reciprocal.
-PHYS float rcp_rn(float x) {
+PHYS float pair_rcp(float x) {
     float r = approx_rcp(x);
     return fmaf(r, -fmaf(x, r, -1.f), r);
 }
 /// a/b, correctly rounded, for normal b and a quotient far from overflow and underflow.
-PHYS float div_rn(float a, float b) {
+PHYS float pair_div(float a, float b) {
     float r = approx_rcp(b);
     r = fmaf(r, fmaf(-b, r, 1.f), r);
     float q = fmaf(a, r, 0.f);
     return fmaf(r, fmaf(-b, q, a), q);
 }
 #else
-// -DSPHYRNA_APPROX_MATH (a benchmark variant, scripts/gpu-variant.sh): the special-function
-// unit's approximations without the Newton corrections (within 2 ulp instead of correctly
-// rounded), 1 to 2 instructions each instead of 3 to 5.
-PHYS float sqrt_rn(float x) { return x * approx_rsqrt(x); }
-PHYS float rcp_rn(float x) { return approx_rcp(x); }
-PHYS float div_rn(float a, float b) { return a * approx_rcp(b); }
+/// sqrt(x) within 2 ulp, for x > 0 (x = 0 gives NaN: the pair loops have r^2 >= 1e-18).
+PHYS float pair_sqrt(float x) { return x * approx_rsqrt(x); }
+/// 1/x within 1 ulp.
+PHYS float pair_rcp(float x) { return approx_rcp(x); }
+/// a/b within 2 ulp.
+PHYS float pair_div(float a, float b) { return a * approx_rcp(b); }
 #endif
 
 // ---------------------------------------------------------------- pair terms (twins)
@@ -58,9 +61,10 @@ PHYS float wendland_w(float r, const KernelConsts& k) {
     float w = 1.f - 0.5f * q, w2 = w * w;
     return k.alpha * w2 * w2 * (2.f * q + 1.f);
 }
+// w = 1 - q/2 as one fused r (-1/(2h)) + 1 (the CPU twin rounds q = r (1/h) first: the two
+// differ by an ulp of w at most; one instruction a pair less).
 PHYS float wendland_fac(float r, const KernelConsts& k) {
-    float q = r * (1.f / k.h);
-    float w = 1.f - 0.5f * q;
+    float w = fmaf(r, -0.5f * (1.f / k.h), 1.f);
     return -5.f * k.alpha / (k.h * k.h) * w * w * w;
 }
 PHYS float cubic_spline_w(float r, const KernelConsts& k) {
@@ -87,20 +91,25 @@ PHYS float tait_pressure(float rho, float rho0, float b, float gamma) {
     else xg = powf(x, gamma);
     return b * (xg - 1.f);
 }
+// (-2 alpha c0 h) is a loop constant and vdotr / (r^2 + eta^2) the viscous-dt term, which the
+// pair body has; the division by rho_i + rho_j is a reciprocal and a product (pair_rcp; with
+// -DSPHYRNA_IEEE_MATH within 1.5 ulp of the CPU twin's quotient, 3 instructions a pair less
+// than a correctly rounded quotient).
 PHYS float artificial_viscosity_pi(float vdotr, float inv_r2eta2, float h, float c0, float alpha, float rho_i, float rho_j) {
-    float mu = h * (vdotr * inv_r2eta2);  // vdotr / (r^2 + eta^2) is the viscous-dt term too
-    float pi = div_rn(-2.f * alpha * c0 * mu, rho_i + rho_j);
+    float pi = (-2.f * alpha * c0 * h) * (vdotr * inv_r2eta2) * pair_rcp(rho_i + rho_j);
     return vdotr < 0.f ? pi : 0.f;
 }
 PHYS float laminar_viscosity_factor(float mass_j, float nu0, float rdotgradw, float inv_r2eta2, float rho_i, float rho_j) {
     return mass_j * 4.f * nu0 * rdotgradw * inv_r2eta2 / (rho_i + rho_j);
 }
-PHYS float fourtakas_hydrostatic_density(float x, float rho0, float inv_gamma) {
+struct HydroSeries { float k1, k2, k3; };
+PHYS HydroSeries fourtakas_series(float rho0, float gz, float inv_gamma) {
     float a = inv_gamma;
     float c2 = 0.5f * a * (a - 1.f);
     float c3 = c2 * (a - 2.f) / 3.f;
-    return rho0 * x * (a + x * (c2 + x * c3));
+    return {rho0 * a * gz, rho0 * c2 * (gz * gz), rho0 * c3 * (gz * gz * gz)};
 }
+PHYS float fourtakas_hydrostatic_density(float dz, const HydroSeries& k) { return dz * (k.k1 + dz * (k.k2 + dz * k.k3)); }
 PHYS float density_diffusion(float ddt_kh_cs0, float vol_j, float rho_i, float rho_j, float rho_h, float r2fac, float inv_r2eta2) {
     return ddt_kh_cs0 * vol_j * ((rho_i - rho_j) + rho_h) * r2fac * inv_r2eta2;
 }
@@ -125,7 +134,7 @@ extern "C" __global__ void pair_terms_check(const KernelConsts k, unsigned n, co
     o[5] = tait_pressure(a[3], 1000.f, a[6], 7.f) + tait_pressure(a[5] * 0.001f, 1.f, a[6], 1.4f);
     o[6] = artificial_viscosity_pi(a[2] * 1e-4f, a[7], k.h, 40.f, 0.02f, a[3], a[5]);
     o[7] = laminar_viscosity_factor(0.1f, 1e-6f, a[1], a[7], a[3], a[5]);
-    o[8] = fourtakas_hydrostatic_density(a[4] * 1e-7f, 1000.f, 1.f / 7.f);
+    o[8] = fourtakas_hydrostatic_density(a[4] * 1e-7f, fourtakas_series(1000.f, 0.05f, 1.f / 7.f));
     o[9] = density_diffusion(0.2f, 1e-4f, a[3], a[5], a[6] * 1e-6f, a[1], a[7]);
     o[10] = boundary_pressure_force(0.1f, 0.09f, a[2], a[4], a[3], a[5], wendland_fac(r, k));
 }
@@ -560,12 +569,23 @@ __device__ __forceinline__ void for_candidate_rows(const SphParams& p, const uns
 // candidate pj of the row with offsets (qy, qz); cxm = 2^23 + c_i,x; along x the cells' edge
 // is edge_x<AX>.
 struct PairGeometry { float dx, dy, dz, r2; };
+// (a & b) | c in one instruction: ptxas makes two of the C form (a LOP3 that it does not merge
+// with the OR of an immediate), one more a candidate of the pair loops.
+#ifdef SPHYRNA_EMU
+__device__ __forceinline__ unsigned and_or(unsigned a, unsigned b, unsigned c) { return (a & b) | c; }
+#else
+__device__ __forceinline__ unsigned and_or(unsigned a, unsigned b, unsigned c) {
+    unsigned d;
+    asm("lop3.b32 %0, %1, %2, %3, 0xEA;" : "=r"(d) : "r"(a), "r"(b), "r"(c));
+    return d;
+}
+#endif
 template <bool D3, bool AX>
 __device__ __forceinline__ PairGeometry pair_geometry(const SphParams& p, const float4& pi, const float4& pj, float cxm,
                                                       float qy, float qz) {
     const float Lx = edge_x<AX>(p);
     // 2^23 + c_j,x as a float, exactly (one bit operation): c_i,x - c_j,x = cxm - jxm.
-    const float jxm = __uint_as_float((__float_as_uint(pj.w) & ((1u << p.bits_x) - 1u)) | 0x4b000000u);
+    const float jxm = __uint_as_float(and_or(__float_as_uint(pj.w), (1u << p.bits_x) - 1u, 0x4b000000u));
     const float dx = (pi.x - pj.x) + (cxm - jxm) * Lx;
     const float dy = D3 ? qy - pj.y : 0.f;
     const float dz = qz - pj.z;
@@ -576,12 +596,20 @@ __device__ __forceinline__ PairGeometry pair_geometry(const SphParams& p, const 
 __device__ __forceinline__ bool in_support(const SphParams& p, float r2) { return !(r2 > p.fourh2 || r2 < ALMOST_ZERO); }
 
 // f(j, dx, dy, dz, r2) for every neighbour j in the candidates [b, e) of one row (offsets qy,
-// qz; cxm = 2^23 + c_i,x).
+// qz; cxm = 2^23 + c_i,x). The load of candidate j + 1 is issued before candidate j is
+// tested, so that its latency overlaps j's test and pair body: the fluid kernel waits on L1
+// for 41 % of its cycles without it, and runs 2.8 % faster in SPHERIC-2 with it (BENCHMARKS.md,
+// twenty-sixth session). Unrolled by 2, as ptxas does not by itself.
 template <bool D3, bool AX, typename F>
 __device__ __forceinline__ void for_row_neighbours(const SphParams& p, const float4* __restrict__ posc, const float4& pi,
                                                    float cxm, unsigned b, unsigned e, float qy, float qz, F f) {
+    if (b >= e) return;
+    float4 next = __ldg(posc + b);
+#pragma unroll 2
     for (unsigned j = b; j < e; j++) {
-        const PairGeometry g = pair_geometry<D3, AX>(p, pi, __ldg(posc + j), cxm, qy, qz);
+        const float4 pj = next;
+        next = __ldg(posc + min(j + 1, e - 1));  // unconditional: no copy of next to keep
+        const PairGeometry g = pair_geometry<D3, AX>(p, pi, pj, cxm, qy, qz);
         if (in_support(p, g.r2)) f(j, g.dx, g.dy, g.dz, g.r2);
     }
 }
@@ -708,7 +736,7 @@ extern "C" __global__ void pressure_terms(const SphParams p, const float4* velrh
     const unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
     if (i >= p.np) return;
     const float rho = velrho[i].w;
-    terms[i] = make_float2(tait_pressure(rho, p.rho0, p.b, p.gamma), rcp_rn(rho));
+    terms[i] = make_float2(tait_pressure(rho, p.rho0, p.b, p.gamma), pair_rcp(rho));
 }
 
 // Fluid particle i: continuity, pressure (Colagrossi-Landrini form), viscosity, density
@@ -729,16 +757,17 @@ __device__ __forceinline__ DtTerms fluid_forces(const SphParams& p, unsigned i, 
     const float press_i = tait_pressure(vi.w, p.rho0, p.b, p.gamma);
     const float inv_rho_i = 1.f / vi.w;
     float ax = 0.f, ay = 0.f, az = 0.f, cont = 0.f, diff = 0.f, visc = 0.f;
+    const HydroSeries hydro = fourtakas_series(p.rho0, p.ddt_gz, p.inv_gamma);
     bool near_bound = false;
     auto pair = [&](unsigned j, bool bound, float dx, float dy, float dz, float r2) {
         if (bound) near_bound = true;
         const float4 vj = __ldg(velrho + j);
         const float2 tj = __ldg(pterms + j);
-        float r = sqrt_rn(r2);
+        float r = pair_sqrt(r2);
         float fac = kfac<KERNEL>(r, p.kernel);
         float dvx = vi.x - vj.x, dvy = vi.y - vj.y, dvz = vi.z - vj.z;
         float vdotr = dvx * dx + (D3 ? dvy * dy : 0.f) + dvz * dz;
-        float inv_r2eta2 = rcp_rn(r2 + p.eta2);
+        float inv_r2eta2 = pair_rcp(r2 + p.eta2);
         // Fluid neighbours all have the mass mass_fluid: their sums are taken with mass 1 and
         // scaled once per particle (two multiplications a pair less).
         float mass_j = bound ? p.mass_bound : 1.f;
@@ -765,7 +794,7 @@ __device__ __forceinline__ DtTerms fluid_forces(const SphParams& p, unsigned i, 
         // boundary: near_bound is settled by the boundary walk before the fluid walk, and the
         // sum is then not used (below), so it is not tested a pair (2 instructions a pair).
         if (DDT != DDT_NONE && !bound) {
-            float rho_h = DDT == DDT_MOLTENI ? 0.f : fourtakas_hydrostatic_density(p.ddt_gz * dz, p.rho0, p.inv_gamma);
+            float rho_h = DDT == DDT_MOLTENI ? 0.f : fourtakas_hydrostatic_density(dz, hydro);
             diff += density_diffusion(1.f, vol_j, vi.w, vj.w, rho_h, fac * r2, inv_r2eta2);  // x ddt_kh_cs0 below
         }
     };
@@ -797,10 +826,10 @@ __device__ __forceinline__ float bound_continuity_with(const SphParams& p, const
     float sum = 0.f, visc = 0.f;
     for_neighbours<D3, AX>(p, begin_f, posc, pi, cx, cy, cz, [&](unsigned j, float dx, float dy, float dz, float r2) {
         const float4 vj = velrho[j];
-        float fac = kfac<KERNEL>(sqrt_rn(r2), p.kernel);
+        float fac = kfac<KERNEL>(pair_sqrt(r2), p.kernel);
         float vdotr = (vi.x - vj.x) * dx + (D3 ? (vi.y - vj.y) * dy : 0.f) + (vi.z - vj.z) * dz;
-        sum += div_rn(mass_of(j), vj.w) * fac * vdotr;
-        visc = fmaxf(visc, div_rn(vdotr, r2 + p.eta2));
+        sum += pair_div(mass_of(j), vj.w) * fac * vdotr;
+        visc = fmaxf(visc, pair_div(vdotr, r2 + p.eta2));
     });
     acear[i] = make_float4(0.f, 0.f, 0.f, vi.w * sum);
     return visc;

@@ -20,7 +20,7 @@ impl Rng {
 
 /// CPU values of the 11 outputs of `pair_terms_check` (cuda/sph.cu) for one input row.
 pub fn cpu_pair_terms(k: &crate::physics::KernelConsts, a: &[f32]) -> [f32; 11] {
-    use crate::physics::ddt::{density_diffusion, fourtakas_hydrostatic_density};
+    use crate::physics::ddt::{density_diffusion, fourtakas_hydrostatic_density, fourtakas_series};
     use crate::physics::eos::tait_pressure;
     use crate::physics::force::boundary_pressure_force;
     use crate::physics::kernel::*;
@@ -35,7 +35,7 @@ pub fn cpu_pair_terms(k: &crate::physics::KernelConsts, a: &[f32]) -> [f32; 11] 
         tait_pressure(a[3], 1000.0, a[6], 7.0) + tait_pressure(a[5] * 0.001, 1.0, a[6], 1.4),
         artificial_viscosity_pi(a[2] * 1e-4, a[7], k.h, 40.0, 0.02, a[3], a[5]),
         laminar_viscosity_factor(0.1, 1e-6, a[1], a[7], a[3], a[5]),
-        fourtakas_hydrostatic_density(a[4] * 1e-7, 1000.0, 1.0 / 7.0),
+        fourtakas_hydrostatic_density(a[4] * 1e-7, &fourtakas_series(1000.0, 0.05, 1.0 / 7.0)),
         density_diffusion(0.2, 1e-4, a[3], a[5], a[6] * 1e-6, a[1], a[7]),
         boundary_pressure_force(0.1, 0.09, a[2], a[4], a[3], a[5], wendland_fac(r, k)),
     ]

@@ -2,16 +2,38 @@
 
 /// Hydrostatic density difference of Fourtakas et al. 2019 (numerics.md A7):
 /// rho^H_ij = rho0 [(1 + x)^(1/gamma) - 1], x = rho0 |g| z_ij / B (`ddt_gz` z_ij).
-/// Evaluated by its third-order Taylor series in x, branch-free so that the pair loop
-/// vectorises. Since |z_ij| < 2h, |x| <= `ddt_gz` 2h, a case constant that
-/// [`HYDROSTATIC_SERIES_MAX_X`] bounds (checked at start-up); there the truncation error
-/// (the x^4 term) is below 1e-7 of the term itself, i.e. under float round-off.
+/// Evaluated by its third-order Taylor series in x, written as a cubic in z_ij,
+/// rho^H = z_ij (k1 + z_ij (k2 + z_ij k3)) with the case constants of [`fourtakas_series`]
+/// (three multiply-adds a pair on the GPU), branch-free so that the pair loop vectorises.
+/// Since |z_ij| < 2h, |x| <= `ddt_gz` 2h, a case constant that [`HYDROSTATIC_SERIES_MAX_X`]
+/// bounds (checked at start-up); there the truncation error (the x^4 term) is below 1e-7 of
+/// the term itself, i.e. under float round-off.
 #[inline(always)]
-pub fn fourtakas_hydrostatic_density(x: f32, rho0: f32, inv_gamma: f32) -> f32 {
+pub fn fourtakas_hydrostatic_density(dz: f32, k: &HydroSeries) -> f32 {
+    dz * (k.k1 + dz * (k.k2 + dz * k.k3))
+}
+
+/// The coefficients of [`fourtakas_hydrostatic_density`]: with a = 1/gamma, the series
+/// rho0 [a x + a (a - 1)/2 x^2 + a (a - 1)(a - 2)/6 x^3] in x = `gz` z_ij, k_n = rho0 c_n gz^n.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HydroSeries {
+    pub k1: f32,
+    pub k2: f32,
+    pub k3: f32,
+}
+
+/// The series of [`fourtakas_hydrostatic_density`] for reference density `rho0`,
+/// `gz` = rho0 |g| / B and `inv_gamma` = 1/gamma.
+#[inline(always)]
+pub fn fourtakas_series(rho0: f32, gz: f32, inv_gamma: f32) -> HydroSeries {
     let a = inv_gamma;
     let c2 = 0.5 * a * (a - 1.0);
     let c3 = c2 * (a - 2.0) / 3.0;
-    rho0 * x * (a + x * (c2 + x * c3))
+    HydroSeries {
+        k1: rho0 * a * gz,
+        k2: rho0 * c2 * (gz * gz),
+        k3: rho0 * c3 * (gz * gz * gz),
+    }
 }
 
 /// Largest |x| = rho0 |g| 2h / B for which [`fourtakas_hydrostatic_density`] is exact to

@@ -16,8 +16,8 @@ pub fn artificial_viscosity_pi(
     rho_i: f32,
     rho_j: f32,
 ) -> f32 {
-    let mu = h * (vdotr * inv_r2eta2);
-    let pi = -2.0 * alpha * c0 * mu / (rho_i + rho_j);
+    // (-2 alpha c0 h) is a case constant and v.r/(r^2 + eta^2) the viscous-dt term.
+    let pi = (-2.0 * alpha * c0 * h) * (vdotr * inv_r2eta2) / (rho_i + rho_j);
     if vdotr < 0.0 { pi } else { 0.0 }
 }
 

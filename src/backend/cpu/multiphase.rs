@@ -8,7 +8,7 @@ use super::{CHUNK, Particle, nan_max};
 use crate::backend::Setup;
 use crate::case::params::{DensityDiffusion, ViscoKind};
 use crate::neighbour::cells::CellList;
-use crate::physics::ddt::{density_diffusion, fourtakas_hydrostatic_density};
+use crate::physics::ddt::{density_diffusion, fourtakas_hydrostatic_density, fourtakas_series};
 use crate::physics::kernel::{Kernel, cubic_spline_tensile_correction};
 use crate::physics::multiphase::{
     MpConsts, colour_gradient_term, csf_acceleration, curvature_terms, gas_cohesion_term,
@@ -229,6 +229,7 @@ fn fluid_forces<K: Kernel, const D3: bool, const CSF: bool>(
     let pi = p[i];
     let a_ph = st.phase[i] as usize;
     let pa = &m.phases[a_ph];
+    let hydro = fourtakas_series(pa.rho0, pa.ddt_gz, pa.inv_gamma);
     let laminar = s.visco == ViscoKind::Laminar;
     let (ddt_on, ddt_hydro, ddt_off_near_bound) = match s.ddt {
         DensityDiffusion::None => (false, false, false),
@@ -320,7 +321,7 @@ fn fluid_forces<K: Kernel, const D3: bool, const CSF: bool>(
         visc = visc.max(vdotr * inv_r2eta2);
         if !bound && ddt_on && a_ph == b_ph && !(ddt_off_near_bound && near_bound) {
             let rho_h = if ddt_hydro {
-                fourtakas_hydrostatic_density(pa.ddt_gz * dz, pa.rho0, pa.inv_gamma)
+                fourtakas_hydrostatic_density(dz, &hydro)
             } else {
                 0.0
             };

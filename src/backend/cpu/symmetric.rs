@@ -22,7 +22,9 @@ use super::neighbours::{LANES, Lane, Lanes, NbBuf, ZERO_LANE, batched_neighbours
 use crate::backend::Setup;
 use crate::neighbour::cells::{CellList, layer_start};
 use crate::physics::PairConsts;
-use crate::physics::ddt::{Diffusion, density_diffusion, fourtakas_hydrostatic_density};
+use crate::physics::ddt::{
+    Diffusion, density_diffusion, fourtakas_hydrostatic_density, fourtakas_series,
+};
 use crate::physics::kernel::{Kernel, cubic_spline_tensile_correction};
 use crate::physics::viscosity::Viscosity;
 use rayon::prelude::*;
@@ -238,6 +240,7 @@ fn pair_shares<K: Kernel, V: Viscosity, D: Diffusion, const D3: bool>(
 ) -> PairSums {
     let m = c.mass_fluid;
     let vol_i = m * pi.inv_rho;
+    let hydro = fourtakas_series(c.rho0, c.ddt_gz, c.inv_gamma);
     let mut ax = [0.0f32; LANES];
     let mut ay = [0.0f32; LANES];
     let mut az = [0.0f32; LANES];
@@ -305,10 +308,9 @@ fn pair_shares<K: Kernel, V: Viscosity, D: Diffusion, const D3: bool>(
             visc[l] = if vt > visc[l] { vt } else { visc[l] };
             if D::ON {
                 let (hi, hj) = if D::HYDROSTATIC {
-                    let x = c.ddt_gz * dz;
                     (
-                        fourtakas_hydrostatic_density(x, c.rho0, c.inv_gamma),
-                        fourtakas_hydrostatic_density(-x, c.rho0, c.inv_gamma),
+                        fourtakas_hydrostatic_density(dz, &hydro),
+                        fourtakas_hydrostatic_density(-dz, &hydro),
                     )
                 } else {
                     (0.0, 0.0)

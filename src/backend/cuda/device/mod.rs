@@ -636,7 +636,7 @@ impl Backend for CudaBackend {
         };
         let code = match std::env::var_os("SPHYRNA_GPU_MODULE") {
             Some(f) => format!("kernels from {} (SPHYRNA_GPU_MODULE)", f.to_string_lossy()),
-            None => "sm_90 code + compute_90 PTX".to_string(),
+            None => format!("sm_90 code + compute_90 PTX, {}", env!("SPHYRNA_GPU_MATH")),
         };
         format!(
             "GPU {} ({} MiB, {} MiB free), {code}; Kernels: {}; {cells}",
