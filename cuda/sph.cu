@@ -61,10 +61,13 @@ PHYS float wendland_w(float r, const KernelConsts& k) {
     float w = 1.f - 0.5f * q, w2 = w * w;
     return k.alpha * w2 * w2 * (2.f * q + 1.f);
 }
-// w = 1 - q/2 as one fused r (-1/(2h)) + 1 (the CPU twin rounds q = r (1/h) first: the two
-// differ by an ulp of w at most; one instruction a pair less).
+// q = r (1/h) rounded first, as in the CPU twin, so the two agree bit for bit: fusing
+// 1 - r/(2h) into one FMA saves an instruction a pair, but near r = 2h, where w is small, its
+// ulp of w became 8.8e-6 of F in the pair-term check, close to the check's 1e-5 (BENCHMARKS.md,
+// twenty-sixth session).
 PHYS float wendland_fac(float r, const KernelConsts& k) {
-    float w = fmaf(r, -0.5f * (1.f / k.h), 1.f);
+    float q = r * (1.f / k.h);
+    float w = 1.f - 0.5f * q;
     return -5.f * k.alpha / (k.h * k.h) * w * w * w;
 }
 PHYS float cubic_spline_w(float r, const KernelConsts& k) {
