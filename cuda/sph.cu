@@ -898,14 +898,13 @@ extern "C" __global__ void launch_order(const SphParams p, int split, const unsi
     if (r >= (unsigned)(p.ncy * p.ncz)) return;  // the whole warp: blocks of whole warps
     const unsigned b = begin_f[r * p.ncx], e = begin_f[(r + 1) * p.ncx];
     const float half = 0.5f * (float)p.cell_size;
-    const unsigned places = split == 2 ? 2u : 4u, below = (1u << lane) - 1u;
-    unsigned at[4] = {0u, 0u, 0u, 0u};
+    const unsigned below = (1u << lane) - 1u;
+    unsigned at[4] = {0u, 0u, 0u, 0u};  // with split 2, places 2 and 3 stay empty
     for (unsigned j0 = b; j0 < e; j0 += 32) {
         const unsigned j = j0 + lane;
         const unsigned c = j < e ? cell_place(posc[j], half, split) : 4u;
 #pragma unroll
-        for (unsigned k = 0; k < 4; k++)
-            if (k < places) at[k] += __popc(__ballot_sync(0xffffffffu, c == k));
+        for (unsigned k = 0; k < 4; k++) at[k] += __popc(__ballot_sync(0xffffffffu, c == k));
     }
     unsigned run = b;
 #pragma unroll
@@ -919,7 +918,6 @@ extern "C" __global__ void launch_order(const SphParams p, int split, const unsi
         const unsigned c = j < e ? cell_place(posc[j], half, split) : 4u;
 #pragma unroll
         for (unsigned k = 0; k < 4; k++) {
-            if (k >= places) break;
             const unsigned m = __ballot_sync(0xffffffffu, c == k);
             if (c == k) order[at[k] + __popc(m & below)] = j;
             at[k] += __popc(m);
