@@ -61,14 +61,15 @@ PHYS float wendland_w(float r, const KernelConsts& k) {
     float w = 1.f - 0.5f * q, w2 = w * w;
     return k.alpha * w2 * w2 * (2.f * q + 1.f);
 }
-// q = r (1/h) rounded first, as in the CPU twin, so the two agree bit for bit: fusing
-// 1 - r/(2h) into one FMA saves an instruction a pair, but near r = 2h, where w is small, its
-// ulp of w became 8.8e-6 of F in the pair-term check, close to the check's 1e-5 (BENCHMARKS.md,
-// twenty-sixth session).
+// F = c (2h - r)^3 with c = -5 alpha / h^2 (1/(2h))^3, as in the CPU twin, bit for bit:
+// 2h - r is exact for r >= h (Sterbenz), where F is small, so F is within a few ulp there
+// too; 4 instructions a pair (the earlier 1 - r/(2h) forms took 5 and 6, and the fused one
+// came within 8.8e-6 of the CPU's q = r (1/h) form near r = 2h: BENCHMARKS.md, twenty-sixth
+// and twenty-seventh sessions).
 PHYS float wendland_fac(float r, const KernelConsts& k) {
-    float q = r * (1.f / k.h);
-    float w = 1.f - 0.5f * q;
-    return -5.f * k.alpha / (k.h * k.h) * w * w * w;
+    const float inv2h = 0.5f / k.h, c = -5.f * k.alpha / (k.h * k.h) * (inv2h * inv2h * inv2h);
+    const float t = 2.f * k.h - r;
+    return c * (t * t * t);
 }
 PHYS float cubic_spline_w(float r, const KernelConsts& k) {
     float q = r / k.h;

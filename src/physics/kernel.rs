@@ -50,14 +50,17 @@ pub fn wendland_w(r: f32, k: &KernelConsts) -> f32 {
 }
 
 /// Gradient factor of the Wendland C2 kernel (numerics.md A3.2):
-/// F = (1/r) dW/dr = -5 alpha_D / h^2 (1 - q/2)^3. The gradient factors form q = r (1/h),
-/// a product with a loop constant: one IEEE division a pair less in the GPU's hot loop (F
-/// is within an ulp of 0 at r = 2h either way).
+/// F = (1/r) dW/dr = -5 alpha_D / h^2 (1 - q/2)^3 = c (2h - r)^3, c = -5 alpha_D / h^2 (1/(2h))^3.
+/// 2h - r is exact for r >= h (Sterbenz's lemma), so F keeps a few ulp of relative accuracy
+/// up to r = 2h, where it vanishes (1 - r/(2h) loses them there), and its CUDA twin, the same
+/// operations, agrees bit for bit in 4 instructions a pair (BENCHMARKS.md, twenty-seventh
+/// session).
 #[inline(always)]
 pub fn wendland_fac(r: f32, k: &KernelConsts) -> f32 {
-    let q = r * (1.0 / k.h);
-    let w = 1.0 - 0.5 * q;
-    -5.0 * k.alpha / (k.h * k.h) * w * w * w
+    let inv2h = 0.5 / k.h;
+    let c = -5.0 * k.alpha / (k.h * k.h) * (inv2h * inv2h * inv2h);
+    let t = 2.0 * k.h - r;
+    c * (t * t * t)
 }
 
 /// Cubic spline kernel (Monaghan & Lattanzio 1985; numerics.md A3.1):
