@@ -427,14 +427,19 @@ extern "C" __global__ void gather_id_out(unsigned first, unsigned n, const unsig
 }
 // Cell-relative float positions (numerics.md B3): xyz relative to the particle's cell corner,
 // differences taken in double; w carries the packed cell coordinates.
-__device__ __forceinline__ float4 cell_position(const SphParams& p, double x, double y, double z) {
-    int cx, cy, cz;
-    cell_of(p, x, y, z, cx, cy, cz);
-    unsigned code = (unsigned)cx | ((unsigned)cy << p.bits_x) | ((unsigned)cz << (p.bits_x + p.bits_y));
+// (x, y, z) relative to the corner of window cell (cx, cy, cz), whose packed code is `code`.
+__device__ __forceinline__ float4 relative_to_cell(const SphParams& p, double x, double y, double z, int cx, int cy, int cz,
+                                                   unsigned code) {
     // The corner from the full-grid cell index: the same double as without a window.
     const int gx = cx + p.cell_off[0], gy = cy + p.cell_off[1], gz = cz + p.cell_off[2];
     return make_float4((float)(x - (p.map_min[0] + gx * p.cell_size_x)), (float)(y - (p.map_min[1] + gy * p.cell_size)),
                        (float)(z - (p.map_min[2] + gz * p.cell_size)), __uint_as_float(code));
+}
+__device__ __forceinline__ float4 cell_position(const SphParams& p, double x, double y, double z) {
+    int cx, cy, cz;
+    cell_of(p, x, y, z, cx, cy, cz);
+    unsigned code = (unsigned)cx | ((unsigned)cy << p.bits_x) | ((unsigned)cz << (p.bits_x + p.bits_y));
+    return relative_to_cell(p, x, y, z, cx, cy, cz, code);
 }
 // The position gather, one pass: pos_dst[i] = pos[perm[i]] and posc[i] its cell-relative
 // position. pos_dst is the acceleration buffer (24 bytes a particle, dead between the update
@@ -473,11 +478,13 @@ template <int KERNEL> PHYS float kw(float r, const KernelConsts& k) {
     return KERNEL == K_WENDLAND ? wendland_w(r, k) : cubic_spline_w(r, k);
 }
 
-// Loops over the rows of cells around (cx, cy, cz) of one cell list, reach cells each way:
+// Loops over the rows of cells around (cx, cy, cz) of one cell list, reach cells each way, one
+// more while the fluid's cell lists are kept from an earlier pass (p.skin > 0: a particle then
+// lies up to p.skin, under half a cell, outside the cell it is listed in; cells.rs):
 // row(b, e) for each row's range [b, e) of particles.
 template <typename Row>
 __device__ __forceinline__ void for_row_ranges(const SphParams& p, const unsigned* begin, int cx, int cy, int cz, Row row_fn) {
-    const int r = p.reach, rx = p.reach_x;
+    const int kept = p.skin > 0.f, r = p.reach + kept, rx = p.reach_x + kept;
     int x0 = max(cx - rx, 0), x1 = min(cx + rx, p.ncx - 1);
     int y0 = max(cy - r, 0), y1 = min(cy + r, p.ncy - 1);
     int z0 = max(cz - r, 0), z1 = min(cz + r, p.ncz - 1);
@@ -538,15 +545,22 @@ template <bool AX> __device__ __forceinline__ int reach_x(const SphParams& p) { 
 // drops only candidates that the r^2 test rejects. In 2-D the clip saves 14 to 20 % of the
 // candidates and costs more than that per row: measured slower at cells of h, 2h/3 and 2h/4
 // (BENCHMARKS.md, fifth and twenty-first sessions), so 2-D keeps the full rows.
+//
+// Cell lists kept from an earlier pass (p.skin = D > 0, cells.rs): every particle, target or
+// candidate, lies within D (under half a cell) of the cell it is listed in, and pi is the
+// target's position relative to its listed cell. A neighbour within 2h then lies in a listed
+// cell within 2h + D of pi: one row more on a side where pi is within D of the cell's face
+// (pi.z < D, or pi.z + D >= L), and in 3-D the clip radius 2h + D.
 template <bool D3, bool AX, typename Row>
 __device__ __forceinline__ void for_candidate_rows(const SphParams& p, const unsigned* __restrict__ begin, const float4& pi,
                                                    int cx, int cy, int cz, Row row_fn) {
     const int r = p.reach, rx = reach_x<AX>(p);
-    const float L = (float)p.cell_size, inv_lx = 1.f / edge_x<AX>(p);
-    const float clip2 = p.fourh2 * 1.0001f;
-    const int x0 = max(cx - rx, 0), x1 = min(cx + rx, p.ncx - 1);
-    const int y0 = D3 ? max(cy - r, 0) : 0, y1 = D3 ? min(cy + r, p.ncy - 1) : 0;
-    const int z0 = max(cz - r, 0), z1 = min(cz + r, p.ncz - 1);
+    const float L = (float)p.cell_size, Lx = edge_x<AX>(p), inv_lx = 1.f / Lx, D = p.skin;
+    const float R = 2.f * p.h + D;
+    const float clip2 = (D > 0.f ? R * R : p.fourh2) * 1.0001f;
+    const int x0 = max(cx - rx - (pi.x < D), 0), x1 = min(cx + rx + (pi.x + D >= Lx), p.ncx - 1);
+    const int y0 = D3 ? max(cy - r - (pi.y < D), 0) : 0, y1 = D3 ? min(cy + r + (pi.y + D >= L), p.ncy - 1) : 0;
+    const int z0 = max(cz - r - (pi.z < D), 0), z1 = min(cz + r + (pi.z + D >= L), p.ncz - 1);
     for (int z = z0; z <= z1; z++) {
         const float gz = D3 ? slab_gap(pi.z, z - cz, L) : 0.f;
         for (int y = y0; y <= y1; y++) {
@@ -1108,16 +1122,33 @@ __device__ __forceinline__ void key_moved_fluid(const SphParams& p, unsigned i, 
     }
     store_block_box(fluid && !o, gx, gy, gz, box);
 }
+// The tail of an update kernel after which no sort comes (posc not null; cells.rs, the cell
+// lists kept): fluid particle i stays in the cell it is listed in, posc[i] becomes its new
+// position (x, y, z) relative to that cell, and an exclusion (o) is counted in *nout, so that
+// the host sorts after all.
+__device__ __forceinline__ void keep_moved_fluid(const SphParams& p, unsigned i, bool fluid, double x, double y, double z,
+                                                 unsigned char o, float4* posc, unsigned* nout) {
+    if (posc == nullptr || !fluid) return;
+    if (o) {
+        atomicAdd(nout, 1u);
+        return;
+    }
+    const float code = posc[i].w;
+    int cx, cy, cz;
+    unpack_cell(p, code, cx, cy, cz);
+    posc[i] = relative_to_cell(p, x, y, z, cx, cy, cz, __float_as_uint(code));
+}
 // The Verlet update of every particle, and with key not null the fluid's sort keys
-// (key_moved_fluid).
+// (key_moved_fluid), or with posc not null its cell-relative positions (keep_moved_fluid).
 extern "C" __global__ void update_verlet(const SphParams p, double dt, int euler, const float4* acear, double* pos,
                                          float4* velrho, float4* velrho_m1, unsigned char* out, unsigned* key,
-                                         unsigned* begin, int* box) {
+                                         unsigned* begin, int* box, float4* posc, unsigned* nout) {
     const unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
     double x = 0.0, y = 0.0, z = 0.0;
     unsigned char o = 0;
     const bool fluid = i < p.np && verlet_particle(p, i, dt, euler, acear, pos, velrho, velrho_m1, out, x, y, z, o);
     key_moved_fluid(p, i, fluid, x, y, z, o, key, begin, box);
+    keep_moved_fluid(p, i, fluid, x, y, z, o, posc, nout);
 }
 
 // Symplectic predictor of particle i < np: saves velocity and density of state n, then half
@@ -1141,14 +1172,15 @@ __device__ __forceinline__ bool symplectic_pre_particle(const SphParams& p, unsi
     return true;
 }
 // The Symplectic predictor of every particle, and with key not null the fluid's sort keys
-// (key_moved_fluid).
+// (key_moved_fluid), or with posc not null its cell-relative positions (keep_moved_fluid).
 extern "C" __global__ void update_symplectic_pre(const SphParams p, double dt, const float4* acear, double* pos,
                                                  float4* velrho, float4* velrho_pre, unsigned* key, unsigned* begin,
-                                                 int* box) {
+                                                 int* box, float4* posc, unsigned* nout) {
     const unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
     double x = 0.0, y = 0.0, z = 0.0;
     const bool fluid = i < p.np && symplectic_pre_particle(p, i, dt, acear, pos, velrho, velrho_pre, x, y, z);
     key_moved_fluid(p, i, fluid, x, y, z, 0, key, begin, box);
+    keep_moved_fluid(p, i, fluid, x, y, z, 0, posc, nout);
 }
 // Symplectic corrector of particle i < np. Returns whether it is fluid, with its new position
 // and exclusion flag.
@@ -1177,15 +1209,16 @@ __device__ __forceinline__ bool symplectic_cor_particle(const SphParams& p, unsi
     return true;
 }
 // The Symplectic corrector of every particle, and with key not null the fluid's sort keys
-// (key_moved_fluid).
+// (key_moved_fluid), or with posc not null its cell-relative positions (keep_moved_fluid).
 extern "C" __global__ void update_symplectic_cor(const SphParams p, double dt, const float4* acear, double* pos,
                                                  float4* velrho, const float4* velrho_pre, unsigned char* out,
-                                                 unsigned* key, unsigned* begin, int* box) {
+                                                 unsigned* key, unsigned* begin, int* box, float4* posc, unsigned* nout) {
     const unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
     double x = 0.0, y = 0.0, z = 0.0;
     unsigned char o = 0;
     const bool fluid = i < p.np && symplectic_cor_particle(p, i, dt, acear, pos, velrho, velrho_pre, out, x, y, z, o);
     key_moved_fluid(p, i, fluid, x, y, z, o, key, begin, box);
+    keep_moved_fluid(p, i, fluid, x, y, z, o, posc, nout);
 }
 
 #include "multiphase.cuh"

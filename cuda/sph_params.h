@@ -33,6 +33,7 @@ typedef struct SphParams {
     int cell_off[3];     /* cell window (ncx x ncy x ncz cells): its first cell in the full grid */
     int gn[3];           /* cells per axis of the full grid over the domain */
     float edge_x;        /* cell_size_x rounded to float: the pair loops' edge along x */
+    float skin;          /* 0 after a fluid sort, else how far a fluid particle may lie outside its listed cell (device/kept.rs) */
 } SphParams;
 
 /* Two-phase model (numerics.md Part C): constants of one phase (src/physics/multiphase.rs

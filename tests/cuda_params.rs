@@ -36,10 +36,9 @@ fn params_match_the_c_header() {
         FIELDS,
         "cuda/sph_params.h and src/backend/cuda/params.rs differ"
     );
-    // 9 doubles, 3 + 14 + 3 + 2 floats, 3 + 5 + 3 + 6 ints and the float edge_x: 232 bytes,
-    // a multiple of the doubles' alignment (edge_x fills what was the tail padding), in C as
-    // in Rust.
-    assert_eq!(std::mem::size_of::<SphParams>(), 232);
+    // 9 doubles, 3 + 14 + 3 + 2 floats, 3 + 5 + 3 + 6 ints and the floats edge_x and skin:
+    // 236 bytes, padded to 240, a multiple of the doubles' alignment, in C as in Rust.
+    assert_eq!(std::mem::size_of::<SphParams>(), 240);
     assert_eq!(std::mem::align_of::<SphParams>(), 8);
 }
 

@@ -341,3 +341,42 @@ fn keying_the_fluid_in_the_update_changes_no_result() {
         );
     }
 }
+
+/// The fluid's cell lists kept across passes within a skin (device/kept.rs, the default)
+/// find the same pairs as a sort after every update (`SPHYRNA_GPU_SKIN=0`): only the order
+/// in which a particle meets its neighbours changes where a particle changed cell, so the
+/// runs agree to rounding, far inside the gpu-check's dp/100, with the same particles. On the
+/// dam break (Verlet, 2-D) and SPHERIC-2 (Symplectic, 3-D, cells of 2h/4 along x); the
+/// profile's line must show lists kept (and none with the skin at 0).
+#[cfg(sphyrna_cuda)]
+#[test]
+fn kept_cell_lists_give_the_sorted_runs_results_to_rounding() {
+    let tmp = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    for (case, dp, tmax) in [("DamBreak2D", "0.02", "0.1"), ("Spheric2", "0.04", "0.02")] {
+        let mut parts = Vec::new();
+        for skin in ["0.2", "0"] {
+            let out_dir = tmp.join(format!("kept-{case}-{skin}"));
+            let env = [("SPHYRNA_GPU_SKIN", skin), ("SPHYRNA_PROFILE", "1")];
+            let out = emulated_run(case, dp, tmax, &out_dir, &tmp.join("emu"), &env);
+            let line = profile_line(out, &out_dir);
+            let at = line
+                .find("the cell lists kept after ")
+                .expect("the kept lists in the line")
+                + "the cell lists kept after ".len();
+            let kept: u64 = line[at..].split(' ').next().unwrap().parse().unwrap();
+            assert_eq!(
+                kept > 0,
+                skin != "0",
+                "{case} with SPHYRNA_GPU_SKIN={skin}: {line}"
+            );
+            parts.push(sphyrna::post::PartData::read(&out_dir.join("data/Part_0001.bi4")).unwrap());
+        }
+        let d = sphyrna::post::partdiff::compare(&parts[0].snap, &parts[1].snap);
+        let dp: f64 = dp.parse().unwrap();
+        assert_eq!(d.unmatched, 0, "{case}: {d:?}");
+        assert!(
+            d.max_dpos < 1e-4 * dp && d.max_dvel < 1e-3 && d.max_drho < 0.5,
+            "{case}: kept lists against a sort after every update: {d:?}"
+        );
+    }
+}

@@ -289,8 +289,9 @@ mod tests {
             always += 1;
             rest.replace_range(at..open + b.len(), "");
         }
-        // keys_args! (device/mod.rs) pushes three arguments.
-        let keys = 3 * rest.matches("keys_args!(").count();
+        // keys_args! (device/mod.rs) pushes three arguments, keep_args! two.
+        let keys =
+            3 * rest.matches("keys_args!(").count() + 2 * rest.matches("keep_args!(").count();
         (always + keys + rest.matches(".arg(").count(), mp)
     }
 

@@ -47,6 +47,9 @@ pub struct SphParams {
     pub gn: [i32; 3],
     /// `cell_size_x` rounded to float: the pair loops' edge along x.
     pub edge_x: f32,
+    /// 0 after a fluid sort; while the fluid's cell lists are kept from an earlier pass, a
+    /// bound on how far a fluid particle lies outside its listed cell (device/cells.rs).
+    pub skin: f32,
 }
 
 /// Field names in declaration order (checked against the C header by a test).
@@ -88,6 +91,7 @@ pub const FIELDS: &[&str] = &[
     "cell_off",
     "gn",
     "edge_x",
+    "skin",
 ];
 
 /// Field names of `MpParams` (the Rust `MpConsts`) and `PhaseConsts` in declaration order.
@@ -186,6 +190,7 @@ impl SphParams {
             cell_off: [0; 3],
             gn: g.n.map(|v| v as i32),
             edge_x: g.size_x as f32,
+            skin: 0.0,
         })
     }
 

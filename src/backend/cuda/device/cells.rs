@@ -152,11 +152,13 @@ fn window_slack() -> Result<i32> {
 const WINDOW_DEFAULT: bool = true;
 
 /// The initial window: fitted to the fluid of `pos[npb..]` (`SPHYRNA_GPU_WINDOW=1`), or None:
-/// the whole grid (`SPHYRNA_GPU_WINDOW=0`); unset: `WINDOW_DEFAULT`.
+/// the whole grid (`SPHYRNA_GPU_WINDOW=0`); unset: `WINDOW_DEFAULT`. `skin`: that of the kept
+/// cell lists.
 pub(super) fn initial_window(
     s: &Setup,
     pos: &[[f64; 3]],
     npb: usize,
+    skin: f64,
 ) -> Result<Option<(CellWindow, WindowMargins)>> {
     let on = match std::env::var("SPHYRNA_GPU_WINDOW") {
         Ok(v) if v == "0" => false,
@@ -172,11 +174,13 @@ pub(super) fn initial_window(
         return Ok(None);
     }
     let g = &s.grid;
-    // In cells of the smaller edge on every axis: wide enough along each.
+    // In cells of the smaller edge on every axis: wide enough along each. Between two sorts
+    // the fluid moves up to the skin of the kept cell lists (device/kept.rs) and then one
+    // update's move.
     let m = WindowMargins::new(
         g.size.min(g.size_x),
         2.0 * s.h,
-        s.limits.mov_limit2.sqrt(),
+        s.limits.mov_limit2.sqrt() + skin,
         window_slack()?,
     );
     let mut lo = [i32::MAX; 3];
@@ -217,9 +221,11 @@ impl CudaBackend {
     /// stays as it is (`window::refit` of the last sort's extent, which the sort then finds
     /// the same). `SPHYRNA_GPU_KEYS_IN_UPDATE=0` keys every sort in `cell_keys` (the A/B).
     pub(super) fn fluid_keys_in_update(&self) -> bool {
-        if !self.keys_in_update || !self.motion.is_empty() {
-            return false;
-        }
+        self.keys_in_update && self.motion.is_empty() && self.window_stays()
+    }
+
+    /// Whether the next sort keeps the window (`window::refit` of the last sort's extent).
+    pub(super) fn window_stays(&self) -> bool {
         match &self.window {
             Some(w) => match w.extent {
                 Some((lo, hi)) => window::refit(w.w, lo, hi, w.full, w.margins).is_none(),
@@ -386,8 +392,9 @@ impl CudaBackend {
         if !self.mark_near_b {
             return Ok(());
         }
+        let p = self.params_for_any_skin();
         let mut l = self.f.mark_near_boundary.args(&self.stream);
-        l.arg(&self.p).arg(&self.begin_b).arg(&mut self.near_b);
+        l.arg(&p).arg(&self.begin_b).arg(&mut self.near_b);
         unsafe { l.launch(cfg(self.p.ncells as usize, BS)) }?;
         Ok(())
     }

@@ -24,9 +24,22 @@ macro_rules! keys_args {
     };
 }
 
+/// The update kernels' last two arguments (cuda/sph.cu keep_moved_fluid): the cell-relative
+/// positions and the exclusion count when the update keeps the cell lists (`$keep`, from
+/// `before_update`), else null pointers.
+macro_rules! keep_args {
+    ($self:ident, $l:ident, $keep:expr, $null:expr) => {
+        match $keep {
+            true => $l.arg(&mut $self.posc).arg(&mut $self.nout),
+            false => $l.arg($null).arg($null),
+        };
+    };
+}
+
 mod cells;
 mod checks;
 mod flume;
+mod kept;
 mod kernels;
 mod memory;
 
@@ -153,9 +166,17 @@ pub struct CudaBackend {
     /// 3-D single-phase runs; benchmarks), which the sort then writes into `perm`, dead until
     /// the next sort. The same results bit for bit.
     launch_order: i32,
-    /// Fluid sorts so far, and those of them keyed by the update (the profile's line).
+    /// Fluid sorts so far, those of them keyed by the update, and the updates after which the
+    /// cell lists were kept instead (the profile's line).
     fluid_sorts: u64,
     keyed_sorts: u64,
+    kept_sorts: u64,
+    /// The skin of the kept cell lists (`kept::skin_limit`, 0: a sort after every update), and
+    /// how far the fluid may have moved from its listed cells since the last sort.
+    skin_max: f64,
+    skin: f64,
+    /// Fluid particles excluded by an update that kept the cell lists (one word).
+    nout: CudaSlice<u32>,
     /// Device time per phase of a step by CUDA events (`SPHYRNA_PROFILE=1`, or `=sync` to
     /// wait for the stream at each phase's end; each kernel of the sort is a phase of its own).
     prof: Option<PhaseTimer>,
@@ -204,7 +225,8 @@ impl CudaBackend {
         s.grid = gpu_grid(&s)?;
         let mut p = SphParams::new(&s, npb, np)?;
         let nc = p.ncells as usize;
-        let win = initial_window(&s, &snap.pos, npb)?;
+        let skin_max = kept::skin_limit(&s, !s.bodies.is_empty())?;
+        let win = initial_window(&s, &snap.pos, npb, skin_max)?;
         if let Some((w, _)) = win {
             p.set_window(w);
         }
@@ -274,6 +296,10 @@ impl CudaBackend {
             },
             fluid_sorts: 0,
             keyed_sorts: 0,
+            kept_sorts: 0,
+            skin_max,
+            skin: 0.0,
+            nout: a32(1)?,
             mp,
             kernels,
             motion: crate::motion::Motion::new(s.bodies.clone(), time),
@@ -324,6 +350,16 @@ impl CudaBackend {
 
     fn np(&self) -> usize {
         self.p.np as usize
+    }
+
+    /// |g|, for the move bounds of the kept cell lists.
+    fn gravity_norm(&self) -> f64 {
+        self.s
+            .gravity
+            .iter()
+            .map(|&g| (g as f64).powi(2))
+            .sum::<f64>()
+            .sqrt()
     }
 
     /// With profiling on, books the device work queued since the previous mark to `phase`.
@@ -541,7 +577,8 @@ impl CudaBackend {
         }
         let euler_i = euler as i32;
         let np_now = self.np();
-        let keyed = self.prepare_keyed_update()?;
+        let moved = kept::verlet_move(dt, v, a, self.gravity_norm());
+        let after = self.before_update(moved)?;
         let null = 0u64;
         let mut l = self.f.update_verlet.args(&self.stream);
         l.arg(&self.p)
@@ -552,13 +589,14 @@ impl CudaBackend {
             .arg(&mut self.velrho)
             .arg(&mut self.prev)
             .arg(&mut self.out);
-        keys_args!(self, l, keyed, &null);
+        keys_args!(self, l, after.keyed(), &null);
+        keep_args!(self, l, after.keep(), &null);
         unsafe { l.launch(cfg(np_now, BS)) }?;
         self.damp(dt)?;
         self.move_bodies(self.time + dt)?;
         self.mark("update")?;
         self.time += dt;
-        self.sort(false, keyed)?;
+        self.after_update(after, moved)?;
         Ok(dt)
     }
 
@@ -566,8 +604,10 @@ impl CudaBackend {
         let dt = self.dt_next;
         let (a, v, c) = self.interaction()?;
         let dt_pre = self.compute_dt(a, v, c)?;
+        let vmax_n = v;
         let np_now = self.np();
-        let keyed = self.prepare_keyed_update()?;
+        let moved = kept::symplectic_predictor_move(dt, vmax_n);
+        let after = self.before_update(moved)?;
         let null = 0u64;
         let mut l = self.f.update_sym_pre.args(&self.stream);
         l.arg(&self.p)
@@ -576,15 +616,17 @@ impl CudaBackend {
             .arg(&mut self.pos)
             .arg(&mut self.velrho)
             .arg(&mut self.prev);
-        keys_args!(self, l, keyed, &null);
+        keys_args!(self, l, after.keyed(), &null);
+        keep_args!(self, l, after.keep(), &null);
         unsafe { l.launch(cfg(np_now, BS)) }?;
         self.move_bodies(self.time + 0.5 * dt)?;
         self.mark("update")?;
-        self.sort(false, keyed)?;
+        self.after_update(after, moved)?;
         let (a, v, c) = self.interaction()?;
         let dt_cor = self.compute_dt(a, v, c)?;
         let np_now = self.np();
-        let keyed = self.prepare_keyed_update()?;
+        let moved = kept::symplectic_corrector_move(dt, vmax_n, a, self.gravity_norm());
+        let after = self.before_update(moved)?;
         let null = 0u64;
         let mut l = self.f.update_sym_cor.args(&self.stream);
         l.arg(&self.p)
@@ -594,7 +636,8 @@ impl CudaBackend {
             .arg(&mut self.velrho)
             .arg(&self.prev)
             .arg(&mut self.out);
-        keys_args!(self, l, keyed, &null);
+        keys_args!(self, l, after.keyed(), &null);
+        keep_args!(self, l, after.keep(), &null);
         unsafe { l.launch(cfg(np_now, BS)) }?;
         self.damp(dt)?;
         self.move_bodies(self.time + dt)?;
@@ -605,7 +648,7 @@ impl CudaBackend {
         } else {
             dt_pre.min(dt_cor)
         };
-        self.sort(false, keyed)?;
+        self.after_update(after, moved)?;
         Ok(dt)
     }
 }
@@ -739,9 +782,14 @@ impl Backend for CudaBackend {
             most(&self.begin_f, self.sort_keys(false)),
             most(&self.begin_b, self.sort_keys(true))
         );
+        // The kept lists' segment before the keyed sorts', which tests read as the last.
         let keyed = format!(
-            "; {} of {} fluid sorts keyed by the update",
-            self.keyed_sorts, self.fluid_sorts
+            "; the cell lists kept after {} of {} updates (skin {:.3e} m); {} of {} fluid sorts keyed by the update",
+            self.kept_sorts,
+            self.kept_sorts + self.fluid_sorts - 1,
+            self.skin_max,
+            self.keyed_sorts,
+            self.fluid_sorts
         );
         Some(format!(
             "GPU phases (CUDA events): {} of {:.3} s{win}{crowd}{keyed}",
