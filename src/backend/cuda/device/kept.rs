@@ -26,7 +26,7 @@ use crate::error::{Error, Result};
 /// skin soon costs more candidates than the sorts it saves (BENCHMARKS.md, twenty-seventh
 /// session); the 2-D rows are not clipped.
 pub(super) const SKIN_DEFAULT_2D: f64 = 0.2;
-pub(super) const SKIN_DEFAULT_3D: f64 = 0.1;
+pub(super) const SKIN_DEFAULT_3D: f64 = 0.05;
 
 /// The skin of a run in metres: `SPHYRNA_GPU_SKIN` (a fraction of the smaller cell edge, 0 to
 /// 0.45; 0 sorts after every update), else `SKIN_DEFAULT_2D` or `SKIN_DEFAULT_3D`. 0 for the two-phase model and with
