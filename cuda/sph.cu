@@ -480,7 +480,7 @@ template <int KERNEL> PHYS float kw(float r, const KernelConsts& k) {
 
 // Loops over the rows of cells around (cx, cy, cz) of one cell list, reach cells each way, one
 // more while the fluid's cell lists are kept from an earlier pass (p.skin > 0: a particle then
-// lies up to p.skin, under half a cell, outside the cell it is listed in; cells.rs):
+// lies up to p.skin, under half a cell, outside the cell it is listed in; device/kept.rs):
 // row(b, e) for each row's range [b, e) of particles.
 template <typename Row>
 __device__ __forceinline__ void for_row_ranges(const SphParams& p, const unsigned* begin, int cx, int cy, int cz, Row row_fn) {
@@ -546,7 +546,7 @@ template <bool AX> __device__ __forceinline__ int reach_x(const SphParams& p) { 
 // candidates and costs more than that per row: measured slower at cells of h, 2h/3 and 2h/4
 // (BENCHMARKS.md, fifth and twenty-first sessions), so 2-D keeps the full rows.
 //
-// Cell lists kept from an earlier pass (p.skin = D > 0, cells.rs): every particle, target or
+// Cell lists kept from an earlier pass (p.skin = D > 0, device/kept.rs): every particle, target or
 // candidate, lies within D (under half a cell) of the cell it is listed in, and pi is the
 // target's position relative to its listed cell. A neighbour within 2h then lies in a listed
 // cell within 2h + D of pi: one row more on a side where pi is within D of the cell's face
@@ -1122,7 +1122,7 @@ __device__ __forceinline__ void key_moved_fluid(const SphParams& p, unsigned i, 
     }
     store_block_box(fluid && !o, gx, gy, gz, box);
 }
-// The tail of an update kernel after which no sort comes (posc not null; cells.rs, the cell
+// The tail of an update kernel after which no sort comes (posc not null; device/kept.rs, the cell
 // lists kept): fluid particle i stays in the cell it is listed in, posc[i] becomes its new
 // position (x, y, z) relative to that cell, and an exclusion (o) is counted in *nout, so that
 // the host sorts after all.

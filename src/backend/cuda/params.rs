@@ -48,7 +48,7 @@ pub struct SphParams {
     /// `cell_size_x` rounded to float: the pair loops' edge along x.
     pub edge_x: f32,
     /// 0 after a fluid sort; while the fluid's cell lists are kept from an earlier pass, a
-    /// bound on how far a fluid particle lies outside its listed cell (device/cells.rs).
+    /// bound on how far a fluid particle lies outside its listed cell (device/kept.rs).
     pub skin: f32,
 }
 

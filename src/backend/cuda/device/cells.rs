@@ -387,7 +387,9 @@ impl CudaBackend {
 
     /// The window cells whose fluid particles have boundary candidates (`near_b`), after a
     /// boundary sort; single-phase runs only (the two-phase kernels do not read it), unless
-    /// `SPHYRNA_GPU_NEAR_BOUNDARY=0` set every flag.
+    /// `SPHYRNA_GPU_NEAR_BOUNDARY=0` set every flag. Where cell lists may be kept (kept.rs),
+    /// a fluid particle may lie outside its listed cell, and its cell's rows reach one cell
+    /// farther.
     fn mark_near_boundary(&mut self) -> Result<()> {
         if !self.mark_near_b {
             return Ok(());
