@@ -11,10 +11,11 @@
 //! neighbours can change where a particle changed cell, so the sums change in their last bits.
 //!
 //! D is a bound from the maxima of the dt reduction (max |v|, max |a|), summed over the passes
-//! since the last sort; when the next update could take it past the skin, or when an update
-//! excludes a particle, the update keys the fluid and the sort runs as before. The update
-//! that keeps the lists writes each fluid particle's position relative to its listed cell
-//! (cuda/sph.cu keep_moved_fluid) instead of its sort key.
+//! since the last sort; when the next update could take it past the skin (or the window would
+//! change), the update keys the fluid and the sort runs as before. The update that keeps the
+//! lists writes each fluid particle's position relative to its listed cell (cuda/sph.cu
+//! keep_moved_fluid) instead of its sort key, and counts the particles it excludes: if there
+//! are any, the sort runs after it, and drops them.
 
 use super::{CudaBackend, cu};
 use crate::backend::Setup;
@@ -29,8 +30,9 @@ pub(super) const SKIN_DEFAULT_2D: f64 = 0.2;
 pub(super) const SKIN_DEFAULT_3D: f64 = 0.05;
 
 /// The skin of a run in metres: `SPHYRNA_GPU_SKIN` (a fraction of the smaller cell edge, 0 to
-/// 0.45; 0 sorts after every update), else `SKIN_DEFAULT_2D` or `SKIN_DEFAULT_3D`. 0 for the two-phase model and with
-/// moving bodies (`moving`: their boundary is sorted after every update, and the fluid with it).
+/// 0.45; 0 sorts after every update), else `SKIN_DEFAULT_2D` or `SKIN_DEFAULT_3D`. 0 for the
+/// two-phase model and with moving bodies (`moving`: their boundary is sorted after every
+/// update, and the fluid with it).
 pub(super) fn skin_limit(s: &Setup, moving: bool) -> Result<f64> {
     let frac = match std::env::var("SPHYRNA_GPU_SKIN") {
         Err(_) if s.data2d => SKIN_DEFAULT_2D,
