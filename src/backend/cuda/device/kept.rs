@@ -70,17 +70,26 @@ pub(super) fn symplectic_corrector_move(dt: f64, vmax_n: f64, amax: f64, g: f64)
     0.5 * dt * (vmax_n + dt * (amax + g))
 }
 
-/// What follows an update: the cell lists kept (no sort), or the sort, keyed by the update or
+/// What follows an update: the cell lists kept (no sort; `counted`: the update counts its
+/// exclusions, which then call for the sort after all), or the sort, keyed by the update or
 /// not (`prepare_keyed_update`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(super) enum AfterUpdate {
-    Keep,
+    Keep { counted: bool },
     Sort { keyed: bool },
+}
+
+/// Whether an update can exclude particles (RhopOut, the domain, too-far moves): the Verlet
+/// update and the Symplectic corrector can, the Symplectic predictor cannot (numerics.md A9).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Excludes {
+    Yes,
+    No,
 }
 
 impl AfterUpdate {
     pub(super) fn keep(self) -> bool {
-        self == AfterUpdate::Keep
+        matches!(self, AfterUpdate::Keep { .. })
     }
     pub(super) fn keyed(self) -> bool {
         self == AfterUpdate::Sort { keyed: true }
@@ -96,11 +105,14 @@ fn skin_param(d: f64) -> f32 {
 impl CudaBackend {
     /// Before an update that moves the fluid by at most `moved`: keep the cell lists if the
     /// fluid then stays within the skin and the window stays as it is (zeroing the exclusion
-    /// count), else prepare the sort.
-    pub(super) fn before_update(&mut self, moved: f64) -> Result<AfterUpdate> {
+    /// count if the update can exclude), else prepare the sort.
+    pub(super) fn before_update(&mut self, moved: f64, excludes: Excludes) -> Result<AfterUpdate> {
         if self.skin_max > 0.0 && self.skin + moved <= self.skin_max && self.window_stays() {
-            self.stream.memset_zeros(&mut self.nout).map_err(cu)?;
-            return Ok(AfterUpdate::Keep);
+            let counted = excludes == Excludes::Yes;
+            if counted {
+                self.stream.memset_zeros(&mut self.nout).map_err(cu)?;
+            }
+            return Ok(AfterUpdate::Keep { counted });
         }
         Ok(AfterUpdate::Sort {
             keyed: self.prepare_keyed_update()?,
@@ -109,11 +121,14 @@ impl CudaBackend {
 
     /// After the update: with the lists kept, the fluid is `moved` farther from its listed
     /// cells, unless the update excluded a particle, which the sort then drops; else the sort.
+    /// An update that cannot exclude is not waited for (no copy of the count).
     pub(super) fn after_update(&mut self, a: AfterUpdate, moved: f64) -> Result<()> {
-        if a.keep() {
+        if let AfterUpdate::Keep { counted } = a {
             let mut n = [0u32; 1];
-            self.stream.memcpy_dtoh(&self.nout, &mut n).map_err(cu)?;
-            self.mark("cell lists kept")?;
+            if counted {
+                self.stream.memcpy_dtoh(&self.nout, &mut n).map_err(cu)?;
+                self.mark("cell lists kept")?;
+            }
             if n[0] == 0 {
                 self.skin += moved;
                 self.p.skin = skin_param(self.skin);

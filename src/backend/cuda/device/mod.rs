@@ -52,6 +52,7 @@ use crate::case::params::StepAlgorithm;
 use crate::error::{Error, Result};
 use cells::{WindowState, gpu_grid, initial_window};
 use cudarc::driver::{CudaContext, CudaSlice, CudaStream, LaunchConfig};
+use kept::Excludes;
 use kernels::Funcs;
 use memory::{device_bytes, pterms_split};
 use std::sync::Arc;
@@ -64,6 +65,10 @@ pub(super) static FATBIN: &[u8] = include_bytes!(env!("SPHYRNA_FATBIN_PATH"));
 const BS_FORCES: u32 = 128;
 const BS: u32 = 256;
 const REDUCE_BLOCKS: u32 = 512;
+/// Float4 elements past the particles in the position and velocity buffers: the pair loops
+/// load candidate j + 1 before they test j (cuda/sph.cu `for_row_neighbours`) without
+/// clamping it to the row, so the last candidate of the last row reads element np.
+const POS_PAD: usize = 1;
 
 pub(super) fn cu(e: cudarc::driver::DriverError) -> Error {
     Error::Run(format!("CUDA: {e}"))
@@ -115,6 +120,8 @@ pub struct CudaBackend {
     prev: CudaSlice<f32>,
     idp: CudaSlice<u32>,
     out: CudaSlice<u8>,
+    /// Cell-relative positions (float4). It swaps roles with `velrho` and `prev` in the
+    /// gathers, so the three have `POS_PAD` elements past the particles.
     posc: CudaSlice<f32>,
     /// Accelerations and drho/dt (float4), in a buffer of 24 bytes a particle: it is also the
     /// scratch of the position gather and swaps roles with `pos`; its last third holds the
@@ -244,6 +251,7 @@ impl CudaBackend {
         let pos_h: Vec<f64> = snap.pos.iter().flatten().copied().collect();
         let vr_h: Vec<f32> = (0..np)
             .flat_map(|i| [snap.vel[i][0], snap.vel[i][1], snap.vel[i][2], snap.rho[i]])
+            .chain([0.0; 4 * POS_PAD])
             .collect();
         let st = &stream;
         let a32 = |n: usize| st.alloc_zeros::<u32>(n.max(1)).map_err(cu);
@@ -309,7 +317,7 @@ impl CudaBackend {
             prev: st.clone_htod(&vr_h).map_err(cu)?,
             idp: st.clone_htod(&snap.idp).map_err(cu)?,
             out: st.alloc_zeros::<u8>(np.max(1)).map_err(cu)?,
-            posc: af(4 * np)?,
+            posc: af(4 * (np + POS_PAD))?,
             acear: st.alloc_zeros::<f64>(3 * np.max(1)).map_err(cu)?,
             viscdt: af(if s.mp.is_some() { np } else { 1 })?,
             key: a32(np)?,
@@ -578,7 +586,7 @@ impl CudaBackend {
         let euler_i = euler as i32;
         let np_now = self.np();
         let moved = kept::verlet_move(dt, v, a, self.gravity_norm());
-        let after = self.before_update(moved)?;
+        let after = self.before_update(moved, Excludes::Yes)?;
         let null = 0u64;
         let mut l = self.f.update_verlet.args(&self.stream);
         l.arg(&self.p)
@@ -607,7 +615,7 @@ impl CudaBackend {
         let vmax_n = v;
         let np_now = self.np();
         let moved = kept::symplectic_predictor_move(dt, vmax_n);
-        let after = self.before_update(moved)?;
+        let after = self.before_update(moved, Excludes::No)?;
         let null = 0u64;
         let mut l = self.f.update_sym_pre.args(&self.stream);
         l.arg(&self.p)
@@ -626,7 +634,7 @@ impl CudaBackend {
         let dt_cor = self.compute_dt(a, v, c)?;
         let np_now = self.np();
         let moved = kept::symplectic_corrector_move(dt, vmax_n, a, self.gravity_norm());
-        let after = self.before_update(moved)?;
+        let after = self.before_update(moved, Excludes::Yes)?;
         let null = 0u64;
         let mut l = self.f.update_sym_cor.args(&self.stream);
         l.arg(&self.p)
