@@ -617,18 +617,42 @@ __device__ __forceinline__ bool in_support(const SphParams& p, float r2) { retur
 // qz; cxm = 2^23 + c_i,x). The load of candidate j + 1 is issued before candidate j is
 // tested, so that its latency overlaps j's test and pair body: the fluid kernel waits on L1
 // for 41 % of its cycles without it, and runs 2.8 % faster in SPHERIC-2 with it (BENCHMARKS.md,
-// twenty-sixth session). Unrolled by 2, as ptxas does not by itself.
+// twenty-sixth session). The load is not clamped to the row: the position arrays hold one
+// element past the particles (device/mod.rs, POS_PAD), so the last candidate's load of posc[e]
+// is in bounds, two instructions a candidate fewer (BENCHMARKS.md, twenty-eighth session).
+// ptxas unrolls neither loop by itself. In 2-D the loop is unrolled by 2 and indexes posc by
+// j. On the 3-D grid finer along x (AX), it walks a pointer and is unrolled by PAIR_UNROLL_3D
+// (4): the unrolled loads then share one address, at offsets of 16 bytes. SPHERIC-2's fluid
+// walk (scripts/sass-count.sh) has a miss path of 16.75 instructions and a hit path of 63.5,
+// against 22 and 70 with the clamped load, and 20.5 and 69.5 with the index unrolled by 2
+// (FORCES_MIN_BLOCKS_3D_AX below). In 2-D either change was slower (twenty-eighth session).
+#ifndef PAIR_UNROLL_3D
+#define PAIR_UNROLL_3D 4
+#endif
+#define SPHYRNA_PRAGMA(x) _Pragma(#x)
+#define SPHYRNA_UNROLL(n) SPHYRNA_PRAGMA(unroll n)
 template <bool D3, bool AX, typename F>
 __device__ __forceinline__ void for_row_neighbours(const SphParams& p, const float4* __restrict__ posc, const float4& pi,
                                                    float cxm, unsigned b, unsigned e, float qy, float qz, F f) {
     if (b >= e) return;
     float4 next = __ldg(posc + b);
+    if constexpr (D3 && AX) {
+        const float4* q = posc + b;
+        SPHYRNA_UNROLL(PAIR_UNROLL_3D)
+        for (unsigned j = b; j < e; j++, q++) {
+            const float4 pj = next;
+            next = __ldg(q + 1);  // unconditional (no copy of next to keep); j + 1 <= e <= np
+            const PairGeometry g = pair_geometry<D3, AX>(p, pi, pj, cxm, qy, qz);
+            if (in_support(p, g.r2)) f(j, g.dx, g.dy, g.dz, g.r2);
+        }
+    } else {
 #pragma unroll 2
-    for (unsigned j = b; j < e; j++) {
-        const float4 pj = next;
-        next = __ldg(posc + min(j + 1, e - 1));  // unconditional: no copy of next to keep
-        const PairGeometry g = pair_geometry<D3, AX>(p, pi, pj, cxm, qy, qz);
-        if (in_support(p, g.r2)) f(j, g.dx, g.dy, g.dz, g.r2);
+        for (unsigned j = b; j < e; j++) {
+            const float4 pj = next;
+            next = __ldg(posc + j + 1);  // as above
+            const PairGeometry g = pair_geometry<D3, AX>(p, pi, pj, cxm, qy, qz);
+            if (in_support(p, g.r2)) f(j, g.dx, g.dy, g.dz, g.r2);
+        }
     }
 }
 
@@ -873,6 +897,11 @@ __device__ float bound_continuity(const SphParams& p, unsigned i, const float4* 
 //   (FORCES_MIN_BLOCKS_3D_FAST): 28 bytes of spill stores, and 0.3 to 2.7 % faster in six
 //   rounds (2.5 % in both with the near-boundary flags); at 9 (56 registers, no spill), 2 to
 //   4 % slower;
+// - their `_3d_ax` kernels (the default 3-D grid, with the pointer walk unrolled by 4 of
+//   for_row_neighbours) run with 9 (FORCES_MIN_BLOCKS_3D_AX; 56 registers, 28 bytes of spill
+//   stores outside the candidate loops): at 10 (48 registers) the walk spills 196 bytes and
+//   reloads 2h in every pair body, and SPHERIC-2 at 4 M particles ran 3.4 % slower (H200,
+//   twenty-eighth session);
 // - the other 3-D kernels keep 8 (FORCES_MIN_BLOCKS_3D): at 10 they spill 70 to 160 bytes,
 //   untimed;
 // - the buffered loops keep 8 (their slots take 20 KB of shared memory a block).
@@ -884,6 +913,9 @@ __device__ float bound_continuity(const SphParams& p, unsigned i, const float4* 
 #endif
 #ifndef FORCES_MIN_BLOCKS_3D_FAST
 #define FORCES_MIN_BLOCKS_3D_FAST 10
+#endif
+#ifndef FORCES_MIN_BLOCKS_3D_AX
+#define FORCES_MIN_BLOCKS_3D_AX 9
 #endif
 #define FORCES_MIN_BLOCKS_BUF 8
 // Each block also writes the maxima of the dt terms of its particles to partial[3 blockIdx.x]
@@ -993,19 +1025,19 @@ __device__ __forceinline__ unsigned sm_id() {
 // MB3: the lock-step 3-D kernels' blocks an SM.
 // `..._ax`: the lock step for cells finer along x (SPHYRNA_GPU_REACH_X; the buffered loops take
 // either cells).
-#define FLUID_DIMS(K, KN, V, VN, D, MB3)                                                                     \
+#define FLUID_DIMS(K, KN, V, VN, D, MB3, MB3AX)                                                              \
     FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_2d, K, V, D, false, 0, false, FORCES_MIN_BLOCKS_2D)               \
     FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_2d_ax, K, V, D, false, 0, true, FORCES_MIN_BLOCKS_2D)             \
     FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_2d_buf, K, V, D, false, PAIR_SLOTS, true, FORCES_MIN_BLOCKS_BUF) \
     FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_3d, K, V, D, true, 0, false, MB3)                                 \
-    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_3d_ax, K, V, D, true, 0, true, MB3)                               \
+    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_3d_ax, K, V, D, true, 0, true, MB3AX)                             \
     FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_3d_buf, K, V, D, true, PAIR_SLOTS, true, FORCES_MIN_BLOCKS_BUF)
-#define FLUID_DDT(K, KN, V, VN, MB3) FLUID_DIMS(K, KN, V, VN, 0, MB3) FLUID_DIMS(K, KN, V, VN, 1, MB3) \
-    FLUID_DIMS(K, KN, V, VN, 2, MB3) FLUID_DIMS(K, KN, V, VN, 3, MB3)
-FLUID_DDT(K_WENDLAND, wendland, V_ARTIFICIAL, artificial, FORCES_MIN_BLOCKS_3D_FAST)
-FLUID_DDT(K_WENDLAND, wendland, V_LAMINAR, laminar, FORCES_MIN_BLOCKS_3D)
-FLUID_DDT(K_CUBIC, cubic, V_ARTIFICIAL, artificial, FORCES_MIN_BLOCKS_3D)
-FLUID_DDT(K_CUBIC, cubic, V_LAMINAR, laminar, FORCES_MIN_BLOCKS_3D)
+#define FLUID_DDT(K, KN, V, VN, MB3, MB3AX) FLUID_DIMS(K, KN, V, VN, 0, MB3, MB3AX) \
+    FLUID_DIMS(K, KN, V, VN, 1, MB3, MB3AX) FLUID_DIMS(K, KN, V, VN, 2, MB3, MB3AX) FLUID_DIMS(K, KN, V, VN, 3, MB3, MB3AX)
+FLUID_DDT(K_WENDLAND, wendland, V_ARTIFICIAL, artificial, FORCES_MIN_BLOCKS_3D_FAST, FORCES_MIN_BLOCKS_3D_AX)
+FLUID_DDT(K_WENDLAND, wendland, V_LAMINAR, laminar, FORCES_MIN_BLOCKS_3D, FORCES_MIN_BLOCKS_3D)
+FLUID_DDT(K_CUBIC, cubic, V_ARTIFICIAL, artificial, FORCES_MIN_BLOCKS_3D, FORCES_MIN_BLOCKS_3D)
+FLUID_DDT(K_CUBIC, cubic, V_LAMINAR, laminar, FORCES_MIN_BLOCKS_3D, FORCES_MIN_BLOCKS_3D)
 
 // With the boundary's viscous-dt maxima in partial[3 blockIdx.x] (|a| and |v| count fluid only).
 #define BOUND_VARIANT(NAME, K, D3, AX)                                                                    \
