@@ -620,8 +620,9 @@ __device__ __forceinline__ bool in_support(const SphParams& p, float r2) { retur
 // twenty-sixth session). The load is not clamped to the row: the position arrays hold one
 // element past the particles (device/mod.rs, POS_PAD), so the last candidate's load of posc[e]
 // is in bounds, two instructions a candidate fewer (BENCHMARKS.md, twenty-eighth session).
-// ptxas unrolls neither loop by itself. In 2-D the loop is unrolled by 2 and indexes posc by
-// j. On the 3-D grid finer along x (AX), it walks a pointer and is unrolled by PAIR_UNROLL_3D
+// ptxas unrolls neither loop by itself. In 2-D (and on 3-D grids of one edge, which the
+// two-phase kernels use) the loop is unrolled by 2 and indexes posc by j. On the 3-D grid
+// finer along x (AX), SPHERIC-2's default, it walks a pointer and is unrolled by PAIR_UNROLL_3D
 // (4): the unrolled loads then share one address, at offsets of 16 bytes. SPHERIC-2's fluid
 // walk (scripts/sass-count.sh) has a miss path of 16.75 instructions and a hit path of 63.5,
 // against 22 and 70 with the clamped load, and 20.5 and 69.5 with the index unrolled by 2

@@ -80,7 +80,8 @@ pub(super) enum AfterUpdate {
 }
 
 /// Whether an update can exclude particles (RhopOut, the domain, too-far moves): the Verlet
-/// update and the Symplectic corrector can, the Symplectic predictor cannot (numerics.md A9).
+/// update and the Symplectic corrector can; the Symplectic predictor excludes none, on the CPU
+/// as on the GPU (cuda/sph.cu `symplectic_pre_particle`), and the corrector checks its moves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(super) enum Excludes {
     Yes,
