@@ -630,30 +630,21 @@ __device__ __forceinline__ bool in_support(const SphParams& p, float r2) { retur
 #ifndef PAIR_UNROLL_3D
 #define PAIR_UNROLL_3D 4
 #endif
-#define SPHYRNA_PRAGMA(x) _Pragma(#x)
-#define SPHYRNA_UNROLL(n) SPHYRNA_PRAGMA(unroll n)
 template <bool D3, bool AX, typename F>
 __device__ __forceinline__ void for_row_neighbours(const SphParams& p, const float4* __restrict__ posc, const float4& pi,
                                                    float cxm, unsigned b, unsigned e, float qy, float qz, F f) {
+    constexpr bool walk = D3 && AX;  // the pointer walk
+    constexpr int unroll = walk ? PAIR_UNROLL_3D : 2;
     if (b >= e) return;
     float4 next = __ldg(posc + b);
-    if constexpr (D3 && AX) {
-        const float4* q = posc + b;
-        SPHYRNA_UNROLL(PAIR_UNROLL_3D)
-        for (unsigned j = b; j < e; j++, q++) {
-            const float4 pj = next;
-            next = __ldg(q + 1);  // unconditional (no copy of next to keep); j + 1 <= e <= np
-            const PairGeometry g = pair_geometry<D3, AX>(p, pi, pj, cxm, qy, qz);
-            if (in_support(p, g.r2)) f(j, g.dx, g.dy, g.dz, g.r2);
-        }
-    } else {
-#pragma unroll 2
-        for (unsigned j = b; j < e; j++) {
-            const float4 pj = next;
-            next = __ldg(posc + j + 1);  // as above
-            const PairGeometry g = pair_geometry<D3, AX>(p, pi, pj, cxm, qy, qz);
-            if (in_support(p, g.r2)) f(j, g.dx, g.dy, g.dz, g.r2);
-        }
+    const float4* q = posc + b;
+#pragma unroll(unroll)
+    for (unsigned j = b; j < e; j++, q++) {
+        const float4 pj = next;
+        // Unconditional (no copy of next to keep); j + 1 <= e <= np.
+        next = __ldg(walk ? q + 1 : posc + j + 1);
+        const PairGeometry g = pair_geometry<D3, AX>(p, pi, pj, cxm, qy, qz);
+        if (in_support(p, g.r2)) f(j, g.dx, g.dy, g.dz, g.r2);
     }
 }
 
