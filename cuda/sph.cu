@@ -613,8 +613,9 @@ __device__ __forceinline__ PairGeometry pair_geometry(const SphParams& p, const 
 // itself and exact overlaps).
 __device__ __forceinline__ bool in_support(const SphParams& p, float r2) { return !(r2 > p.fourh2 || r2 < ALMOST_ZERO); }
 
-// f(j, dx, dy, dz, r2) for every neighbour j in the candidates [b, e) of one row (offsets qy,
-// qz; cxm = 2^23 + c_i,x). The load of candidate j + 1 is issued before candidate j is
+// f(j, dx, dy, dz, r2, with + j...) for every neighbour j in the candidates [b, e) of one row
+// (offsets qy, qz; cxm = 2^23 + c_i,x): `with` are arrays indexed as posc (none, or the
+// neighbours' velocities and pressure terms of fluid_forces). The load of candidate j + 1 is issued before candidate j is
 // tested, so that its latency overlaps j's test and pair body: the fluid kernel waits on L1
 // for 41 % of its cycles without it, and runs 2.8 % faster in SPHERIC-2 with it (BENCHMARKS.md,
 // twenty-sixth session). The load is not clamped to the row: the position arrays hold one
@@ -623,41 +624,51 @@ __device__ __forceinline__ bool in_support(const SphParams& p, float r2) { retur
 // ptxas unrolls neither loop by itself. In 2-D (and on 3-D grids of one edge, which the
 // two-phase kernels use) the loop is unrolled by 2 and indexes posc by j. On the 3-D grid
 // finer along x (AX), SPHERIC-2's default, it walks a pointer and is unrolled by PAIR_UNROLL_3D
-// (4): the unrolled loads then share one address, at offsets of 16 bytes. SPHERIC-2's fluid
-// walk (scripts/sass-count.sh) has a miss path of 16.75 instructions and a hit path of 63.5,
-// against 22 and 70 with the clamped load, and 20.5 and 69.5 with the index unrolled by 2
-// (FORCES_MIN_BLOCKS_3D_AX below). In 2-D either change was slower (twenty-eighth session).
+// (4): the unrolled loads then share one address, at offsets of 16 bytes; the `with` pointers
+// are walked along with it (with + j would cost each pair body a constant load of the array's
+// address and a 64-bit multiply-add per array). SPHERIC-2's fluid walk (scripts/sass-count.sh)
+// has a miss path of 18.75 instructions and a hit path of 60.75: 16.75 and 63.5 with its two
+// arrays indexed by j, 22 and 70 with the clamped load, 20.5 and 69.5 with the index unrolled
+// by 2 (FORCES_MIN_BLOCKS_3D_AX below). In 2-D the pointer walk and the unroll by 4 were
+// slower (twenty-eighth session).
 #ifndef PAIR_UNROLL_3D
 #define PAIR_UNROLL_3D 4
 #endif
-template <bool D3, bool AX, typename F>
+template <bool D3, bool AX, typename F, typename... T>
 __device__ __forceinline__ void for_row_neighbours(const SphParams& p, const float4* __restrict__ posc, const float4& pi,
-                                                   float cxm, unsigned b, unsigned e, float qy, float qz, F f) {
+                                                   float cxm, unsigned b, unsigned e, float qy, float qz, F f,
+                                                   const T* __restrict__... with) {
     constexpr bool walk = D3 && AX;  // the pointer walk
     constexpr int unroll = walk ? PAIR_UNROLL_3D : 2;
     if (b >= e) return;
     float4 next = __ldg(posc + b);
     const float4* q = posc + b;
+    if constexpr (walk) ((with += b), ...);
 #pragma unroll(unroll)
     for (unsigned j = b; j < e; j++, q++) {
         const float4 pj = next;
         // Unconditional (no copy of next to keep); j + 1 <= e <= np.
         next = __ldg(walk ? q + 1 : posc + j + 1);
         const PairGeometry g = pair_geometry<D3, AX>(p, pi, pj, cxm, qy, qz);
-        if (in_support(p, g.r2)) f(j, g.dx, g.dy, g.dz, g.r2);
+        if constexpr (walk) {
+            if (in_support(p, g.r2)) f(j, g.dx, g.dy, g.dz, g.r2, with...);
+            ((with++), ...);
+        } else {
+            if (in_support(p, g.r2)) f(j, g.dx, g.dy, g.dz, g.r2, (with + j)...);
+        }
     }
 }
 
 // Neighbours of the particle at pi in one cell list: f(j, dx, dy, dz, r2) for every j with
 // ALMOST_ZERO <= r2 <= (2h)^2, in the order of for_candidate_rows. A warp runs its lanes' rows
 // in lock step and the pair body whenever one lane has a neighbour.
-template <bool D3, bool AX, typename F>
+template <bool D3, bool AX, typename F, typename... T>
 __device__ __forceinline__ void for_neighbours(const SphParams& p, const unsigned* __restrict__ begin,
                                                const float4* __restrict__ posc, const float4& pi, int cx, int cy, int cz,
-                                               F f) {
+                                               F f, const T* __restrict__... with) {
     const float cxm = 8388608.f + (float)cx;
     for_candidate_rows<D3, AX>(p, begin, pi, cx, cy, cz, [&](unsigned b, unsigned e, float qy, float qz) {
-        for_row_neighbours<D3, AX>(p, posc, pi, cxm, b, e, qy, qz, f);
+        for_row_neighbours<D3, AX>(p, posc, pi, cxm, b, e, qy, qz, f, with...);
     });
 }
 
@@ -721,12 +732,14 @@ __device__ __forceinline__ void for_neighbours_buffered(const SphParams& p, cons
 }
 
 // for_neighbours (BUF = 0) or for_neighbours_buffered with BUF slots a lane.
-template <bool D3, int BUF, bool AX, typename F>
+template <bool D3, int BUF, bool AX, typename F, typename... T>
 __device__ __forceinline__ void for_pairs(const SphParams& p, const unsigned* __restrict__ begin,
                                           const float4* __restrict__ posc, const float4& pi, int cx, int cy, int cz,
-                                          unsigned* slots, F f) {
-    if constexpr (BUF == 0) for_neighbours<D3, AX>(p, begin, posc, pi, cx, cy, cz, f);
-    else for_neighbours_buffered<D3, BUF>(p, begin, posc, pi, cx, cy, cz, slots, f);
+                                          unsigned* slots, F f, const T* __restrict__... with) {
+    if constexpr (BUF == 0) for_neighbours<D3, AX>(p, begin, posc, pi, cx, cy, cz, f, with...);
+    else
+        for_neighbours_buffered<D3, BUF>(p, begin, posc, pi, cx, cy, cz, slots,
+                                         [&](unsigned j, float dx, float dy, float dz, float r2) { f(j, dx, dy, dz, r2, (with + j)...); });
 }
 
 // ---------------------------------------------------------------- dt terms of a particle
@@ -793,10 +806,10 @@ __device__ __forceinline__ DtTerms fluid_forces(const SphParams& p, unsigned i, 
     float ax = 0.f, ay = 0.f, az = 0.f, cont = 0.f, diff = 0.f, visc = 0.f;
     const HydroSeries hydro = fourtakas_series(p.rho0, p.ddt_gz, p.inv_gamma);
     bool near_bound = false;
-    auto pair = [&](unsigned j, bool bound, float dx, float dy, float dz, float r2) {
+    auto pair = [&](const float4* v_j, const float2* terms_j, bool bound, float dx, float dy, float dz, float r2) {
         if (bound) near_bound = true;
-        const float4 vj = __ldg(velrho + j);
-        const float2 tj = __ldg(pterms + j);
+        const float4 vj = __ldg(v_j);
+        const float2 tj = __ldg(terms_j);
         float r = pair_sqrt(r2);
         float fac = kfac<KERNEL>(r, p.kernel);
         float dvx = vi.x - vj.x, dvy = vi.y - vj.y, dvz = vi.z - vj.z;
@@ -832,14 +845,30 @@ __device__ __forceinline__ DtTerms fluid_forces(const SphParams& p, unsigned i, 
             diff += density_diffusion(1.f, vol_j, vi.w, vj.w, rho_h, fac * r2, inv_r2eta2);  // x ddt_kh_cs0 below
         }
     };
-    if (near_b[cx + p.ncx * (cy + p.ncy * cz)])  // else no boundary candidate (mark_near_boundary)
-        for_pairs<D3, BUF, AX>(p, begin_b, posc, pi, cx, cy, cz, slots,
-                           [&](unsigned j, float dx, float dy, float dz, float r2) { pair(j, true, dx, dy, dz, r2); });
+    // The neighbours' velocity and pressure terms: in the Wendland, artificial-viscosity
+    // kernels their pointers are walked with the candidate's (for_row_neighbours; on the 3-D
+    // grid finer along x, 4.75 instructions fewer a pair body, 2 more a candidate, and
+    // SPHERIC-2 at 4 M particles 1.7 % faster on an H100, BENCHMARKS.md, thirtieth session);
+    // the other kernels index them by j (the two pointers there cost 52 bytes more of spill in
+    // the cubic, laminar 3-D kernel, untimed).
+    auto pairs_in = [&](const unsigned* __restrict__ begin, bool bound) {
+        if constexpr (KERNEL == K_WENDLAND && VISCO == V_ARTIFICIAL)
+            for_pairs<D3, BUF, AX>(
+                p, begin, posc, pi, cx, cy, cz, slots,
+                [&](unsigned, float dx, float dy, float dz, float r2, const float4* v_j, const float2* terms_j) {
+                    pair(v_j, terms_j, bound, dx, dy, dz, r2);
+                },
+                velrho, pterms);
+        else
+            for_pairs<D3, BUF, AX>(p, begin, posc, pi, cx, cy, cz, slots, [&](unsigned j, float dx, float dy, float dz, float r2) {
+                pair(velrho + j, pterms + j, bound, dx, dy, dz, r2);
+            });
+    };
+    if (near_b[cx + p.ncx * (cy + p.ncy * cz)]) pairs_in(begin_b, true);  // else no boundary candidate (mark_near_boundary)
     // The boundary sums carry their mass; the fluid sums below are taken with mass 1.
     const float inv_mf = 1.f / p.mass_fluid;
     ax *= inv_mf; ay *= inv_mf; az *= inv_mf; cont *= inv_mf;
-    for_pairs<D3, BUF, AX>(p, begin_f, posc, pi, cx, cy, cz, slots,
-                       [&](unsigned j, float dx, float dy, float dz, float r2) { pair(j, false, dx, dy, dz, r2); });
+    pairs_in(begin_f, false);
     const float mf = p.mass_fluid;
     ax *= mf; ay *= mf; az *= mf; cont *= mf;
     float drho = vi.w * cont;
@@ -890,10 +919,10 @@ __device__ float bound_continuity(const SphParams& p, unsigned i, const float4* 
 //   rounds (2.5 % in both with the near-boundary flags); at 9 (56 registers, no spill), 2 to
 //   4 % slower;
 // - their `_3d_ax` kernels (the default 3-D grid, with the pointer walk unrolled by 4 of
-//   for_row_neighbours) run with 9 (FORCES_MIN_BLOCKS_3D_AX; 56 registers, 28 bytes of spill
-//   stores outside the candidate loops): at 10 (48 registers) the walk spills 196 bytes and
-//   reloads 2h in every pair body, and SPHERIC-2 at 4 M particles ran 3.4 % slower (H200,
-//   twenty-eighth session);
+//   for_row_neighbours) run with 8 (FORCES_MIN_BLOCKS_3D_AX; 64 registers, 20 bytes of spill
+//   stores outside the candidate loops): at 9 (56 registers, 72 bytes) SPHERIC-2 at 4 M
+//   particles ran 0.6 % slower on an H100 (thirtieth session); at 10 (48 registers) the walk
+//   spills and reloads 2h in every pair body, 3.4 % slower (H200, twenty-eighth session);
 // - the other 3-D kernels keep 8 (FORCES_MIN_BLOCKS_3D): at 10 they spill 70 to 160 bytes,
 //   untimed;
 // - the buffered loops keep 8 (their slots take 20 KB of shared memory a block).
@@ -907,7 +936,7 @@ __device__ float bound_continuity(const SphParams& p, unsigned i, const float4* 
 #define FORCES_MIN_BLOCKS_3D_FAST 10
 #endif
 #ifndef FORCES_MIN_BLOCKS_3D_AX
-#define FORCES_MIN_BLOCKS_3D_AX 9
+#define FORCES_MIN_BLOCKS_3D_AX 8
 #endif
 #define FORCES_MIN_BLOCKS_BUF 8
 // Each block also writes the maxima of the dt terms of its particles to partial[3 blockIdx.x]
