@@ -615,10 +615,10 @@ __device__ __forceinline__ bool in_support(const SphParams& p, float r2) { retur
 
 // f(j, dx, dy, dz, r2, with + j...) for every neighbour j in the candidates [b, e) of one row
 // (offsets qy, qz; cxm = 2^23 + c_i,x): `with` are arrays indexed as posc (none, or the
-// neighbours' velocities and pressure terms of fluid_forces). The load of candidate j + 1 is issued before candidate j is
-// tested, so that its latency overlaps j's test and pair body: the fluid kernel waits on L1
-// for 41 % of its cycles without it, and runs 2.8 % faster in SPHERIC-2 with it (BENCHMARKS.md,
-// twenty-sixth session). The load is not clamped to the row: the position arrays hold one
+// neighbours' velocities and pressure terms of fluid_forces). The load of candidate j + 1 is
+// issued before candidate j is tested, so that its latency overlaps j's test and pair body:
+// the fluid kernel waits on L1 for 41 % of its cycles without it, and runs 2.8 % faster in
+// SPHERIC-2 with it (BENCHMARKS.md, twenty-sixth session). The load is not clamped to the row: the position arrays hold one
 // element past the particles (device/mod.rs, POS_PAD), so the last candidate's load of posc[e]
 // is in bounds, two instructions a candidate fewer (BENCHMARKS.md, twenty-eighth session).
 // ptxas unrolls neither loop by itself. In 2-D (and on 3-D grids of one edge, which the
@@ -659,8 +659,8 @@ __device__ __forceinline__ void for_row_neighbours(const SphParams& p, const flo
     }
 }
 
-// Neighbours of the particle at pi in one cell list: f(j, dx, dy, dz, r2) for every j with
-// ALMOST_ZERO <= r2 <= (2h)^2, in the order of for_candidate_rows. A warp runs its lanes' rows
+// Neighbours of the particle at pi in one cell list: f(j, dx, dy, dz, r2, with + j...) for
+// every j with ALMOST_ZERO <= r2 <= (2h)^2, in the order of for_candidate_rows. A warp runs its lanes' rows
 // in lock step and the pair body whenever one lane has a neighbour.
 template <bool D3, bool AX, typename F, typename... T>
 __device__ __forceinline__ void for_neighbours(const SphParams& p, const unsigned* __restrict__ begin,
@@ -739,7 +739,9 @@ __device__ __forceinline__ void for_pairs(const SphParams& p, const unsigned* __
     if constexpr (BUF == 0) for_neighbours<D3, AX>(p, begin, posc, pi, cx, cy, cz, f, with...);
     else
         for_neighbours_buffered<D3, BUF>(p, begin, posc, pi, cx, cy, cz, slots,
-                                         [&](unsigned j, float dx, float dy, float dz, float r2) { f(j, dx, dy, dz, r2, (with + j)...); });
+                                         [&](unsigned j, float dx, float dy, float dz, float r2) {
+                                             f(j, dx, dy, dz, r2, (with + j)...);
+                                         });
 }
 
 // ---------------------------------------------------------------- dt terms of a particle
@@ -848,7 +850,7 @@ __device__ __forceinline__ DtTerms fluid_forces(const SphParams& p, unsigned i, 
     // The neighbours' velocity and pressure terms: in the Wendland, artificial-viscosity
     // kernels their pointers are walked with the candidate's (for_row_neighbours; on the 3-D
     // grid finer along x, 4.75 instructions fewer a pair body, 2 more a candidate, and
-    // SPHERIC-2 at 4 M particles 1.7 % faster on an H100, BENCHMARKS.md, thirtieth session);
+    // SPHERIC-2 at 4 M particles 1.8 % faster on an H100, BENCHMARKS.md, thirtieth session);
     // the other kernels index them by j (the two pointers there cost 52 bytes more of spill in
     // the cubic, laminar 3-D kernel, untimed).
     auto pairs_in = [&](const unsigned* __restrict__ begin, bool bound) {
@@ -860,9 +862,10 @@ __device__ __forceinline__ DtTerms fluid_forces(const SphParams& p, unsigned i, 
                 },
                 velrho, pterms);
         else
-            for_pairs<D3, BUF, AX>(p, begin, posc, pi, cx, cy, cz, slots, [&](unsigned j, float dx, float dy, float dz, float r2) {
-                pair(velrho + j, pterms + j, bound, dx, dy, dz, r2);
-            });
+            for_pairs<D3, BUF, AX>(p, begin, posc, pi, cx, cy, cz, slots,
+                                   [&](unsigned j, float dx, float dy, float dz, float r2) {
+                                       pair(velrho + j, pterms + j, bound, dx, dy, dz, r2);
+                                   });
     };
     if (near_b[cx + p.ncx * (cy + p.ncy * cz)]) pairs_in(begin_b, true);  // else no boundary candidate (mark_near_boundary)
     // The boundary sums carry their mass; the fluid sums below are taken with mass 1.
