@@ -618,9 +618,10 @@ __device__ __forceinline__ bool in_support(const SphParams& p, float r2) { retur
 // neighbours' velocities and pressure terms of fluid_forces). The load of candidate j + 1 is
 // issued before candidate j is tested, so that its latency overlaps j's test and pair body:
 // the fluid kernel waits on L1 for 41 % of its cycles without it, and runs 2.8 % faster in
-// SPHERIC-2 with it (BENCHMARKS.md, twenty-sixth session). The load is not clamped to the row: the position arrays hold one
-// element past the particles (device/mod.rs, POS_PAD), so the last candidate's load of posc[e]
-// is in bounds, two instructions a candidate fewer (BENCHMARKS.md, twenty-eighth session).
+// SPHERIC-2 with it (BENCHMARKS.md, twenty-sixth session). The load is not clamped to the
+// row: the position arrays hold one element past the particles (device/mod.rs, POS_PAD), so
+// the last candidate's load of posc[e] is in bounds, two instructions a candidate fewer
+// (BENCHMARKS.md, twenty-eighth session).
 // ptxas unrolls neither loop by itself. In 2-D (and on 3-D grids of one edge, which the
 // two-phase kernels use) the loop is unrolled by 2 and indexes posc by j. On the 3-D grid
 // finer along x (AX), SPHERIC-2's default, it walks a pointer and is unrolled by PAIR_UNROLL_3D
@@ -660,8 +661,8 @@ __device__ __forceinline__ void for_row_neighbours(const SphParams& p, const flo
 }
 
 // Neighbours of the particle at pi in one cell list: f(j, dx, dy, dz, r2, with + j...) for
-// every j with ALMOST_ZERO <= r2 <= (2h)^2, in the order of for_candidate_rows. A warp runs its lanes' rows
-// in lock step and the pair body whenever one lane has a neighbour.
+// every j with ALMOST_ZERO <= r2 <= (2h)^2, in the order of for_candidate_rows. A warp runs
+// its lanes' rows in lock step and the pair body whenever one lane has a neighbour.
 template <bool D3, bool AX, typename F, typename... T>
 __device__ __forceinline__ void for_neighbours(const SphParams& p, const unsigned* __restrict__ begin,
                                                const float4* __restrict__ posc, const float4& pi, int cx, int cy, int cz,
