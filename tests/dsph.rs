@@ -45,36 +45,26 @@ fn every_option_of_the_example_scripts_is_known() {
     assert!(ok >= 65, "{ok} calls parse");
 }
 
-/// Runs `bin/NAME ARGS` in `dir` and returns its standard output; it must end with status 0.
-fn tool(dir: &Path, name: &str, args: &[&str]) -> String {
-    let out = Command::new(dir.join("bin").join(name))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap_or_else(|e| panic!("{name}: {e}"));
-    let stdout = String::from_utf8_lossy(&out.stdout).to_string();
-    assert!(
-        out.status.success(),
-        "{name} {args:?} failed:\n{stdout}\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert!(stdout.contains("Finished execution (code=0)."), "{stdout}");
-    stdout
-}
-
-/// The first steps of `xCaseDambreakVal2D_linux64_CPU.sh` (DualSPHysics 5.4, 01_DamBreak),
-/// command for command, with the case's TimeMax cut to 0.02 s: GenCase with `-save:all`, the
-/// CPU solver, PartVTK of the fluid (with vorticity and energy) and of the boundary, PartVTKOut
-/// with its resume, PartVTK's energy series, MeasureTool's elevation and point values (the
-/// script's TracerParts step, which sphyrna does not implement yet, left out); then every file
-/// those steps name exists.
-#[test]
-fn the_dam_break_scripts_steps_run_through_the_tools_folder() {
-    let dir = std::env::temp_dir().join(format!("sphyrna-dsph-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+/// A copy of the example folder `tests/data/dsph/REL` (`v5.4/main/01_DamBreak`) at the same
+/// depth under a fresh folder, whose `bin/linux` (the scripts' `dirbin`,
+/// `../../../bin/linux`) is a `sphyrna tools` folder; runs `SCRIPT` there unchanged, with no
+/// input (its closing "Press any key" read ends at once), and returns the folder and what
+/// the script printed. The script must print "All done" and no "Execution aborted".
+fn run_example_script(rel: &str, script: &str) -> (PathBuf, String) {
+    let root = std::env::temp_dir().join(format!(
+        "sphyrna-dsph-{}-{}",
+        std::process::id(),
+        rel.replace('/', "-")
+    ));
+    let _ = std::fs::remove_dir_all(&root);
+    let case = root.join(rel);
+    std::fs::create_dir_all(&case).unwrap();
+    for e in std::fs::read_dir(data().join("dsph").join(rel)).unwrap() {
+        let e = e.unwrap();
+        std::fs::copy(e.path(), case.join(e.file_name())).unwrap();
+    }
     let made = Command::new(env!("CARGO_BIN_EXE_sphyrna"))
-        .args(["tools", dir.join("bin").to_str().unwrap()])
+        .args(["tools", root.join("bin/linux").to_str().unwrap()])
         .output()
         .unwrap();
     assert!(
@@ -82,111 +72,53 @@ fn the_dam_break_scripts_steps_run_through_the_tools_folder() {
         "{}",
         String::from_utf8_lossy(&made.stderr)
     );
-    std::fs::copy(
-        data().join("dsph/CaseDambreakVal2D_Def.xml"),
-        dir.join("CaseDambreakVal2D_Def.xml"),
-    )
-    .unwrap();
-    let (name, out, data_dir) = (
-        "CaseDambreakVal2D",
-        "CaseDambreakVal2D_out",
-        "CaseDambreakVal2D_out/data",
+    let out = Command::new("bash")
+        .arg(script)
+        .current_dir(&case)
+        .stdin(std::process::Stdio::null())
+        .output()
+        .unwrap();
+    let log = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
     );
-    let log = tool(
-        &dir,
-        "GenCase_linux64",
-        &[
-            &format!("{name}_Def"),
-            &format!("{out}/{name}"),
-            "-save:all",
-        ],
+    assert!(
+        log.contains("All done") && !log.contains("Execution aborted"),
+        "{script} stopped:\n{log}"
     );
+    (case, log)
+}
+
+/// The points of a legacy binary VTK file (big-endian floats after `POINTS n float`).
+fn vtk_points(path: &Path) -> Vec<[f32; 3]> {
+    let b = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let key = b"POINTS ";
+    let at = b.windows(key.len()).position(|w| w == key).unwrap();
+    let end = at + b[at..].iter().position(|&c| c == b'\n').unwrap();
+    let head = String::from_utf8_lossy(&b[at..end]).to_string();
+    let n: usize = head.split_whitespace().nth(1).unwrap().parse().unwrap();
+    (0..n)
+        .map(|i| {
+            std::array::from_fn(|k| {
+                let o = end + 1 + 12 * i + 4 * k;
+                f32::from_be_bytes(b[o..o + 4].try_into().unwrap())
+            })
+        })
+        .collect()
+}
+
+/// `xCaseDambreakVal2D_linux64_CPU.sh` of DualSPHysics 5.4 (01_DamBreak), unchanged, with the
+/// case's TimeMax cut to 0.02 s: GenCase with `-save:all`, the CPU solver, PartVTK of the
+/// fluid (with vorticity and energy) and of the boundary, PartVTKOut with its resume,
+/// PartVTK's energy series, TracerParts, MeasureTool's elevation and point values, and
+/// IsoSurface's slices; every file those steps name exists, and their values are checked.
+#[test]
+fn the_dam_break_script_runs_unchanged_through_the_tools_folder() {
+    let (case, log) =
+        run_example_script("v5.4/main/01_DamBreak", "xCaseDambreakVal2D_linux64_CPU.sh");
     assert!(log.contains("Total particles: 21001"), "{log}");
-    tool(
-        &dir,
-        "DualSPHysics5.4CPU_linux64",
-        &[&format!("{out}/{name}"), out],
-    );
-    let p = format!("{out}/particles");
-    tool(
-        &dir,
-        "PartVTK_linux64",
-        &[
-            "-dirdata",
-            data_dir,
-            "-savevtk",
-            &format!("{p}/PartFluid"),
-            "-onlytype:-all,fluid",
-            "-vars:+idp,+vel,+rhop,+press,+vor,+energy",
-        ],
-    );
-    tool(
-        &dir,
-        "PartVTK_linux64",
-        &[
-            "-dirdata",
-            data_dir,
-            "-savevtk",
-            &format!("{p}/PartBound"),
-            "-onlytype:-all,bound",
-            "-vars:-all",
-            "-last:0",
-        ],
-    );
-    tool(
-        &dir,
-        "PartVTKOut_linux64",
-        &[
-            "-dirdata",
-            data_dir,
-            "-savevtk",
-            &format!("{p}/PartFluidOut"),
-            "-SaveResume",
-            &format!("{p}/_ResumeFluidOut"),
-        ],
-    );
-    tool(
-        &dir,
-        "PartVTK_linux64",
-        &[
-            "-dirdata",
-            data_dir,
-            "-saveenergy",
-            &format!("{out}/Energy"),
-            "-last:90",
-        ],
-    );
-    let m = format!("{out}/measuretool");
-    tool(
-        &dir,
-        "MeasureTool_linux64",
-        &[
-            "-dirdata",
-            data_dir,
-            "-pointsdef:ptels[x=0.2:0:0.2,y=0:0:0,z=0:0.02:2.1]",
-            "-onlytype:-all,+fluid",
-            "-elevation",
-            "-savevtk",
-            &format!("{m}/EtaPoints"),
-            "-savecsv",
-            &format!("{out}/MeasuredA"),
-        ],
-    );
-    tool(
-        &dir,
-        "MeasureTool_linux64",
-        &[
-            "-dirdata",
-            data_dir,
-            "-pointsdef:pt=0.2:0:0.2,pt=0.4:0:0.2",
-            "-onlytype:-all,+fluid",
-            "-vars:-all,vel,press",
-            "-savevtk",
-            &format!("{m}/CheckPoints"),
-            "-savecsv",
-            &format!("{out}/MeasuredB"),
-        ],
-    );
+    let out = case.join("CaseDambreakVal2D_out");
     for f in [
         "CaseDambreakVal2D.xml",
         "CaseDambreakVal2D.bi4",
@@ -205,20 +137,23 @@ fn the_dam_break_scripts_steps_run_through_the_tools_folder() {
         "particles/PartFluidOut_0002.vtk",
         "particles/_ResumeFluidOut.csv",
         "Energy.csv",
+        "tracer/BorderParts_0002.vtk",
         "MeasuredA_Elevation.csv",
         "MeasuredB_Vel.csv",
         "MeasuredB_Press.csv",
         "measuretool/EtaPoints_0002.vtk",
         "measuretool/CheckPoints_0002.vtk",
+        "surface/Slices_0000.vtk",
+        "surface/Slices_0002.vtk",
     ] {
-        assert!(dir.join(out).join(f).is_file(), "{f} missing");
+        assert!(out.join(f).is_file(), "{f} missing");
     }
     assert!(
-        !dir.join(out).join("particles/PartBound_0001.vtk").exists(),
+        !out.join("particles/PartBound_0001.vtk").exists(),
         "-last:0 wrote PART 1"
     );
     // The fluid file carries the arrays asked for; the boundary file none but the points.
-    let fluid = std::fs::read(dir.join(out).join("particles/PartFluid_0001.vtk")).unwrap();
+    let fluid = std::fs::read(out.join("particles/PartFluid_0001.vtk")).unwrap();
     let text = String::from_utf8_lossy(&fluid);
     for a in [
         "Idp", "Vel", "Rhop", "Press", "Vor", "EnKin", "EnPot", "EnInt", "EnTot",
@@ -232,14 +167,14 @@ fn the_dam_break_scripts_steps_run_through_the_tools_folder() {
         text.contains("POINTS 20000 float"),
         "the fluid alone: 20,000 particles"
     );
-    let bound = std::fs::read(dir.join(out).join("particles/PartBound_0000.vtk")).unwrap();
+    let bound = std::fs::read(out.join("particles/PartBound_0000.vtk")).unwrap();
     let text = String::from_utf8_lossy(&bound);
     assert!(
         text.contains("POINTS 1001 float") && !text.contains("SCALARS"),
         "the boundary's points only"
     );
     // The energy of the water is conserved over these steps to 0.1 %.
-    let e = std::fs::read_to_string(dir.join(out).join("Energy.csv")).unwrap();
+    let e = std::fs::read_to_string(out.join("Energy.csv")).unwrap();
     let tot: Vec<f64> = e
         .lines()
         .skip(1)
@@ -249,14 +184,14 @@ fn the_dam_break_scripts_steps_run_through_the_tools_folder() {
     assert!((tot[2] - tot[0]).abs() < 1e-3 * tot[0], "{e}");
     // The water column's surface at x = 0.2 m: 2 m of water, falling as the column collapses;
     // the pressure 0.2 m above the bed at t = 0 is hydrostatic, rho g 1.8 m to 1 %.
-    let eta = std::fs::read_to_string(dir.join(out).join("MeasuredA_Elevation.csv")).unwrap();
+    let eta = std::fs::read_to_string(out.join("MeasuredA_Elevation.csv")).unwrap();
     let z: Vec<f64> = eta
         .lines()
         .skip(4)
         .map(|l| l.split(';').nth(2).unwrap().parse().unwrap())
         .collect();
     assert!((z[0] - 2.0).abs() < 0.02 && z[2] < z[0], "{eta}");
-    let press = std::fs::read_to_string(dir.join(out).join("MeasuredB_Press.csv")).unwrap();
+    let press = std::fs::read_to_string(out.join("MeasuredB_Press.csv")).unwrap();
     let p0: f64 = press
         .lines()
         .nth(4)
@@ -270,16 +205,73 @@ fn the_dam_break_scripts_steps_run_through_the_tools_folder() {
         (p0 - 1000.0 * 9.81 * 1.8).abs() < 0.01 * 1000.0 * 9.81 * 1.8,
         "{press}"
     );
-    // A tool sphyrna does not implement ends with status 1, naming itself.
-    let out = Command::new(dir.join("bin/TracerParts_linux64"))
-        .arg("-dirdata")
-        .arg(data_dir)
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(1));
-    assert!(
-        String::from_utf8_lossy(&out.stderr).contains("TracerParts: sphyrna does not implement")
+    // TracerParts: the particle nearest each of the 65 points (the corner (1, 0, 2) is in
+    // both lists), each a polyline through its three PARTs.
+    assert!(log.contains("Traced particles: 64"), "{log}");
+    assert_eq!(
+        vtk_points(&out.join("tracer/BorderParts_0002.vtk")).len(),
+        3 * 64
     );
-    let _ = std::fs::remove_dir_all(&dir);
+    // IsoSurface: the level m/2 of the node mass around the column at rest (fluid particles
+    // at x 0.01..1.0 and z 0.01..2.0, dp 0.01) is the edge of the particles' volumes, half a
+    // spacing beyond the outermost ones, to a tenth of a spacing.
+    let s = vtk_points(&out.join("surface/Slices_0000.vtk"));
+    let lo = |k: usize| s.iter().map(|p| p[k]).fold(f32::MAX, f32::min);
+    let hi = |k: usize| s.iter().map(|p| p[k]).fold(f32::MIN, f32::max);
+    for (got, want) in [
+        (lo(0), 0.005),
+        (hi(0), 1.005),
+        (lo(2), 0.005),
+        (hi(2), 2.005),
+    ] {
+        assert!((got - want).abs() < 0.001, "iso-line at {got}, not {want}");
+    }
+    let _ = std::fs::remove_dir_all(case.parent().unwrap().parent().unwrap().parent().unwrap());
+}
+
+/// `xCasePistonDamping_REG_linux64_CPU.sh` of DualSPHysics 5.2 (09_WavesPiston), unchanged,
+/// with the case's TimeMax cut to 0.1 s: GenCase, the solver with `-dirdataout data -svres`,
+/// PartVTK of the fluid and the piston, PartVTKOut, TracerParts in a box, MeasureTool with
+/// the case's points files, and IsoSurface's slices.
+#[test]
+fn the_piston_wave_script_runs_unchanged_through_the_tools_folder() {
+    let (case, log) = run_example_script(
+        "v5.2/main/09_WavesPiston",
+        "xCasePistonDamping_REG_linux64_CPU.sh",
+    );
+    let out = case.join("CasePistonDamping_REG_out");
+    for f in [
+        "CasePistonDamping_REG.xml",
+        "CasePistonDamping_REG.bi4",
+        "Run.out",
+        "data/Part_0002.bi4",
+        "particles/PartFluid_0002.vtk",
+        "particles/PartPiston_0002.vtk",
+        "particles/PartFluidOut_0002.vtk",
+        "particles/_ResumeFluidOut.csv",
+        "tracer/ColParts_0002.vtk",
+        "measuretool/_elevation_Elevation.csv",
+        "measuretool/elevation_0002.vtk",
+        "measuretool/_velocity_Vel.csv",
+        "measuretool/velocity_0002.vtk",
+        "surface/Slices_0002.vtk",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    // The tracers are the particles nearest the points of the box x 2..7, z 0.05..1.
+    let t = vtk_points(&out.join("tracer/ColParts_0000.vtk"));
+    assert!(!t.is_empty(), "{log}");
+    assert!(
+        t.iter()
+            .all(|p| (2.0..=7.0).contains(&p[0]) && (0.05..=1.0).contains(&p[2]))
+    );
+    // The still water's surface, away from the piston, is the case's depth.
+    let s = vtk_points(&out.join("surface/Slices_0000.vtk"));
+    let depth = s
+        .iter()
+        .filter(|p| (5.0..10.0).contains(&p[0]))
+        .map(|p| p[2])
+        .fold(f32::MIN, f32::max);
+    assert!((depth - 0.66).abs() < 0.01, "depth {depth}");
+    let _ = std::fs::remove_dir_all(case.parent().unwrap().parent().unwrap().parent().unwrap());
 }

@@ -21,6 +21,9 @@ pub enum Arity {
     Next,
     /// A value after a colon and the next argument: `-partbegin:10 dir`.
     ValueNext,
+    /// A value after a colon, optional, and the next argument: `-saveiso <file>`,
+    /// `-saveiso:0.5 <file>`.
+    OptValueNext,
 }
 
 /// One option of a tool.
@@ -171,7 +174,10 @@ pub fn parse(tool: &str, specs: &[FlagSpec], args: &[String]) -> Result<CommandL
             }
             _ => {}
         }
-        if matches!(s.arity, Arity::Next | Arity::ValueNext) {
+        if matches!(
+            s.arity,
+            Arity::Next | Arity::ValueNext | Arity::OptValueNext
+        ) {
             match args.get(i) {
                 Some(a) if !is_option(a) => {
                     flag.text = format!("{word} {a}");

@@ -114,11 +114,11 @@ pub struct MeasureArgs {
     pub bound: bool,
 }
 
-/// `x=a:b:c` of a `ptls[...]`/`ptels[...]` definition: the three numbers of each axis.
-fn axes(f: &Flag, def: &str) -> Result<[[f64; 3]; 3]> {
-    let bad = || f.error(TOOL, format!("'{def}': expected x=a:b:c,y=a:b:c,z=a:b:c"));
+/// `x=a:b:c` of a `ptls[...]`/`ptels[...]` definition: the three numbers of each axis; an
+/// axis left out is 0:0:0, one point at 0.
+fn axes(tool: &str, f: &Flag, def: &str) -> Result<[[f64; 3]; 3]> {
+    let bad = || f.error(tool, format!("'{def}': expected x=a:b:c,y=a:b:c,z=a:b:c"));
     let mut out = [[0.0; 3]; 3];
-    let mut seen = [false; 3];
     for part in def.split(',') {
         let (axis, v) = part.split_once('=').ok_or_else(bad)?;
         let k = match axis.trim() {
@@ -136,17 +136,13 @@ fn axes(f: &Flag, def: &str) -> Result<[[f64; 3]; 3]> {
             return Err(bad());
         }
         out[k] = [n[0], n[1], n[2]];
-        seen[k] = true;
-    }
-    if seen != [true; 3] {
-        return Err(bad());
     }
     Ok(out)
 }
 
 /// The points of `-pointsdef:`: `pt=x:y:z`, `ptls[x=x0:dx:nx,...]` and
-/// `ptels[x=x0:dx:xend,...]`, separated by commas outside the brackets.
-pub fn points_def(f: &Flag) -> Result<Vec<[f64; 3]>> {
+/// `ptels[x=x0:dx:xend,...]`, separated by commas outside the brackets (`tool` names the tool in messages).
+pub fn points_def(tool: &str, f: &Flag) -> Result<Vec<[f64; 3]>> {
     let mut pts = Vec::new();
     let mut rest = f.value().trim();
     while !rest.is_empty() {
@@ -157,9 +153,9 @@ pub fn points_def(f: &Flag) -> Result<Vec<[f64; 3]>> {
                 .split(':')
                 .map(|w| w.trim().parse::<f64>())
                 .collect::<std::result::Result<_, _>>()
-                .map_err(|_| f.error(TOOL, format!("'pt={}' is not x:y:z", &r[..end])))?;
+                .map_err(|_| f.error(tool, format!("'pt={}' is not x:y:z", &r[..end])))?;
             if v.len() != 3 {
-                return Err(f.error(TOOL, format!("'pt={}' is not x:y:z", &r[..end])));
+                return Err(f.error(tool, format!("'pt={}' is not x:y:z", &r[..end])));
             }
             pts.push([v[0], v[1], v[2]]);
             rest = &r[end..];
@@ -170,8 +166,8 @@ pub fn points_def(f: &Flag) -> Result<Vec<[f64; 3]>> {
         {
             let end = r
                 .find(']')
-                .ok_or_else(|| f.error(TOOL, format!("'{kind}[' without ']'")))?;
-            let a = axes(f, &r[..end])?;
+                .ok_or_else(|| f.error(tool, format!("'{kind}[' without ']'")))?;
+            let a = axes(tool, f, &r[..end])?;
             let (b, s) = ([a[0][0], a[1][0], a[2][0]], [a[0][1], a[1][1], a[2][1]]);
             let last = [a[0][2], a[1][2], a[2][2]];
             let n = if kind == "ptls" {
@@ -180,16 +176,16 @@ pub fn points_def(f: &Flag) -> Result<Vec<[f64; 3]>> {
                 counts_to_end(b, s, last)
             };
             if n.iter().product::<usize>() > 10_000_000 {
-                return Err(f.error(TOOL, "more than 10 million points"));
+                return Err(f.error(tool, "more than 10 million points"));
             }
             pts.extend(grid_points(b, s, n));
             rest = &r[end + 1..];
         } else if !rest.is_empty() {
-            return Err(f.error(TOOL, format!("'{rest}': expected pt=, ptls[ or ptels[")));
+            return Err(f.error(tool, format!("'{rest}': expected pt=, ptls[ or ptels[")));
         }
     }
     if pts.is_empty() {
-        return Err(f.error(TOOL, "no points defined"));
+        return Err(f.error(tool, "no points defined"));
     }
     Ok(pts)
 }
@@ -233,7 +229,7 @@ pub fn parse_args(cl: &CommandLine) -> Result<MeasureArgs> {
                 };
             }
             "points" => a.points = read_points(Path::new(f.arg()))?,
-            "pointsdef" => a.points = points_def(f)?,
+            "pointsdef" => a.points = points_def(TOOL, f)?,
             "kclimit" => a.kclimit = f.number(TOOL)?,
             "kcdummy" => dummy = f.number(TOOL)?,
             "kcusedummy" => use_dummy = f.switch(TOOL)?,
@@ -534,18 +530,20 @@ mod tests {
 
     #[test]
     fn points_of_the_command_line() {
-        let p = points_def(&flag("pt=0.2:0:0.2,pt=0.4:0:0.2")).unwrap();
+        let p = points_def(TOOL, &flag("pt=0.2:0:0.2,pt=0.4:0:0.2")).unwrap();
         assert_eq!(p, [[0.2, 0.0, 0.2], [0.4, 0.0, 0.2]]);
-        let p = points_def(&flag("ptels[x=0.2:0:0.2,y=0:0:0,z=0:0.02:2.1]")).unwrap();
+        let p = points_def(TOOL, &flag("ptels[x=0.2:0:0.2,y=0:0:0,z=0:0.02:2.1]")).unwrap();
         assert_eq!(p.len(), 106);
         assert!((p[105][2] - 2.1).abs() < 1e-9 && p[0] == [0.2, 0.0, 0.0]);
-        let p = points_def(&flag("ptls[x=5:1:3,y=0:0:1,z=0.2:0.001:10],pt=1:2:3")).unwrap();
+        let p = points_def(TOOL, &flag("ptls[x=5:1:3,y=0:0:1,z=0.2:0.001:10],pt=1:2:3")).unwrap();
         assert_eq!(
             (p.len(), p[1], p[30]),
             (31, [6.0, 0.0, 0.2], [1.0, 2.0, 3.0])
         );
-        for bad in ["pt=1:2", "ptls[x=1:2:3,y=0:0:1]", "ptels[x=0:1:2", "line=1"] {
-            assert!(points_def(&flag(bad)).is_err(), "{bad}");
+        let p = points_def(TOOL, &flag("ptls[x=3:1:4,z=0.1:0.1:11]")).unwrap();
+        assert_eq!((p.len(), p[5]), (44, [4.0, 0.0, 0.2]));
+        for bad in ["pt=1:2", "ptls[x=1:2:3,w=0:0:1]", "ptels[x=0:1:2", "line=1"] {
+            assert!(points_def(TOOL, &flag(bad)).is_err(), "{bad}");
         }
     }
 

@@ -8,9 +8,11 @@
 
 pub mod flags;
 pub mod gencase;
+pub mod isosurface;
 pub mod measuretool;
 pub mod partvtk;
 pub mod solver;
+pub mod tracerparts;
 
 use crate::error::{Error, Result};
 use std::path::Path;
@@ -136,6 +138,8 @@ fn dispatch(tool: Tool, args: &[String]) -> Result<()> {
         Tool::PartVtk => partvtk::run_partvtk(args),
         Tool::PartVtkOut => partvtk::run_partvtkout(args),
         Tool::MeasureTool => measuretool::run(args),
+        Tool::TracerParts => tracerparts::run(args),
+        Tool::IsoSurface => isosurface::run(args),
         other => Err(not_implemented(other)),
     }
 }
@@ -156,6 +160,8 @@ pub fn check(tool: Tool, args: &[String]) -> Result<()> {
         Tool::PartVtk => partvtk::check_partvtk(args),
         Tool::PartVtkOut => partvtk::check_partvtkout(args),
         Tool::MeasureTool => measuretool::check(args),
+        Tool::TracerParts => tracerparts::check(args),
+        Tool::IsoSurface => isosurface::check(args),
         other => Err(not_implemented(other)),
     }
 }

@@ -24,7 +24,7 @@ const PARTVTK: &str = "PartVTK";
 const PARTVTKOUT: &str = "PartVTKOut";
 
 /// Options of both tools: input, range, and the accepted no-ops.
-const INPUT: &[FlagSpec] = &[
+pub(super) const INPUT: &[FlagSpec] = &[
     spec("h", Arity::Bare),
     spec("ver", Arity::Bare),
     spec("opt", Arity::Next),
@@ -112,7 +112,8 @@ const VARS_DEFAULT: &[&str] = &["idp", "vel", "rhop", "press", "type"];
 /// PartVTK's variables that sphyrna does not compute.
 const VARS_MISSING: &[&str] = &["ace", "zone"];
 
-fn specs(own: &[FlagSpec]) -> Vec<FlagSpec> {
+/// The input options followed by a tool's own.
+pub(super) fn specs(own: &[FlagSpec]) -> Vec<FlagSpec> {
     INPUT.iter().chain(own).copied().collect()
 }
 
@@ -141,6 +142,49 @@ impl Default for Selection {
             enpotzero: [0.0; 3],
         }
     }
+}
+
+impl Selection {
+    /// Whether particle `i` of `s` passes the filters (`kind` and `mk` of every particle, as
+    /// [`particle_kinds_and_mks`] gives them).
+    pub fn keeps(&self, s: &crate::backend::Snapshot, kind: &[u8], mk: &[u32], i: usize) -> bool {
+        let within = |r: &Option<Vec<(u32, u32)>>, x: u32| {
+            r.as_ref()
+                .is_none_or(|r| r.iter().any(|&(a, b)| (a..=b).contains(&x)))
+        };
+        let speed = || {
+            s.vel[i]
+                .iter()
+                .map(|c| (*c as f64).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        };
+        self.types.contains(&TYPES[kind[i] as usize])
+            && within(&self.mk, mk[i])
+            && within(&self.id, s.idp[i])
+            && self.pos.is_none_or(|b| {
+                let p = s.pos[i];
+                (0..3).all(|k| p[k] >= b[k] && p[k] <= b[3 + k])
+            })
+            && self.vel.is_none_or(|(lo, hi)| (lo..=hi).contains(&speed()))
+    }
+}
+
+/// Each particle's type (0 fixed, 1 moving, 2 floating, 3 fluid) and mk (from the head's mk
+/// blocks) of one PART.
+pub fn particle_kinds_and_mks(pd: &PartData, head: &Head) -> (Vec<u8>, Vec<u32>) {
+    let s = &pd.snap;
+    let mk = s
+        .idp
+        .iter()
+        .map(|&i| {
+            head.blocks
+                .iter()
+                .find(|(b, n, _)| (*b..b + n).contains(&i))
+                .map_or(0, |b| b.2)
+        })
+        .collect();
+    (s.idp.iter().map(|&i| pd.kind(i)).collect(), mk)
 }
 
 /// The format of one output.
@@ -226,7 +270,7 @@ pub(super) fn types(tool: &str, f: &Flag, start: &[&'static str]) -> Result<Vec<
 }
 
 /// Applies a filter or `-vars:` option to `sel`; false when `f` is not one.
-fn apply_filter(tool: &str, f: &Flag, sel: &mut Selection) -> Result<bool> {
+pub(super) fn apply_filter(tool: &str, f: &Flag, sel: &mut Selection) -> Result<bool> {
     match f.name {
         "onlytype" => sel.types = types(tool, f, &sel.types)?,
         "onlymk" => sel.mk = Some(ranges(tool, f)?),
@@ -269,7 +313,7 @@ fn apply_filter(tool: &str, f: &Flag, sel: &mut Selection) -> Result<bool> {
 }
 
 /// The input options shared by both tools; false when `f` is not one.
-fn apply_input(tool: &str, f: &Flag, input: &mut Input) -> Result<bool> {
+pub(super) fn apply_input(tool: &str, f: &Flag, input: &mut Input) -> Result<bool> {
     match f.name {
         "dirdata" | "dirin" => input.dir = Some(PathBuf::from(f.arg())),
         "filedata" => input.file = Some(PathBuf::from(f.arg())),
@@ -466,20 +510,10 @@ struct PartValues<'a> {
 
 impl<'a> PartValues<'a> {
     fn new(pd: &'a PartData, head: &Head, vorticity: bool) -> Self {
-        let s = &pd.snap;
-        let mk = s
-            .idp
-            .iter()
-            .map(|&i| {
-                head.blocks
-                    .iter()
-                    .find(|(b, n, _)| (*b..b + n).contains(&i))
-                    .map_or(0, |b| b.2)
-            })
-            .collect();
+        let (kind, mk) = particle_kinds_and_mks(pd, head);
         PartValues {
             pd,
-            kind: s.idp.iter().map(|&i| pd.kind(i)).collect(),
+            kind,
             mk,
             press: pd.press(),
             vor: vorticity.then(|| crate::post::energy::vorticity(pd)),
@@ -506,29 +540,8 @@ impl<'a> Rows<'a> {
     fn new(v: &'a PartValues, gravity: [f64; 3], sel: &Selection, energy: bool) -> Rows<'a> {
         let pd = v.pd;
         let s = &pd.snap;
-        let within = |r: &Option<Vec<(u32, u32)>>, x: u32| {
-            r.as_ref()
-                .is_none_or(|r| r.iter().any(|&(a, b)| (a..=b).contains(&x)))
-        };
         let keep = (0..s.idp.len())
-            .filter(|&i| sel.types.contains(&TYPES[v.kind[i] as usize]))
-            .filter(|&i| within(&sel.mk, v.mk[i]) && within(&sel.id, s.idp[i]))
-            .filter(|&i| {
-                sel.pos.is_none_or(|b| {
-                    let p = s.pos[i];
-                    (0..3).all(|k| p[k] >= b[k] && p[k] <= b[3 + k])
-                })
-            })
-            .filter(|&i| {
-                sel.vel.is_none_or(|(lo, hi)| {
-                    let v = s.vel[i]
-                        .iter()
-                        .map(|c| (*c as f64).powi(2))
-                        .sum::<f64>()
-                        .sqrt();
-                    v >= lo && v <= hi
-                })
-            })
+            .filter(|&i| sel.keeps(s, &v.kind, &v.mk, i))
             .collect();
         let energy = (energy || sel.vars.iter().any(|v| ENERGY_VARS.contains(v))).then(|| {
             crate::post::energy::energies(pd, gravity, sel.enpotzero, |i| pd.particle_mass(i))

@@ -1,7 +1,8 @@
 //! Legacy-VTK files for ParaView (binary, big-endian), as DualSPHysics's tools write them:
 //! particles as polydata points with named point arrays (PartVTK: `Idp`, `Vel`, `Rhop`,
 //! `Press`, `Type`, `Mk`, ...), and cells as an unstructured grid of pixels (2-D) or voxels
-//! (3-D) with named cell arrays (GenCase's `_MkCells`).
+//! (3-D) with named cell arrays (GenCase's `_MkCells`), and polylines and polygons with named
+//! point arrays (TracerParts' trajectories, IsoSurface's surfaces and slices).
 
 use crate::error::{Error, Result};
 use std::io::Write;
@@ -87,25 +88,66 @@ fn write_arrays(
     Ok(())
 }
 
+/// The header of a polydata file and its points.
+fn polydata_points(b: &mut Vec<u8>, title: &str, pos: &[[f64; 3]]) -> std::io::Result<()> {
+    writeln!(
+        b,
+        "# vtk DataFile Version 3.0\n{title}\nBINARY\nDATASET POLYDATA\nPOINTS {} float",
+        pos.len()
+    )?;
+    pos.iter()
+        .flatten()
+        .for_each(|c| b.extend_from_slice(&(*c as f32).to_be_bytes()));
+    Ok(())
+}
+
 /// Points at `pos` with one vertex each and the point arrays `arrays` (each as long as
 /// `pos`), written atomically to `path`.
 pub fn write_points(path: &Path, title: &str, pos: &[[f64; 3]], arrays: &[VtkArray]) -> Result<()> {
     let n = pos.len();
     let mut b: Vec<u8> = Vec::with_capacity(n * 64 + 512);
     let io = |e| Error::io(path, e);
-    writeln!(
-        b,
-        "# vtk DataFile Version 3.0\n{title}\nBINARY\nDATASET POLYDATA"
-    )
-    .map_err(io)?;
-    writeln!(b, "POINTS {n} float").map_err(io)?;
-    pos.iter()
-        .flatten()
-        .for_each(|c| b.extend_from_slice(&(*c as f32).to_be_bytes()));
+    polydata_points(&mut b, title, pos).map_err(io)?;
     writeln!(b, "\nVERTICES {n} {}", 2 * n).map_err(io)?;
     for i in 0..n as u32 {
         b.extend_from_slice(&1u32.to_be_bytes());
         b.extend_from_slice(&i.to_be_bytes());
+    }
+    writeln!(b, "\nPOINT_DATA {n}").map_err(io)?;
+    write_arrays(&mut b, arrays, io)?;
+    crate::output::bi4::write_atomic(path, &b)
+}
+
+/// The cells of a polydata file: polylines (`LINES`) or polygons (`POLYGONS`), each a list
+/// of point indices.
+#[derive(Debug, Clone, Copy)]
+pub enum PolyCells<'a> {
+    Lines(&'a [Vec<u32>]),
+    Polygons(&'a [Vec<u32>]),
+}
+
+/// Polydata: the points `pos`, the polylines or polygons `cells` through them and the point
+/// arrays `arrays` (each as long as `pos`), written atomically to `path`.
+pub fn write_polydata(
+    path: &Path,
+    title: &str,
+    pos: &[[f64; 3]],
+    cells: PolyCells,
+    arrays: &[VtkArray],
+) -> Result<()> {
+    let n = pos.len();
+    let (keyword, list) = match cells {
+        PolyCells::Lines(l) => ("LINES", l),
+        PolyCells::Polygons(p) => ("POLYGONS", p),
+    };
+    let size: usize = list.iter().map(|c| c.len() + 1).sum();
+    let mut b: Vec<u8> = Vec::with_capacity(n * 40 + size * 4 + 512);
+    let io = |e| Error::io(path, e);
+    polydata_points(&mut b, title, pos).map_err(io)?;
+    writeln!(b, "\n{keyword} {} {size}", list.len()).map_err(io)?;
+    for c in list {
+        b.extend_from_slice(&(c.len() as u32).to_be_bytes());
+        c.iter().for_each(|i| b.extend_from_slice(&i.to_be_bytes()));
     }
     writeln!(b, "\nPOINT_DATA {n}").map_err(io)?;
     write_arrays(&mut b, arrays, io)?;

@@ -2,6 +2,7 @@
 //! do it.
 
 pub mod energy;
+pub mod iso;
 pub mod measure;
 pub mod partdiff;
 pub mod points;
