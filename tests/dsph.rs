@@ -54,7 +54,7 @@ fn run_example_script(rel: &str, script: &str) -> (PathBuf, String) {
     let root = std::env::temp_dir().join(format!(
         "sphyrna-dsph-{}-{}",
         std::process::id(),
-        rel.replace('/', "-")
+        script.trim_end_matches(".sh")
     ));
     let _ = std::fs::remove_dir_all(&root);
     let case = root.join(rel);
@@ -106,6 +106,98 @@ fn vtk_points(path: &Path) -> Vec<[f32; 3]> {
             })
         })
         .collect()
+}
+
+/// The triangles of a legacy binary VTK polydata file (`POLYGONS n size`, each cell
+/// `3 a b c`), as point indices.
+fn vtk_triangles(path: &Path) -> Vec<[usize; 3]> {
+    let b = std::fs::read(path).unwrap();
+    let key = b"\nPOLYGONS ";
+    let at = b.windows(key.len()).position(|w| w == key).unwrap() + 1;
+    let end = at + b[at..].iter().position(|&c| c == b'\n').unwrap();
+    let head = String::from_utf8_lossy(&b[at..end]).to_string();
+    let n: usize = head.split_whitespace().nth(1).unwrap().parse().unwrap();
+    let word = |k: usize| {
+        let o = end + 1 + 4 * k;
+        u32::from_be_bytes(b[o..o + 4].try_into().unwrap()) as usize
+    };
+    (0..n)
+        .map(|i| {
+            assert_eq!(word(4 * i), 3, "a polygon that is not a triangle");
+            [word(4 * i + 1), word(4 * i + 2), word(4 * i + 3)]
+        })
+        .collect()
+}
+
+/// `xCaseDambreak_linux64_CPU.sh` of DualSPHysics 5.4 (01_DamBreak, the 3-D dam break on a
+/// building), unchanged, with the case's TimeMax cut to 0.02 s: GenCase, the solver, PartVTK,
+/// PartVTKOut, MeasureTool with the case's points files, ComputeForces on the building,
+/// IsoSurface's surface and 17 slices, and FlowTool with the case's boxes.
+#[test]
+fn the_3d_dam_break_script_runs_unchanged_through_the_tools_folder() {
+    let (case, log) = run_example_script("v5.4/main/01_DamBreak", "xCaseDambreak_linux64_CPU.sh");
+    let out = case.join("CaseDambreak_out");
+    for f in [
+        "particles/PartFluid_0002.vtk",
+        "particles/_ResumeFluidOut.csv",
+        "measuretool/_PointsVelocity_Vel.x.csv",
+        "measuretool/_PointsPressure_Correct_Press.csv",
+        "forces/_ForceBuilding.csv",
+        "surface/Surface_0002.vtk",
+        "surface/Slices_0002.vtk",
+        "flow/_ResultFlow.csv",
+        "flow/Boxes.vtk",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let nfluid: f64 = log
+        .split("fluid=")
+        .nth(1)
+        .and_then(|r| r.split(')').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no fluid count in:\n{log}"));
+    // The iso-surface of the water column at rest is closed, turned outwards, and holds the
+    // water's volume, N dp^3 (dp 0.0085), to 1 %.
+    let pos = vtk_points(&out.join("surface/Surface_0000.vtk"));
+    let tris = vtk_triangles(&out.join("surface/Surface_0000.vtk"));
+    let p = |i: usize| pos[i].map(|c| c as f64);
+    let volume: f64 = tris
+        .iter()
+        .map(|t| {
+            let (a, b, c) = (p(t[0]), p(t[1]), p(t[2]));
+            let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+            let w = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
+            let n = [
+                u[1] * w[2] - u[2] * w[1],
+                u[2] * w[0] - u[0] * w[2],
+                u[0] * w[1] - u[1] * w[0],
+            ];
+            (0..3)
+                .map(|k| (a[k] + b[k] + c[k]) / 3.0 * n[k])
+                .sum::<f64>()
+                / 6.0
+        })
+        .sum();
+    let water = nfluid * 0.0085f64.powi(3);
+    assert!(
+        (volume / water - 1.0).abs() < 0.01,
+        "{volume} m^3, not {water}"
+    );
+    // The water has not reached the building (mk 20) in 0.02 s; the reservoir box holds it
+    // all at first, the tank box none.
+    let forces = std::fs::read_to_string(out.join("forces/_ForceBuilding.csv")).unwrap();
+    assert_eq!(forces.lines().count(), 4, "{forces}");
+    for l in forces.lines().skip(1) {
+        assert!(l.split(';').skip(2).all(|w| w == "0"), "{forces}");
+    }
+    let flow = std::fs::read_to_string(out.join("flow/_ResultFlow.csv")).unwrap();
+    let row: Vec<&str> = flow.lines().nth(1).unwrap().split(';').collect();
+    assert_eq!(
+        (row[2].parse::<f64>().unwrap(), row[11]),
+        (nfluid, "0"),
+        "{flow}"
+    );
+    let _ = std::fs::remove_dir_all(case.parent().unwrap().parent().unwrap().parent().unwrap());
 }
 
 /// `xCaseDambreakVal2D_linux64_CPU.sh` of DualSPHysics 5.4 (01_DamBreak), unchanged, with the
@@ -273,5 +365,34 @@ fn the_piston_wave_script_runs_unchanged_through_the_tools_folder() {
         .map(|p| p[2])
         .fold(f32::MIN, f32::max);
     assert!((depth - 0.66).abs() < 0.01, "depth {depth}");
+    // ComputeForces on the bed (mk 10, GenCase's mk of mkbound 0) at 0.1 s: the water's
+    // weight, 25,542 particles of 0.4 kg, to 5 %; on the piston (mk 20) a push towards -x.
+    let bin = case.join("../../../bin/linux/ComputeForces_linux64");
+    let forces = |mk: &str, name: &str| -> Vec<Vec<f64>> {
+        let o = Command::new(&bin)
+            .args([
+                "-dirin",
+                "CasePistonDamping_REG_out/data",
+                &format!("-onlymk:{mk}"),
+                "-savecsv",
+                &format!("CasePistonDamping_REG_out/forces/{name}"),
+            ])
+            .current_dir(&case)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let csv = out.join(format!("forces/{name}.csv"));
+        let text = std::fs::read_to_string(&csv).unwrap();
+        assert!(text.starts_with("Part;Time [s];Force.x [N];Force.y [N];Force.z [N]\n"));
+        text.lines()
+            .skip(1)
+            .map(|l| l.split(';').map(|w| w.parse().unwrap()).collect())
+            .collect()
+    };
+    let bed = forces("10", "_Bed");
+    let weight = 25542.0 * 0.4 * 9.81;
+    assert!((-bed[2][4] / weight - 1.0).abs() < 0.05, "bed {:?}", bed[2]);
+    let piston = forces("20", "_Piston");
+    assert!(piston.iter().all(|r| r[2] < 0.0), "{piston:?}");
     let _ = std::fs::remove_dir_all(case.parent().unwrap().parent().unwrap().parent().unwrap());
 }

@@ -10,7 +10,7 @@
 //! particle).
 
 use super::flags::{Arity, CommandLine, Flag, FlagSpec, parse, selection, spec};
-use super::partvtk::{Input, apply_input, input_files, specs};
+use super::partvtk::{Input, apply_input, input_files, require_input, specs};
 use super::{Tool, help_or_version, prepare_parent};
 use crate::error::{Error, Result};
 use crate::output::vtk::{PolyCells, VtkArray, write_polydata};
@@ -140,14 +140,7 @@ pub fn parse_args(cl: &CommandLine) -> Result<IsoArgs> {
             _ => return Err(f.unsupported(TOOL, "")),
         }
     }
-    if let Some(p) = cl.positional.first() {
-        return Err(Error::Run(format!(
-            "{TOOL}: unexpected argument '{p}'\n{USAGE}"
-        )));
-    }
-    if a.input.dir.is_none() {
-        return Err(Error::Run(format!("{TOOL}: no input: -dirdata <dir>")));
-    }
+    require_input(TOOL, cl, &a.input, USAGE)?;
     if a.iso.is_none() && a.slices.is_none() {
         return Err(Error::Run(format!(
             "{TOOL}: no output: -saveiso <prefix> or -saveslice <prefix>"

@@ -6,7 +6,10 @@
 //! implement, and any option or value of a tool that it does not, is an error naming the tool
 //! and the whole word; the run does not start and nothing is written.
 
+pub mod bifileinfo;
+pub mod computeforces;
 pub mod flags;
+pub mod flowtool;
 pub mod gencase;
 pub mod isosurface;
 pub mod measuretool;
@@ -140,13 +143,23 @@ fn dispatch(tool: Tool, args: &[String]) -> Result<()> {
         Tool::MeasureTool => measuretool::run(args),
         Tool::TracerParts => tracerparts::run(args),
         Tool::IsoSurface => isosurface::run(args),
+        Tool::ComputeForces => computeforces::run(args),
+        Tool::BiFileInfo => bifileinfo::run(args),
+        Tool::FlowTool => flowtool::run(args),
         other => Err(not_implemented(other)),
     }
 }
 
 fn not_implemented(tool: Tool) -> Error {
+    let why = match tool {
+        Tool::FloatingInfo => {
+            ": sphyrna does not simulate floating bodies (<floatings>), so its runs hold no floating data"
+        }
+        Tool::BoundaryVtk => " (the geometry of moving boundaries per PART)",
+        _ => "",
+    };
     Error::Run(format!(
-        "{}: sphyrna does not implement this DualSPHysics tool yet",
+        "{}: sphyrna does not implement this DualSPHysics tool yet{why}",
         tool.name()
     ))
 }
@@ -162,6 +175,9 @@ pub fn check(tool: Tool, args: &[String]) -> Result<()> {
         Tool::MeasureTool => measuretool::check(args),
         Tool::TracerParts => tracerparts::check(args),
         Tool::IsoSurface => isosurface::check(args),
+        Tool::ComputeForces => computeforces::check(args),
+        Tool::BiFileInfo => bifileinfo::check(args),
+        Tool::FlowTool => flowtool::check(args),
         other => Err(not_implemented(other)),
     }
 }

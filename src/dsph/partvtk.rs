@@ -333,6 +333,24 @@ pub(super) fn apply_input(tool: &str, f: &Flag, input: &mut Input) -> Result<boo
     Ok(true)
 }
 
+/// Refuses positional arguments (printing `usage`) and a command line with no input folder.
+pub(super) fn require_input(
+    tool: &str,
+    cl: &CommandLine,
+    input: &Input,
+    usage: &str,
+) -> Result<()> {
+    if let Some(p) = cl.positional.first() {
+        return Err(Error::Run(format!(
+            "{tool}: unexpected argument '{p}'\n{usage}"
+        )));
+    }
+    if input.dir.is_none() {
+        return Err(Error::Run(format!("{tool}: no input: -dirdata <dir>")));
+    }
+    Ok(())
+}
+
 /// The PartVTK command line of `cl`.
 pub fn parse_partvtk(cl: &CommandLine) -> Result<PartVtkArgs> {
     let tool = PARTVTK;

@@ -15,7 +15,7 @@ use super::flags::{Arity, CommandLine, FlagSpec, parse, spec};
 use super::measuretool::points_def;
 use super::partvtk::{
     Input, Selection, apply_filter, apply_input, input_files, particle_kinds_and_mks, read_head,
-    specs,
+    require_input, specs,
 };
 use super::{Tool, help_or_version, prepare_parent};
 use crate::backend::Snapshot;
@@ -88,14 +88,7 @@ pub fn parse_args(cl: &CommandLine) -> Result<TracerArgs> {
             _ => return Err(f.unsupported(TOOL, "")),
         }
     }
-    if let Some(p) = cl.positional.first() {
-        return Err(Error::Run(format!(
-            "{TOOL}: unexpected argument '{p}'\n{USAGE}"
-        )));
-    }
-    if input.dir.is_none() {
-        return Err(Error::Run(format!("{TOOL}: no input: -dirdata <dir>")));
-    }
+    require_input(TOOL, cl, &input, USAGE)?;
     let vtk = vtk.ok_or_else(|| Error::Run(format!("{TOOL}: no output: -savevtk <prefix>")))?;
     Ok(TracerArgs {
         input,

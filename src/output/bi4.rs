@@ -38,7 +38,7 @@ impl Value {
             Value::Double3(_) => 23,
         }
     }
-    fn type_name(&self) -> &'static str {
+    pub fn type_name(&self) -> &'static str {
         type_name(self.code())
     }
 }
@@ -558,6 +558,21 @@ pub fn decode_bytes(bytes: &[u8], code: &str) -> std::result::Result<Vec<Item>, 
     Ok(items)
 }
 
+/// Decodes a JBinaryData file of any code; returns the code its title names and its items.
+pub fn decode_any_file(path: &Path) -> Result<(String, Vec<Item>)> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    if bytes.len() < 64 || &bytes[..9] != b"#FileJBD " {
+        return Err(Error::bi4(
+            path,
+            "not a JBinaryData file (no '#FileJBD ' title)",
+        ));
+    }
+    let code = String::from_utf8_lossy(&bytes[9..58]).trim().to_string();
+    let items = decode_bytes(&bytes, &code).map_err(|m| Error::bi4(path, m))?;
+    Ok((code, items))
+}
+
+/// Decodes a JBinaryData file whose title names `code`.
 pub fn decode_file(path: &Path, code: &str) -> Result<Vec<Item>> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
     decode_bytes(&bytes, code).map_err(|m| Error::bi4(path, m))

@@ -108,7 +108,7 @@ impl<'a> FluidBins<'a> {
     }
 
     /// Calls `f(j, r, r^2)` for every fluid particle j within 2h of `pt`, r = pt - x_j.
-    fn for_each_near(&self, pt: &[f64; 3], mut f: impl FnMut(usize, [f64; 3], f64)) {
+    pub fn for_each_near(&self, pt: &[f64; 3], mut f: impl FnMut(usize, [f64; 3], f64)) {
         let pd = self.pd;
         let c = self.key(pt);
         for dz in -1..=1 {
@@ -128,6 +128,11 @@ impl<'a> FluidBins<'a> {
                 }
             }
         }
+    }
+
+    /// The kernel's F(r) = (1/r) dW/dr (Wendland, the run's h).
+    pub fn fac(&self, r: f64) -> f64 {
+        wendland_fac(r as f32, &self.kernel) as f64
     }
 
     /// Calls `f(j, V_j W(r_pj))` for every fluid particle j within 2h of `pt`

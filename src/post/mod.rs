@@ -2,6 +2,8 @@
 //! do it.
 
 pub mod energy;
+pub mod flow;
+pub mod forces;
 pub mod iso;
 pub mod measure;
 pub mod partdiff;
