@@ -165,13 +165,7 @@ fn the_3d_dam_break_script_runs_unchanged_through_the_tools_folder() {
         .iter()
         .map(|t| {
             let (a, b, c) = (p(t[0]), p(t[1]), p(t[2]));
-            let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
-            let w = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
-            let n = [
-                u[1] * w[2] - u[2] * w[1],
-                u[2] * w[0] - u[0] * w[2],
-                u[0] * w[1] - u[1] * w[0],
-            ];
+            let n = sphyrna::post::vec3::triangle_normal(a, b, c);
             (0..3)
                 .map(|k| (a[k] + b[k] + c[k]) / 3.0 * n[k])
                 .sum::<f64>()

@@ -68,13 +68,7 @@ pub struct IsoArgs {
 fn plane_of_3_points(f: &Flag, v: &[f64]) -> Result<([f64; 3], [f64; 3])> {
     let p = |i: usize| [v[3 * i], v[3 * i + 1], v[3 * i + 2]];
     let (a, b, c) = (p(0), p(1), p(2));
-    let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
-    let w = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
-    let n = [
-        u[1] * w[2] - u[2] * w[1],
-        u[2] * w[0] - u[0] * w[2],
-        u[0] * w[1] - u[1] * w[0],
-    ];
+    let n = crate::post::vec3::triangle_normal(a, b, c);
     if n.iter().all(|&x| x == 0.0) {
         return Err(f.error(TOOL, "the three points are on one line"));
     }

@@ -16,6 +16,7 @@
 //! in and out. The first PART has no previous one: its Nout, Input and Output are 0.
 
 use crate::error::{Error, Result};
+use crate::post::vec3::{cross, dot, sub};
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -35,20 +36,6 @@ pub const HEX_FACES: [[usize; 4]; 6] = [
     [2, 3, 7, 6],
     [3, 0, 4, 7],
 ];
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
 
 impl Hexahedron {
     /// The hexahedron of `corners`; None when a face is degenerate.

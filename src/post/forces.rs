@@ -13,6 +13,7 @@ use crate::physics::force::boundary_pressure_force;
 use crate::physics::viscosity::{artificial_viscosity_pi, laminar_viscosity_factor};
 use crate::post::PartData;
 use crate::post::measure::FluidBins;
+use crate::post::vec3::{cross, dot, sub};
 use rayon::prelude::*;
 
 /// The viscous term of the force.
@@ -77,20 +78,12 @@ pub fn boundary_particle_forces(
 /// The moment about the axis through `p1` and `p2` (unit vector from p1 to p2) of the forces
 /// `f` at the positions `x`: sum ((x - p1) x f) . e.
 pub fn moment_about_axis(x: &[[f64; 3]], f: &[[f64; 3]], p1: [f64; 3], p2: [f64; 3]) -> f64 {
-    let d = [p2[0] - p1[0], p2[1] - p1[1], p2[2] - p1[2]];
-    let len = d.iter().map(|c| c * c).sum::<f64>().sqrt();
+    let d = sub(p2, p1);
+    let len = dot(d, d).sqrt();
     let e = d.map(|c| c / len);
     x.iter()
         .zip(f)
-        .map(|(x, f)| {
-            let r = [x[0] - p1[0], x[1] - p1[1], x[2] - p1[2]];
-            let m = [
-                r[1] * f[2] - r[2] * f[1],
-                r[2] * f[0] - r[0] * f[2],
-                r[0] * f[1] - r[1] * f[0],
-            ];
-            m[0] * e[0] + m[1] * e[1] + m[2] * e[2]
-        })
+        .map(|(x, f)| dot(cross(sub(*x, p1), *f), e))
         .sum()
 }
 

@@ -12,6 +12,7 @@
 
 use crate::post::PartData;
 use crate::post::measure::FluidBins;
+use crate::post::vec3::{dot, triangle_normal};
 use rayon::prelude::*;
 use std::collections::HashMap;
 
@@ -250,7 +251,7 @@ fn tetra_triangles(mesh: &mut IsoMesh, tet: [usize; 4], x: [[f64; 3]; 4], v: [f6
         std::array::from_fn(|c| s.iter().map(|&i| x[i][c]).sum::<f64>() / s.len() as f64)
     };
     let (ci, co) = (centre(&inside), centre(&outside));
-    let out = [co[0] - ci[0], co[1] - ci[1], co[2] - ci[2]];
+    let out = crate::post::vec3::sub(co, ci);
     // Each triangle is turned as its copy through the edges' midpoints, which lie on the
     // plane halfway between the inside and outside corners and so is never degenerate (the
     // real one is where the level passes through a corner).
@@ -263,15 +264,8 @@ fn tetra_triangles(mesh: &mut IsoMesh, tet: [usize; 4], x: [[f64; 3]; 4], v: [f6
         std::array::from_fn(|c| 0.5 * (x[ia][c] + x[ib][c]))
     };
     for t in tris {
-        let (p, q, r) = (mid(t[0]), mid(t[1]), mid(t[2]));
-        let u = [q[0] - p[0], q[1] - p[1], q[2] - p[2]];
-        let w = [r[0] - p[0], r[1] - p[1], r[2] - p[2]];
-        let n = [
-            u[1] * w[2] - u[2] * w[1],
-            u[2] * w[0] - u[0] * w[2],
-            u[0] * w[1] - u[1] * w[0],
-        ];
-        let flip = n[0] * out[0] + n[1] * out[1] + n[2] * out[2] < 0.0;
+        let n = triangle_normal(mid(t[0]), mid(t[1]), mid(t[2]));
+        let flip = dot(n, out) < 0.0;
         mesh.cells.push(if flip {
             vec![t[0], t[2], t[1]]
         } else {
@@ -406,13 +400,7 @@ mod tests {
                 *edges.entry((t[e], t[(e + 1) % 3])).or_default() += 1;
             }
             let (p, q, r) = (pos[t[0] as usize], pos[t[1] as usize], pos[t[2] as usize]);
-            let u: [f64; 3] = std::array::from_fn(|k| q[k] - p[k]);
-            let w: [f64; 3] = std::array::from_fn(|k| r[k] - p[k]);
-            let n = [
-                u[1] * w[2] - u[2] * w[1],
-                u[2] * w[0] - u[0] * w[2],
-                u[0] * w[1] - u[1] * w[0],
-            ];
+            let n = triangle_normal(p, q, r);
             area += 0.5 * n.iter().map(|x| x * x).sum::<f64>().sqrt();
             let cen: [f64; 3] = std::array::from_fn(|k| (p[k] + q[k] + r[k]) / 3.0 - c[k]);
             vol += (0..3).map(|k| cen[k] * n[k]).sum::<f64>() / 6.0;

@@ -1,0 +1,23 @@
+//! Three-vector arithmetic of the post-processing geometry (surfaces, boxes, moments).
+
+pub fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+pub fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+pub fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// The normal (q - p) x (r - p) of the triangle p, q, r: twice its area in length, turned
+/// by the right-hand rule.
+pub fn triangle_normal(p: [f64; 3], q: [f64; 3], r: [f64; 3]) -> [f64; 3] {
+    cross(sub(q, p), sub(r, p))
+}
