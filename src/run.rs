@@ -284,7 +284,14 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
         map_max: setup.limits.map_max,
         symplectic: matches!(case.params.step, StepAlgorithm::Symplectic),
     };
-    let writer = PartWriter::create(&case, &opts.out, header, cpart0, opts.restart)?;
+    let writer = PartWriter::create(
+        &case,
+        &opts.out,
+        header,
+        cpart0,
+        opts.restart,
+        opts.overrides.save.unwrap_or_default(),
+    )?;
     let mut gauges = crate::probes::GaugeSystem::new(
         &case.special.gauges,
         &case.blocks,
@@ -340,7 +347,8 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
     let mut next_out = (cpart + 1) as f64 * tout;
     let mut t_part = Instant::now();
     let (mut output, mut parts_written) = (0.0f64, 0u32);
-    while be.time() < tmax - 1e-12 * tmax.max(1.0) {
+    let max_steps = opts.overrides.nsteps.map(|n| step0 + n);
+    while be.time() < tmax - 1e-12 * tmax.max(1.0) && max_steps.is_none_or(|m| steps < m) {
         let np = be.np();
         let dt = be.step().map_err(|e| match e {
             Error::Run(m) => Error::Run(format!(
@@ -369,7 +377,8 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
             ));
         }
         let t = be.time();
-        if t >= next_out - 1e-9 * tout || t >= tmax - 1e-12 * tmax.max(1.0) {
+        let last = t >= tmax - 1e-12 * tmax.max(1.0) || max_steps == Some(steps);
+        if t >= next_out - 1e-9 * tout || last {
             cpart += 1;
             let mut out = be.drain_excluded();
             nout_total += out.len();
@@ -430,6 +439,13 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
     }
     if let Some(b) = bar {
         b.finish_and_clear();
+    }
+    if max_steps == Some(steps) && be.time() < tmax - 1e-12 * tmax.max(1.0) {
+        log.line(format!(
+            "Run stopped after {} steps (the step limit) at t={:.6} s",
+            steps - step0,
+            be.time()
+        ))?;
     }
     if let Some(g) = &mut gauges {
         g.flush()?;

@@ -390,3 +390,71 @@ fn the_piston_wave_script_runs_unchanged_through_the_tools_folder() {
     assert!(piston.iter().all(|r| r[2] < 0.0), "{piston:?}");
     let _ = std::fs::remove_dir_all(case.parent().unwrap().parent().unwrap().parent().unwrap());
 }
+
+/// The solver's `-sv:` formats and `-nsteps:`: `-sv:vtk,csv` writes `PartVtk_XXXX.vtk` and
+/// `PartCsv_XXXX.csv` and no bi4 file, `-sv:none` nothing in `data/`; `-nsteps:5` stops after
+/// five steps with a last PART, saying so in Run.out.
+#[test]
+fn the_solver_writes_the_formats_of_sv_and_stops_at_nsteps() {
+    let dir = std::env::temp_dir().join(format!("sphyrna-dsph-sv-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(
+        data().join("dsph/v5.4/main/01_DamBreak/CaseDambreakVal2D_Def.xml"),
+        dir.join("CaseDambreakVal2D_Def.xml"),
+    )
+    .unwrap();
+    let sphyrna = |args: &[&str]| {
+        let o = Command::new(env!("CARGO_BIN_EXE_sphyrna"))
+            .arg("dsph")
+            .args(args)
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    sphyrna(&["GenCase", "CaseDambreakVal2D_Def", "g/CaseDambreakVal2D"]);
+    sphyrna(&[
+        "DualSPHysics",
+        "g/CaseDambreakVal2D",
+        "a",
+        "-sv:vtk,csv",
+        "-nsteps:5",
+    ]);
+    let names = |d: &str| -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir.join(d))
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+            .collect();
+        v.sort();
+        v
+    };
+    assert_eq!(
+        names("a/data"),
+        [
+            "PartCsv_0000.csv",
+            "PartCsv_0001.csv",
+            "PartVtk_0000.vtk",
+            "PartVtk_0001.vtk"
+        ]
+    );
+    let csv = std::fs::read_to_string(dir.join("a/data/PartCsv_0001.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 4 + 21001, "a row a particle");
+    assert!(
+        csv.lines()
+            .nth(3)
+            .unwrap()
+            .starts_with("Pos.x [m];Pos.y [m];Pos.z [m];Idp;")
+    );
+    let log = std::fs::read_to_string(dir.join("a/Run.out")).unwrap();
+    assert!(log.contains("Run stopped after 5 steps"), "{log}");
+    sphyrna(&[
+        "DualSPHysics",
+        "g/CaseDambreakVal2D",
+        "b",
+        "-sv:none",
+        "-nsteps:2",
+    ]);
+    assert!(names("b/data").is_empty(), "{:?}", names("b/data"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

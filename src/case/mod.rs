@@ -169,6 +169,10 @@ pub struct Overrides {
     pub step: Option<StepChoice>,
     /// The formulation options of DualSPHysics's command line (`-cubic`, `-viscoart:`, ...).
     pub params: ParamOverrides,
+    /// Stop after this many steps (DualSPHysics's `-nsteps:`), writing a last PART.
+    pub nsteps: Option<u64>,
+    /// What each PART writes (DualSPHysics's `-sv:`); binx and info when None.
+    pub save: Option<crate::output::part::SaveFormats>,
 }
 
 /// Execution parameters set on the command line, as DualSPHysics's solver options set them

@@ -16,6 +16,7 @@ use super::flags::{Arity, CommandLine, Flag, FlagSpec, parse, selection, spec};
 use super::{Tool, help_or_version, prepare_parent};
 use crate::error::{Error, Result};
 use crate::output::bi4::{Array, Item, Value, decode_file};
+use crate::output::csvfmt::fmt_e7;
 use crate::output::vtk::{VtkArray, write_points};
 use crate::post::{PartData, PhaseEos, part_files_in};
 use std::path::{Path, PathBuf};
@@ -502,18 +503,6 @@ fn part_times(tool: &str, dir: &Path, input: &Input) -> Result<Vec<(u32, f64)>> 
         )));
     }
     Ok(v)
-}
-
-/// PartVTK's numbers, as C's `%15.7E`: seven decimals, an exponent of at least two digits,
-/// right-aligned in 15 characters.
-pub fn fmt_e7(x: f64) -> String {
-    let s = format!("{x:.7E}");
-    let (m, e) = s.split_once('E').unwrap_or((&s, "0"));
-    let (sign, digits) = match e.strip_prefix('-') {
-        Some(d) => ('-', d),
-        None => ('+', e),
-    };
-    format!("{:>15}", format!("{m}E{sign}{digits:0>2}"))
 }
 
 /// What every output of one PART reads, computed once a PART: each particle's type, mk and

@@ -11,6 +11,7 @@ use super::{Tool, help_or_version, prepare_parent};
 use crate::case::params::{DensityDiffusion, KernelKind, ViscoKind};
 use crate::case::{Overrides, StepChoice};
 use crate::error::{Error, Result};
+use crate::output::part::SaveFormats;
 use crate::run::{Device, RunOptions};
 use std::path::PathBuf;
 
@@ -88,11 +89,12 @@ const USAGE: &str = "  DualSPHysics [name_case [dir_out]] [options]
   Simulation:    -name <case>, -runname <name>, -dirout <dir>, -dirdataout data,
                  -tmax:<float>, -tout:<float>, -cfl:<float>, -ftpause:<float>,
                  -rhopout:min:max, -saveposdouble:<0/1>
-  Output:        -sv:binx,info, -svres[:1], -svnormals:0, -svtimers:0, -svdomainvtk:0,
+  Output:        -sv:binx,info,vtk,csv|none (data/Part_XXXX.bi4, PartInfo.ibi4,
+                 PartVtk_XXXX.vtk, PartCsv_XXXX.csv), -nsteps:<int>, -svres[:1], -svnormals:0, -svtimers:0, -svdomainvtk:0,
                  -svpips:0, -createdirs:<0/1>, -csvsep:0, -svsteps:0, -nortimes:0
   Not supported by sphyrna (an error): -opt, mDBC (-mdbc...), -initnorpla, -initnorpart,
   -viscolamsps, -ddtramp, shifting other than none, -partbegin, -restartchrono, -toutx,
-  -domain_fixed, -svextraparts, -sv:vtk|csv|none, -nsteps, -vres...";
+  -domain_fixed, -svextraparts, -vres...";
 
 /// What a solver command line asks for.
 #[derive(Debug, Clone, PartialEq)]
@@ -123,6 +125,39 @@ fn positive(f: &Flag) -> Result<f64> {
     } else {
         Err(f.error(TOOL, "must be a positive number"))
     }
+}
+
+/// The formats of `-sv:` (binx, info, vtk, csv; none alone, for no PART output), which
+/// replace the default binx,info.
+fn save_formats(f: &Flag) -> Result<SaveFormats> {
+    let mut s = SaveFormats {
+        binx: false,
+        info: false,
+        vtk: false,
+        csv: false,
+    };
+    let words: Vec<String> = f
+        .value()
+        .split(',')
+        .map(|w| w.trim().to_ascii_lowercase())
+        .collect();
+    for w in &words {
+        match w.as_str() {
+            "binx" => s.binx = true,
+            "info" => s.info = true,
+            "vtk" => s.vtk = true,
+            "csv" => s.csv = true,
+            "none" if words.len() == 1 => {}
+            "none" => return Err(f.error(TOOL, "'none' with other formats")),
+            _ => {
+                return Err(f.error(
+                    TOOL,
+                    format!("unknown output format '{w}' (binx, info, vtk, csv, none)"),
+                ));
+            }
+        }
+    }
+    Ok(s)
 }
 
 /// The solver command line of `cl`.
@@ -224,17 +259,7 @@ pub fn parse_args(cl: &CommandLine) -> Result<SolverArgs> {
                 p.rhop_out = Some((v[0], v[1]));
             }
             "domain_fixed" => return Err(f.unsupported(TOOL, "a fixed domain")),
-            "sv" => {
-                for w in f.value().split(',').map(|w| w.trim().to_ascii_lowercase()) {
-                    match w.as_str() {
-                        "binx" | "info" => {}
-                        "none" | "vtk" | "csv" => {
-                            return Err(f.unsupported(TOOL, &format!("the output format '{w}'")));
-                        }
-                        _ => return Err(f.error(TOOL, format!("unknown output format '{w}'"))),
-                    }
-                }
-            }
+            "sv" => ov.save = Some(save_formats(f)?),
             "svnormals" => f.only(TOOL, "0", "saving boundary normals")?,
             "svres" if !f.switch(TOOL)? => {
                 return Err(f.unsupported(TOOL, "a run without Run.csv"));
@@ -246,7 +271,13 @@ pub fn parse_args(cl: &CommandLine) -> Result<SolverArgs> {
             }
             "createdirs" => createdirs = f.switch(TOOL)?,
             "csvsep" => f.only(TOOL, "0", "a comma as CSV separator")?,
-            "nsteps" => return Err(f.unsupported(TOOL, "a maximum number of steps")),
+            "nsteps" => {
+                let n: u64 = f.number(TOOL)?;
+                if n == 0 {
+                    return Err(f.error(TOOL, "the number of steps must be at least 1"));
+                }
+                ov.nsteps = Some(n);
+            }
             "svsteps" => f.only(TOOL, "0", "a PART each step")?,
             "nortimes" => f.only(TOOL, "0", "Part files without execution times")?,
             "vres" | "vres_fast" | "vres_order" | "vres_threshold" => {
@@ -369,6 +400,19 @@ mod tests {
             args("c o -viscoart:0.1").unwrap().overrides.params.visco,
             Some((ViscoKind::Artificial, 0.1))
         );
+        let o = args("c o -sv:binx,vtk,csv -nsteps:10").unwrap().overrides;
+        assert_eq!(o.nsteps, Some(10));
+        assert_eq!(
+            o.save,
+            Some(SaveFormats {
+                binx: true,
+                info: false,
+                vtk: true,
+                csv: true
+            })
+        );
+        let none = args("c o -sv:none").unwrap().overrides.save.unwrap();
+        assert!(!(none.binx || none.info || none.vtk || none.csv));
     }
 
     #[test]
@@ -378,10 +422,11 @@ mod tests {
             ("c o -mdbc", "'-mdbc'"),
             ("c o -shifting:full", "'-shifting:full'"),
             ("c o -viscolamsps:1e-6", "'-viscolamsps:1e-6'"),
-            ("c o -sv:binx,vtk", "'-sv:binx,vtk'"),
+            ("c o -sv:binx,vtu", "'-sv:binx,vtu'"),
+            ("c o -sv:none,vtk", "'-sv:none,vtk'"),
+            ("c o -nsteps:0", "'-nsteps:0'"),
             ("c o -partbegin:5 dir", "'-partbegin:5 dir'"),
             ("c o -dirdataout other", "'-dirdataout other'"),
-            ("c o -nsteps:10", "'-nsteps:10'"),
             ("c o -svres:0", "'-svres:0'"),
             ("c o -tmax:-1", "'-tmax:-1'"),
             ("c o -rhopout:900:800", "'-rhopout:900:800'"),

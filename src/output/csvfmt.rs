@@ -1,6 +1,18 @@
 //! Number formats of DualSPHysics's text outputs (formats.md §8): C's `%g`, `%f`, and
 //! thousands separators in integer counts.
 
+/// PartVTK's CSV numbers, as C's `%15.7E`: seven decimals, an exponent of at least two digits,
+/// right-aligned in 15 characters.
+pub fn fmt_e7(x: f64) -> String {
+    let s = format!("{x:.7E}");
+    let (m, e) = s.split_once('E').unwrap_or((&s, "0"));
+    let (sign, digits) = match e.strip_prefix('-') {
+        Some(d) => ('-', d),
+        None => ('+', e),
+    };
+    format!("{:>15}", format!("{m}E{sign}{digits:0>2}"))
+}
+
 /// C `printf("%g")`: 6 significant digits, trailing zeros removed, exponent form when the
 /// decimal exponent is below -4 or at least 6.
 pub fn fmt_g(x: f64) -> String {

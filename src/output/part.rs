@@ -171,23 +171,91 @@ pub fn case_bi4(case: &Case) -> Vec<u8> {
     encode_file(&root)
 }
 
+/// What a run writes each PART (DualSPHysics's `-sv:`): `binx`, the Part files
+/// (`data/Part_XXXX.bi4`, with `Part_Head.ibi4` and `PartOut_000.obi4`); `info`,
+/// `data/PartInfo.ibi4`; `vtk`, `data/PartVtk_XXXX.vtk`; `csv`, `data/PartCsv_XXXX.csv`
+/// (PartVTK's layouts, with Idp, Vel, Rhop, Press and Type). The default is binx and info.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SaveFormats {
+    pub binx: bool,
+    pub info: bool,
+    pub vtk: bool,
+    pub csv: bool,
+}
+
+impl Default for SaveFormats {
+    fn default() -> Self {
+        SaveFormats {
+            binx: true,
+            info: true,
+            vtk: false,
+            csv: false,
+        }
+    }
+}
+
+/// What the VTK and CSV outputs need to give each particle its pressure and type: the Tait
+/// constants, the fixed/moving/floating id limits, and a two-phase run's phase of each id.
+#[derive(Debug, Clone)]
+struct ParticleEos {
+    tait: (f32, f32, f32),
+    id_limits: [u64; 3],
+    phases: Option<std::sync::Arc<(Vec<u8>, crate::physics::multiphase::MpConsts)>>,
+}
+
+impl ParticleEos {
+    fn new(case: &Case) -> Self {
+        let c = &case.constants;
+        let n = |k: BlockKind| case.count(k) as u64;
+        let fixed = n(BlockKind::Fixed);
+        let moving = fixed + n(BlockKind::Moving);
+        let phases = case.multiphase().and_then(|t| {
+            crate::physics::multiphase::MpConsts::new(case)
+                .map(|m| std::sync::Arc::new((t.particle_phase(&case.blocks, case.np()), m)))
+        });
+        ParticleEos {
+            tait: (c.rhop0 as f32, c.b as f32, c.gamma as f32),
+            id_limits: [fixed, moving, case.nbound() as u64],
+            phases,
+        }
+    }
+    fn press(&self, snap: &Snapshot) -> Vec<f32> {
+        crate::physics::multiphase::pressures(
+            &snap.rho,
+            &snap.idp,
+            self.tait,
+            self.phases.as_ref().map(|p| (p.0.as_slice(), &p.1)),
+        )
+    }
+    /// 0 fixed, 1 moving, 2 floating, 3 fluid.
+    fn kind(&self, idp: u32) -> u8 {
+        self.id_limits
+            .iter()
+            .position(|&l| (idp as u64) < l)
+            .unwrap_or(3) as u8
+    }
+}
+
 /// Writer of the `data/` folder of a run.
 #[derive(Debug, Clone)]
 pub struct PartWriter {
     pub dir: PathBuf,
     header: RunHeader,
     save_pos_double: bool,
+    formats: SaveFormats,
+    eos: ParticleEos,
 }
 
 impl PartWriter {
-    /// Creates `data/` with `Part_Head.ibi4`, and (unless restarting) a new `PartInfo.ibi4`
-    /// and `PartOut_000.obi4`.
+    /// Creates `data/` with (for `binx`) `Part_Head.ibi4`, and, unless restarting, a new
+    /// `PartOut_000.obi4` (`binx`) and `PartInfo.ibi4` (`info`).
     pub fn create(
         case: &Case,
         out: &Path,
         header: RunHeader,
         first_part: u32,
         restart: bool,
+        formats: SaveFormats,
     ) -> Result<Self> {
         let dir = out.join("data");
         std::fs::create_dir_all(&dir).map_err(|e| crate::error::Error::io(&dir, e))?;
@@ -195,19 +263,23 @@ impl PartWriter {
             dir,
             header,
             save_pos_double: case.params.save_pos_double,
+            formats,
+            eos: ParticleEos::new(case),
         };
-        write_atomic(
-            &w.dir.join("Part_Head.ibi4"),
-            &encode_file(&w.head(case, first_part)),
-        )?;
+        if formats.binx {
+            write_atomic(
+                &w.dir.join("Part_Head.ibi4"),
+                &encode_file(&w.head(case, first_part)),
+            )?;
+            let pout = w.dir.join("PartOut_000.obi4");
+            if !restart || !pout.exists() {
+                write_atomic(&pout, &encode_list("JPartOutBi4", &[w.partout_root(case)]))?;
+            }
+        }
         let info = w.dir.join("PartInfo.ibi4");
-        if !restart || !info.exists() {
+        if formats.info && (!restart || !info.exists()) {
             let root = part_root(case, &w.header, false, false);
             write_atomic(&info, &encode_list("JPartDataBi4_Info", &[root]))?;
-        }
-        let pout = w.dir.join("PartOut_000.obi4");
-        if !restart || !pout.exists() {
-            write_atomic(&pout, &encode_list("JPartOutBi4", &[w.partout_root(case)]))?;
         }
         Ok(w)
     }
@@ -308,10 +380,46 @@ impl PartWriter {
         part_root(case, &self.header, false, true)
     }
 
-    /// Writes `Part_XXXX.bi4` under `root` (`part_file_root`, so that a thread without the
-    /// case can write: `output::queue`), appends to `PartInfo.ibi4` and, when particles left
-    /// since the previous PART, to `PartOut_000.obi4`.
+    /// Writes the PART in the formats asked for: `Part_XXXX.bi4` under `root`
+    /// (`part_file_root`, so that a thread without the case can write: `output::queue`) and,
+    /// when particles left since the previous PART, their record in `PartOut_000.obi4`; its
+    /// record in `PartInfo.ibi4`; `PartVtk_XXXX.vtk`; `PartCsv_XXXX.csv`.
     pub fn write_part(
+        &self,
+        root: Item,
+        s: &PartStats,
+        snap: Snapshot,
+        out: &[Excluded],
+    ) -> Result<()> {
+        if self.formats.vtk || self.formats.csv {
+            let press = self.eos.press(&snap);
+            let kind: Vec<u8> = snap.idp.iter().map(|&i| self.eos.kind(i)).collect();
+            if self.formats.vtk {
+                let path = self.dir.join(format!("PartVtk_{:04}.vtk", s.cpart));
+                super::vtk::write_particles(&path, &snap, &press, &kind)?;
+            }
+            if self.formats.csv {
+                let path = self.dir.join(format!("PartCsv_{:04}.csv", s.cpart));
+                write_atomic(
+                    &path,
+                    particles_csv(s.time, &snap, &press, &kind).as_bytes(),
+                )?;
+            }
+        }
+        if self.formats.info {
+            let mut info = Item::new(&format!("PART_{:04}", s.cpart)).hidden();
+            part_values(&mut info, s, self.header.symplectic, false);
+            let mut buf = Vec::new();
+            info.encode(&mut buf);
+            append_atomic(&self.dir.join("PartInfo.ibi4"), &buf)?;
+        }
+        if self.formats.binx {
+            self.write_binx(root, s, snap, out)?;
+        }
+        Ok(())
+    }
+
+    fn write_binx(
         &self,
         mut root: Item,
         s: &PartStats,
@@ -334,13 +442,6 @@ impl PartWriter {
             .array("Rhop", Array::Float(snap.rho));
         root.items.push(part);
         write_atomic(&self.part_path(s.cpart), &encode_file(&root))?;
-
-        let mut info = Item::new(&format!("PART_{:04}", s.cpart)).hidden();
-        part_values(&mut info, s, self.header.symplectic, false);
-        let mut buf = Vec::new();
-        info.encode(&mut buf);
-        append_atomic(&self.dir.join("PartInfo.ibi4"), &buf)?;
-
         if !out.is_empty() {
             let mut it = Item::new(&format!("PART_{:04}", s.cpart)).hidden();
             it.set("Cpart", Value::Uint(s.cpart))
@@ -367,6 +468,43 @@ impl PartWriter {
         }
         Ok(())
     }
+}
+
+/// The particles of one PART in PartVTK's CSV layout: a line of time and counts, a blank
+/// line, the column names, then a row a particle (floats as `%15.7E`, `;` after each field).
+fn particles_csv(time: f64, snap: &Snapshot, press: &[f32], kind: &[u8]) -> String {
+    use super::csvfmt::{fmt_e7, fmt_g};
+    let count = |k: u8| kind.iter().filter(|&&x| x == k).count();
+    let np = snap.idp.len();
+    let mut t = String::from("TimeStep [s];Np;Nbound;Nfixed;Nmoving;Nfloat;Nfluid\n");
+    t += &format!(
+        "{};{np};{};{};{};{};{}\n\n",
+        fmt_g(time),
+        np - count(3),
+        count(0),
+        count(1),
+        count(2),
+        count(3)
+    );
+    t += "Pos.x [m];Pos.y [m];Pos.z [m];Idp;Vel.x [m/s];Vel.y [m/s];Vel.z [m/s];Rhop [kg/m^3];Press [Pa];Type;\n";
+    for i in 0..np {
+        let p = snap.pos[i];
+        let v = snap.vel[i];
+        t += &format!(
+            "{};{};{};{};{};{};{};{};{};{};\n",
+            fmt_e7(p[0]),
+            fmt_e7(p[1]),
+            fmt_e7(p[2]),
+            snap.idp[i],
+            fmt_e7(v[0] as f64),
+            fmt_e7(v[1] as f64),
+            fmt_e7(v[2] as f64),
+            fmt_e7(snap.rho[i] as f64),
+            fmt_e7(press[i] as f64),
+            kind[i]
+        );
+    }
+    t
 }
 
 /// `dd-mm-yyyy hh:mm:ss` in UTC (no time-zone database needed).

@@ -111,6 +111,34 @@ impl MpConsts {
     }
 }
 
+/// The pressure of every particle of a snapshot: the Tait EOS of `single` (rho0, B, gamma),
+/// or, in a two-phase run (`phases`: each id's phase and the model's constants), each
+/// particle's phase EOS.
+pub fn pressures(
+    rho: &[f32],
+    idp: &[u32],
+    single: (f32, f32, f32),
+    phases: Option<(&[u8], &MpConsts)>,
+) -> Vec<f32> {
+    match phases {
+        Some((phase_of_id, m)) => rho
+            .iter()
+            .zip(idp)
+            .map(|(&r, &id)| {
+                phase_pressure(
+                    r,
+                    &m.phases[phase_of_id[id as usize] as usize],
+                    m.p_background,
+                )
+            })
+            .collect(),
+        None => rho
+            .iter()
+            .map(|&r| crate::physics::eos::tait_pressure(r, single.0, single.1, single.2))
+            .collect(),
+    }
+}
+
 /// Per-phase equation of state (seed paper eq. 8; Colagrossi & Landrini 2003; Mokos et al.
 /// 2015): p = B_k [(rho/rho0_k)^gamma_k - 1] + p_b - a_k rho^2, with gamma 7 (liquid) or
 /// 1.4 (gas), p_b the optional background pressure and a_k the optional gas cohesion.

@@ -13,7 +13,6 @@ pub mod vec3;
 use crate::backend::Snapshot;
 use crate::error::{Error, Result};
 use crate::output::bi4::decode_file;
-use crate::physics::eos::tait_pressure;
 use std::path::{Path, PathBuf};
 
 /// One Part file with the constants its root carries.
@@ -119,23 +118,14 @@ impl PartData {
     /// Pressure of every particle: the Tait EOS of the run header, or each particle's phase
     /// EOS in a two-phase run.
     pub fn press(&self) -> Vec<f32> {
-        if let Some(e) = &self.phases {
-            return self
-                .snap
-                .rho
-                .iter()
-                .zip(&self.snap.idp)
-                .map(|(&r, &id)| {
-                    let ph = &e.consts.phases[e.phase_of_id[id as usize] as usize];
-                    crate::physics::multiphase::phase_pressure(r, ph, e.consts.p_background)
-                })
-                .collect();
-        }
-        self.snap
-            .rho
-            .iter()
-            .map(|&r| tait_pressure(r, self.rho0 as f32, self.b as f32, self.gamma as f32))
-            .collect()
+        crate::physics::multiphase::pressures(
+            &self.snap.rho,
+            &self.snap.idp,
+            (self.rho0 as f32, self.b as f32, self.gamma as f32),
+            self.phases
+                .as_ref()
+                .map(|e| (e.phase_of_id.as_slice(), &e.consts)),
+        )
     }
     /// Mass of particle `i`: the boundary mass for a boundary particle, else `mass`.
     pub fn particle_mass(&self, i: usize) -> f64 {
