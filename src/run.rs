@@ -173,11 +173,33 @@ struct Resume {
     snap: Snapshot,
 }
 
+/// The state of the last Part file of `out` (`--restart`).
 fn read_resume(out: &Path, case: &Case) -> Result<Resume> {
     let path = crate::post::part_files(out)
         .map_err(|e| Error::Run(format!("--restart: {e}")))?
         .pop()
         .expect("part_files returns at least one file");
+    read_resume_file(&path, case)
+}
+
+/// `Part_XXXX.bi4` of PART `n` in `dir`, or in `dir/data` (DualSPHysics's `-partbegin:n dir`
+/// names either the data folder or the run's folder).
+fn part_file_of(dir: &Path, n: u32) -> Result<PathBuf> {
+    let name = format!("Part_{n:04}.bi4");
+    [dir.join(&name), dir.join("data").join(&name)]
+        .into_iter()
+        .find(|p| p.is_file())
+        .ok_or_else(|| {
+            Error::Run(format!(
+                "-partbegin:{n}: no {name} in {} nor in its data folder",
+                dir.display()
+            ))
+        })
+}
+
+/// The state a run resumes from, in the Part file `path`.
+fn read_resume_file(path: &Path, case: &Case) -> Result<Resume> {
+    let path = path.to_path_buf();
     let p = case::gencase_out::read_case_bi4(&path, usize::MAX)?;
     let items = decode_file(&path, "JPartDataBi4")?;
     let part = items[0]
@@ -250,10 +272,14 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
     }
 
     let npb = case.nbound();
-    let resume = if opts.restart {
-        Some(read_resume(&opts.out, &case)?)
-    } else {
-        None
+    let resume = match (&opts.overrides.part_begin, opts.restart) {
+        (_, true) => Some(read_resume(&opts.out, &case)?),
+        (Some((dir, n)), false) => {
+            let path = part_file_of(dir, *n)?;
+            log.line(format!("Start from {}", path.display()))?;
+            Some(read_resume_file(&path, &case)?)
+        }
+        (None, false) => None,
     };
     let (snap0, t0, cpart0, step0, dt0) = match resume {
         Some(r) => (r.snap, r.time, r.cpart, r.step, r.dt_next),

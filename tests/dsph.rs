@@ -391,11 +391,11 @@ fn the_piston_wave_script_runs_unchanged_through_the_tools_folder() {
     let _ = std::fs::remove_dir_all(case.parent().unwrap().parent().unwrap().parent().unwrap());
 }
 
-/// The solver's `-sv:` formats and `-nsteps:`: `-sv:vtk,csv` writes `PartVtk_XXXX.vtk` and
-/// `PartCsv_XXXX.csv` and no bi4 file, `-sv:none` nothing in `data/`; `-nsteps:5` stops after
-/// five steps with a last PART, saying so in Run.out.
+/// The solver's `-sv:` formats, `-nsteps:` and `-partbegin:`: `-sv:vtk,csv` writes
+/// `PartVtk_XXXX.vtk` and `PartCsv_XXXX.csv` and no bi4 file, `-sv:none` nothing in `data/`;
+/// `-nsteps:5` stops after five steps with a last PART, saying so in Run.out.
 #[test]
-fn the_solver_writes_the_formats_of_sv_and_stops_at_nsteps() {
+fn the_solver_takes_sv_nsteps_and_partbegin() {
     let dir = std::env::temp_dir().join(format!("sphyrna-dsph-sv-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
@@ -456,5 +456,38 @@ fn the_solver_writes_the_formats_of_sv_and_stops_at_nsteps() {
         "-nsteps:2",
     ]);
     assert!(names("b/data").is_empty(), "{:?}", names("b/data"));
+    // -partbegin:1 c: a run from PART 1 of run c, in a new folder whose files begin at PART
+    // 1 (that state, written again unchanged) and go on to TimeMax, near c's own PART 2.
+    sphyrna(&["DualSPHysics", "g/CaseDambreakVal2D", "c"]);
+    sphyrna(&[
+        "DualSPHysics",
+        "g/CaseDambreakVal2D",
+        "d",
+        "-partbegin:1",
+        "c/data",
+    ]);
+    assert_eq!(
+        names("d/data"),
+        [
+            "PartInfo.ibi4",
+            "PartOut_000.obi4",
+            "Part_0001.bi4",
+            "Part_0002.bi4",
+            "Part_Head.ibi4"
+        ]
+    );
+    let read = |f: &str| sphyrna::post::PartData::read(&dir.join(f)).unwrap();
+    let (c1, d1) = (read("c/data/Part_0001.bi4"), read("d/data/Part_0001.bi4"));
+    assert_eq!((c1.time, &c1.snap.pos), (d1.time, &d1.snap.pos));
+    let (c2, d2) = (read("c/data/Part_0002.bi4"), read("d/data/Part_0002.bi4"));
+    assert!((c2.time - d2.time).abs() < 1e-3, "{} {}", c2.time, d2.time);
+    let far = c2
+        .snap
+        .pos
+        .iter()
+        .zip(&d2.snap.pos)
+        .map(|(a, b)| (0..3).map(|k| (a[k] - b[k]).abs()).fold(0.0, f64::max))
+        .fold(0.0, f64::max);
+    assert!(far < 1e-3, "PART 2 of the two runs {far} m apart");
     let _ = std::fs::remove_dir_all(&dir);
 }

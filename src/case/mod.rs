@@ -171,6 +171,9 @@ pub struct Overrides {
     pub params: ParamOverrides,
     /// Stop after this many steps (DualSPHysics's `-nsteps:`), writing a last PART.
     pub nsteps: Option<u64>,
+    /// Start from PART n of another run (DualSPHysics's `-partbegin:n dir`): its Part file in
+    /// `dir` or `dir/data`, the new run's files beginning at PART n.
+    pub part_begin: Option<(std::path::PathBuf, u32)>,
     /// What each PART writes (DualSPHysics's `-sv:`); binx and info when None.
     pub save: Option<crate::output::part::SaveFormats>,
 }

@@ -87,13 +87,14 @@ const USAGE: &str = "  DualSPHysics [name_case [dir_out]] [options]
                  -viscoart:<float>, -viscolam:<float>, -viscoboundfactor:<float>,
                  -ddt:none|1|2|3, -ddtvalue:<float>, -shifting:none
   Simulation:    -name <case>, -runname <name>, -dirout <dir>, -dirdataout data,
+                 -partbegin:<n> <dir> (start from Part_n.bi4 of dir or dir/data),
                  -tmax:<float>, -tout:<float>, -cfl:<float>, -ftpause:<float>,
                  -rhopout:min:max, -saveposdouble:<0/1>
   Output:        -sv:binx,info,vtk,csv|none (data/Part_XXXX.bi4, PartInfo.ibi4,
                  PartVtk_XXXX.vtk, PartCsv_XXXX.csv), -nsteps:<int>, -svres[:1], -svnormals:0, -svtimers:0, -svdomainvtk:0,
                  -svpips:0, -createdirs:<0/1>, -csvsep:0, -svsteps:0, -nortimes:0
   Not supported by sphyrna (an error): -opt, mDBC (-mdbc...), -initnorpla, -initnorpart,
-  -viscolamsps, -ddtramp, shifting other than none, -partbegin, -restartchrono, -toutx,
+  -viscolamsps, -ddtramp, shifting other than none, -partbegin:n:first, -restartchrono, -toutx,
   -domain_fixed, -svextraparts, -vres...";
 
 /// What a solver command line asks for.
@@ -241,7 +242,19 @@ pub fn parse_args(cl: &CommandLine) -> Result<SolverArgs> {
             "dirdataout" if f.arg().trim_end_matches('/') != "data" => {
                 return Err(f.unsupported(TOOL, "a data folder other than 'data'"));
             }
-            "partbegin" => return Err(f.unsupported(TOOL, "starting from a PART of another run")),
+            "partbegin" => {
+                let v: Vec<&str> = f.value().split(':').collect();
+                let num = |w: &str| {
+                    w.trim()
+                        .parse::<u32>()
+                        .map_err(|_| f.error(TOOL, format!("'{w}' is not a PART number")))
+                };
+                let n = num(v[0])?;
+                if v.len() > 2 || (v.len() == 2 && num(v[1])? != n) {
+                    return Err(f.unsupported(TOOL, "a first PART number other than the begin one"));
+                }
+                ov.part_begin = Some((PathBuf::from(f.arg()), n));
+            }
             "restartchrono" => f.only(TOOL, "0", "a restart with Chrono")?,
             "tmax" => ov.tmax = Some(nonnegative(f)?),
             "tout" => ov.tout = Some(positive(f)?),
@@ -425,7 +438,8 @@ mod tests {
             ("c o -sv:binx,vtu", "'-sv:binx,vtu'"),
             ("c o -sv:none,vtk", "'-sv:none,vtk'"),
             ("c o -nsteps:0", "'-nsteps:0'"),
-            ("c o -partbegin:5 dir", "'-partbegin:5 dir'"),
+            ("c o -partbegin:5:7 dir", "'-partbegin:5:7 dir'"),
+            ("c o -partbegin:x dir", "'-partbegin:x dir'"),
             ("c o -dirdataout other", "'-dirdataout other'"),
             ("c o -svres:0", "'-svres:0'"),
             ("c o -tmax:-1", "'-tmax:-1'"),
