@@ -11,8 +11,8 @@ fn data() -> PathBuf {
 }
 
 /// `tests/data/dsph-example-commands.txt` holds every tool call of the example scripts of
-/// `../shared/dsph-examples/` (v5.2 main and mdbc, v5.4 main; the scripts' variables left as
-/// their names). Each call of a tool sphyrna implements parses: an option may be refused with
+/// `../shared/dsph-examples/` (v5.2 main and mdbc, v5.4 main; the scripts' folder variables
+/// left as their names, their slicing-plane lists written out). Each call of a tool sphyrna implements parses: an option may be refused with
 /// a message that says sphyrna does not support it, but none is unknown; each call of a tool
 /// it does not implement yet is refused by the tool's name.
 #[test]
@@ -32,6 +32,7 @@ fn every_option_of_the_example_scripts_is_known() {
                     tools += 1;
                 } else {
                     assert!(e.contains("sphyrna"), "{line}\n  {e}");
+                    eprintln!("refused: {e}");
                     refused += 1;
                 }
             }
@@ -40,9 +41,9 @@ fn every_option_of_the_example_scripts_is_known() {
     eprintln!(
         "{ok} calls parse, {refused} refuse an option by name, {tools} call a tool not implemented"
     );
-    // GenCase, the solver, PartVTK, PartVTKOut and MeasureTool: 80 calls, of which those with
-    // mDBC, -pointspos, -height and vorticity at points are refused.
-    assert!(ok >= 65, "{ok} calls parse");
+    // Of 124 calls, those with mDBC, -pointspos, -height and -elevationoutput:pos are
+    // refused, and BoundaryVTK and FloatingInfo are not implemented.
+    assert!(ok >= 94, "{ok} calls parse");
 }
 
 /// A copy of the example folder `tests/data/dsph/REL` (`v5.4/main/01_DamBreak`) at the same

@@ -76,26 +76,26 @@ const SPECS: &[FlagSpec] = &[
 
 const USAGE: &str = "  MeasureTool <options>
 
-  Input:    -dirdata <dir> (or -dirin), -first:<int>, -last:<int>
+  Input:    -dirdata <dir> (or -dirin), -first:<int>, -last:<int>, -files:<n,a-b,a-b:step>
   Points:   -points <file>, -pointsdef:pt=x:y:z,ptls[x=x0:dx:nx,...],ptels[x=x0:dx:xf,...]
   Filter:   -onlytype:-all,+fluid (the fluid alone; all particles by default)
-  Values:   -vars:<+/-all,vel,vel.x,vel.y,vel.z,vel.m,rhop,press,kcorr> (default vel,rhop,press),
+  Values:   -vars:<+/-all,vel,vel.x,vel.y,vel.z,vel.m,rhop,press,kcorr,vor> (default vel,rhop,press),
             -kclimit:<float> (0.5), -kcdummy:<float> (0), -kcusedummy:<0/1> (1),
             -elevation[:<float>] (0.4 in 2-D, 0.5 in 3-D), -elevationoutput:time
   Output:   -savecsv <prefix>, -savevtk <prefix>, -createdirs:<0/1>
   Accepted without effect: -filexml (mk is not needed), -threads:, -viscoart:, -viscolam:,
-  -viscoauto, -gravity: (they feed only ace and vor, which are refused)
-  Not supported by sphyrna (an error): -opt, -filedata, -files:, -onlypos:, -onlyposfile,
+  -viscoauto, -gravity: (they feed only ace, which is refused)
+  Not supported by sphyrna (an error): -opt, -filedata, -onlypos:, -onlyposfile,
   -onlymk:, -onlyid:, -onlytype: selections other than all or the fluid, -onlyzone:, -templates, -pointspos,
   -pointsgeo, -meshpoints, -trackmk:, -distinter*, -height, -hvars, -hsort:, -flow, -tke,
-  -savecsvpart:1, -saveascii, -csvsep:1, and the variables mass, vol, idp, ace, vor";
+  -savecsvpart:1, -saveascii, -csvsep:1, and the variables mass, vol, idp, ace";
 
 /// The variables sphyrna interpolates, and MeasureTool's default selection.
 const VARS: &[&str] = &[
-    "vel", "vel.x", "vel.y", "vel.z", "vel.m", "rhop", "press", "kcorr",
+    "vel", "vel.x", "vel.y", "vel.z", "vel.m", "rhop", "press", "kcorr", "vor",
 ];
 const VARS_DEFAULT: &[&str] = &["vel", "rhop", "press"];
-const VARS_MISSING: &[&str] = &["mass", "vol", "idp", "ace", "vor"];
+const VARS_MISSING: &[&str] = &["mass", "vol", "idp", "ace"];
 
 /// A MeasureTool command line.
 #[derive(Debug, Clone, PartialEq)]
@@ -214,6 +214,7 @@ pub fn parse_args(cl: &CommandLine) -> Result<MeasureArgs> {
             "filexml" | "threads" | "viscoart" | "viscolam" | "viscoauto" | "gravity" => {}
             "first" => a.input.first = Some(f.number(TOOL)?),
             "last" => a.input.last = Some(f.number(TOOL)?),
+            "files" => a.input.files = Some(super::partvtk::file_ranges(TOOL, f)?),
             "onlytype" => {
                 let all = ["fixed", "moving", "floating", "fluid"];
                 let t = super::partvtk::types(TOOL, f, &all)?;
@@ -325,7 +326,17 @@ fn var_name(v: &str) -> (String, &'static str) {
         "rhop" => ("Rhop".into(), " [kg/m^3]"),
         "press" => ("Press".into(), " [Pa]"),
         "kcorr" => ("Kcorr".into(), ""),
+        "vor" => ("Vor".into(), " [1/s]"),
         c => (format!("Vel.{}", &c[4..]), ""),
+    }
+}
+
+/// The vector a variable names (vel, vor), or None for a scalar.
+fn vector(v: &str, s: &Sample) -> Option<[f64; 3]> {
+    match v {
+        "vel" => Some(s.vel),
+        "vor" => Some(s.vor),
+        _ => None,
     }
 }
 
@@ -398,7 +409,11 @@ pub fn run(args: &[String]) -> Result<()> {
         } else {
             FluidBins::new(&pd)
         };
-        let samples = interpolate_kc(&pd, &a.points, &bins, a.kclimit, a.dummy);
+        let vor = a
+            .vars
+            .contains(&"vor")
+            .then(|| crate::post::energy::vorticity(&pd));
+        let samples = interpolate_kc(&pd, &a.points, &bins, a.kclimit, a.dummy, vor.as_deref());
         let eta: Vec<f64> = match a.elevation {
             Some(t) => {
                 let t = t.unwrap_or(if pd.data2d { 0.4 } else { 0.5 });
@@ -448,10 +463,11 @@ fn write_part_vtk(
         );
     }
     let vel: Vec<[f32; 3]> = samples.iter().map(|s| s.vel.map(|c| c as f32)).collect();
+    let vor: Vec<[f32; 3]> = samples.iter().map(|s| s.vor.map(|c| c as f32)).collect();
     let scalars: Vec<(String, Vec<f32>)> = a
         .vars
         .iter()
-        .filter(|v| **v != "vel")
+        .filter(|v| !matches!(**v, "vel" | "vor"))
         .map(|v| {
             (
                 var_name(v).0,
@@ -462,6 +478,9 @@ fn write_part_vtk(
     let mut arrays = Vec::new();
     if a.vars.contains(&"vel") {
         arrays.push(VtkArray::vec3("Vel", &vel));
+    }
+    if a.vars.contains(&"vor") {
+        arrays.push(VtkArray::vec3("Vor", &vor));
     }
     for (n, v) in &scalars {
         arrays.push(VtkArray::f32(n, v));
@@ -477,18 +496,18 @@ fn write_csvs(prefix: &Path, a: &MeasureArgs, cols: &[Vec<usize>], rows: &[Row])
     for v in &a.vars {
         let (name, unit) = var_name(v);
         let mut s = String::new();
-        if *v == "vel" {
-            s += &vector_header(pts, "Vel", " [m/s]");
+        let is_vector = matches!(*v, "vel" | "vor");
+        if is_vector {
+            s += &vector_header(pts, &name, unit);
         } else {
             s += &scalar_header(pts, &name, unit);
         }
         for (cpart, time, samples, _) in rows {
             s += &format!("{cpart};{}", fmt_g(*time));
             for x in samples {
-                if *v == "vel" {
-                    x.vel.iter().for_each(|c| s += &format!(";{}", fmt_g(*c)));
-                } else {
-                    s += &format!(";{}", fmt_g(scalar(v, x)));
+                match vector(v, x) {
+                    Some(w) => w.iter().for_each(|c| s += &format!(";{}", fmt_g(*c))),
+                    None => s += &format!(";{}", fmt_g(scalar(v, x))),
                 }
             }
             s += "\n";
@@ -573,8 +592,15 @@ mod tests {
             args("-dirdata d -pointsdef:pt=1:0:1 -onlytype:-all,+fluid -elevation:0.4 -savecsv o")
                 .unwrap();
         assert_eq!((a.elevation, a.vars.len()), (Some(Some(0.4)), 0));
+        let a =
+            args("-dirin d -pointsdef:pt=1:0:1 -elevation -savecsv o -files:200-300:50,7").unwrap();
+        let read: Vec<u32> = (0..400).filter(|&n| a.input.reads(n)).collect();
+        assert_eq!(read, [7, 200, 250, 300]);
+        let a = args("-dirdata d -pointsdef:pt=1:0:1 -vars:-all,+vor -savecsv o").unwrap();
+        assert_eq!(a.vars, ["vor"]);
         let e = |s: &str| args(s).unwrap_err().to_string();
-        assert!(e("-dirdata d -pointsdef:pt=1:0:1 -vars:+vor -savecsv o").contains("'vor'"));
+        assert!(e("-dirdata d -pointsdef:pt=1:0:1 -vars:+ace -savecsv o").contains("'ace'"));
+        assert!(e("-dirdata d -pointsdef:pt=1:0:1 -files:9-3 -savecsv o").contains("'9-3'"));
         assert!(e("-dirdata d -pointsdef:pt=1:0:1 -height -savecsv o").contains("'-height'"));
         assert!(
             e("-dirdata d -pointsdef:pt=1:0:1 -onlytype:-all,+bound -savecsv o")

@@ -80,7 +80,7 @@ const PARTVTKOUT_SPECS: &[FlagSpec] = &[
 const PARTVTK_USAGE: &str = "  PartVTK <options>
 
   Input:    -dirdata <dir> (or -dirin), -filedata <file.bi4>, -filexml <file|AUTO> (mk is
-            read from Part_Head.ibi4), -first:<int>, -last:<int>
+            read from Part_Head.ibi4), -first:<int>, -last:<int>, -files:<n,a-b,a-b:step>
   Output:   -savevtk <prefix>, -savecsv <prefix>, -saveascii <prefix>, -createdirs:<0/1>
   Filters:  -onlypos:xmin:ymin:zmin:xmax:ymax:zmax, -onlyvel:vmin:vmax, -onlymk:<values>,
             -onlyid:<values>, -onlytype:<+/-all,bound,fixed,moving,floating,fluid>
@@ -90,7 +90,7 @@ const PARTVTK_USAGE: &str = "  PartVTK <options>
   Accepted without effect: -threads:, -viscoart:, -viscolam:, -viscoauto, -gravity: (they
   feed only ace, which is refused), -distinter_2h:1 (vor sums over 2h), -continue:0,
   -addbuffzone:0, -symparts:0
-  Not supported by sphyrna (an error): -opt, -files:, -move:, -continue:1, -savestatscsv,
+  Not supported by sphyrna (an error): -opt, -move:, -continue:1, -savestatscsv,
   -onlyposfile, -onlyzone:, -addbuffzone:1, -symparts:1, -csvsep:1, other -distinter_2h:
   and -distinter:, and the variables ace and zone";
 
@@ -220,7 +220,46 @@ pub struct Input {
     pub file: Option<PathBuf>,
     pub first: Option<u32>,
     pub last: Option<u32>,
+    /// `-files:`: PART ranges (first, last, step), the PARTs read.
+    pub files: Option<Vec<(u32, u32, u32)>>,
     pub createdirs: bool,
+}
+
+impl Input {
+    /// Whether PART `n` is read: within `-first:`/`-last:` and, with `-files:`, one of its.
+    pub fn reads(&self, n: u32) -> bool {
+        self.first.is_none_or(|f| n >= f)
+            && self.last.is_none_or(|l| n <= l)
+            && self.files.as_ref().is_none_or(|r| {
+                r.iter()
+                    .any(|&(a, b, s)| (a..=b).contains(&n) && (n - a).is_multiple_of(s))
+            })
+    }
+}
+
+/// The PART list of `-files:`: comma-separated `n`, `a-b` or `a-b:step`.
+pub(super) fn file_ranges(tool: &str, f: &Flag) -> Result<Vec<(u32, u32, u32)>> {
+    f.value()
+        .split(',')
+        .map(str::trim)
+        .filter(|w| !w.is_empty())
+        .map(|w| {
+            let bad = || f.error(tool, format!("'{w}' is not n, a-b or a-b:step"));
+            let num = |s: &str| s.trim().parse::<u32>().map_err(|_| bad());
+            let (range, step) = match w.split_once(':') {
+                Some((r, s)) => (r, num(s)?),
+                None => (w, 1),
+            };
+            let (a, b) = match range.split_once('-') {
+                Some((a, b)) => (num(a)?, num(b)?),
+                None => (num(range)?, num(range)?),
+            };
+            if step == 0 || a > b {
+                return Err(bad());
+            }
+            Ok((a, b, step))
+        })
+        .collect()
 }
 
 /// `a-b,c` lists of `-onlymk:` and `-onlyid:` as inclusive ranges.
@@ -321,6 +360,7 @@ pub(super) fn apply_input(tool: &str, f: &Flag, input: &mut Input) -> Result<boo
         "filexml" => {}
         "first" => input.first = Some(f.number(tool)?),
         "last" => input.last = Some(f.number(tool)?),
+        "files" => input.files = Some(file_ranges(tool, f)?),
         "createdirs" => input.createdirs = f.switch(tool)?,
         "csvsep" => f.only(tool, "0", "a comma as CSV separator")?,
         "opt" => {
@@ -472,12 +512,11 @@ pub(super) fn input_files(tool: &str, input: &Input) -> Result<(PathBuf, Vec<Pat
     };
     let files: Vec<PathBuf> = files
         .into_iter()
-        .filter(|p| input.first.is_none_or(|f| number(p) >= f))
-        .filter(|p| input.last.is_none_or(|l| number(p) <= l))
+        .filter(|p| input.reads(number(p)))
         .collect();
     if files.is_empty() {
         return Err(Error::Run(format!(
-            "{tool}: no Part file in {} within the -first/-last range",
+            "{tool}: no Part file in {} within the -first/-last/-files range",
             dir.display()
         )));
     }
@@ -492,7 +531,7 @@ fn part_times(tool: &str, dir: &Path, input: &Input) -> Result<Vec<(u32, f64)>> 
     let mut v = Vec::new();
     for it in decode_file(&path, "JPartDataBi4_Info")?.iter().skip(1) {
         let cpart = it.get_u32("Cpart").map_err(e)?;
-        if input.first.is_none_or(|f| cpart >= f) && input.last.is_none_or(|l| cpart <= l) {
+        if input.reads(cpart) {
             v.push((cpart, it.get_f64("TimeStep").map_err(e)?));
         }
     }

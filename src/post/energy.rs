@@ -60,9 +60,10 @@ pub fn energies(
         .collect()
 }
 
-/// Vorticity of every particle of `pd`, omega_i = sum_j V_j (v_j - v_i) x grad_i W_ij over
+/// Vorticity of every particle of `pd`, omega_i = sum_j V_j (v_i - v_j) x grad_i W_ij over
 /// the fluid neighbours j within 2h (V_j = m_j / rho_j, grad_i W_ij = F(r_ij) r_ij with the
-/// Wendland kernel and the run's h; Monaghan 1992's SPH curl). In 2-D only its y component,
+/// Wendland kernel and the run's h; Monaghan 1992's SPH curl, which for a linear velocity field
+/// is its curl, nabla x v). In 2-D only its y component,
 /// about the axis normal to the x-z plane, is not zero.
 pub fn vorticity(pd: &PartData) -> Vec<[f32; 3]> {
     let bins = FluidBins::new(pd);
@@ -75,7 +76,7 @@ pub fn vorticity(pd: &PartData) -> Vec<[f32; 3]> {
                 if j == i {
                     return;
                 }
-                let dv = [0, 1, 2].map(|k| (s.vel[j][k] - vi[k]) as f64);
+                let dv = [0, 1, 2].map(|k| (vi[k] - s.vel[j][k]) as f64);
                 w[0] += vfac * (dv[1] * r[2] - dv[2] * r[1]);
                 w[1] += vfac * (dv[2] * r[0] - dv[0] * r[2]);
                 w[2] += vfac * (dv[0] * r[1] - dv[1] * r[0]);
@@ -111,5 +112,66 @@ mod tests {
             "{d} {}",
             p / (r * r)
         );
+    }
+}
+
+#[cfg(test)]
+mod vorticity_tests {
+    use super::*;
+    use crate::backend::Snapshot;
+
+    /// A square of 2-D water particles (dp 0.01) turning rigidly at `omega` about y:
+    /// v = omega (z, 0, -x).
+    pub(crate) fn turning_square(omega: f32) -> PartData {
+        let dp = 0.01;
+        let (mut pos, mut vel) = (Vec::new(), Vec::new());
+        for k in 0..40 {
+            for i in 0..40 {
+                let (x, z) = (i as f64 * dp, k as f64 * dp);
+                pos.push([x, 0.0, z]);
+                vel.push([omega * z as f32, 0.0, -omega * x as f32]);
+            }
+        }
+        let n = pos.len();
+        PartData {
+            cpart: 0,
+            time: 0.0,
+            snap: Snapshot {
+                idp: (0..n as u32).collect(),
+                pos,
+                vel,
+                rho: vec![1000.0; n],
+            },
+            h: 1.2 * dp * 2f64.sqrt(),
+            b: 1e5,
+            rho0: 1000.0,
+            gamma: 7.0,
+            mass_fluid: 1000.0 * dp * dp,
+            mass_bound: 1000.0 * dp * dp,
+            data2d: true,
+            id_limits: [0; 3],
+            phases: None,
+        }
+    }
+
+    #[test]
+    fn a_rigid_rotation_has_twice_its_rate_as_vorticity() {
+        let pd = turning_square(3.0);
+        let w = vorticity(&pd);
+        // Inside, away from the square's edges: omega_y = dvx/dz - dvz/dx = 2 omega.
+        let centre = 20 * 40 + 20;
+        assert!((w[centre][1] - 6.0).abs() < 0.01 * 6.0, "{:?}", w[centre]);
+        assert!(w[centre][0].abs() < 1e-3 && w[centre][2].abs() < 1e-3);
+        // Interpolated at a point between particles, as MeasureTool's vor.
+        let bins = crate::post::measure::FluidBins::new(&pd);
+        let s = crate::post::measure::interpolate_kc(
+            &pd,
+            &[[0.2049, 0.0, 0.1951]],
+            &bins,
+            0.5,
+            Some(0.0),
+            Some(&w),
+        );
+        assert!((s[0].vor[1] - 6.0).abs() < 0.01 * 6.0, "{:?}", s[0].vor);
     }
 }

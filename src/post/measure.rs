@@ -59,6 +59,8 @@ pub struct Sample {
     pub vel: [f64; 3],
     pub rhop: f64,
     pub kcorr: f64,
+    /// Vorticity, when the particles' is given (`interpolate_kc`'s `vor`).
+    pub vor: [f64; 3],
 }
 
 /// The fluid particles of one PART (or all of them: `with_bound`) binned in cells of 2h, for
@@ -162,31 +164,38 @@ impl<'a> FluidBins<'a> {
 /// Interpolates at `points` from the fluid particles of one PART, corrected where the
 /// kernel sum reaches `KC_LIMIT` and 0 elsewhere (MeasureTool's defaults).
 pub fn interpolate(pd: &PartData, points: &[[f64; 3]]) -> Vec<Sample> {
-    interpolate_kc(pd, points, &FluidBins::new(pd), KC_LIMIT, Some(0.0))
+    interpolate_kc(pd, points, &FluidBins::new(pd), KC_LIMIT, Some(0.0), None)
 }
 
 /// Interpolates at `points` from the particles of `bins` of one PART (Shepard: sum V_j A_j W /
 /// sum V_j W) where the kernel sum reaches `limit` (MeasureTool's `-kclimit:`); elsewhere the
-/// `dummy` value (`-kcdummy:`) or, with None (`-kcusedummy:0`), the sum uncorrected.
+/// `dummy` value (`-kcdummy:`) or, with None (`-kcusedummy:0`), the sum uncorrected; the
+/// vorticity too where the particles' `vor` is given.
 pub fn interpolate_kc(
     pd: &PartData,
     points: &[[f64; 3]],
     bins: &FluidBins,
     limit: f64,
     dummy: Option<f64>,
+    vor: Option<&[[f32; 3]]>,
 ) -> Vec<Sample> {
     let press = pd.press();
     points
         .iter()
         .map(|pt| {
             let mut s = Sample::default();
-            let mut sum = [0.0f64; 6];
+            let mut sum = [0.0f64; 9];
             bins.for_each(pt, |j, vw| {
                 sum[0] += vw;
                 sum[1] += vw * press[j] as f64;
                 sum[2] += vw * pd.snap.rho[j] as f64;
                 for a in 0..3 {
                     sum[3 + a] += vw * pd.snap.vel[j][a] as f64;
+                }
+                if let Some(w) = vor {
+                    for a in 0..3 {
+                        sum[6 + a] += vw * w[j][a] as f64;
+                    }
                 }
             });
             s.kcorr = sum[0];
@@ -197,12 +206,14 @@ pub fn interpolate_kc(
                     s.press = d;
                     s.rhop = d;
                     s.vel = [d; 3];
+                    s.vor = [d; 3];
                     return s;
                 }
             };
             s.press = sum[1] / k;
             s.rhop = sum[2] / k;
             s.vel = [sum[3] / k, sum[4] / k, sum[5] / k];
+            s.vor = [sum[6] / k, sum[7] / k, sum[8] / k];
             s
         })
         .collect()
