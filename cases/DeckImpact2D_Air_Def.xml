@@ -57,6 +57,7 @@
         <mkconfig boundcount="240" fluidcount="9" />
         <geometry>
             <definition dp="0.01" units_comment="metres (m)">
+                <pointref x="0" y="0" z="0" />
                 <pointmin x="-0.3" y="0" z="-0.1" />
                 <pointmax x="20.2" y="0" z="1.2" />
             </definition>

@@ -51,6 +51,7 @@
         <mkconfig boundcount="240" fluidcount="9" />
         <geometry>
             <definition dp="0.0005" units_comment="metres (m)">
+                <pointref x="0" y="0" z="0" />
                 <pointmin x="-0.03" y="0" z="-0.03" />
                 <pointmax x="0.03" y="0" z="0.03" />
             </definition>

@@ -30,6 +30,7 @@
         <mkconfig boundcount="240" fluidcount="9" />
         <geometry>
             <definition dp="0.02" units_comment="metres (m)">
+                <pointref x="0" y="0" z="0" />
                 <pointmin x="-0.1" y="0" z="-0.1" />
                 <pointmax x="1.1" y="0" z="2.1" />
             </definition>

@@ -31,6 +31,7 @@
         <mkconfig boundcount="240" fluidcount="9" />
         <geometry>
             <definition dp="0.0125" units_comment="metres (m)">
+                <pointref x="0" y="0" z="0" />
                 <pointmin x="-0.1" y="0" z="-0.1" />
                 <pointmax x="1.1" y="0" z="1.1" />
             </definition>

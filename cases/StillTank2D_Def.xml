@@ -23,6 +23,7 @@
         <mkconfig boundcount="240" fluidcount="9" />
         <geometry>
             <definition dp="0.01" units_comment="metres (m)">
+                <pointref x="0" y="0" z="0" />
                 <pointmin x="-0.05" y="0" z="-0.05" />
                 <pointmax x="1.05" y="0" z="0.75" />
             </definition>

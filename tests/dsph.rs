@@ -352,16 +352,18 @@ fn the_piston_wave_script_runs_unchanged_through_the_tools_folder() {
         t.iter()
             .all(|p| (2.0..=7.0).contains(&p[0]) && (0.05..=1.0).contains(&p[2]))
     );
-    // The still water's surface, away from the piston, is the case's depth.
+    // The still water's surface, away from the piston: GenCase's fill box of top 0.66 m
+    // keeps the nodes strictly inside it, so the top row is at 0.64 m and the particles'
+    // volumes end half a spacing above, at 0.65 m (to a tenth of a spacing).
     let s = vtk_points(&out.join("surface/Slices_0000.vtk"));
     let depth = s
         .iter()
         .filter(|p| (5.0..10.0).contains(&p[0]))
         .map(|p| p[2])
         .fold(f32::MIN, f32::max);
-    assert!((depth - 0.66).abs() < 0.01, "depth {depth}");
+    assert!((depth - 0.65).abs() < 0.002, "depth {depth}");
     // ComputeForces on the bed (mk 10, GenCase's mk of mkbound 0) at 0.1 s: the water's
-    // weight, 25,542 particles of 0.4 kg, to 5 %; on the piston (mk 20) a push towards -x.
+    // weight, 24,768 particles of 0.4 kg, to 5 %; on the piston (mk 20) a push towards -x.
     let bin = case.join("../../../bin/linux/ComputeForces_linux64");
     let forces = |mk: &str, name: &str| -> Vec<Vec<f64>> {
         let o = Command::new(&bin)
@@ -385,7 +387,7 @@ fn the_piston_wave_script_runs_unchanged_through_the_tools_folder() {
             .collect()
     };
     let bed = forces("10", "_Bed");
-    let weight = 25542.0 * 0.4 * 9.81;
+    let weight = 24768.0 * 0.4 * 9.81;
     assert!((-bed[2][4] / weight - 1.0).abs() < 0.05, "bed {:?}", bed[2]);
     let piston = forces("20", "_Piston");
     assert!(piston.iter().all(|r| r[2] < 0.0), "{piston:?}");

@@ -87,11 +87,14 @@ fn still_tank_and_spheric2_counts() {
     .unwrap();
     assert!(!c.constants.data2d);
     assert!((c.constants.h - 0.08).abs() < 1e-12, "h = 2 dp");
-    // Water: x nodes 50..=80 (31), y 0..=25 (26), z 0..=13 (14) on dp = 0.04.
-    assert_eq!(c.count(BlockKind::Fluid), 31 * 26 * 14);
-    // Obstacle block mkbound 1 (mk 11): x 0.68..0.80 (4), y 0.32..0.68 (10), z 0..0.16 (5).
+    // Each box side goes to its nearest node, half-way up (GenCase's rule). Water on
+    // dp = 0.04: x from 1.992 (49.8 -> node 50) to 3.22 (80.5 -> 81), 32 nodes; y 0..=25, 26;
+    // z from 0 to 0.55 (13.75 -> 14), 15.
+    assert_eq!(c.count(BlockKind::Fluid), 32 * 26 * 15);
+    // Obstacle block mkbound 1 (mk 11): x 0.66..0.82 (16.5..20.5 -> 17..=21, 5), y 0.30..0.70
+    // (7.5..17.5 -> 8..=18, 11), z 0..0.16 (0..=4, 5).
     let ob = c.blocks.iter().find(|b| b.mktype == 1).unwrap();
-    assert_eq!(ob.count, 4 * 10 * 5);
+    assert_eq!(ob.count, 5 * 11 * 5);
     assert_eq!(ob.mk, 11);
 }
 

@@ -60,9 +60,10 @@ pub fn load_def(path: &Path, dp_override: Option<f64>) -> Result<(Case, DefSourc
         ctx.xyz(child(defn, "pointmin").ok_or_else(|| ctx.err(defn, "missing <pointmin>"))?)?;
     let pmax =
         ctx.xyz(child(defn, "pointmax").ok_or_else(|| ctx.err(defn, "missing <pointmax>"))?)?;
+    // GenCase's lattice runs through `pointref`, or through `pointmin` where there is none.
     let pref = match child(defn, "pointref") {
         Some(n) => ctx.xyz(n)?,
-        None => [0.0; 3],
+        None => pmin,
     };
     let data2d = pmin[1] == pmax[1];
     let posy = pmin[1];

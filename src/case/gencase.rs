@@ -1,8 +1,11 @@
 //! Particle generation from `<geometry>`, as GenCase does it (formats.md §4.8).
 //!
-//! Particles sit on the nodes of a lattice of spacing dp through `pointref` (default the
-//! origin), clipped to `[pointmin, pointmax]`. Commands run in order; a later draw overwrites
-//! an earlier one at the same node (that is how boundaries replace fluid at walls).
+//! Particles sit on the nodes of a lattice of spacing dp through `pointref` (by default
+//! `pointmin`, as GenCase's), clipped to `[pointmin, pointmax]`. A box's sides go to their
+//! nearest nodes, a side half-way between two to the upper one (GenCase's counts, checked
+//! by `scripts/gencase-parity.sh`); a `fillbox` fills only the nodes strictly inside its box.
+//! Commands run in order; a later draw overwrites an earlier one at the same node (that is how
+//! boundaries replace fluid at walls).
 //!
 //! Supported commands: `setmkfluid`, `setmkbound`, `setmkvoid`, `setdrawmode`, `drawbox`
 //! (`boxfill` solid / faces / all, `layers vdp`), `fillbox` (`modefill void`), `drawpoint`,
@@ -82,16 +85,15 @@ impl Lattice {
             self.pref[2] + i[2] as f64 * self.dp,
         ]
     }
-    /// Lattice index range of coordinates [a, b] along axis k (inclusive; may be empty).
+    /// Lattice index range of a box side at `a` and one at `b` along axis k: the nearest
+    /// node of each, rounding half-way up (inclusive; may be empty).
     fn range(&self, k: usize, a: f64, b: f64) -> (i64, i64) {
         if self.data2d && k == 1 {
             return (0, 0);
         }
         let (a, b) = if a <= b { (a, b) } else { (b, a) };
-        (
-            ((a - self.pref[k]) / self.dp - LATTICE_EPS).ceil() as i64,
-            ((b - self.pref[k]) / self.dp + LATTICE_EPS).floor() as i64,
-        )
+        let node = |x: f64| ((x - self.pref[k]) / self.dp + 0.5 + LATTICE_EPS).floor() as i64;
+        (node(a), node(b))
     }
     fn nearest(&self, p: [f64; 3]) -> [i64; 3] {
         std::array::from_fn(|k| {
@@ -427,7 +429,9 @@ fn fill_box(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &State) -> Result<()> {
     }
     let (a, b) = box_corners(ctx, n, st)?;
     let r: [(i64, i64); 3] = std::array::from_fn(|k| lat.range(k, a[k], b[k]));
-    let inside = |c: [i64; 3]| (0..3).all(|k| c[k] >= r[k].0 && c[k] <= r[k].1);
+    let data2d = lat.data2d;
+    let inside =
+        move |c: [i64; 3]| (0..3).all(|k| (data2d && k == 1) || (c[k] > r[k].0 && c[k] < r[k].1));
     let s = lat.nearest(seed);
     if !inside(s) || lat.get(s) != Some(0) {
         return Ok(());
@@ -614,4 +618,20 @@ fn draw_round(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &State) -> Result<()> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod lattice_tests {
+    use super::*;
+
+    #[test]
+    fn box_sides_go_to_their_nearest_node_and_ties_go_up() {
+        // Through pointmin (-0.05) with dp 0.0085, as GenCase's 3-D dam break: the side at 0
+        // goes to node 6 (x = 0.001) and the one at 0.4 to node 53 (x = 0.4005).
+        let lat = Lattice::new(0.0085, [-0.05; 3], [-0.05; 3], [2.0; 3], false);
+        assert_eq!(lat.range(0, 0.0, 0.4), (6, 53));
+        // A side half-way between nodes -3 and -2 (x = -0.05, dp 0.02) goes to -2.
+        let lat = Lattice::new(0.02, [0.0; 3], [-1.0; 3], [1.0; 3], false);
+        assert_eq!(lat.range(0, -0.05, 0.0), (-2, 0));
+    }
 }

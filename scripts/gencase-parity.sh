@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Builds every case definition of the DualSPHysics 5.2 and 5.4 examples with sphyrna's GenCase
+# and compares its particle count per mk with GenCase 5.0's own output for that definition
+# (gencase-5.0.229-output/<v52|v54>/<family>/<example>/<Case>/<Case>.out). Prints a Markdown
+# table: each definition, GenCase's total, sphyrna's total, and the mk blocks whose counts
+# differ (or the error that stopped sphyrna's GenCase).
+# Usage: scripts/gencase-parity.sh [path/to/sphyrna] [EXAMPLES_DIR (../shared/dsph-examples)]
+# Work folder: $OUT/gencase-parity (default bench-out/gencase-parity).
+set -uo pipefail
+cd "$(dirname "$0")/.."
+bin=$(realpath "${1:-target/release/sphyrna}")
+examples=$(realpath "${2:-../shared/dsph-examples}")
+work=$(realpath -m "${OUT:-bench-out}/gencase-parity")
+rm -rf "$work"
+mkdir -p "$work"
+# "mk count" lines of a GenCase .out ("  block[  0] (mk: 10):    800  -->     800").
+gencase_counts() { sed -nE 's/^ *block\[ *[0-9]+\] \(mk: *([0-9]+)\): *([0-9]+) .*/\1 \2/p' "$1" | sort -n; }
+# The same of sphyrna's GenCase log ("  block (mk: 10): Fixed 800 particles, ...").
+sphyrna_counts() { sed -nE 's/^ *block \(mk: *([0-9]+)\): [A-Za-z]+ ([0-9]+) particles.*/\1 \2/p' "$1" | sort -n; }
+echo "| definition | GenCase | sphyrna | differing mk (GenCase/sphyrna) |"
+echo "| --- | --- | --- | --- |"
+for def in "$examples"/v5.*/*/*/*_Def.xml; do
+  folder=$(dirname "$def")
+  rel=${folder#"$examples"/}
+  ver=${rel%%/*}
+  ver=v${ver//[v.]/}
+  name=$(basename "$def" _Def.xml)
+  ref="$examples/gencase-5.0.229-output/$ver/${rel#*/}/$name/$name.out"
+  copy="$work/$rel"
+  mkdir -p "$copy"
+  cp -r "$folder"/. "$copy"/
+  log="$copy/$name.gencase.log"
+  (cd "$copy" && "$bin" dsph GenCase "${name}_Def" "out/$name" >"$log" 2>&1)
+  if [[ ! -f $ref ]]; then
+    gc="(no output)"
+  else
+    gc=$(sed -nE 's/^Total particles: ([0-9]+).*/\1/p' "$ref")
+    [[ -z $gc ]] && gc="(rejected)"
+  fi
+  sp=$(sed -nE 's/^Total particles: ([0-9]+).*/\1/p' "$log")
+  if [[ -z $sp ]]; then
+    err=$(grep -m1 -E '\*\*\* Exception: ' "$log" | sed -E 's/^.*\*\*\* Exception: //; s/^[^:]*_Def.xml: //')
+    echo "| $rel/$name | $gc | - | ${err:0:150} |"
+    continue
+  fi
+  diff=""
+  if [[ -f $ref ]]; then
+    diff=$(join -a1 -a2 -e0 -o 0,1.2,2.2 <(gencase_counts "$ref") <(sphyrna_counts "$log") |
+      awk '$2 != $3 { printf "%s%s: %s/%s", sep, $1, $2, $3; sep = ", " }')
+  fi
+  echo "| $rel/$name | $gc | $sp | ${diff:-equal} |"
+done
