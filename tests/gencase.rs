@@ -181,3 +181,67 @@ fn polygon_draw_modes() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// GenCase's lattice and drawing rules on a definition of the test's own (dp 0.1, no
+/// `pointref`, so the lattice runs through `pointmin` (-0.05): nodes at -0.05 + 0.1 i):
+/// a box drawn while `setactive drawpoints="0"` marks nothing, `resetdraw` draws again; box
+/// sides go to the nearest node, half-way up (0 -> node 1 at 0.05, 1.0 -> node 11 at 1.05);
+/// `boxfill all^top` draws every face but the top; `newvarcte` may use `Dp` and GenCase's
+/// `roundposx()`; a fill box fills the nodes strictly inside it.
+#[test]
+fn lattice_through_pointmin_nearest_nodes_and_inactive_draws() {
+    let template = std::fs::read_to_string(case_path("DamBreak2D_Def.xml")).unwrap();
+    let (a, rest) = template.split_once("<geometry>").unwrap();
+    let (_, b) = rest.split_once("</geometry>").unwrap();
+    let geometry = r##"<geometry>
+        <definition dp="0.1">
+            <pointmin x="-0.05" y="0" z="-0.05" />
+            <pointmax x="2" y="0" z="2" />
+        </definition>
+        <commands>
+            <mainlist>
+                <newvarcte w="Dp*10" xr="roundposx(1.02)" />
+                <setactive drawpoints="0" drawshapes="1" />
+                <setmkbound mk="5" />
+                <drawbox><boxfill>solid</boxfill><point x="0" y="0" z="0" /><size x="2" y="0" z="2" /></drawbox>
+                <resetdraw />
+                <setmkbound mk="0" />
+                <drawbox><boxfill>all^top</boxfill><point x="0" y="0" z="0" /><size x="#w" y="0" z="#w" /></drawbox>
+                <setmkfluid mk="0" />
+                <fillbox x="0.5" y="0" z="0.5">
+                    <modefill>void</modefill>
+                    <point x="0" y="0" z="0" />
+                    <size x="#xr" y="0" z="0.72" />
+                </fillbox>
+            </mainlist>
+        </commands>
+    </geometry>"##;
+    let dir = std::env::temp_dir().join(format!("sphyrna-lattice-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("Lattice_Def.xml");
+    std::fs::write(&path, format!("{a}{geometry}{b}")).unwrap();
+    let c = case::load(&path, &Overrides::default()).unwrap();
+    // Walls: nodes 1..=11 in x and z; bottom 11, left and right 10 each; nothing of mk 5.
+    assert_eq!(c.blocks.len(), 2, "{:?}", c.blocks);
+    assert_eq!(c.count(BlockKind::Fixed), 31);
+    // Fluid: x nodes 2..=10 (inside 1 and 11, xr = 1.05), z 2..=7 (inside 1 and 8 from 0.72).
+    assert_eq!(c.count(BlockKind::Fluid), 9 * 6);
+    let xs = |r: std::ops::Range<usize>| -> (f64, f64) {
+        let v: Vec<f64> = r.map(|i| c.particles.pos[i][0]).collect();
+        (
+            v.iter().copied().fold(f64::MAX, f64::min),
+            v.iter().copied().fold(f64::MIN, f64::max),
+        )
+    };
+    let (b0, b1) = xs(0..31);
+    assert!(
+        (b0 - 0.05).abs() < 1e-12 && (b1 - 1.05).abs() < 1e-12,
+        "{b0} {b1}"
+    );
+    let (f0, f1) = xs(31..c.np());
+    assert!(
+        (f0 - 0.15).abs() < 1e-12 && (f1 - 0.95).abs() < 1e-12,
+        "{f0} {f1}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -31,6 +31,42 @@ fn required(ctx: &Ctx, parent: Node, tag: &str) -> Result<f64> {
     ctx.num(n, "value")
 }
 
+/// The `<definition>`'s dp (or `dp_override`), `pointmin` and `pointmax`, set as GenCase's
+/// predefined variables `Dp`, `PosMin_x` ... `PosMax_z`, `Data2D` and `Data2DPosy`.
+fn definition(
+    ctx: &mut Ctx,
+    defn: Node,
+    dp_override: Option<f64>,
+) -> Result<(f64, [f64; 3], [f64; 3])> {
+    let dp = match dp_override {
+        Some(d) => d,
+        None => ctx.num(defn, "dp")?,
+    };
+    if dp <= 0.0 {
+        return Err(ctx.err(defn, "dp must be positive"));
+    }
+    let pmin =
+        ctx.xyz(child(defn, "pointmin").ok_or_else(|| ctx.err(defn, "missing <pointmin>"))?)?;
+    let pmax =
+        ctx.xyz(child(defn, "pointmax").ok_or_else(|| ctx.err(defn, "missing <pointmax>"))?)?;
+    ctx.vars.set("Dp", dp);
+    for (k, c) in ["x", "y", "z"].iter().enumerate() {
+        ctx.vars.set(&format!("PosMin_{c}"), pmin[k]);
+        ctx.vars.set(&format!("PosMax_{c}"), pmax[k]);
+    }
+    ctx.vars
+        .set("Data2D", if pmin[1] == pmax[1] { 1.0 } else { 0.0 });
+    ctx.vars.set("Data2DPosy", pmin[1]);
+    let pref = match child(defn, "pointref") {
+        Some(n) => ctx.xyz(n)?,
+        None => pmin,
+    };
+    for (k, c) in ["x", "y", "z"].iter().enumerate() {
+        ctx.vars.set(&super::expr::lattice_ref_var(c), pref[k]);
+    }
+    Ok((dp, pmin, pmax))
+}
+
 pub fn load_def(path: &Path, dp_override: Option<f64>) -> Result<(Case, DefSource)> {
     let doc = XmlDoc::load(path)?;
     let xml = doc.parse()?;
@@ -41,25 +77,25 @@ pub fn load_def(path: &Path, dp_override: Option<f64>) -> Result<(Case, DefSourc
         vars: Default::default(),
     };
     let casedef = child(root, "casedef").ok_or_else(|| ctx.err(root, "missing <casedef>"))?;
-    collect_vars(&mut ctx, casedef)?;
     let cdef =
         child(casedef, "constantsdef").ok_or_else(|| ctx.err(casedef, "missing <constantsdef>"))?;
     let geometry =
         child(casedef, "geometry").ok_or_else(|| ctx.err(casedef, "missing <geometry>"))?;
     let defn =
         child(geometry, "definition").ok_or_else(|| ctx.err(geometry, "missing <definition>"))?;
-    let mut dp = ctx.num(defn, "dp")?;
-    if let Some(d) = dp_override {
-        dp = d;
-    }
-    if dp <= 0.0 {
-        return Err(ctx.err(defn, "dp must be positive"));
-    }
-    ctx.vars.set("Dp", dp);
-    let pmin =
-        ctx.xyz(child(defn, "pointmin").ok_or_else(|| ctx.err(defn, "missing <pointmin>"))?)?;
-    let pmax =
-        ctx.xyz(child(defn, "pointmax").ok_or_else(|| ctx.err(defn, "missing <pointmax>"))?)?;
+    // GenCase's predefined variables (Dp, PosMin_x, ...) exist before the case's own
+    // (`newvarcte`, `newvar`, `setvar`), which may use them; a definition whose dp or limits
+    // use the case's variables has them collected first.
+    let (dp, pmin, pmax) = match definition(&mut ctx, defn, dp_override) {
+        Ok(d) => {
+            collect_vars(&mut ctx, casedef)?;
+            d
+        }
+        Err(_) => {
+            collect_vars(&mut ctx, casedef)?;
+            definition(&mut ctx, defn, dp_override)?
+        }
+    };
     // GenCase's lattice runs through `pointref`, or through `pointmin` where there is none.
     let pref = match child(defn, "pointref") {
         Some(n) => ctx.xyz(n)?,
@@ -77,6 +113,12 @@ pub fn load_def(path: &Path, dp_override: Option<f64>) -> Result<(Case, DefSourc
     };
     let mut moving: Vec<u32> = objects.iter().map(|o| o.reference).collect();
     moving.extend(super::special::paddle_mkbounds(&ctx, execution)?);
+    if let Some(nm) = child(casedef, "normals") {
+        return Err(ctx.err(
+            nm,
+            "boundary normals (for mDBC) are not computed by sphyrna's GenCase",
+        ));
+    }
     if let Some(f) = child(casedef, "floatings")
         && elements(f).next().is_some()
     {

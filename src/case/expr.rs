@@ -164,7 +164,7 @@ impl Parser<'_> {
                         return Err(format!("missing ')' after arguments of {name}"));
                     }
                     self.i += 1;
-                    return call(&name, &args);
+                    return call(&name, &args, self.vars);
                 }
                 self.vars
                     .get(&name)
@@ -175,7 +175,14 @@ impl Parser<'_> {
     }
 }
 
-fn call(name: &str, a: &[f64]) -> Result<f64, String> {
+/// The variable holding the lattice's reference coordinate along `axis` (x, y, z), which
+/// `roundposx()` and its twins round to; a name no case attribute can define (attributes
+/// starting with `_` are comments).
+pub fn lattice_ref_var(axis: &str) -> String {
+    format!("__lattice_ref_{axis}")
+}
+
+fn call(name: &str, a: &[f64], vars: &Vars) -> Result<f64, String> {
     let one = |f: fn(f64) -> f64| {
         if a.len() == 1 {
             Ok(f(a[0]))
@@ -195,6 +202,16 @@ fn call(name: &str, a: &[f64]) -> Result<f64, String> {
         "ceil" => one(f64::ceil),
         "round" => one(f64::round),
         "pow" if a.len() == 2 => Ok(a[0].powf(a[1])),
+        // GenCase's roundposx(v): the coordinate of the lattice node nearest v along x
+        // (half-way up, as box sides go).
+        n @ ("roundposx" | "roundposy" | "roundposz") => {
+            let axis = &n[8..];
+            let (Some(dp), Some(r)) = (vars.get("Dp"), vars.get(&lattice_ref_var(axis))) else {
+                return Err(format!("{name}() needs the case's dp and lattice"));
+            };
+            let v = one(|x| x)?;
+            Ok(r + ((v - r) / dp + 0.5 + 1e-4).floor() * dp)
+        }
         "min" if !a.is_empty() => Ok(a.iter().copied().fold(f64::INFINITY, f64::min)),
         "max" if !a.is_empty() => Ok(a.iter().copied().fold(f64::NEG_INFINITY, f64::max)),
         _ => Err(format!("unknown function '{name}'")),
@@ -215,5 +232,10 @@ mod tests {
         assert!((eval("1.5e-3*2", &v).unwrap() - 3e-3).abs() < 1e-18);
         assert!(eval("foo+1", &v).is_err());
         assert!(eval("(1+2", &v).is_err());
+        // Nodes at -0.005 + 0.01 i: 0.398 goes to 0.395, 0.4 (half-way) up to 0.405.
+        v.set(&lattice_ref_var("x"), -0.005);
+        assert!((eval("roundposx(0.398)", &v).unwrap() - 0.395).abs() < 1e-12);
+        assert!((eval("roundposx(0.4)", &v).unwrap() - 0.405).abs() < 1e-12);
+        assert!(eval("roundposz(0.4)", &v).is_err());
     }
 }

@@ -8,11 +8,12 @@
 //! boundaries replace fluid at walls).
 //!
 //! Supported commands: `setmkfluid`, `setmkbound`, `setmkvoid`, `setdrawmode`, `drawbox`
-//! (`boxfill` solid / faces / all, `layers vdp`), `fillbox` (`modefill void`), `drawpoint`,
-//! `drawpoints`, `drawline`, `drawlines`, `drawpolygon` (2-D), `drawsphere`, `drawcylinder`,
-//! `drawellipsoid` (solid fill), `move`, `matrixreset`,
-//! `list` / `runlist`; `shapeout`, `setshapemode` and `normals` are ignored. Any other command
-//! is rejected with its name and line.
+//! (`boxfill` solid / faces / all, `|` and `^`, `layers vdp`), `fillbox` (`modefill void`),
+//! `drawpoint`, `drawpoints`, `drawline`, `drawlines`, `drawpolygon` (2-D), `drawsphere`,
+//! `drawcylinder`, `drawellipsoid` (solid fill), `move`, `matrixreset`, `list` / `runlist`,
+//! `setactive drawpoints`, `resetdraw`; the variables (`newvarcte`, `newvar`, `setvar`) are
+//! evaluated before; `shapeout`, `setshapemode` and `setnormalinvert` change no particle (no
+//! shape file is written). Any other command is rejected with its name and line.
 
 use super::xml::{Ctx, Node, child, elements};
 use super::{BlockKind, MkBlock, Particles};
@@ -34,6 +35,9 @@ pub struct Lattice {
     pub lo: [i64; 3],
     pub n: [usize; 3],
     pub data2d: bool,
+    /// Whether draws mark nodes (`setactive drawpoints`); false while a case draws shapes
+    /// for its normals alone.
+    pub drawing: bool,
     nodes: Vec<u32>,
 }
 
@@ -58,6 +62,7 @@ impl Lattice {
             lo,
             n,
             data2d,
+            drawing: true,
             nodes: vec![0; total],
         }
     }
@@ -105,7 +110,7 @@ impl Lattice {
         })
     }
     fn set(&mut self, i: [i64; 3], v: u32) {
-        if let Some(j) = self.idx(i) {
+        if let Some(j) = self.idx(i).filter(|_| self.drawing) {
             self.nodes[j] = v;
         }
     }
@@ -249,6 +254,22 @@ fn run_list(
                 }
             }
             "shapeout" | "setshapemode" | "normals" | "list" => {}
+            // Variables, evaluated in document order before the geometry runs (`xml::collect_vars`).
+            "newvarcte" | "newvar" | "setvar" => {}
+            // `drawpoints="0"`: the draws that follow mark no node (GenCase then draws shapes
+            // for the boundary normals alone, which sphyrna does not compute: mDBC is refused).
+            "setactive" => {
+                if let Some(v) = n.attribute("drawpoints") {
+                    lat.drawing = ctx.eval_str(n, "drawpoints", v)? != 0.0;
+                }
+            }
+            // The drawing configuration back to its defaults.
+            "resetdraw" => {
+                lat.drawing = true;
+                st.mode = DrawMode::Full;
+            }
+            // The side a shape's normals point to: only the normals change.
+            "setnormalinvert" => {}
             "move" => {
                 let d = ctx.xyz(n)?;
                 for k in 0..3 {
@@ -351,18 +372,22 @@ fn draw_box(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &State) -> Result<()> {
     let r: [(i64, i64); 3] = std::array::from_fn(|k| lat.range(k, a[k], b[k]));
     let mut faces = [[false; 2]; 3];
     let mut solid = false;
-    for w in fill.split('|').map(|s| s.trim()) {
-        match w {
-            "solid" => solid = true,
-            "all" => faces = [[true; 2]; 3],
-            "left" => faces[0][0] = true,
-            "right" => faces[0][1] = true,
-            "front" => faces[1][0] = true,
-            "back" => faces[1][1] = true,
-            "bottom" => faces[2][0] = true,
-            "top" => faces[2][1] = true,
-            "" => {}
-            o => return Err(ctx.err(n, format!("unknown boxfill '{o}'"))),
+    // `a | b` adds faces, `^ c` takes one away (`all^top`: every face but the top).
+    for (k, part) in fill.split('^').enumerate() {
+        let on = k == 0;
+        for w in part.split('|').map(|s| s.trim()) {
+            match w {
+                "solid" => solid = on,
+                "all" => faces = [[on; 2]; 3],
+                "left" => faces[0][0] = on,
+                "right" => faces[0][1] = on,
+                "front" => faces[1][0] = on,
+                "back" => faces[1][1] = on,
+                "bottom" => faces[2][0] = on,
+                "top" => faces[2][1] = on,
+                "" => {}
+                o => return Err(ctx.err(n, format!("unknown boxfill '{o}'"))),
+            }
         }
     }
     if lat.data2d {
@@ -418,6 +443,9 @@ fn draw_box(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &State) -> Result<()> {
 /// (`modefill void`). Drawn nodes stop the fill.
 fn fill_box(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &State) -> Result<()> {
     let seed = shifted(ctx.xyz(n)?, st);
+    if !lat.drawing {
+        return Ok(());
+    }
     let modes = child(n, "modefill")
         .and_then(|m| m.text())
         .unwrap_or("void")

@@ -223,7 +223,7 @@ pub fn child<'a, 'i>(n: Node<'a, 'i>, name: &str) -> Option<Node<'a, 'i>> {
 /// Collects `<newvarcte name="value" …/>` variables (any depth under `node`, in document order).
 pub fn collect_vars(ctx: &mut Ctx, node: Node) -> Result<()> {
     for n in node.descendants().filter(|n| n.is_element()) {
-        if n.tag_name().name() == "newvarcte" || n.tag_name().name() == "setvar" {
+        if matches!(n.tag_name().name(), "newvarcte" | "newvar" | "setvar") {
             for a in n.attributes() {
                 if a.name().starts_with('_') || a.name() == "comment" {
                     continue;
