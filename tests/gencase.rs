@@ -182,6 +182,20 @@ fn polygon_draw_modes() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// The 2-D dam break's definition with its `<geometry>` replaced by `geometry`, loaded.
+fn load_geometry(name: &str, geometry: &str) -> sphyrna::case::Case {
+    let template = std::fs::read_to_string(case_path("DamBreak2D_Def.xml")).unwrap();
+    let (a, rest) = template.split_once("<geometry>").unwrap();
+    let (_, b) = rest.split_once("</geometry>").unwrap();
+    let dir = std::env::temp_dir().join(format!("sphyrna-geometry-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(format!("{name}_Def.xml"));
+    std::fs::write(&path, format!("{a}{geometry}{b}")).unwrap();
+    let c = case::load(&path, &Overrides::default()).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    c
+}
+
 /// GenCase's lattice and drawing rules on a definition of the test's own (dp 0.1, no
 /// `pointref`, so the lattice runs through `pointmin` (-0.05): nodes at -0.05 + 0.1 i):
 /// a box drawn while `setactive drawpoints="0"` marks nothing, `resetdraw` draws again; box
@@ -190,9 +204,6 @@ fn polygon_draw_modes() {
 /// `roundposx()`; a fill box fills the nodes strictly inside it.
 #[test]
 fn lattice_through_pointmin_nearest_nodes_and_inactive_draws() {
-    let template = std::fs::read_to_string(case_path("DamBreak2D_Def.xml")).unwrap();
-    let (a, rest) = template.split_once("<geometry>").unwrap();
-    let (_, b) = rest.split_once("</geometry>").unwrap();
     let geometry = r##"<geometry>
         <definition dp="0.1">
             <pointmin x="-0.05" y="0" z="-0.05" />
@@ -216,11 +227,7 @@ fn lattice_through_pointmin_nearest_nodes_and_inactive_draws() {
             </mainlist>
         </commands>
     </geometry>"##;
-    let dir = std::env::temp_dir().join(format!("sphyrna-lattice-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("Lattice_Def.xml");
-    std::fs::write(&path, format!("{a}{geometry}{b}")).unwrap();
-    let c = case::load(&path, &Overrides::default()).unwrap();
+    let c = load_geometry("Lattice", geometry);
     // Walls: nodes 1..=11 in x and z; bottom 11, left and right 10 each; nothing of mk 5.
     assert_eq!(c.blocks.len(), 2, "{:?}", c.blocks);
     assert_eq!(c.count(BlockKind::Fixed), 31);
@@ -243,5 +250,52 @@ fn lattice_through_pointmin_nearest_nodes_and_inactive_draws() {
         (f0 - 0.15).abs() < 1e-12 && (f1 - 0.95).abs() < 1e-12,
         "{f0} {f1}"
     );
-    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `drawprism` in 2-D (dp 0.1, lattice through 0): a right triangle (0,0), (2,0), (2,1)
+/// extruded along y. With `mask="5"` (side 3, from corner 3 back to corner 1: the
+/// hypotenuse) and mode full, the open prism draws its bottom (21 nodes) and its right side
+/// (10 more) and fills nothing. In mode face with no mask the hypotenuse adds the nodes
+/// within 0.65 dp of it (normal distance |z - x/2| 2/sqrt 5): one at even x, two at odd x,
+/// 31, of which (0, 0), (0.1, 0) and (2, 1) are already drawn: 59.
+#[test]
+fn prisms_draw_their_unmasked_faces() {
+    let prism = |mode: &str, mask: &str| {
+        format!(
+            r##"<geometry>
+        <definition dp="0.1">
+            <pointref x="0" y="0" z="0" />
+            <pointmin x="-1" y="0" z="-1" />
+            <pointmax x="3" y="0" z="2" />
+        </definition>
+        <commands>
+            <mainlist>
+                <setdrawmode mode="{mode}" />
+                <setmkbound mk="0" />
+                <drawprism mask="{mask}">
+                    <point x="0" y="-1" z="0" /><point x="2" y="-1" z="0" /><point x="2" y="-1" z="1" />
+                    <point x="0" y="1" z="0" /><point x="2" y="1" z="0" /><point x="2" y="1" z="1" />
+                </drawprism>
+                <setmkfluid mk="0" />
+                <drawbox><boxfill>solid</boxfill><point x="2.5" y="0" z="0.5" /><size x="0.2" y="0" z="0.2" /></drawbox>
+            </mainlist>
+        </commands>
+    </geometry>"##
+        )
+    };
+    let c = load_geometry("PrismOpen", &prism("full", "5"));
+    assert_eq!(c.count(BlockKind::Fixed), 31);
+    let c = load_geometry("PrismFaces", &prism("face", "0"));
+    assert_eq!(c.count(BlockKind::Fixed), 59);
+    // Closed and full: the faces and the nodes inside, x/2 > z > 0 for 0 < x < 2.
+    let c = load_geometry("PrismFull", &prism("full", ""));
+    let inside = (1..20)
+        .map(|i| (1..10).filter(|&k| (k as f64) < i as f64 / 2.0).count())
+        .sum::<usize>();
+    assert!(c.count(BlockKind::Fixed) >= 59 && c.count(BlockKind::Fixed) <= 59 + inside);
+    assert!(
+        c.count(BlockKind::Fixed) > 59 + inside / 2,
+        "{} {inside}",
+        c.count(BlockKind::Fixed)
+    );
 }

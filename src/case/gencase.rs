@@ -9,7 +9,8 @@
 //!
 //! Supported commands: `setmkfluid`, `setmkbound`, `setmkvoid`, `setdrawmode`, `drawbox`
 //! (`boxfill` solid / faces / all, `|` and `^`, `layers vdp`), `fillbox` (`modefill void`),
-//! `drawpoint`, `drawpoints`, `drawline`, `drawlines`, `drawpolygon` (2-D), `drawsphere`,
+//! `drawpoint`, `drawpoints`, `drawline`, `drawlines`, `drawpolygon` (2-D), `drawprism`
+//! (2-D), `drawsphere`,
 //! `drawcylinder`, `drawellipsoid` (solid fill), `move`, `matrixreset`, `list` / `runlist`,
 //! `setactive drawpoints`, `resetdraw`; the variables (`newvarcte`, `newvar`, `setvar`) are
 //! evaluated before; `shapeout`, `setshapemode` and `setnormalinvert` change no particle (no
@@ -139,6 +140,8 @@ enum DrawMode {
 
 struct State {
     mk: u32,
+    /// The y of a 2-D case's particles (data2dposy).
+    posy: f64,
     mode: DrawMode,
     shift: [f64; 3],
     depth: usize,
@@ -177,6 +180,7 @@ pub fn generate(
         child(commands, "mainlist").ok_or_else(|| ctx.err(commands, "missing <mainlist>"))?;
     let mut st = State {
         mk: 0,
+        posy,
         mode: DrawMode::Full,
         shift: [0.0; 3],
         depth: 0,
@@ -321,6 +325,7 @@ fn run_list(
                 }
             }
             "drawpolygon" => draw_polygon(ctx, n, lat, st)?,
+            "drawprism" => draw_prism(ctx, n, lat, st)?,
             "drawsphere" | "drawcylinder" | "drawellipsoid" => draw_round(ctx, n, lat, st)?,
             other => {
                 return Err(ctx.err(
@@ -516,37 +521,140 @@ fn draw_polygon(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &State) -> Result<()>
         return Err(ctx.err(n, "a polygon needs at least 3 points"));
     }
     if matches!(st.mode, DrawMode::Full | DrawMode::Solid) {
-        let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-        for p in &pts {
-            for k in 0..3 {
-                lo[k] = lo[k].min(p[k]);
-                hi[k] = hi[k].max(p[k]);
-            }
-        }
-        let rx = lat.range(0, lo[0], hi[0]);
-        let rz = lat.range(2, lo[2], hi[2]);
-        for z in rz.0..=rz.1 {
-            for x in rx.0..=rx.1 {
-                let p = lat.pos([x, 0, z], 0.0);
-                let mut inside = false;
-                for i in 0..pts.len() {
-                    let (a, b) = (pts[i], pts[(i + 1) % pts.len()]);
-                    if (a[2] > p[2]) != (b[2] > p[2]) {
-                        let xc = a[0] + (p[2] - a[2]) / (b[2] - a[2]) * (b[0] - a[0]);
-                        if p[0] < xc {
-                            inside = !inside;
-                        }
-                    }
-                }
-                if inside {
-                    lat.set([x, 0, z], st.mk);
-                }
-            }
-        }
+        fill_polygon_xz(lat, &pts, st.mk);
     }
     if st.mode != DrawMode::Solid {
         for i in 0..pts.len() {
             draw_segment(lat, pts[i], pts[(i + 1) % pts.len()], st.mk);
+        }
+    }
+    Ok(())
+}
+
+/// The nodes of a 2-D lattice inside the polygon `pts` (x-z plane), by the even-odd rule.
+fn fill_polygon_xz(lat: &mut Lattice, pts: &[[f64; 3]], mk: u32) {
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for p in pts {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let rx = lat.range(0, lo[0], hi[0]);
+    let rz = lat.range(2, lo[2], hi[2]);
+    for z in rz.0..=rz.1 {
+        for x in rx.0..=rx.1 {
+            let p = lat.pos([x, 0, z], 0.0);
+            let mut inside = false;
+            for i in 0..pts.len() {
+                let (a, b) = (pts[i], pts[(i + 1) % pts.len()]);
+                if (a[2] > p[2]) != (b[2] > p[2]) {
+                    let xc = a[0] + (p[2] - a[2]) / (b[2] - a[2]) * (b[0] - a[0]);
+                    if p[0] < xc {
+                        inside = !inside;
+                    }
+                }
+            }
+            if inside {
+                lat.set([x, 0, z], mk);
+            }
+        }
+    }
+}
+
+/// How far from a face a node is drawn, in dp: nodes within this distance of a `drawprism`
+/// face and whose projection falls on it. GenCase's beach of 09_WavesPiston (a 1:10 slope
+/// on dp 0.02) gives its 1,126 boundary particles for a distance from 0.6 to 0.69 dp
+/// (`scripts/gencase-parity.sh`); the dike of 10_WavesPistonAWAS (slopes of 2.8:1, filled)
+/// is within 9 of GenCase's 17,156 particles at any distance.
+const FACE_DISTANCE_DP: f64 = 0.65;
+
+/// The nodes of a 2-D lattice within `FACE_DISTANCE_DP` of the segment a-b (x-z plane) and
+/// between the normals through its ends.
+fn draw_face_segment(lat: &mut Lattice, a: [f64; 3], b: [f64; 3], mk: u32) {
+    let tol = FACE_DISTANCE_DP * lat.dp;
+    let (lo, hi) = (
+        [a[0].min(b[0]) - tol, 0.0, a[2].min(b[2]) - tol],
+        [a[0].max(b[0]) + tol, 0.0, a[2].max(b[2]) + tol],
+    );
+    let node = |x: f64, k: usize| (x - lat.pref[k]) / lat.dp;
+    let (x0, x1) = (node(lo[0], 0).ceil() as i64, node(hi[0], 0).floor() as i64);
+    let (z0, z1) = (node(lo[2], 2).ceil() as i64, node(hi[2], 2).floor() as i64);
+    let (dx, dz) = (b[0] - a[0], b[2] - a[2]);
+    let l2 = dx * dx + dz * dz;
+    for z in z0..=z1 {
+        for x in x0..=x1 {
+            let p = lat.pos([x, 0, z], 0.0);
+            let u = if l2 > 0.0 {
+                ((p[0] - a[0]) * dx + (p[2] - a[2]) * dz) / l2
+            } else {
+                0.0
+            };
+            if !(-1e-9..=1.0 + 1e-9).contains(&u) {
+                continue;
+            }
+            let d2 = (p[0] - a[0] - u * dx).powi(2) + (p[2] - a[2] - u * dz).powi(2);
+            if d2 <= tol * tol * (1.0 + 1e-9) {
+                lat.set([x, 0, z], mk);
+            }
+        }
+    }
+}
+
+/// `drawprism`: 2N points, the base polygon then the top one, its corners joined by the
+/// lateral edges; `mask` lists the faces not drawn, numbered as GenCase numbers them: 1 the
+/// base, 2 the top, 3 + k the side from corner k to k + 1. In a 2-D case the prism is cut by
+/// the plane y = data2dposy, which its lateral edges must cross: its faces are the segments
+/// of the cut's polygon (modes full, face, wire) and, for a prism with no side masked, the
+/// nodes inside that polygon (modes full, solid).
+fn draw_prism(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &State) -> Result<()> {
+    let pts: Vec<[f64; 3]> = points(ctx, n)?
+        .into_iter()
+        .map(|p| shifted(p, st))
+        .collect();
+    if pts.len() < 6 || !pts.len().is_multiple_of(2) {
+        return Err(ctx.err(
+            n,
+            "a prism needs 2N points (N >= 3): the base, then the top",
+        ));
+    }
+    if !lat.data2d {
+        return Err(ctx.err(
+            n,
+            "drawprism in a 3-D case is not supported by sphyrna's GenCase yet",
+        ));
+    }
+    let mut mask = Vec::new();
+    for w in n.attribute("mask").unwrap_or("").split('|') {
+        let w = w.trim();
+        if !w.is_empty() {
+            mask.push(ctx.eval_str(n, "mask", w)?.round() as i64);
+        }
+    }
+    let nn = pts.len() / 2;
+    let y0 = st.posy;
+    let mut cut = Vec::with_capacity(nn);
+    for k in 0..nn {
+        let (a, b) = (pts[k], pts[nn + k]);
+        if a[1] == b[1] || (a[1] - y0) * (b[1] - y0) > 0.0 {
+            return Err(ctx.err(
+                n,
+                format!(
+                    "the prism's lateral edge {} does not cross the 2-D plane y = {y0}",
+                    k + 1
+                ),
+            ));
+        }
+        let t = (y0 - a[1]) / (b[1] - a[1]);
+        cut.push(std::array::from_fn(|c| a[c] + t * (b[c] - a[c])));
+    }
+    let side_masked = |k: usize| mask.contains(&(3 + k as i64));
+    if matches!(st.mode, DrawMode::Full | DrawMode::Solid) && !(0..nn).any(side_masked) {
+        fill_polygon_xz(lat, &cut, st.mk);
+    }
+    if st.mode != DrawMode::Solid {
+        for k in (0..nn).filter(|&k| !side_masked(k)) {
+            draw_face_segment(lat, cut[k], cut[(k + 1) % nn], st.mk);
         }
     }
     Ok(())
