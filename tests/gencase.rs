@@ -87,14 +87,14 @@ fn still_tank_and_spheric2_counts() {
     .unwrap();
     assert!(!c.constants.data2d);
     assert!((c.constants.h - 0.08).abs() < 1e-12, "h = 2 dp");
-    // Each box side goes to its nearest node, half-way up (GenCase's rule). Water on
-    // dp = 0.04: x from 1.992 (49.8 -> node 50) to 3.22 (80.5 -> 81), 32 nodes; y 0..=25, 26;
-    // z from 0 to 0.55 (13.75 -> 14), 15.
-    assert_eq!(c.count(BlockKind::Fluid), 32 * 26 * 15);
-    // Obstacle block mkbound 1 (mk 11): x 0.66..0.82 (16.5..20.5 -> 17..=21, 5), y 0.30..0.70
-    // (7.5..17.5 -> 8..=18, 11), z 0..0.16 (0..=4, 5).
+    // Each box side goes to its nearest node, one half-way between two to the inner one
+    // (GenCase's rule). Water on dp = 0.04: x from 1.992 (49.8 -> node 50) to 3.22 (80.5 ->
+    // 80), 31 nodes; y 0..=25, 26; z from 0 to 0.55 (13.75 -> 14), 15.
+    assert_eq!(c.count(BlockKind::Fluid), 31 * 26 * 15);
+    // Obstacle block mkbound 1 (mk 11): x 0.66..0.82 (16.5..20.5 -> 17..=20, 4), y 0.30..0.70
+    // (7.5..17.5 -> 8..=17, 10), z 0..0.16 (0..=4, 5).
     let ob = c.blocks.iter().find(|b| b.mktype == 1).unwrap();
-    assert_eq!(ob.count, 5 * 11 * 5);
+    assert_eq!(ob.count, 4 * 10 * 5);
     assert_eq!(ob.mk, 11);
 }
 
@@ -199,7 +199,8 @@ fn load_geometry(name: &str, geometry: &str) -> sphyrna::case::Case {
 /// GenCase's lattice and drawing rules on a definition of the test's own (dp 0.1, no
 /// `pointref`, so the lattice runs through `pointmin` (-0.05): nodes at -0.05 + 0.1 i):
 /// a box drawn while `setactive drawpoints="0"` marks nothing, `resetdraw` draws again; box
-/// sides go to the nearest node, half-way up (0 -> node 1 at 0.05, 1.0 -> node 11 at 1.05);
+/// sides go to the nearest node, a half-way one to the inner node (0 -> node 1 at 0.05,
+/// 1.0 -> node 10 at 0.95);
 /// `boxfill all^top` draws every face but the top; `newvarcte` may use `Dp` and GenCase's
 /// `roundposx()`; a fill box fills the nodes strictly inside it.
 #[test]
@@ -228,11 +229,12 @@ fn lattice_through_pointmin_nearest_nodes_and_inactive_draws() {
         </commands>
     </geometry>"##;
     let c = load_geometry("Lattice", geometry);
-    // Walls: nodes 1..=11 in x and z; bottom 11, left and right 10 each; nothing of mk 5.
+    // Walls: nodes 1..=10 in x and z; bottom 10, left and right 9 each; nothing of mk 5.
     assert_eq!(c.blocks.len(), 2, "{:?}", c.blocks);
-    assert_eq!(c.count(BlockKind::Fixed), 31);
-    // Fluid: x nodes 2..=10 (inside 1 and 11, xr = 1.05), z 2..=7 (inside 1 and 8 from 0.72).
-    assert_eq!(c.count(BlockKind::Fluid), 9 * 6);
+    assert_eq!(c.count(BlockKind::Fixed), 28);
+    // Fluid: x nodes 2..=9 (inside the walls; the fill box to xr = 1.05 reaches past them),
+    // z 2..=7 (inside 1 and 8 from 0.72).
+    assert_eq!(c.count(BlockKind::Fluid), 8 * 6);
     let xs = |r: std::ops::Range<usize>| -> (f64, f64) {
         let v: Vec<f64> = r.map(|i| c.particles.pos[i][0]).collect();
         (
@@ -240,14 +242,14 @@ fn lattice_through_pointmin_nearest_nodes_and_inactive_draws() {
             v.iter().copied().fold(f64::MIN, f64::max),
         )
     };
-    let (b0, b1) = xs(0..31);
+    let (b0, b1) = xs(0..28);
     assert!(
-        (b0 - 0.05).abs() < 1e-12 && (b1 - 1.05).abs() < 1e-12,
+        (b0 - 0.05).abs() < 1e-12 && (b1 - 0.95).abs() < 1e-12,
         "{b0} {b1}"
     );
-    let (f0, f1) = xs(31..c.np());
+    let (f0, f1) = xs(28..c.np());
     assert!(
-        (f0 - 0.15).abs() < 1e-12 && (f1 - 0.95).abs() < 1e-12,
+        (f0 - 0.15).abs() < 1e-12 && (f1 - 0.85).abs() < 1e-12,
         "{f0} {f1}"
     );
 }

@@ -342,18 +342,18 @@ fn run_case(name: &str, out: &Path, extra: &[&str]) {
 }
 
 /// Square droplet at dp = 0.02 (test budget): its sides, at 0.35 and 0.65 m, fall half-way
-/// between nodes, which GenCase's rule takes up, so the square is nodes 0.36 to 0.66 m: 16 a
-/// side, a = 0.32 m, R_inf = a / sqrt(pi) = 0.1805 (R/dp = 9). It becomes round (its
-/// farthest particle moves from the corner, a/sqrt 2 = 0.226, to about R_inf) and the jump is
-/// within 8 % of sigma / R_inf (validation.md §6; at the case's dp, 0.0125, the sides are
-/// nodes and R_inf = 0.1693).
+/// between nodes, which GenCase's rule takes inwards, so the square is nodes 0.36 to 0.64 m:
+/// 15 a side, a = 0.3 m, R_inf = a / sqrt(pi) = 0.1693 (R/dp = 8.5). It becomes round (its
+/// farthest particle moves from the corner, a/sqrt 2 = 0.212, to about R_inf) and the jump is
+/// within 8 % of sigma / R_inf (validation.md §6; +5.6 % at this coarse R/dp with h = 1.95 dp
+/// and no density diffusion; +1.6 % at the case's dp).
 #[test]
 fn square_droplet_relaxes_to_a_circle() {
     let out = tmp_out("square");
     run_case("SquareDroplet2D", &out, &["--dp", "0.02", "--tmax", "0.3"]);
     let c = load("SquareDroplet2D_Def.xml", Some(0.02));
     let m = sphyrna::validation::droplet::droplet_metrics(&c, &out, None).unwrap();
-    assert!((m.radius - 0.1805).abs() < 0.002, "R_inf {}", m.radius);
+    assert!((m.radius - 0.1693).abs() < 0.002, "R_inf {}", m.radius);
     assert!(m.rmax < m.radius + 0.5 * 0.02, "not round: rmax {}", m.rmax);
     assert!(
         m.rel_error().abs() < 0.08,

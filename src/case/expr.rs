@@ -203,7 +203,7 @@ fn call(name: &str, a: &[f64], vars: &Vars) -> Result<f64, String> {
         "round" => one(f64::round),
         "pow" if a.len() == 2 => Ok(a[0].powf(a[1])),
         // GenCase's roundposx(v): the coordinate of the lattice node nearest v along x
-        // (half-way up, as box sides go).
+        // (half-way up).
         n @ ("roundposx" | "roundposy" | "roundposz") => {
             let axis = &n[8..];
             let (Some(dp), Some(r)) = (vars.get("Dp"), vars.get(&lattice_ref_var(axis))) else {

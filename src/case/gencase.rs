@@ -2,7 +2,7 @@
 //!
 //! Particles sit on the nodes of a lattice of spacing dp through `pointref` (by default
 //! `pointmin`, as GenCase's), clipped to `[pointmin, pointmax]`. A box's sides go to their
-//! nearest nodes, a side half-way between two to the upper one (GenCase's counts, checked
+//! nearest nodes, a side half-way between two to the inner one (GenCase's counts, checked
 //! by `scripts/gencase-parity.sh`); a `fillbox` fills only the nodes strictly inside its box.
 //! Commands run in order; a later draw overwrites an earlier one at the same node (that is how
 //! boundaries replace fluid at walls).
@@ -91,15 +91,19 @@ impl Lattice {
             self.pref[2] + i[2] as f64 * self.dp,
         ]
     }
-    /// Lattice index range of a box side at `a` and one at `b` along axis k: the nearest
-    /// node of each, rounding half-way up (inclusive; may be empty).
+    /// Lattice index range of a box side at `a` and one at `b` (a <= b) along axis k: the
+    /// nearest node of each, a side half-way between two taking the inner one (inclusive;
+    /// may be empty).
     fn range(&self, k: usize, a: f64, b: f64) -> (i64, i64) {
         if self.data2d && k == 1 {
             return (0, 0);
         }
         let (a, b) = if a <= b { (a, b) } else { (b, a) };
-        let node = |x: f64| ((x - self.pref[k]) / self.dp + 0.5 + LATTICE_EPS).floor() as i64;
-        (node(a), node(b))
+        let at = |x: f64| (x - self.pref[k]) / self.dp;
+        (
+            (at(a) + 0.5 + LATTICE_EPS).floor() as i64,
+            (at(b) - 0.5 - LATTICE_EPS).ceil() as i64,
+        )
     }
     fn nearest(&self, p: [f64; 3]) -> [i64; 3] {
         std::array::from_fn(|k| {
@@ -618,12 +622,6 @@ fn draw_prism(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &State) -> Result<()> {
             "a prism needs 2N points (N >= 3): the base, then the top",
         ));
     }
-    if !lat.data2d {
-        return Err(ctx.err(
-            n,
-            "drawprism in a 3-D case is not supported by sphyrna's GenCase yet",
-        ));
-    }
     let mut mask = Vec::new();
     for w in n.attribute("mask").unwrap_or("").split('|') {
         let w = w.trim();
@@ -632,6 +630,12 @@ fn draw_prism(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &State) -> Result<()> {
         }
     }
     let nn = pts.len() / 2;
+    if !lat.data2d {
+        return Err(ctx.err(
+            n,
+            "drawprism in a 3-D case is not supported by sphyrna's GenCase yet",
+        ));
+    }
     let y0 = st.posy;
     let mut cut = Vec::with_capacity(nn);
     for k in 0..nn {
@@ -766,8 +770,9 @@ mod lattice_tests {
         // goes to node 6 (x = 0.001) and the one at 0.4 to node 53 (x = 0.4005).
         let lat = Lattice::new(0.0085, [-0.05; 3], [-0.05; 3], [2.0; 3], false);
         assert_eq!(lat.range(0, 0.0, 0.4), (6, 53));
-        // A side half-way between nodes -3 and -2 (x = -0.05, dp 0.02) goes to -2.
+        // Sides half-way between nodes go to the inner one: x = -0.05 (between -3 and -2 at
+        // dp 0.02) as a lower side to -2, x = 0.05 as an upper side to 2.
         let lat = Lattice::new(0.02, [0.0; 3], [-1.0; 3], [1.0; 3], false);
-        assert_eq!(lat.range(0, -0.05, 0.0), (-2, 0));
+        assert_eq!(lat.range(0, -0.05, 0.05), (-2, 2));
     }
 }
