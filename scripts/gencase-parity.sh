@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Builds every case definition of the DualSPHysics 5.2 and 5.4 examples with sphyrna's GenCase
 # and compares its particle count per mk with GenCase 5.0's own output for that definition
-# (gencase-5.0.229-output/<v52|v54>/<family>/<example>/<Case>/<Case>.out). Prints a Markdown
-# table: each definition, GenCase's total, sphyrna's total, and the mk blocks whose counts
+# (gencase-5.0.229-output/<v52|v54>/<family>/<example>/<Case>/<Case>.out), and the particle
+# limits (the X, Y and Z ranges both print, %g). Prints a Markdown table: each definition,
+# GenCase's total, sphyrna's total, the mk blocks whose counts differ and the ranges that
 # differ (or the error that stopped sphyrna's GenCase).
 # Usage: scripts/gencase-parity.sh [path/to/sphyrna] [EXAMPLES_DIR (../shared/dsph-examples)]
 # Work folder: $OUT/gencase-parity (default bench-out/gencase-parity).
@@ -17,7 +18,9 @@ mkdir -p "$work"
 gencase_counts() { sed -nE 's/^ *block\[ *[0-9]+\] \(mk: *([0-9]+)\): *([0-9]+) .*/\1 \2/p' "$1" | sort -n; }
 # The same of sphyrna's GenCase log ("  block (mk: 10): Fixed 800 particles, ...").
 sphyrna_counts() { sed -nE 's/^ *block \(mk: *([0-9]+)\): [A-Za-z]+ ([0-9]+) particles.*/\1 \2/p' "$1" | sort -n; }
-echo "| definition | GenCase | sphyrna | differing mk (GenCase/sphyrna) |"
+# "  X range: 0.001 to 1.599 [m]" lines of either log.
+ranges() { sed -nE 's/^ *([XYZ]) range: ([^ ]+) to ([^ ]+) \[m\].*/\1 \2 \3/p' "$1"; }
+echo "| definition | GenCase | sphyrna | differing mk and ranges (GenCase/sphyrna) |"
 echo "| --- | --- | --- | --- |"
 for def in "$examples"/v5.*/*/*/*_Def.xml; do
   folder=$(dirname "$def")
@@ -47,6 +50,9 @@ for def in "$examples"/v5.*/*/*/*_Def.xml; do
   if [[ -f $ref ]]; then
     diff=$(join -a1 -a2 -e0 -o 0,1.2,2.2 <(gencase_counts "$ref") <(sphyrna_counts "$log") |
       awk '$2 != $3 { printf "%s%s: %s/%s", sep, $1, $2, $3; sep = ", " }')
+    rdiff=$(join <(ranges "$ref") <(ranges "$log") |
+      awk '$2 != $4 || $3 != $5 { printf "%s%s %s..%s/%s..%s", sep, $1, $2, $3, $4, $5; sep = ", " }')
+    [[ -n $rdiff ]] && diff="${diff:+$diff, }$rdiff"
   fi
   echo "| $rel/$name | $gc | $sp | ${diff:-equal} |"
 done

@@ -192,6 +192,16 @@ fn summary(case: &Case) -> Vec<String> {
             .filter(|b| b.kind == BlockKind::Fluid)
             .count()
     ));
+    // GenCase's "Particle limits" (`%g` of each axis's extent).
+    let (lo, hi) = case.pos_bounds();
+    l.push("Particle limits:".to_string());
+    for (k, axis) in ["X", "Y", "Z"].iter().enumerate() {
+        l.push(format!(
+            "  {axis} range: {} to {} [m]",
+            crate::output::csvfmt::fmt_g(lo[k]),
+            crate::output::csvfmt::fmt_g(hi[k])
+        ));
+    }
     l.push("Files:".to_string());
     l
 }
