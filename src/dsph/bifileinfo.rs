@@ -79,18 +79,6 @@ fn element(a: &Array, i: usize) -> String {
     }
 }
 
-fn array_type(a: &Array) -> &'static str {
-    match a {
-        Array::Uchar(_) => "uchar",
-        Array::Ushort(_) => "ushort",
-        Array::Uint(_) => "uint",
-        Array::Float(_) => "float",
-        Array::Double(_) => "double",
-        Array::Float3(_) => "float3",
-        Array::Double3(_) => "double3",
-    }
-}
-
 /// The lines describing `item` and its sub-items, indented by `depth`.
 pub fn describe(item: &Item, depth: usize, data: bool, out: &mut Vec<String>) {
     let pad = "  ".repeat(depth);
@@ -107,7 +95,7 @@ pub fn describe(item: &Item, depth: usize, data: bool, out: &mut Vec<String>) {
         ));
     }
     for (name, _, a) in &item.arrays {
-        let mut line = format!("{pad}  [{name}] ({}): {} elements", array_type(a), a.len());
+        let mut line = format!("{pad}  [{name}] ({}): {} elements", a.type_name(), a.len());
         if data && !a.is_empty() {
             line += &format!(
                 ", first {}, last {}",

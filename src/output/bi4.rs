@@ -67,6 +67,10 @@ impl Array {
             Array::Double3(_) => 23,
         }
     }
+    /// The element type's name as JBinaryData spells it (`float3`).
+    pub fn type_name(&self) -> &'static str {
+        type_name(self.code())
+    }
     pub fn len(&self) -> usize {
         match self {
             Array::Uchar(v) => v.len(),
