@@ -227,13 +227,18 @@ impl ParticleEos {
             self.phases.as_ref().map(|p| (p.0.as_slice(), &p.1)),
         )
     }
-    /// 0 fixed, 1 moving, 2 floating, 3 fluid.
     fn kind(&self, idp: u32) -> u8 {
-        self.id_limits
-            .iter()
-            .position(|&l| (idp as u64) < l)
-            .unwrap_or(3) as u8
+        particle_type(&self.id_limits, idp)
     }
+}
+
+/// PartVTK's Type of particle `idp`: 0 fixed, 1 moving, 2 floating, 3 fluid, from the id
+/// limits of the fixed, moving and floating blocks (ids are in that order, then the fluid).
+pub fn particle_type(id_limits: &[u64; 3], idp: u32) -> u8 {
+    id_limits
+        .iter()
+        .position(|&l| (idp as u64) < l)
+        .unwrap_or(3) as u8
 }
 
 /// Writer of the `data/` folder of a run.

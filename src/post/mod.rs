@@ -112,8 +112,7 @@ impl PartData {
     }
     /// PartVTK's Type: 0 fixed, 1 moving, 2 floating, 3 fluid, from the id ranges.
     pub fn kind(&self, idp: u32) -> u8 {
-        let i = idp as u64;
-        self.id_limits.iter().position(|&l| i < l).unwrap_or(3) as u8
+        crate::output::part::particle_type(&self.id_limits, idp)
     }
     /// Pressure of every particle: the Tait EOS of the run header, or each particle's phase
     /// EOS in a two-phase run.
