@@ -199,21 +199,20 @@ fn part_file_of(dir: &Path, n: u32) -> Result<PathBuf> {
 
 /// The state a run resumes from, in the Part file `path`.
 fn read_resume_file(path: &Path, case: &Case) -> Result<Resume> {
-    let path = path.to_path_buf();
-    let p = case::gencase_out::read_case_bi4(&path, usize::MAX)?;
-    let items = decode_file(&path, "JPartDataBi4")?;
+    let p = case::gencase_out::read_case_bi4(path, usize::MAX)?;
+    let items = decode_file(path, "JPartDataBi4")?;
     let part = items[0]
         .items
         .iter()
         .find(|i| i.name.starts_with("PART_"))
-        .ok_or_else(|| Error::bi4(&path, "no PART_ item"))?;
-    let e = |m: String| Error::bi4(&path, m);
+        .ok_or_else(|| Error::bi4(path, "no PART_ item"))?;
+    let e = |m: String| Error::bi4(path, m);
     let cpart = part.get_u32("Cpart").map_err(e)?;
     let time = part.get_f64("TimeStep").map_err(e)?;
     let step = part.get_u32("Step").map_err(e)? as u64;
     let dt_next = part.get_f64("SymplecticDtPre").ok();
     if p.len() > case.np() {
-        return Err(Error::bi4(&path, "holds more particles than the case"));
+        return Err(Error::bi4(path, "holds more particles than the case"));
     }
     Ok(Resume {
         cpart,

@@ -31,13 +31,11 @@ fn required(ctx: &Ctx, parent: Node, tag: &str) -> Result<f64> {
     ctx.num(n, "value")
 }
 
-/// The `<definition>`'s dp (or `dp_override`), `pointmin` and `pointmax`, set as GenCase's
-/// predefined variables `Dp`, `PosMin_x` ... `PosMax_z`, `Data2D` and `Data2DPosy`.
-fn definition(
-    ctx: &mut Ctx,
-    defn: Node,
-    dp_override: Option<f64>,
-) -> Result<(f64, [f64; 3], [f64; 3])> {
+/// The `<definition>`'s dp (or `dp_override`), `pointmin`, `pointmax` and the lattice's
+/// reference (`pointref`, or `pointmin` where there is none, as GenCase's), set as GenCase's
+/// predefined variables `Dp`, `PosMin_x` ... `PosMax_z`, `Data2D` and `Data2DPosy` (and the
+/// reference that `roundposx()` rounds to).
+fn definition(ctx: &mut Ctx, defn: Node, dp_override: Option<f64>) -> Result<Definition> {
     let dp = match dp_override {
         Some(d) => d,
         None => ctx.num(defn, "dp")?,
@@ -64,7 +62,20 @@ fn definition(
     for (k, c) in ["x", "y", "z"].iter().enumerate() {
         ctx.vars.set(&super::expr::lattice_ref_var(c), pref[k]);
     }
-    Ok((dp, pmin, pmax))
+    Ok(Definition {
+        dp,
+        pmin,
+        pmax,
+        pref,
+    })
+}
+
+/// What `<definition>` gives: the spacing, the case limits and the lattice's reference.
+struct Definition {
+    dp: f64,
+    pmin: [f64; 3],
+    pmax: [f64; 3],
+    pref: [f64; 3],
 }
 
 pub fn load_def(path: &Path, dp_override: Option<f64>) -> Result<(Case, DefSource)> {
@@ -86,7 +97,12 @@ pub fn load_def(path: &Path, dp_override: Option<f64>) -> Result<(Case, DefSourc
     // GenCase's predefined variables (Dp, PosMin_x, ...) exist before the case's own
     // (`newvarcte`, `newvar`, `setvar`), which may use them; a definition whose dp or limits
     // use the case's variables has them collected first.
-    let (dp, pmin, pmax) = match definition(&mut ctx, defn, dp_override) {
+    let Definition {
+        dp,
+        pmin,
+        pmax,
+        pref,
+    } = match definition(&mut ctx, defn, dp_override) {
         Ok(d) => {
             collect_vars(&mut ctx, casedef)?;
             d
@@ -95,11 +111,6 @@ pub fn load_def(path: &Path, dp_override: Option<f64>) -> Result<(Case, DefSourc
             collect_vars(&mut ctx, casedef)?;
             definition(&mut ctx, defn, dp_override)?
         }
-    };
-    // GenCase's lattice runs through `pointref`, or through `pointmin` where there is none.
-    let pref = match child(defn, "pointref") {
-        Some(n) => ctx.xyz(n)?,
-        None => pmin,
     };
     let data2d = pmin[1] == pmax[1];
     let posy = pmin[1];
