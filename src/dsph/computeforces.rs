@@ -10,10 +10,9 @@
 
 use super::flags::{Arity, CommandLine, FlagSpec, parse, spec};
 use super::partvtk::{
-    Head, Input, Selection, apply_filter, apply_input, input_files, particle_kinds_and_mks,
-    read_head, require_input, specs,
+    Head, Input, Selection, apply_filter, apply_input, input_files, read_head, require_input, specs,
 };
-use super::{Tool, help_or_version, prepare_parent};
+use super::{Tool, help_or_version, prepare_parent, with_ext, without_ext};
 use crate::error::{Error, Result};
 use crate::output::csvfmt::fmt_g;
 use crate::output::vtk::{VtkArray, write_points};
@@ -102,18 +101,8 @@ pub fn parse_args(cl: &CommandLine) -> Result<ForcesArgs> {
                 }
                 a.axis = Some((p1, p2));
             }
-            "savecsv" => {
-                let n = f.arg();
-                a.csv = Some(PathBuf::from(if n.to_ascii_lowercase().ends_with(".csv") {
-                    n.to_string()
-                } else {
-                    format!("{n}.csv")
-                }));
-            }
-            "savevtk" => {
-                let n = f.arg();
-                a.vtk = Some(PathBuf::from(n.strip_suffix(".vtk").unwrap_or(n)));
-            }
+            "savecsv" => a.csv = Some(with_ext(f.arg(), "csv")),
+            "savevtk" => a.vtk = Some(without_ext(f.arg(), "vtk")),
             _ => return Err(f.unsupported(TOOL, "")),
         }
     }
@@ -136,12 +125,10 @@ pub fn check(args: &[String]) -> Result<()> {
     parse_args(&parse(TOOL, &specs(OWN), args)?).map(|_| ())
 }
 
-/// The boundary particles of one PART that the selection keeps.
+/// The boundary particles of one PART that the selection keeps (its types are boundary
+/// ones: `parse_args` refuses fluid).
 fn chosen(a: &ForcesArgs, pd: &PartData, head: &Head) -> Result<Vec<usize>> {
-    let (kind, mk) = particle_kinds_and_mks(pd, head);
-    let keep: Vec<usize> = (0..pd.snap.idp.len())
-        .filter(|&i| kind[i] < 3 && a.sel.keeps(&pd.snap, &kind, &mk, i))
-        .collect();
+    let keep = a.sel.kept_in(pd, head);
     if keep.is_empty() {
         return Err(Error::Run(format!(
             "{TOOL}: no boundary particle of PART {} passes the -only options",

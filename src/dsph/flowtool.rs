@@ -7,7 +7,7 @@
 
 use super::flags::{Arity, CommandLine, FlagSpec, parse, spec};
 use super::partvtk::{Input, apply_input, input_files, require_input, specs};
-use super::{Tool, help_or_version, prepare_parent};
+use super::{Tool, help_or_version, prepare_parent, with_ext};
 use crate::error::{Error, Result};
 use crate::output::csvfmt::fmt_g;
 use crate::output::vtk::{PolyCells, VtkArray, write_polydata};
@@ -41,15 +41,6 @@ pub struct FlowArgs {
     pub boxes: PathBuf,
     pub csv: Option<PathBuf>,
     pub vtk: Option<PathBuf>,
-}
-
-/// `name` with the extension `ext` added when it has none of that name.
-fn with_ext(name: &str, ext: &str) -> PathBuf {
-    if name.to_ascii_lowercase().ends_with(&format!(".{ext}")) {
-        PathBuf::from(name)
-    } else {
-        PathBuf::from(format!("{name}.{ext}"))
-    }
 }
 
 pub fn parse_args(cl: &CommandLine) -> Result<FlowArgs> {

@@ -11,13 +11,11 @@
 
 use super::flags::{Arity, CommandLine, Flag, FlagSpec, parse, selection, spec};
 use super::partvtk::{Input, apply_input, input_files, require_input, specs};
-use super::{Tool, help_or_version, prepare_parent};
+use super::{Tool, help_or_version, prepare_parent, without_ext};
 use crate::error::{Error, Result};
 use crate::output::vtk::{PolyCells, VtkArray, write_polydata};
 use crate::post::PartData;
-use crate::post::iso::{
-    EdgePoint, IsoMesh, NodeFields, NodeGrid, iso_lines, iso_surface, node_fields, slice,
-};
+use crate::post::iso::{IsoMesh, NodeFields, NodeGrid, iso_lines, iso_surface, node_fields, slice};
 use std::path::{Path, PathBuf};
 
 const TOOL: &str = "IsoSurface";
@@ -99,7 +97,7 @@ pub fn parse_args(cl: &CommandLine) -> Result<IsoArgs> {
                 if f.value.is_some() {
                     return Err(f.unsupported(TOOL, "a list of iso values"));
                 }
-                let p = Some(strip_vtk(f.arg()));
+                let p = Some(without_ext(f.arg(), "vtk"));
                 if f.name == "saveiso" {
                     a.iso = p;
                 } else {
@@ -146,10 +144,6 @@ pub fn parse_args(cl: &CommandLine) -> Result<IsoArgs> {
         )));
     }
     Ok(a)
-}
-
-fn strip_vtk(name: &str) -> PathBuf {
-    PathBuf::from(name.strip_suffix(".vtk").unwrap_or(name))
 }
 
 /// Parses and checks an IsoSurface command line (`super::check`).
@@ -205,52 +199,11 @@ fn grid_of(a: &IsoArgs, pd: &PartData) -> Result<NodeGrid> {
     Ok(g)
 }
 
-/// The values a mesh's vertices carry.
-struct VertexData {
-    mass: Vec<f64>,
-    vel: Vec<[f64; 3]>,
-    rhop: Vec<f64>,
-    idp: Vec<u32>,
-}
-
-impl VertexData {
-    fn on_nodes(verts: &[EdgePoint], f: &NodeFields) -> Self {
-        let interp = !f.vel.is_empty();
-        VertexData {
-            mass: verts.iter().map(|e| e.lerp(&f.mass)).collect(),
-            vel: if interp {
-                verts.iter().map(|e| e.lerp3(&f.vel)).collect()
-            } else {
-                Vec::new()
-            },
-            rhop: if interp {
-                verts.iter().map(|e| e.lerp(&f.rhop)).collect()
-            } else {
-                Vec::new()
-            },
-            idp: if interp {
-                verts.iter().map(|e| e.nearer(&f.idp)).collect()
-            } else {
-                Vec::new()
-            },
-        }
-    }
-    fn on_vertices(verts: &[EdgePoint], d: &VertexData) -> Self {
-        let f = NodeFields {
-            mass: d.mass.clone(),
-            vel: d.vel.clone(),
-            rhop: d.rhop.clone(),
-            idp: d.idp.clone(),
-        };
-        Self::on_nodes(verts, &f)
-    }
-}
-
 fn write_mesh(
     path: &Path,
     pos: &[[f64; 3]],
     cells: PolyCells,
-    d: &VertexData,
+    d: &NodeFields,
     vars: &[&str],
     pd: &PartData,
 ) -> Result<()> {
@@ -315,7 +268,7 @@ pub fn run(args: &[String]) -> Result<()> {
             (iso_surface(&grid, &fields.mass, level), false)
         };
         let pos = mesh.positions(&|i| grid.node(i));
-        let data = VertexData::on_nodes(&mesh.verts, &fields);
+        let data = fields.at(&mesh.verts);
         let cells = if lines {
             PolyCells::Lines(&mesh.cells)
         } else {
@@ -328,36 +281,19 @@ pub fn run(args: &[String]) -> Result<()> {
             if pd.data2d {
                 write_mesh(&name(p), &pos, cells, &data, &a.vars, &pd)?;
             } else {
-                let mut all = IsoMesh::default();
-                let (mut spos, mut sdata) = (Vec::new(), None::<VertexData>);
+                let (mut spos, mut scells, mut sdata) =
+                    (Vec::new(), Vec::new(), NodeFields::default());
                 for &(p0, n) in &a.planes {
                     let s = slice(&mesh, &pos, p0, n);
                     let base = spos.len() as u32;
                     spos.extend(s.positions(&|i| pos[i]));
-                    let d = VertexData::on_vertices(&s.verts, &data);
-                    all.cells
-                        .extend(s.cells.iter().map(|c| c.iter().map(|v| v + base).collect()));
-                    sdata = Some(match sdata {
-                        None => d,
-                        Some(mut acc) => {
-                            acc.mass.extend(d.mass);
-                            acc.vel.extend(d.vel);
-                            acc.rhop.extend(d.rhop);
-                            acc.idp.extend(d.idp);
-                            acc
-                        }
-                    });
+                    scells.extend(s.cells.iter().map(|c| c.iter().map(|v| v + base).collect()));
+                    sdata.append(data.at(&s.verts));
                 }
-                let sdata = sdata.unwrap_or(VertexData {
-                    mass: Vec::new(),
-                    vel: Vec::new(),
-                    rhop: Vec::new(),
-                    idp: Vec::new(),
-                });
                 write_mesh(
                     &name(p),
                     &spos,
-                    PolyCells::Lines(&all.cells),
+                    PolyCells::Lines(&scells),
                     &sdata,
                     &a.vars,
                     &pd,

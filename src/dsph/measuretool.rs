@@ -12,7 +12,7 @@
 
 use super::flags::{Arity, CommandLine, Flag, FlagSpec, parse, selection, spec};
 use super::partvtk::{Input, input_files};
-use super::{Tool, help_or_version, prepare_parent};
+use super::{Tool, help_or_version, prepare_parent, without_ext};
 use crate::error::{Error, Result};
 use crate::output::csvfmt::fmt_g;
 use crate::output::vtk::{VtkArray, write_points};
@@ -261,8 +261,8 @@ pub fn parse_args(cl: &CommandLine) -> Result<MeasureArgs> {
                 })
             }
             "elevationoutput" => f.only(TOOL, "time", "")?,
-            "savecsv" => a.csv = Some(strip_csv(f.arg())),
-            "savevtk" => a.vtk = Some(strip_vtk(f.arg())),
+            "savecsv" => a.csv = Some(without_ext(f.arg(), "csv")),
+            "savevtk" => a.vtk = Some(without_ext(f.arg(), "vtk")),
             "savecsvpart" | "savecsvnopos" if f.value().trim() != "0" => {
                 return Err(f.unsupported(TOOL, ""));
             }
@@ -296,14 +296,6 @@ pub fn parse_args(cl: &CommandLine) -> Result<MeasureArgs> {
         )));
     }
     Ok(a)
-}
-
-fn strip_csv(name: &str) -> PathBuf {
-    PathBuf::from(name.strip_suffix(".csv").unwrap_or(name))
-}
-
-fn strip_vtk(name: &str) -> PathBuf {
-    PathBuf::from(name.strip_suffix(".vtk").unwrap_or(name))
 }
 
 /// Parses and checks a MeasureTool command line (`super::check`), reading no points file.

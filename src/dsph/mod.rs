@@ -235,6 +235,23 @@ pub(crate) fn prepare_parent(tool: &str, path: &Path, createdirs: bool) -> Resul
     std::fs::create_dir_all(d).map_err(|e| Error::io(d, e))
 }
 
+/// `name` as a file of extension `ext`: as given when it ends in `.ext` (in any case), else
+/// with `.ext` added (`-savecsv out/Force` writes `out/Force.csv`).
+pub(crate) fn with_ext(name: &str, ext: &str) -> std::path::PathBuf {
+    if name.to_ascii_lowercase().ends_with(&format!(".{ext}")) {
+        std::path::PathBuf::from(name)
+    } else {
+        std::path::PathBuf::from(format!("{name}.{ext}"))
+    }
+}
+
+/// `name` without a final `.ext`: the prefix of a tool's files (`-savevtk out/Part.vtk`
+/// writes `out/Part_XXXX.vtk`).
+pub(crate) fn without_ext(name: &str, ext: &str) -> std::path::PathBuf {
+    let dotted = format!(".{ext}");
+    std::path::PathBuf::from(name.strip_suffix(dotted.as_str()).unwrap_or(name))
+}
+
 /// The standard options every tool takes: `-h` (its usage) and `-ver`.
 pub(crate) fn help_or_version(tool: Tool, cl: &flags::CommandLine, usage: &str) -> bool {
     if cl.has("h") {

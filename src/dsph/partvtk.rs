@@ -169,11 +169,25 @@ impl Selection {
             })
             && self.vel.is_none_or(|(lo, hi)| (lo..=hi).contains(&speed()))
     }
+
+    /// The indices of the particles of `s` that pass the filters.
+    pub fn kept(&self, s: &crate::backend::Snapshot, kind: &[u8], mk: &[u32]) -> Vec<usize> {
+        (0..s.idp.len())
+            .filter(|&i| self.keeps(s, kind, mk, i))
+            .collect()
+    }
+
+    /// The indices of the particles of one PART that pass the filters (types and mks from
+    /// the run's head).
+    pub fn kept_in(&self, pd: &PartData, head: &Head) -> Vec<usize> {
+        let (kind, mk) = particle_kinds_and_mks(pd, head);
+        self.kept(&pd.snap, &kind, &mk)
+    }
 }
 
 /// Each particle's type (0 fixed, 1 moving, 2 floating, 3 fluid) and mk (from the head's mk
 /// blocks) of one PART.
-pub fn particle_kinds_and_mks(pd: &PartData, head: &Head) -> (Vec<u8>, Vec<u32>) {
+fn particle_kinds_and_mks(pd: &PartData, head: &Head) -> (Vec<u8>, Vec<u32>) {
     let s = &pd.snap;
     let mk = s
         .idp
@@ -586,9 +600,7 @@ impl<'a> Rows<'a> {
     fn new(v: &'a PartValues, gravity: [f64; 3], sel: &Selection, energy: bool) -> Rows<'a> {
         let pd = v.pd;
         let s = &pd.snap;
-        let keep = (0..s.idp.len())
-            .filter(|&i| sel.keeps(s, &v.kind, &v.mk, i))
-            .collect();
+        let keep = sel.kept(s, &v.kind, &v.mk);
         let energy = (energy || sel.vars.iter().any(|v| ENERGY_VARS.contains(v))).then(|| {
             crate::post::energy::energies(pd, gravity, sel.enpotzero, |i| pd.particle_mass(i))
         });
@@ -1084,11 +1096,7 @@ pub fn run_partvtkout(args: &[String]) -> Result<()> {
 
 /// `name` with `.csv` added unless it has it.
 fn with_csv(p: &Path) -> PathBuf {
-    if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv")) {
-        p.to_path_buf()
-    } else {
-        PathBuf::from(format!("{}.csv", p.display()))
-    }
+    super::with_ext(&p.to_string_lossy(), "csv")
 }
 
 #[cfg(test)]

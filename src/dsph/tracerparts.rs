@@ -14,10 +14,9 @@
 use super::flags::{Arity, CommandLine, FlagSpec, parse, spec};
 use super::measuretool::points_def;
 use super::partvtk::{
-    Input, Selection, apply_filter, apply_input, input_files, particle_kinds_and_mks, read_head,
-    require_input, specs,
+    Input, Selection, apply_filter, apply_input, input_files, read_head, require_input, specs,
 };
-use super::{Tool, help_or_version, prepare_parent};
+use super::{Tool, help_or_version, prepare_parent, without_ext};
 use crate::backend::Snapshot;
 use crate::error::{Error, Result};
 use crate::output::vtk::{PolyCells, VtkArray, write_polydata};
@@ -84,7 +83,7 @@ pub fn parse_args(cl: &CommandLine) -> Result<TracerArgs> {
                 near_dist = Some(d);
             }
             "tailsize" => tail = f.number(TOOL)?,
-            "savevtk" => vtk = Some(strip_vtk(f.arg())),
+            "savevtk" => vtk = Some(without_ext(f.arg(), "vtk")),
             _ => return Err(f.unsupported(TOOL, "")),
         }
     }
@@ -98,10 +97,6 @@ pub fn parse_args(cl: &CommandLine) -> Result<TracerArgs> {
         tail,
         vtk,
     })
-}
-
-fn strip_vtk(name: &str) -> PathBuf {
-    PathBuf::from(name.strip_suffix(".vtk").unwrap_or(name))
 }
 
 /// Parses and checks a TracerParts command line (`super::check`).
@@ -209,11 +204,8 @@ pub fn run(args: &[String]) -> Result<()> {
 
 /// The ids that the filters and `-nearpartsdef:` choose in the first PART read.
 fn choose(a: &TracerArgs, pd: &PartData, head: &super::partvtk::Head) -> Result<Vec<u32>> {
-    let (kind, mk) = particle_kinds_and_mks(pd, head);
     let s = &pd.snap;
-    let keep: Vec<usize> = (0..s.idp.len())
-        .filter(|&i| a.sel.keeps(s, &kind, &mk, i))
-        .collect();
+    let keep = a.sel.kept_in(pd, head);
     let ids = match &a.near {
         Some(points) => nearest_ids(s, &keep, points, a.near_dist.unwrap_or(2.0 * pd.h)),
         None => keep.iter().map(|&i| s.idp[i]).collect(),

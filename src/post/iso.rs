@@ -75,6 +75,41 @@ pub struct NodeFields {
     pub idp: Vec<u32>,
 }
 
+impl NodeFields {
+    /// The fields at the vertices `verts`, on edges between the points these fields are of
+    /// (nodes, or the vertices of a surface that a slice cuts): linear along each edge, the
+    /// id of the nearer end; the interpolations only where these have them.
+    pub fn at(&self, verts: &[EdgePoint]) -> NodeFields {
+        let interp = !self.vel.is_empty();
+        NodeFields {
+            mass: verts.iter().map(|e| e.lerp(&self.mass)).collect(),
+            vel: if interp {
+                verts.iter().map(|e| e.lerp3(&self.vel)).collect()
+            } else {
+                Vec::new()
+            },
+            rhop: if interp {
+                verts.iter().map(|e| e.lerp(&self.rhop)).collect()
+            } else {
+                Vec::new()
+            },
+            idp: if interp {
+                verts.iter().map(|e| e.nearer(&self.idp)).collect()
+            } else {
+                Vec::new()
+            },
+        }
+    }
+
+    /// Appends `other`'s values (those of further points).
+    pub fn append(&mut self, other: NodeFields) {
+        self.mass.extend(other.mass);
+        self.vel.extend(other.vel);
+        self.rhop.extend(other.rhop);
+        self.idp.extend(other.idp);
+    }
+}
+
 /// The node fields of one PART on `grid` (interpolations only when `interp`).
 pub fn node_fields(pd: &PartData, grid: &NodeGrid, interp: bool) -> NodeFields {
     let bins = FluidBins::new(pd);
