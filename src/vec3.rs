@@ -26,3 +26,19 @@ pub fn triangle_normal(p: [f64; 3], q: [f64; 3], r: [f64; 3]) -> [f64; 3] {
 pub fn norm(a: [f64; 3]) -> f64 {
     dot(a, a).sqrt()
 }
+
+/// Solves a x = r by Cramer's rule; None when a is singular.
+pub fn solve3(a: [[f64; 3]; 3], r: [f64; 3]) -> Option<[f64; 3]> {
+    let det = |m: [[f64; 3]; 3]| dot(m[0], cross(m[1], m[2]));
+    let d = det(a);
+    if d.abs() < 1e-9 {
+        return None;
+    }
+    Some(std::array::from_fn(|k| {
+        let mut m = a;
+        for (row, rv) in m.iter_mut().zip(r) {
+            row[k] = rv;
+        }
+        det(m) / d
+    }))
+}

@@ -342,7 +342,9 @@ fn shape_files_hold_the_drawn_faces() {
     let def = write_def("DamBreak2D_Def.xml", geometry, &dir, "Shapes");
     let (c, src) = case::def::load_def(&def, None, case::def::Purpose::GenCase).unwrap();
     let base = dir.join("out/Shapes");
-    let files = case::def::write_gencase(&c, &src, &base).unwrap();
+    let files = case::def::write_gencase(&c, &src, &base)
+        .unwrap()
+        .shape_files;
     let names: Vec<&str> = files.iter().map(|f| f.name.as_str()).collect();
     assert_eq!(
         names,
@@ -620,5 +622,366 @@ fn stl_surfaces_and_their_fill() {
     );
     assert_eq!(count("DamBreak2D_Def.xml", (0.25, 0.25), "full", true), 36);
     assert_eq!(count("DamBreak2D_Def.xml", (0.25, 0.25), "face", false), 20);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A 2-D `<geometry>` of dp 0.1 on the lattice through 0, from (-0.5, -0.5) to (`xmax`, 3),
+/// whose `<commands>` are `commands`.
+fn lattice_01(xmax: u32, commands: &str) -> String {
+    format!(
+        r#"<geometry>
+        <definition dp="0.1">
+            <pointref x="0" y="0" z="0" />
+            <pointmin x="-0.5" y="0" z="-0.5" />
+            <pointmax x="{xmax}" y="0" z="3" />
+        </definition>
+        <commands>{commands}</commands>
+    </geometry>"#
+    )
+}
+
+/// Writes `dir/NAME_Def.xml` (the 2-D dam break's definition with `geometry` in place of its
+/// `<geometry>`, which may add sections after it), runs GenCase on it into `dir/out/NAME`
+/// and returns the case and that output base.
+fn gencase_of(name: &str, geometry: &str) -> (case::Case, case::def::GenCaseFiles, PathBuf) {
+    let dir = std::env::temp_dir().join(format!("sphyrna-gc-{}-{name}", std::process::id()));
+    let path = write_def("DamBreak2D_Def.xml", geometry, &dir, name);
+    let (c, src) = case::def::load_def(&path, None, case::def::Purpose::GenCase).unwrap();
+    let base = dir.join("out").join(name);
+    let files = case::def::write_gencase(&c, &src, &base).unwrap();
+    (c, files, base)
+}
+
+/// The float3 array `name` of a GenCase `Name.bi4`.
+fn bi4_float3(path: &std::path::Path, name: &str) -> Option<Vec<[f32; 3]>> {
+    use sphyrna::output::bi4::{Array, decode_file};
+    let items = decode_file(path, "JPartDataBi4").unwrap();
+    let part = items[0]
+        .items
+        .iter()
+        .find(|i| i.name.starts_with("PART_"))
+        .unwrap();
+    match part.get_array(name) {
+        Some(Array::Float3(v)) => Some(v.clone()),
+        _ => None,
+    }
+}
+
+/// A 2-D tank of the test's own (dp 0.1, lattice through 0) and its geometry for mDBC
+/// normals, drawn half a spacing inside it and turned inwards (`setnormalinvert`): a box
+/// whose drawn faces (bottom, left, right) move out by a layer each (`layers vdp="0,1"`: the
+/// top, not drawn, stays at z = 2): 61 + 65 wall particles; the fill box keeps the 19 x 9
+/// nodes strictly inside it. Each wall particle's normal reaches the geometry: a floor
+/// particle's (0, 0, 0.05) or (0, 0, 0.15) from the second layer, a corner's (0.05, 0, 0.05)
+/// (the faces' common edge, its projections outside both); `BoundNor` in `Name.bi4` holds
+/// one per boundary particle, and the log GenCase's counts.
+#[test]
+fn boundary_normals_from_the_geometry_for_normals() {
+    let geometry = lattice_01(
+        3,
+        r##"
+            <list name="ForNormals">
+                <setactive drawpoints="0" drawshapes="1" />
+                <setshapemode>actual | bound</setshapemode>
+                <setmkbound mk="0" />
+                <setnormalinvert invert="true" />
+                <drawbox><boxfill>bottom | left | right</boxfill><point x="0.05" y="-1" z="0.05" /><size x="1.9" y="2" z="2" /></drawbox>
+                <shapeout file="hdp" />
+                <resetdraw />
+            </list>
+            <mainlist>
+                <runlist name="ForNormals" />
+                <setmkbound mk="0" />
+                <drawbox><boxfill>bottom | left | right</boxfill><point x="0" y="-1" z="0" /><size x="2" y="2" z="2" /><layers vdp="0,1" /></drawbox>
+                <setmkfluid mk="0" />
+                <fillbox x="0.5" y="0" z="0.5"><modefill>void</modefill><point x="0" y="-1" z="0" /><size x="2" y="2" z="1" /></fillbox>
+            </mainlist>
+"##,
+    ) + r##"
+    <normals>
+        <distanceh value="2.0" />
+        <geometryfile file="[CaseName]_hdp_Actual.vtk" />
+        <svnormals value="1" />
+    </normals>"##;
+    let (c, files, base) = gencase_of("Normals", &geometry);
+    assert_eq!(c.count(BlockKind::Fixed), 61 + 65);
+    assert_eq!(c.count(BlockKind::Fluid), 19 * 9);
+    let report = files.normals.expect("normals computed");
+    assert_eq!(
+        (report.evaluated, report.faces, report.without),
+        (126, 3, 0)
+    );
+    let nor = bi4_float3(&base.with_extension("bi4"), "BoundNor").expect("BoundNor");
+    assert_eq!(nor.len(), 126);
+    let at = |x: f64, z: f64| -> [f32; 3] {
+        let i = (0..126)
+            .find(|&i| {
+                let p = c.particles.pos[i];
+                (p[0] - x).abs() < 1e-9 && (p[2] - z).abs() < 1e-9
+            })
+            .unwrap_or_else(|| panic!("no wall particle at ({x}, {z})"));
+        nor[i]
+    };
+    let close = |a: [f32; 3], b: [f32; 3]| (0..3).all(|k| (a[k] - b[k]).abs() < 1e-6);
+    for (x, z, want) in [
+        (1.0, 0.0, [0.0, 0.0, 0.05]),
+        (1.0, -0.1, [0.0, 0.0, 0.15]),
+        (0.0, 1.0, [0.05, 0.0, 0.0]),
+        (-0.1, 2.0, [0.15, 0.0, 0.0]),
+        (2.1, 1.0, [-0.15, 0.0, 0.0]),
+        (0.0, 0.0, [0.05, 0.0, 0.05]),
+        (-0.1, -0.1, [0.15, 0.0, 0.15]),
+    ] {
+        assert!(close(at(x, z), want), "({x}, {z}): {:?}", at(x, z));
+    }
+    // The solver reads the case back (DBC: the normals are data it does not use).
+    let back = case::load(&base, &Overrides::default()).unwrap();
+    assert_eq!(back.np(), c.np());
+    // Asked for mDBC (Boundary 2), it refuses, unless run with DBC (DualSPHysics's -dbc).
+    let xml = base.with_extension("xml");
+    let text = std::fs::read_to_string(&xml).unwrap();
+    std::fs::write(
+        &xml,
+        text.replacen(
+            "<parameters>",
+            r#"<parameters><parameter key="Boundary" value="2" />"#,
+            1,
+        ),
+    )
+    .unwrap();
+    let e = case::load(&base, &Overrides::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("Boundary=1") && e.contains("-dbc"), "{e}");
+    let mut dbc = Overrides::default();
+    dbc.params.dbc = true;
+    case::load(&base, &dbc).unwrap();
+    assert!(PathBuf::from(format!("{}_Normals.vtk", base.display())).is_file());
+    // A geometry file that is not there is named.
+    let dir = std::env::temp_dir().join(format!("sphyrna-gc-{}-NoGeo", std::process::id()));
+    let path = write_def(
+        "DamBreak2D_Def.xml",
+        &geometry.replace("[CaseName]_hdp_Actual.vtk", "Missing.vtk"),
+        &dir,
+        "NoGeo",
+    );
+    let (c, src) = case::def::load_def(&path, None, case::def::Purpose::GenCase).unwrap();
+    let e = case::def::write_gencase(&c, &src, &dir.join("out/NoGeo"))
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("<normals>") && e.contains("Missing.vtk"), "{e}");
+    let e = case::def::load_def(
+        &write_def(
+            "DamBreak2D_Def.xml",
+            &geometry.replace("<svnormals value=\"1\" />", "<method value=\"1\" />"),
+            &dir,
+            "BadNormals",
+        ),
+        None,
+        case::def::Purpose::GenCase,
+    )
+    .err()
+    .unwrap()
+    .to_string();
+    assert!(e.contains("<method>"), "{e}");
+    std::fs::remove_dir_all(base.parent().unwrap().parent().unwrap()).ok();
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `drawextrude` in 2-D (dp 0.1, lattice through 0): the polyline (0, 1), (0, 0), (1, 0)
+/// swept along y faces +x on its wall and +z on its floor; `layers vdp="0,-1"` draws it and
+/// its copy a spacing behind (mitred corner at (-0.1, -0.1)): 21 + 23 nodes, a shape of 2
+/// quads a layer. `exportvar` writes its variables into `Name.xml`'s `<uservars>`, which
+/// the solver reads; an `<abort>` whose condition holds stops GenCase with its text; with
+/// `setboxlimitmode mode="full"` a fill box keeps its sides' nodes (x 0.1..=1, z 0.1..=0.5).
+#[test]
+fn extrusions_exported_variables_aborts_and_full_fill_boxes() {
+    let geometry = |abort: &str| {
+        lattice_01(
+            3,
+            &format!(
+                r##"
+            <mainlist>
+                <newvarcte wall="1" Width2="2*wall" />
+                <exportvar vars="wall,width*" />
+                <abort if="wall&gt;{abort}" text="the wall is too high" />
+                <setshapemode>actual | bound</setshapemode>
+                <setmkbound mk="0" />
+                <drawextrude closed="false">
+                    <point x="0" y="0" z="#wall" /><point x="0" y="0" z="0" /><point x="1" y="0" z="0" />
+                    <extrude x="0" y="1" z="0" />
+                    <layers vdp="0,-1" />
+                </drawextrude>
+                <setmkfluid mk="0" />
+                <setboxlimitmode mode="full" />
+                <fillbox x="0.5" y="0" z="0.3"><modefill>void</modefill><point x="0" y="-1" z="0" /><size x="1" y="2" z="0.5" /></fillbox>
+                <shapeout file="" />
+            </mainlist>
+"##
+            ),
+        )
+    };
+    let (c, files, base) = gencase_of("Extrude", &geometry("2"));
+    assert_eq!(c.count(BlockKind::Fixed), 21 + 23);
+    assert_eq!(c.count(BlockKind::Fluid), 10 * 5);
+    let corner = (0..c.nbound()).any(|i| {
+        let p = c.particles.pos[i];
+        (p[0] + 0.1).abs() < 1e-9 && (p[2] + 0.1).abs() < 1e-9
+    });
+    assert!(corner, "the second layer's mitred corner");
+    let f = &files.shape_files[0];
+    assert_eq!((f.shapes, f.points), (4, 12));
+    let xml = std::fs::read_to_string(base.with_extension("xml")).unwrap();
+    assert!(
+        xml.contains("<uservars>\n            <varnum name=\"Width2\" value=\"2\" />\n            <varnum name=\"wall\" value=\"1\" />\n        </uservars>"),
+        "{xml}"
+    );
+    case::load(&base, &Overrides::default()).unwrap();
+    let dir = base.parent().unwrap().parent().unwrap().to_path_buf();
+    let path = write_def("DamBreak2D_Def.xml", &geometry("0.5"), &dir, "Abort");
+    let e = case::def::load_def(&path, None, case::def::Purpose::GenCase)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        e.contains("<abort") && e.contains("the wall is too high"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `<floatings>`: a 4 x 3 node box (dp 0.1, x 1..=1.3, z 1..=1.2) of relative weight 0.5 is
+/// a floating block with GenCase's mass 0.5 rho0 12 dp^2 = 60 kg, centre (1.15, 0, 1.1) and
+/// inertia about it (m = 5 a particle): I_xx = 5 sum dz^2 = 0.4, I_zz = 5 sum dx^2 = 0.75,
+/// I_yy their sum. The solver refuses floating blocks by name. `<lattice bound="2">` puts
+/// two particles on each boundary node, dp/4 below and above along x and z, of half the
+/// mass.
+#[test]
+fn floating_bodies_and_two_particles_a_node() {
+    let geometry = lattice_01(
+        3,
+        r##"
+            <mainlist>
+                <setmkbound mk="0" />
+                <drawbox><boxfill>bottom | left | right</boxfill><point x="0" y="-1" z="0" /><size x="2" y="2" z="2" /></drawbox>
+                <setmkbound mk="7" />
+                <drawbox><boxfill>solid</boxfill><point x="1" y="-1" z="1" /><size x="0.3" y="2" z="0.2" /></drawbox>
+                <setmkfluid mk="0" />
+                <fillbox x="0.5" y="0" z="0.5"><modefill>void</modefill><point x="0" y="-1" z="0" /><size x="2" y="2" z="0.8" /></fillbox>
+            </mainlist>
+"##,
+    ) + r##"
+    <floatings><floating mkbound="7" relativeweight="0.5" /></floatings>"##;
+    let (c, _, base) = gencase_of("Floating", &geometry);
+    assert_eq!(c.count(BlockKind::Floating), 12);
+    let xml = std::fs::read_to_string(base.with_extension("xml")).unwrap();
+    for want in [
+        r#"<floating mkbound="7" mk="17" begin="61" count="12">"#,
+        r#"<massbody value="60" units_comment="kg" />"#,
+        r#"<masspart value="10" units_comment="kg" />"#,
+        r#"<center x="1.15" y="0" z="1.1" units_comment="metres (m)" />"#,
+        // The products of inertia are zero to round-off, as GenCase's.
+        r#"<values v11="0.4" v12="0" "#,
+        r#"<values v21="0" v22="1.15" v23="0" />"#,
+        r#"v32="0" v33="0.75" />"#,
+    ] {
+        assert!(xml.contains(want), "{want}\n{xml}");
+    }
+    let e = case::load(&base, &Overrides::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("floating"), "{e}");
+    // Two particles a boundary node.
+    let template = std::fs::read_to_string(case_path("DamBreak2D_Def.xml")).unwrap();
+    let dir = base.parent().unwrap().parent().unwrap().to_path_buf();
+    let two = template.replacen(
+        "<constantsdef>",
+        r#"<constantsdef><lattice bound="2" fluid="1" />"#,
+        1,
+    );
+    let path = dir.join("Two_Def.xml");
+    std::fs::write(&path, two).unwrap();
+    let one = case::load(&case_path("DamBreak2D_Def.xml"), &Overrides::default()).unwrap();
+    let (c, _) = case::def::load_def(&path, None, case::def::Purpose::GenCase).unwrap();
+    assert_eq!(c.count(BlockKind::Fixed), 2 * one.count(BlockKind::Fixed));
+    assert_eq!(c.count(BlockKind::Fluid), one.count(BlockKind::Fluid));
+    let d = one.constants.dp / 4.0;
+    let (p0, q0, q1) = (one.particles.pos[0], c.particles.pos[0], c.particles.pos[1]);
+    assert!((q0[0] - (p0[0] - d)).abs() < 1e-12 && (q0[2] - (p0[2] - d)).abs() < 1e-12);
+    assert!((q1[0] - (p0[0] + d)).abs() < 1e-12 && (q1[2] - (p0[2] + d)).abs() < 1e-12);
+    assert_eq!(q0[1], p0[1]);
+    assert!((c.constants.mass_bound - one.constants.mass_bound / 2.0).abs() < 1e-12);
+    assert_eq!(c.constants.mass_fluid, one.constants.mass_fluid);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `drawbeach` (2-D): a square section of side 1 (dp 0.1) draws its 4 sides, 40 nodes, and
+/// nothing inside, which `fillvoidpoint` fills (81 nodes). `matrixsave`/`matrixload` keep
+/// and restore the translation, `runlist times` repeats a list and `setmknextbound` takes the
+/// next mkbound: two rows of three 2 x 2 blocks, mkbound 2 to 7, the second row 0.5 m up.
+/// Variables set inside a list are refused (GenCase evaluates them as the list runs).
+#[test]
+fn beaches_void_fills_repeated_lists_and_saved_matrices() {
+    let geometry = |extra: &str| {
+        lattice_01(
+            5,
+            &format!(
+                r##"
+            <list name="Block">
+                <drawbox><boxfill>solid</boxfill><point x="0" y="-1" z="0" /><size x="0.1" y="2" z="0.1" /></drawbox>
+                <move x="0.3" y="0" z="0" />
+                <setmknextbound next="true" />{extra}
+            </list>
+            <list name="Row">
+                <matrixsave />
+                <runlist name="Block" times="3" />
+                <matrixload />
+                <move x="0" y="0" z="0.5" />
+            </list>
+            <mainlist>
+                <setmkbound mk="0" />
+                <drawbeach mask="1|2">
+                    <point x="1" y="1" z="1" /><point x="2" y="1" z="1" /><point x="2" y="1" z="2" /><point x="1" y="1" z="2" />
+                </drawbeach>
+                <setmkbound mk="1" />
+                <fillvoidpoint x="1.5" y="0" z="1.5" />
+                <setmkfluid mk="0" />
+                <drawbox><boxfill>solid</boxfill><point x="0" y="-1" z="0" /><size x="0.5" y="2" z="0.5" /></drawbox>
+                <setmkbound mk="2" />
+                <move x="3" y="0" z="0" />
+                <runlist name="Row" times="2" />
+            </mainlist>
+"##
+            ),
+        )
+    };
+    let (c, _, base) = gencase_of("Beach", &geometry(""));
+    let count = |mk: u32| c.blocks.iter().find(|b| b.mk == mk).map(|b| b.count);
+    assert_eq!(count(10), Some(40));
+    assert_eq!(count(11), Some(81));
+    for mk in 12..=17 {
+        assert_eq!(count(mk), Some(4), "mk {mk}");
+    }
+    assert_eq!(count(18), None);
+    assert_eq!(c.count(BlockKind::Fluid), 36);
+    let b = c.blocks.iter().find(|b| b.mk == 16).unwrap();
+    let p = c.particles.pos[b.begin as usize];
+    assert!(
+        (p[0] - 3.3).abs() < 1e-9 && (p[2] - 0.5).abs() < 1e-9,
+        "{p:?}"
+    );
+    let dir = base.parent().unwrap().parent().unwrap().to_path_buf();
+    let path = write_def(
+        "DamBreak2D_Def.xml",
+        &geometry(r#"<setvar w="1" />"#),
+        &dir,
+        "ListVar",
+    );
+    let e = case::def::load_def(&path, None, case::def::Purpose::GenCase)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("<setvar> inside a <list>"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }

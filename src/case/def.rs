@@ -2,7 +2,9 @@
 //! formulas, mk numbering, geometry, parameters and domain.
 
 use super::domain::DomainDef;
+use super::floating::FloatingBody;
 use super::gencase::{Lattice, generate};
+use super::normals::{NormalsDef, NormalsReport};
 use super::shapes::{ShapeFile, ShapeOut};
 use super::xml::{Ctx, Node, XmlDoc, child, collect_vars, elements};
 use super::{BlockKind, Case, Constants, Params, Particles};
@@ -17,6 +19,18 @@ pub struct DefSource {
     pub text: String,
     pub shapes: Vec<ShapeOut>,
     pub motion_files: Vec<(String, PathBuf)>,
+    /// `<normals>`: the boundary normals GenCase computes (for mDBC).
+    pub normals: Option<NormalsDef>,
+    /// The `<exportvar>` variables, for `Name.xml`'s `<uservars>` (name, value).
+    pub uservars: Vec<(String, f64)>,
+    /// The floating bodies, with what GenCase computes of them.
+    pub floatings: Vec<FloatingBody>,
+}
+
+/// What `write_gencase` wrote besides `Name.xml` and `Name.bi4`.
+pub struct GenCaseFiles {
+    pub shape_files: Vec<ShapeFile>,
+    pub normals: Option<NormalsReport>,
 }
 
 /// What a definition is loaded for.
@@ -124,15 +138,13 @@ pub fn load_def(
         pmax,
         pref,
     } = match definition(&mut ctx, defn, dp_override) {
-        Ok(d) => {
-            collect_vars(&mut ctx, casedef)?;
-            d
-        }
+        Ok(d) => d,
         Err(_) => {
             collect_vars(&mut ctx, casedef)?;
             definition(&mut ctx, defn, dp_override)?
         }
     };
+    let uservars = collect_vars(&mut ctx, casedef)?;
     let data2d = pmin[1] == pmax[1];
     let posy = pmin[1];
 
@@ -153,23 +165,26 @@ pub fn load_def(
         .chain(passed.iter().map(|p| p.reference))
         .collect();
     moving.extend(super::special::paddle_mkbounds(&ctx, execution)?);
-    if let Some(nm) = child(casedef, "normals") {
-        return Err(ctx.err(
-            nm,
-            "boundary normals (for mDBC) are not computed by sphyrna's GenCase",
-        ));
-    }
-    if let Some(f) = child(casedef, "floatings")
-        && elements(f).next().is_some()
-    {
-        return Err(ctx.err(
-            f,
-            match purpose {
-                Purpose::Run => "floating bodies are not supported",
-                Purpose::GenCase => {
-                    "floating bodies: their mass, centre and inertia (Name.xml's <floatings>) are not computed by sphyrna's GenCase"
-                }
-            },
+    // Boundary normals: read (and checked) whatever the purpose; only GenCase computes them
+    // (a run with DBC, sphyrna's boundary, does not use them).
+    let normals = child(casedef, "normals")
+        .map(|n| NormalsDef::read(&ctx, n))
+        .transpose()?;
+    let floating_defs = match child(casedef, "floatings") {
+        Some(f) if elements(f).next().is_some() => match purpose {
+            Purpose::Run => return Err(ctx.err(f, "floating bodies are not supported")),
+            Purpose::GenCase => super::floating::read(&ctx, f)?,
+        },
+        _ => Vec::new(),
+    };
+    let floating: Vec<u32> = floating_defs
+        .iter()
+        .flat_map(|d| d.mkbounds.iter().copied())
+        .collect();
+    if let Some(m) = floating.iter().find(|m| moving.contains(m)) {
+        return Err(Error::case(
+            path,
+            format!("mkbound {m} is both moving (<motion>) and floating (<floatings>)"),
         ));
     }
 
@@ -193,11 +208,21 @@ pub fn load_def(
         mkfluidfirst,
         rhop0 as f32,
         &moving,
+        &floating,
     )?;
     let mut particles = g.particles;
-    let blocks = g.blocks;
+    let mut blocks = g.blocks;
     let shapes = g.shapes;
-    if !blocks.iter().any(|b| b.kind == BlockKind::Fluid) {
+    // Floating bodies from their nodes (before a lattice of two particles a node splits them:
+    // GenCase's inertia of 11_Floating is its nodes').
+    let cell = dp.powi(if data2d { 2 } else { 3 });
+    let floatings = super::floating::bodies(&floating_defs, &blocks, &particles, cell, rhop0);
+    let pairs = lattice_kinds(&ctx, cdef)?;
+    split_nodes(&mut particles, &mut blocks, pairs, dp, data2d);
+    // GenCase builds a case of boundaries alone (14_DEM's bowling: floating bodies only);
+    // the solver needs fluid.
+    let no_fluid = !blocks.iter().any(|b| b.kind == BlockKind::Fluid);
+    if no_fluid && purpose == Purpose::Run {
         return Err(ctx.err(geometry, "the geometry produces no fluid particles"));
     }
 
@@ -213,6 +238,12 @@ pub fn load_def(
     let zmax = fluid_z.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let hswl = match child(cdef, "hswl") {
         Some(n) if ctx.bool_attr(n, "auto")? != Some(true) => ctx.num(n, "value")?,
+        Some(n) if no_fluid => {
+            return Err(ctx.err(
+                n,
+                "hswl auto: the geometry produces no fluid particles to take the depth from",
+            ));
+        }
         Some(_) => zmax - zmin,
         None => return Err(ctx.err(cdef, "missing required element <hswl>")),
     };
@@ -236,9 +267,11 @@ pub fn load_def(
     };
     let h = value_or_auto(&ctx, cdef, "h")?.unwrap_or(h_formula);
     let b = value_or_auto(&ctx, cdef, "b")?.unwrap_or(speedsound * speedsound * rhop0 / gamma);
+    // A node that holds two particles gives each half its mass.
     let mass = rhop0 * dp.powi(if data2d { 2 } else { 3 });
-    let mass_bound = value_or_auto(&ctx, cdef, "massbound")?.unwrap_or(mass);
-    let mass_fluid = value_or_auto(&ctx, cdef, "massfluid")?.unwrap_or(mass);
+    let per = |two: bool| if two { mass / 2.0 } else { mass };
+    let mass_bound = value_or_auto(&ctx, cdef, "massbound")?.unwrap_or(per(pairs[0]));
+    let mass_fluid = value_or_auto(&ctx, cdef, "massfluid")?.unwrap_or(per(pairs[1]));
     let constants = Constants {
         data2d,
         data2d_posy: posy,
@@ -257,7 +290,13 @@ pub fn load_def(
         None => 2,
     };
     let none: Vec<Option<String>> = vec![None; blocks.len()];
-    let phases = super::phases::read(&ctx, root, &blocks, &none)?;
+    // GenCase passes materials (DEM) on in the definition's text; they set no density.
+    let materials = super::phases::properties(root).is_some_and(super::phases::materials_only);
+    let phases = if purpose == Purpose::GenCase && materials {
+        None
+    } else {
+        super::phases::read(&ctx, root, &blocks, &none)?
+    };
     hydrostatic_density(
         &mut particles,
         &blocks,
@@ -367,8 +406,68 @@ pub fn load_def(
             text,
             shapes,
             motion_files,
+            normals,
+            uservars,
+            floatings,
         },
     ))
+}
+
+/// `<lattice bound="1|2" fluid="1|2">` of `<constantsdef>`: whether the boundary and the
+/// fluid nodes each hold two particles (lattice 2) instead of one (1, the default).
+fn lattice_kinds(ctx: &Ctx, cdef: Node) -> Result<[bool; 2]> {
+    let Some(l) = child(cdef, "lattice") else {
+        return Ok([false; 2]);
+    };
+    let kind = |attr: &str| -> Result<bool> {
+        match ctx.num_or(l, attr, 1.0)? {
+            1.0 => Ok(false),
+            2.0 => Ok(true),
+            v => Err(ctx.err(
+                l,
+                format!("lattice {attr}=\"{v}\": 1 (cubic) or 2 (two particles a node)"),
+            )),
+        }
+    };
+    Ok([kind("bound")?, kind("fluid")?])
+}
+
+/// GenCase's lattice 2: each node of the kinds `pairs` selects (boundary, fluid) becomes two
+/// particles, dp/4 down and dp/4 up along every axis of the case (x and z in 2-D), one after
+/// the other (11_Floating: the particle limits -0.025 to 16.025 m on dp 0.1, twice the
+/// boundary particles).
+fn split_nodes(
+    p: &mut Particles,
+    blocks: &mut [super::MkBlock],
+    pairs: [bool; 2],
+    dp: f64,
+    data2d: bool,
+) {
+    if pairs == [false; 2] {
+        return;
+    }
+    let d = [dp / 4.0, if data2d { 0.0 } else { dp / 4.0 }, dp / 4.0];
+    let mut out = Particles::default();
+    let mut begin = 0u32;
+    for b in blocks.iter_mut() {
+        let two = pairs[usize::from(b.kind == BlockKind::Fluid)];
+        for i in b.begin as usize..(b.begin + b.count) as usize {
+            let offsets: &[f64] = if two { &[-1.0, 1.0] } else { &[0.0] };
+            for s in offsets {
+                out.idp.push(out.idp.len() as u32);
+                out.pos
+                    .push(std::array::from_fn(|k| p.pos[i][k] + s * d[k]));
+                out.vel.push(p.vel[i]);
+                out.rho.push(p.rho[i]);
+            }
+        }
+        b.begin = begin;
+        if two {
+            b.count *= 2;
+        }
+        begin += b.count;
+    }
+    *p = out;
 }
 
 fn fluid_range(blocks: &[super::MkBlock]) -> impl Iterator<Item = usize> + '_ {
@@ -534,7 +633,7 @@ fn layered_columns(
 }
 
 /// Writes GenCase's output `base.xml` + `base.bi4` for a definition (formats.md §2.3, §4.3).
-pub fn write_gencase(case: &Case, src: &DefSource, base: &Path) -> Result<Vec<ShapeFile>> {
+pub fn write_gencase(case: &Case, src: &DefSource, base: &Path) -> Result<GenCaseFiles> {
     if let Some(dir) = base.parent()
         && !dir.as_os_str().is_empty()
     {
@@ -548,7 +647,8 @@ pub fn write_gencase(case: &Case, src: &DefSource, base: &Path) -> Result<Vec<Sh
         case.mkboundfirst,
         case.mkfluidfirst,
     )?;
-    let generated = super::gencase_out::generated_sections(case, &shape_files);
+    let generated =
+        super::gencase_out::generated_sections(case, &shape_files, &src.uservars, &src.floatings);
     let text = &src.text;
     let out = if let Some(pos) = text.rfind("</execution>") {
         format!("{}{}{}", &text[..pos], generated, &text[pos..])
@@ -574,7 +674,16 @@ pub fn write_gencase(case: &Case, src: &DefSource, base: &Path) -> Result<Vec<Sh
             std::fs::copy(path, &dst).map_err(|e| Error::io(path, e))?;
         }
     }
-    let bi4 = crate::output::part::case_bi4(case);
+    // The normals read the shape file they name, written above.
+    let normals = src
+        .normals
+        .as_ref()
+        .map(|nd| super::normals::gencase_normals(case, nd, base))
+        .transpose()?;
+    let bi4 = crate::output::part::case_bi4(case, normals.as_ref().map(|n| n.normals.as_slice()));
     crate::output::bi4::write_atomic(&base.with_extension("bi4"), &bi4)?;
-    Ok(shape_files)
+    Ok(GenCaseFiles {
+        shape_files,
+        normals,
+    })
 }

@@ -4,19 +4,43 @@
 
 use std::collections::HashMap;
 
+/// The variables, by name (case-insensitive; the spelling of their first definition kept).
 #[derive(Debug, Clone, Default)]
-pub struct Vars(HashMap<String, f64>);
+pub struct Vars(HashMap<String, (String, f64)>);
 
 impl Vars {
     pub fn set(&mut self, name: &str, v: f64) {
-        self.0.insert(name.to_ascii_lowercase(), v);
+        let e = self
+            .0
+            .entry(name.to_ascii_lowercase())
+            .or_insert_with(|| (name.to_string(), v));
+        e.1 = v;
     }
     pub fn get(&self, name: &str) -> Option<f64> {
         let k = name.to_ascii_lowercase();
         if k == "pi" {
             return Some(std::f64::consts::PI);
         }
-        self.0.get(&k).copied()
+        self.0.get(&k).map(|e| e.1)
+    }
+    /// The variables whose name matches `pattern` (`*` any run of characters, letters of
+    /// either case), as (name as defined, value); sphyrna's own (`__...`) are not matched.
+    pub fn matching(&self, pattern: &str) -> Vec<(String, f64)> {
+        let p = pattern.trim().to_ascii_lowercase();
+        self.0
+            .iter()
+            .filter(|(k, _)| !k.starts_with("__") && glob(p.as_bytes(), k.as_bytes()))
+            .map(|(_, (n, v))| (n.clone(), *v))
+            .collect()
+    }
+}
+
+/// Whether `s` matches `p`, whose `*` stands for any run of characters.
+fn glob(p: &[u8], s: &[u8]) -> bool {
+    match p.split_first() {
+        None => s.is_empty(),
+        Some((b'*', rest)) => (0..=s.len()).any(|i| glob(rest, &s[i..])),
+        Some((c, rest)) => s.first() == Some(c) && glob(rest, &s[1..]),
     }
 }
 
@@ -33,6 +57,28 @@ pub fn eval(src: &str, vars: &Vars) -> Result<f64, String> {
         return Err(format!("unexpected '{}' in expression", &src[p.i..]));
     }
     Ok(v)
+}
+
+/// Evaluates a condition: an expression, or two compared by `<`, `<=`, `>`, `>=`, `==` or
+/// `!=` (GenCase's `<abort if="...">`); an expression alone is true when not zero.
+pub fn eval_condition(src: &str, vars: &Vars) -> Result<bool, String> {
+    const OPS: [&str; 6] = ["<=", ">=", "==", "!=", "<", ">"];
+    let found = OPS
+        .iter()
+        .filter_map(|op| src.find(op).map(|at| (at, *op)))
+        .min_by_key(|(at, op)| (*at, std::cmp::Reverse(op.len())));
+    let Some((at, op)) = found else {
+        return Ok(eval(src, vars)? != 0.0);
+    };
+    let (a, b) = (eval(&src[..at], vars)?, eval(&src[at + op.len()..], vars)?);
+    Ok(match op {
+        "<=" => a <= b,
+        ">=" => a >= b,
+        "==" => a == b,
+        "!=" => a != b,
+        "<" => a < b,
+        _ => a > b,
+    })
 }
 
 struct Parser<'a> {

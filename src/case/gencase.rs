@@ -11,14 +11,15 @@
 //! boundaries replace fluid at walls).
 //!
 //! Supported commands: `setmkfluid`, `setmkbound`, `setmkvoid`, `setdrawmode`, `drawbox`
-//! (`boxfill` solid / faces / all, `|` and `^`, `layers vdp`), `fillbox` (`modefill void`),
-//! `drawpoint`, `drawpoints`, `drawline`, `drawlines`, `drawpolygon` (2-D), `drawprism`
-//! (2-D, and 3-D with the top its base moved), `drawfilestl` (with `autofill`), `drawsphere`,
-//! `drawcylinder`, `drawellipsoid` (solid fill), `move`, `matrixreset`, `list` / `runlist`,
-//! `setactive drawpoints drawshapes`, `resetdraw`, `setshapemode` and `shapeout` (the shape
-//! files of `super::shapes`); the variables (`newvarcte`, `newvar`, `setvar`) are evaluated
-//! before; `setnormalinvert` changes no particle. Any other command is rejected with its name
-//! and line.
+//! (`boxfill` solid / faces / all, `|` and `^`, `layers vdp`), `fillbox` (`modefill void`,
+//! `setboxlimitmode`), `drawpoint`, `drawpoints`, `drawline`, `drawlines`, `drawpolygon`
+//! (2-D), `drawprism` (2-D, and 3-D with the top its base moved), `drawextrude` (open, with
+//! `layers`), `drawfilestl` (with `autofill`), `drawsphere`, `drawcylinder`, `drawellipsoid`
+//! (solid fill), `move`, `matrixreset`, `list` / `runlist`, `setactive drawpoints
+//! drawshapes`, `resetdraw`, `setshapemode` and `shapeout` (the shape files of
+//! `super::shapes`), `setnormalinvert` (the side the shapes face, for the boundary normals
+//! of `super::normals`), `abort`; the variables (`newvarcte`, `newvar`, `setvar`,
+//! `exportvar`) are evaluated before. Any other command is rejected with its name and line.
 
 use super::shapes::{Matter, Shape, ShapeMode, ShapeOut, ShapeRecorder};
 use super::xml::{Ctx, Node, child, elements};
@@ -109,20 +110,17 @@ impl Lattice {
         let at = |x: f64| (x - self.pref[k]) / self.dp;
         ((at(a) + 0.5).floor() as i64, (at(b) + 0.5).floor() as i64)
     }
-    /// Lattice index range of the nodes strictly inside the sides at `a` and `b` along axis
-    /// k (a node on a side is out; inclusive, may be empty): GenCase's fill box, which fills
-    /// the layer under a top half-way between nodes (05_SloshingTank: 0.093 m on dp 0.002)
-    /// and not one whose top falls on a node (10_WavesPistonAWAS).
+    /// Lattice index range of the nodes strictly between the nearest nodes (`range`) of the
+    /// sides at `a` and `b` along axis k (inclusive, may be empty): GenCase's fill box, which
+    /// fills the layer under a top half-way between nodes (05_SloshingTank: 0.093 m on dp
+    /// 0.002), not one whose top falls on a node (10_WavesPistonAWAS) nor one whose top is
+    /// nearest a node above it (12_FloatingWaves: 0.401 m on dp 0.005 stops at 0.395 m).
     fn strictly_inside(&self, k: usize, a: f64, b: f64) -> (i64, i64) {
+        let (lo, hi) = self.range(k, a, b);
         if self.data2d && k == 1 {
-            return (0, 0);
+            return (lo, hi);
         }
-        let (a, b) = if a <= b { (a, b) } else { (b, a) };
-        let at = |x: f64| (x - self.pref[k]) / self.dp;
-        (
-            (at(a) + LATTICE_EPS).floor() as i64 + 1,
-            (at(b) - LATTICE_EPS).ceil() as i64 - 1,
-        )
+        (lo + 1, hi - 1)
     }
     /// The index ranges of the nodes in the bounding box of `pts` grown by `pad` (rounded
     /// outwards; y is the one layer of a 2-D lattice).
@@ -186,6 +184,14 @@ struct State {
     /// The shapes drawn, for `shapeout`, while `setactive drawshapes` is on.
     shapes: ShapeRecorder,
     drawing_shapes: bool,
+    /// `setboxlimitmode mode="full"`: a fill box keeps the nodes of its sides too (the
+    /// default, "inner", only those strictly inside).
+    fill_box_sides: bool,
+    /// The transformations `matrixsave` kept.
+    saved: Vec<[f64; 3]>,
+    /// `setnormalinvert`: the shapes drawn face the other way (their faces' corners in the
+    /// opposite order), which is the side boundary normals are taken from.
+    invert_normals: bool,
 }
 
 impl State {
@@ -197,7 +203,10 @@ impl State {
             _ => Matter::Void,
         }
     }
-    fn add_shape(&mut self, s: Shape) {
+    fn add_shape(&mut self, mut s: Shape) {
+        if self.invert_normals {
+            s.invert();
+        }
         if self.drawing_shapes {
             self.shapes.add(s);
         }
@@ -224,6 +233,7 @@ pub fn generate(
     mkfluidfirst: u32,
     rho0: f32,
     moving: &[u32],
+    floating: &[u32],
 ) -> Result<Generated> {
     let commands =
         child(geometry, "commands").ok_or_else(|| ctx.err(geometry, "missing <commands>"))?;
@@ -244,6 +254,9 @@ pub fn generate(
         block_shift: HashMap::new(),
         shapes: ShapeRecorder::default(),
         drawing_shapes: true,
+        fill_box_sides: false,
+        saved: Vec::new(),
+        invert_normals: false,
     };
     run_list(ctx, main, lat, &mut st, &lists)?;
 
@@ -260,11 +273,13 @@ pub fn generate(
             BlockKind::Fluid
         } else if moving.contains(&(k & MK_MASK)) {
             BlockKind::Moving
+        } else if floating.contains(&(k & MK_MASK)) {
+            BlockKind::Floating
         } else {
             BlockKind::Fixed
         }
     };
-    // Fixed, moving, fluid (formats.md §2.1), then by mk.
+    // Fixed, moving, floating, fluid (formats.md §2.1), then by mk.
     keys.sort_by_key(|&k| (kind_of(k), k & MK_MASK));
     let mut p = Particles::default();
     let mut blocks = Vec::new();
@@ -325,8 +340,20 @@ fn run_list(
                     .shapeout(n.attribute("file").unwrap_or("").trim(), reset);
             }
             "normals" | "list" => {}
-            // Variables, evaluated in document order before the geometry runs (`xml::collect_vars`).
-            "newvarcte" | "newvar" | "setvar" => {}
+            // Variables, evaluated in document order before the geometry runs, and their
+            // exports (`xml::collect_vars`).
+            "newvarcte" | "newvar" | "setvar" | "exportvar" => {}
+            // The definition's own checks: stop, with its text, when the condition holds.
+            "abort" => {
+                let cond = n.attribute("if").unwrap_or("1").trim();
+                let cond = cond.strip_prefix('#').unwrap_or(cond);
+                let holds = super::expr::eval_condition(cond, &ctx.vars)
+                    .map_err(|e| ctx.err(n, format!("attribute if=\"{cond}\": {e}")))?;
+                if holds {
+                    let text = n.attribute("text").unwrap_or("the definition aborts");
+                    return Err(ctx.err(n, format!("<abort if=\"{cond}\">: {text}")));
+                }
+            }
             // `drawpoints="0"`: the draws that follow mark no node (GenCase then draws shapes
             // for the boundary normals alone, which sphyrna does not compute: mDBC is refused).
             "setactive" => {
@@ -341,10 +368,23 @@ fn run_list(
             "resetdraw" => {
                 lat.drawing = true;
                 st.drawing_shapes = true;
+                st.invert_normals = false;
                 st.mode = DrawMode::Full;
             }
-            // The side a shape's normals point to: only the normals change.
-            "setnormalinvert" => {}
+            "setboxlimitmode" => {
+                st.fill_box_sides = match n.attribute("mode").unwrap_or("inner").trim() {
+                    "full" => true,
+                    "inner" => false,
+                    m => {
+                        return Err(ctx.err(
+                            n,
+                            format!("setboxlimitmode: unknown mode '{m}' (inner or full)"),
+                        ));
+                    }
+                }
+            }
+            // The side the shapes drawn next face (the shape files, the boundary normals).
+            "setnormalinvert" => st.invert_normals = ctx.bool_attr(n, "invert")?.unwrap_or(true),
             "move" => {
                 let d = ctx.xyz(n)?;
                 for k in 0..3 {
@@ -352,6 +392,31 @@ fn run_list(
                 }
             }
             "matrixreset" => st.shift = [0.0; 3],
+            // The transformation (a translation: `move`) kept and restored.
+            "matrixsave" => st.saved.push(st.shift),
+            "matrixload" => {
+                st.shift = st
+                    .saved
+                    .pop()
+                    .ok_or_else(|| ctx.err(n, "matrixload without a matrixsave before it"))?;
+            }
+            // The next mk of the kind drawn (`next="true"`).
+            "setmknextbound" | "setmknextfluid" => {
+                let kind = if tag == "setmknextbound" {
+                    BOUND
+                } else {
+                    FLUID
+                };
+                if ctx.bool_attr(n, "next")?.unwrap_or(true) {
+                    if st.mk & KIND_MASK != kind {
+                        return Err(ctx.err(
+                            n,
+                            format!("{tag}: the mk drawn is not of that kind (set one first)"),
+                        ));
+                    }
+                    st.mk += 1;
+                }
+            }
             // sphyrna extension: offsets every particle of a block after the lattice is
             // filled (a wall that must sit between lattice nodes, e.g. a deck whose underside
             // is half a spacing off the still-water level). DualSPHysics's GenCase ignores it.
@@ -372,8 +437,14 @@ fn run_list(
                 if st.depth > 32 {
                     return Err(ctx.err(n, "runlist nested too deeply (recursive list?)"));
                 }
+                let times = ctx.num_or(n, "times", 1.0)?;
+                if !(times >= 0.0 && times.fract() == 0.0 && times <= 1e6) {
+                    return Err(ctx.err(n, "runlist times must be a whole number (0 to 1e6)"));
+                }
                 st.depth += 1;
-                run_list(ctx, *l, lat, st, lists)?;
+                for _ in 0..times as u32 {
+                    run_list(ctx, *l, lat, st, lists)?;
+                }
                 st.depth -= 1;
             }
             "drawbox" => draw_box(ctx, n, lat, st)?,
@@ -399,6 +470,9 @@ fn run_list(
             "drawprism" => draw_prism(ctx, n, lat, st)?,
             "drawsphere" | "drawcylinder" | "drawellipsoid" => draw_round(ctx, n, lat, st)?,
             "drawfilestl" => draw_file_stl(ctx, n, lat, st)?,
+            "drawextrude" => draw_extrude(ctx, n, lat, st)?,
+            "drawbeach" => draw_beach(ctx, n, lat, st)?,
+            "fillvoidpoint" => fill_void_point(ctx, n, lat, st)?,
             other => {
                 return Err(ctx.err(
                     n,
@@ -419,6 +493,33 @@ fn points(ctx: &Ctx, n: Node) -> Result<Vec<[f64; 3]>> {
         .filter(|c| c.tag_name().name() == "point")
         .map(|c| ctx.xyz(c))
         .collect()
+}
+
+/// The `<point>`s of `n`, shifted by the current `move`.
+fn shifted_points(ctx: &Ctx, n: Node, st: &State) -> Result<Vec<[f64; 3]>> {
+    Ok(points(ctx, n)?
+        .into_iter()
+        .map(|p| shifted(p, st))
+        .collect())
+}
+
+/// The points (at least `min`, shifted) of a 2-D command drawing a section in the x-z plane.
+fn section_points(
+    ctx: &Ctx,
+    n: Node,
+    lat: &Lattice,
+    st: &State,
+    min: usize,
+) -> Result<Vec<[f64; 3]>> {
+    let tag = n.tag_name().name();
+    if !lat.data2d {
+        return Err(ctx.err(n, format!("{tag} is supported in 2-D cases only")));
+    }
+    let pts = shifted_points(ctx, n, st)?;
+    if pts.len() < min {
+        return Err(ctx.err(n, format!("{tag} needs at least {min} points")));
+    }
+    Ok(pts)
 }
 
 /// `point` + `size` (or `endpoint`) of a box, shifted by the current `move`.
@@ -468,7 +569,36 @@ fn draw_box(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &mut State) -> Result<()>
         }
     }
     let shape_faces = if solid { [[true; 2]; 3] } else { faces };
-    st.add_shape(Shape::cuboid(st.matter(), a, b, shape_faces));
+    let layers: Vec<f64> = match child(n, "layers").and_then(|l| l.attribute("vdp")) {
+        Some(s) => s
+            .split(',')
+            .map(|v| ctx.eval_str(n, "vdp", v))
+            .collect::<Result<_>>()?,
+        None => vec![0.0],
+    };
+    // A layer moves the drawn faces v dp outwards; a side not drawn stays where it is
+    // (mdbc/04_Dambreak: the tank's walls end at its top, z = 1, in every layer, and the
+    // geometry for its normals gives the side not drawn its dp/2 by hand).
+    let dp = lat.dp;
+    let moved = |v: f64| -> ([f64; 3], [f64; 3]) {
+        let (mut lo, mut hi): ([f64; 3], [f64; 3]) = (
+            std::array::from_fn(|k| a[k].min(b[k])),
+            std::array::from_fn(|k| a[k].max(b[k])),
+        );
+        for k in 0..3 {
+            if shape_faces[k][0] {
+                lo[k] -= v * dp;
+            }
+            if shape_faces[k][1] {
+                hi[k] += v * dp;
+            }
+        }
+        (lo, hi)
+    };
+    for &v in &layers {
+        let (lo, hi) = moved(v);
+        st.add_shape(Shape::cuboid(st.matter(), lo, hi, shape_faces));
+    }
     if lat.data2d {
         faces[1] = [false; 2];
     }
@@ -488,21 +618,20 @@ fn draw_box(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &mut State) -> Result<()>
             }
         }
     }
-    let layers: Vec<i64> = match child(n, "layers").and_then(|l| l.attribute("vdp")) {
-        Some(s) => s
-            .split(',')
-            .map(|v| ctx.eval_str(n, "vdp", v).map(|x| x.round() as i64))
-            .collect::<Result<_>>()?,
-        None => vec![0],
-    };
     for &v in &layers {
-        let rr: [(i64, i64); 3] = std::array::from_fn(|k| {
-            if lat.data2d && k == 1 {
-                (0, 0)
-            } else {
-                (r[k].0 - v, r[k].1 + v)
-            }
-        });
+        // A whole number of nodes moves the node range itself (no rounding of the moved
+        // side); a fraction moves the side and rounds it to its node.
+        let rr: [(i64, i64); 3] = if v.fract() == 0.0 {
+            let v = v as i64;
+            std::array::from_fn(|k| {
+                let lo = if faces[k][0] { r[k].0 - v } else { r[k].0 };
+                let hi = if faces[k][1] { r[k].1 + v } else { r[k].1 };
+                (lo, hi)
+            })
+        } else {
+            let (lo, hi) = moved(v);
+            std::array::from_fn(|k| lat.range(k, lo[k], hi[k]))
+        };
         for (k, f) in faces.iter().enumerate() {
             for (side, &on) in f.iter().enumerate() {
                 if !on {
@@ -542,16 +671,38 @@ fn fill_box(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &State) -> Result<()> {
         }
     }
     let (a, b) = box_corners(ctx, n, st)?;
-    let r: [(i64, i64); 3] = std::array::from_fn(|k| lat.strictly_inside(k, a[k], b[k]));
+    let r: [(i64, i64); 3] = std::array::from_fn(|k| {
+        if st.fill_box_sides {
+            lat.range(k, a[k], b[k])
+        } else {
+            lat.strictly_inside(k, a[k], b[k])
+        }
+    });
     let data2d = lat.data2d;
     let inside =
         move |c: [i64; 3]| (0..3).all(|k| (data2d && k == 1) || (c[k] >= r[k].0 && c[k] <= r[k].1));
-    let s = lat.nearest(seed);
+    flood_void(lat, lat.nearest(seed), st.mk, inside);
+    Ok(())
+}
+
+/// `fillvoidpoint x y z`: the empty nodes connected to the seed's nearest node, over the
+/// whole lattice, take the current mk (drawn nodes stop the fill).
+fn fill_void_point(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &State) -> Result<()> {
+    let seed = shifted(ctx.xyz(n)?, st);
+    if lat.drawing {
+        flood_void(lat, lat.nearest(seed), st.mk, |_| true);
+    }
+    Ok(())
+}
+
+/// Flood fill with `mk` of the empty nodes connected (through faces) to the node `s`, among
+/// those `inside` accepts; nothing when `s` is drawn or not inside.
+fn flood_void(lat: &mut Lattice, s: [i64; 3], mk: u32, inside: impl Fn([i64; 3]) -> bool) {
     if !inside(s) || lat.get(s) != Some(0) {
-        return Ok(());
+        return;
     }
     let mut q = VecDeque::from([s]);
-    lat.set(s, st.mk);
+    lat.set(s, mk);
     let dirs: &[[i64; 3]] = if lat.data2d {
         &[[1, 0, 0], [-1, 0, 0], [0, 0, 1], [0, 0, -1]]
     } else {
@@ -568,12 +719,11 @@ fn fill_box(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &State) -> Result<()> {
         for d in dirs {
             let nb = [c[0] + d[0], c[1] + d[1], c[2] + d[2]];
             if inside(nb) && lat.get(nb) == Some(0) {
-                lat.set(nb, st.mk);
+                lat.set(nb, mk);
                 q.push_back(nb);
             }
         }
     }
-    Ok(())
 }
 
 /// Rasterised segment: the nearest node of every point sampled every dp/4.
@@ -591,16 +741,7 @@ fn draw_segment(lat: &mut Lattice, a: [f64; 3], b: [f64; 3], mk: u32) {
 /// `drawpolygon` (2-D, points in the x-z plane): the outline (modes full, face, wire) and the
 /// nodes inside by the even-odd rule (modes full, solid).
 fn draw_polygon(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &mut State) -> Result<()> {
-    if !lat.data2d {
-        return Err(ctx.err(n, "drawpolygon is supported in 2-D cases only"));
-    }
-    let pts: Vec<[f64; 3]> = points(ctx, n)?
-        .into_iter()
-        .map(|p| shifted(p, st))
-        .collect();
-    if pts.len() < 3 {
-        return Err(ctx.err(n, "a polygon needs at least 3 points"));
-    }
+    let pts = section_points(ctx, n, lat, st, 3)?;
     st.add_shape(Shape::polygon(st.matter(), &pts));
     if matches!(st.mode, DrawMode::Full | DrawMode::Solid) {
         fill_polygon_xz(lat, &pts, st.mk);
@@ -695,23 +836,14 @@ fn draw_face_segment_where(
 /// of the cut's polygon (modes full, face, wire) and, for a prism with no side masked, the
 /// nodes inside that polygon (modes full, solid).
 fn draw_prism(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &mut State) -> Result<()> {
-    let pts: Vec<[f64; 3]> = points(ctx, n)?
-        .into_iter()
-        .map(|p| shifted(p, st))
-        .collect();
+    let pts = shifted_points(ctx, n, st)?;
     if pts.len() < 6 || !pts.len().is_multiple_of(2) {
         return Err(ctx.err(
             n,
             "a prism needs 2N points (N >= 3): the base, then the top",
         ));
     }
-    let mut mask = Vec::new();
-    for w in n.attribute("mask").unwrap_or("").split('|') {
-        let w = w.trim();
-        if !w.is_empty() {
-            mask.push(ctx.eval_str(n, "mask", w)?.round() as i64);
-        }
-    }
+    let mask = face_mask(ctx, n)?;
     let nn = pts.len() / 2;
     st.add_shape(Shape::prism(st.matter(), &pts[..nn], &pts[nn..], |f| {
         mask.contains(&(f as i64))
@@ -743,6 +875,153 @@ fn draw_prism(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &mut State) -> Result<(
         for k in (0..nn).filter(|&k| !side_masked(k)) {
             draw_face_segment(lat, cut[k], cut[(k + 1) % nn], st.mk);
         }
+    }
+    Ok(())
+}
+
+/// `drawextrude closed="false"`: the polyline of its `<point>`s swept along `<extrude x y z>`,
+/// a sheet of one quad per segment facing (b - a) x extrude; `<layers vdp="...">` repeats the
+/// sheet moved v dp along the quads' normals (negative: behind them), the corners mitred (the
+/// offset segments meet). Each quad takes the nodes of a 3-D prism's face (modes full and
+/// face); in a 2-D case the sheet is cut by the plane y = data2dposy, which the sweep must
+/// cross, and each cut segment takes the nodes of a 2-D prism's side. A shape per layer.
+fn draw_extrude(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &mut State) -> Result<()> {
+    use crate::vec3::{cross, dot, norm, sub};
+    if ctx.bool_attr(n, "closed")? == Some(true) {
+        return Err(ctx.err(
+            n,
+            "drawextrude closed=\"true\" (a closed extrusion) is not supported; closed=\"false\" is",
+        ));
+    }
+    let line = shifted_points(ctx, n, st)?;
+    if line.len() < 2 {
+        return Err(ctx.err(n, "drawextrude needs at least 2 points"));
+    }
+    let e = ctx.xyz(child(n, "extrude").ok_or_else(|| ctx.err(n, "missing <extrude>"))?)?;
+    let layers: Vec<f64> = match child(n, "layers").and_then(|l| l.attribute("vdp")) {
+        Some(s) => s
+            .split(',')
+            .map(|v| ctx.eval_str(n, "vdp", v))
+            .collect::<Result<_>>()?,
+        None => vec![0.0],
+    };
+    // Each segment's unit normal, in the plane across the sweep.
+    let normals: Vec<[f64; 3]> = line
+        .windows(2)
+        .map(|w| {
+            let c = cross(sub(w[1], w[0]), e);
+            let l = norm(c);
+            if l > 0.0 { c.map(|x| x / l) } else { [0.0; 3] }
+        })
+        .collect();
+    if normals.contains(&[0.0; 3]) {
+        return Err(ctx.err(
+            n,
+            "drawextrude: a segment has no length or runs along the extrusion",
+        ));
+    }
+    if st.mode == DrawMode::Wire {
+        return Err(ctx.err(n, "draw mode wire is not supported for drawextrude"));
+    }
+    let y0 = st.posy;
+    if lat.data2d
+        && (e[1] == 0.0
+            || line
+                .iter()
+                .any(|p| (y0 - p[1]) / e[1] < -1e-9 || (y0 - p[1]) / e[1] > 1.0 + 1e-9))
+    {
+        return Err(ctx.err(
+            n,
+            format!("drawextrude: the sweep does not cross the 2-D plane y = {y0}"),
+        ));
+    }
+    for &v in &layers {
+        let d = v * lat.dp;
+        // A corner between normals a and b moves by d (a + b) / (1 + a . b): d along each.
+        let moved: Vec<[f64; 3]> = (0..line.len())
+            .map(|k| {
+                let m = match (k.checked_sub(1).map(|i| normals[i]), normals.get(k)) {
+                    (Some(a), Some(&b)) if 1.0 + dot(a, b) > 1e-9 => {
+                        let s = 1.0 / (1.0 + dot(a, b));
+                        std::array::from_fn(|i| s * (a[i] + b[i]))
+                    }
+                    (_, Some(&b)) => b,
+                    (Some(a), None) => a,
+                    (None, None) => [0.0; 3],
+                };
+                std::array::from_fn(|i| line[k][i] + d * m[i])
+            })
+            .collect();
+        st.add_shape(Shape::sheet(st.matter(), &moved, e));
+        if st.mode == DrawMode::Solid {
+            continue;
+        }
+        for w in moved.windows(2) {
+            if lat.data2d {
+                let cut = |p: [f64; 3]| -> [f64; 3] {
+                    let t = (y0 - p[1]) / e[1];
+                    std::array::from_fn(|i| p[i] + t * e[i])
+                };
+                draw_face_segment(lat, cut(w[0]), cut(w[1]), st.mk);
+            } else {
+                let quad: Vec<[f64; 3]> = vec![
+                    w[0],
+                    w[1],
+                    std::array::from_fn(|i| w[1][i] + e[i]),
+                    std::array::from_fn(|i| w[0][i] + e[i]),
+                ];
+                if let Some(poly) = super::planar::PlanarPolygon::new(&quad) {
+                    draw_face_polygon(lat, &poly, &quad, st.mk, |_, _| true);
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The faces `mask="1|2|..."` leaves undrawn (GenCase's numbers: 1 the base, 2 the top, 3 + k
+/// the side from corner k to k + 1).
+fn face_mask(ctx: &Ctx, n: Node) -> Result<Vec<i64>> {
+    let mut mask = Vec::new();
+    for w in n.attribute("mask").unwrap_or("").split('|') {
+        let w = w.trim();
+        if !w.is_empty() {
+            mask.push(ctx.eval_str(n, "mask", w)?.round() as i64);
+        }
+    }
+    Ok(mask)
+}
+
+/// `drawbeach` (2-D): its points, a polygon of the x-z plane at any y, are the section of a
+/// surface across the case's plane, a prism's sides without its ends: the sides `mask` does
+/// not name (3 + k from corner k to k + 1; 1 and 2, the ends, change nothing in 2-D) take
+/// the nodes of a 2-D prism's sides (modes full and face); nothing inside is drawn (a beach
+/// is a surface: `fillvoidpoint` fills it, as 02_Periodicity does). Its shape is that prism,
+/// from the points' y to as far the other side of the plane (GenCase's 16 shapes of 32
+/// points for 02's two beaches).
+fn draw_beach(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &mut State) -> Result<()> {
+    let pts = section_points(ctx, n, lat, st, 2)?;
+    let mask = face_mask(ctx, n)?;
+    let y0 = st.posy;
+    let far = |p: [f64; 3]| {
+        let y = if p[1] == y0 {
+            y0 + lat.dp
+        } else {
+            2.0 * y0 - p[1]
+        };
+        [p[0], y, p[2]]
+    };
+    let top: Vec<[f64; 3]> = pts.iter().map(|&p| far(p)).collect();
+    st.add_shape(Shape::prism(st.matter(), &pts, &top, |f| {
+        mask.contains(&(f as i64))
+    }));
+    if !matches!(st.mode, DrawMode::Full | DrawMode::Face) {
+        return Err(ctx.err(n, "drawbeach is drawn in modes full and face only"));
+    }
+    let cut: Vec<[f64; 3]> = pts.iter().map(|p| [p[0], y0, p[2]]).collect();
+    let nn = cut.len();
+    for k in (0..nn).filter(|&k| !mask.contains(&(3 + k as i64))) {
+        draw_face_segment(lat, cut[k], cut[(k + 1) % nn], st.mk);
     }
     Ok(())
 }
@@ -1034,10 +1313,13 @@ fn draw_round(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &mut State) -> Result<(
         ));
     }
     let tag = n.tag_name().name();
-    let pts: Vec<[f64; 3]> = points(ctx, n)?
-        .into_iter()
-        .map(|p| shifted(p, st))
-        .collect();
+    if face_mask(ctx, n)?.iter().any(|&f| f != 0) {
+        return Err(ctx.err(
+            n,
+            format!("{tag}: a mask of faces is not supported (mask=\"0\", none, is)"),
+        ));
+    }
+    let pts = shifted_points(ctx, n, st)?;
     let need = if tag == "drawcylinder" { 2 } else { 1 };
     if pts.len() != need {
         return Err(ctx.err(n, format!("<{tag}> needs {need} <point>")));

@@ -2,6 +2,7 @@
 //! formats.md §4.3) and `Name.bi4` (§2.3).
 
 use super::domain::DomainDef;
+use super::floating::FloatingBody;
 use super::shapes::{ShapeFile, ranges};
 use super::xml::{Ctx, XmlDoc, child, elements};
 use super::{BlockKind, Case, Constants, MkBlock, Params, Particles};
@@ -9,8 +10,14 @@ use crate::error::{Error, Result};
 use crate::output::bi4::{Array, decode_file};
 use std::path::Path;
 
-/// The `<particles>`, `<constants>`, `<motion>` and `<vtkout>` sections GenCase adds.
-pub fn generated_sections(c: &Case, shape_files: &[ShapeFile]) -> String {
+/// The `<particles>`, `<constants>`, `<uservars>`, `<motion>` and `<vtkout>` sections GenCase
+/// adds.
+pub fn generated_sections(
+    c: &Case,
+    shape_files: &[ShapeFile],
+    uservars: &[(String, f64)],
+    floatings: &[FloatingBody],
+) -> String {
     let k = &c.constants;
     let nb = c.nbound();
     let nbf = c.count(BlockKind::Fixed);
@@ -36,10 +43,23 @@ pub fn generated_sections(c: &Case, shape_files: &[ShapeFile]) -> String {
             BlockKind::Floating => ("floating", "mkbound"),
             BlockKind::Fluid => ("fluid", "mkfluid"),
         };
-        s += &format!(
-            "            <{tag} {mkattr}=\"{}\" mk=\"{}\" begin=\"{}\" count=\"{}\"{refmotion} />\n",
+        let head = format!(
+            "            <{tag} {mkattr}=\"{}\" mk=\"{}\" begin=\"{}\" count=\"{}\"{refmotion}",
             b.mktype, b.mk, b.begin, b.count
         );
+        match floatings.iter().find(|f| c.blocks.get(f.block) == Some(b)) {
+            Some(f) => {
+                let prop = f
+                    .property
+                    .as_ref()
+                    .map(|p| format!(" property=\"{p}\""))
+                    .unwrap_or_default();
+                s += &format!("{head}{prop}>\n");
+                s += &super::floating::block_xml(f, "                ");
+                s += &format!("            </{tag}>\n");
+            }
+            None => s += &format!("{head} />\n"),
+        }
     }
     s += "        </particles>\n        <constants>\n";
     s += &format!(
@@ -63,6 +83,13 @@ pub fn generated_sections(c: &Case, shape_files: &[ShapeFile]) -> String {
         s += &format!("            <{tag} value=\"{v:.12}\" />\n");
     }
     s += "        </constants>\n";
+    if !uservars.is_empty() {
+        s += "        <uservars>\n";
+        for (name, v) in uservars {
+            s += &format!("            <varnum name=\"{name}\" value=\"{v}\" />\n");
+        }
+        s += "        </uservars>\n";
+    }
     let moving: Vec<&MkBlock> = c
         .blocks
         .iter()
@@ -124,6 +151,26 @@ pub fn load_gencase(base: &Path) -> Result<Case> {
         super::xml::collect_vars(&mut ctx, cd)?;
     }
     let exe = child(root, "execution").ok_or_else(|| ctx.err(root, "missing <execution>"))?;
+    // GenCase's `<uservars>` (the definition's `exportvar`s), for the execution section's
+    // expressions.
+    if let Some(uv) = child(exe, "uservars") {
+        for v in elements(uv) {
+            if v.tag_name().name() != "varnum" {
+                return Err(ctx.err(
+                    v,
+                    format!(
+                        "<{}> in <uservars>: only numeric user variables (<varnum>) are supported",
+                        v.tag_name().name()
+                    ),
+                ));
+            }
+            let name = v
+                .attribute("name")
+                .ok_or_else(|| ctx.err(v, "missing attribute name"))?;
+            let value = ctx.num(v, "value")?;
+            ctx.vars.set(name, value);
+        }
+    }
     let cn = child(exe, "constants").ok_or_else(|| {
         ctx.err(
             exe,

@@ -4,8 +4,10 @@
 pub mod def;
 pub mod domain;
 pub mod expr;
+pub mod floating;
 pub mod gencase;
 pub mod gencase_out;
+pub mod normals;
 pub mod params;
 pub mod phases;
 pub mod planar;
@@ -195,6 +197,8 @@ pub struct ParamOverrides {
     pub cfl: Option<f64>,
     pub rhop_out: Option<(f64, f64)>,
     pub save_pos_double: Option<bool>,
+    /// `-dbc`: the boundaries by DBC whatever the case's `Boundary`.
+    pub dbc: bool,
 }
 
 impl ParamOverrides {
@@ -273,6 +277,17 @@ pub fn apply_overrides(c: &mut Case, ov: &Overrides) -> Result<()> {
         c.params.time_out = t;
     }
     ov.params.apply(c);
+    if ov.params.dbc {
+        c.params.mdbc_line = None;
+    }
+    if let Some(line) = c.params.mdbc_line {
+        return Err(Error::case(
+            &c.source,
+            format!(
+                "line {line}: <parameter>: only Boundary=1 (DBC) is supported; mDBC is not (DualSPHysics's -dbc runs the case with DBC)"
+            ),
+        ));
+    }
     match ov.step {
         Some(StepChoice::Symplectic) => c.params.step = params::StepAlgorithm::Symplectic,
         Some(StepChoice::Verlet(n)) => {

@@ -60,6 +60,9 @@ pub struct Params {
     pub min_fluid_stop: f64,
     pub save_pos_double: bool,
     pub multiphase: MultiphaseParams,
+    /// The line of a `Boundary` other than 1 (mDBC), refused when the case loads unless the
+    /// command line runs it with DBC (DualSPHysics's `-dbc`).
+    pub mdbc_line: Option<u32>,
 }
 
 /// Execution parameters of the two-phase model (numerics.md C1-C3); read only when the case
@@ -122,6 +125,7 @@ impl Default for Params {
             min_fluid_stop: 0.0,
             save_pos_double: false,
             multiphase: MultiphaseParams::default(),
+            mdbc_line: None,
         }
     }
 }
@@ -227,11 +231,11 @@ impl Params {
                 "MPViscoMean" => p.multiphase.harmonic_viscosity = switch01()?,
                 "MPInterfacePressure" => p.multiphase.weighted_pressure = switch01()?,
                 "MPSurfaceForce" => p.multiphase.density_scaled_csf = switch01()?,
-                "Boundary" => {
-                    if iv()? != 1 {
-                        return Err(ctx.err(n, "only Boundary=1 (DBC) is supported; mDBC is not"));
-                    }
-                }
+                "Boundary" => match iv()? {
+                    1 => p.mdbc_line = None,
+                    2 => p.mdbc_line = Some(ctx.line(n)),
+                    b => return Err(ctx.err(n, format!("Boundary={b}: 1 (DBC) or 2 (mDBC)"))),
+                },
                 "Shifting" => {
                     if iv()? != 0 {
                         return Err(ctx.err(n, "particle shifting (Shifting>0) is not supported"));

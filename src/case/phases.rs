@@ -145,17 +145,29 @@ fn read_phase(ctx: &Ctx, n: Node) -> Result<Phase> {
 /// Finds `<properties>` under `casedef` or `execution` of `root`, and binds each block to a
 /// phase. `block_props` holds, per block, a property name given on the block itself (GenCase
 /// output). `None` when the case declares no properties.
+/// The `<properties>` of a case (in `<casedef>` or `<execution>`).
+pub fn properties<'a, 'i>(root: Node<'a, 'i>) -> Option<Node<'a, 'i>> {
+    ["casedef", "execution"]
+        .iter()
+        .filter_map(|s| child(root, s))
+        .find_map(|s| child(s, "properties"))
+}
+
+/// Whether `<properties>` holds materials only (DualSPHysics's DEM properties: Young's
+/// modulus, restitution, ..., from a `<propertyfile>`), no phase: none defines `<rhop0>`.
+pub fn materials_only(props: Node) -> bool {
+    !elements(props)
+        .filter(|n| n.tag_name().name() == "property")
+        .any(|n| child(n, "rhop0").is_some())
+}
+
 pub fn read(
     ctx: &Ctx,
     root: Node,
     blocks: &[MkBlock],
     block_props: &[Option<String>],
 ) -> Result<Option<PhaseTable>> {
-    let props = ["casedef", "execution"]
-        .iter()
-        .filter_map(|s| child(root, s))
-        .find_map(|s| child(s, "properties"));
-    let Some(props) = props else {
+    let Some(props) = properties(root) else {
         if let Some(p) = block_props.iter().flatten().next() {
             return Err(crate::error::Error::case(
                 ctx.path,
@@ -164,6 +176,12 @@ pub fn read(
         }
         return Ok(None);
     };
+    if materials_only(props) {
+        return Err(ctx.err(
+            props,
+            "<properties> of materials (no <rhop0>: DEM collision properties) are not supported by sphyrna's solver",
+        ));
+    }
     let mut phases = Vec::new();
     for n in elements(props).filter(|n| n.tag_name().name() == "property") {
         let ph = read_phase(ctx, n)?;

@@ -17,7 +17,7 @@
 
 use super::xml::{Ctx, Node};
 use crate::error::Result;
-use crate::vec3::{cross, dot, norm, sub};
+use crate::vec3::{cross, dot, norm, solve3, sub};
 use std::path::{Path, PathBuf};
 
 /// Tessellation of round shapes: segments around a circle.
@@ -90,6 +90,8 @@ pub struct Shape {
     pub faces: Vec<Vec<usize>>,
     /// Whether each face is drawn.
     pub drawn: Vec<bool>,
+    /// Faces turned inwards (`setnormalinvert`): counter-clockwise seen from inside.
+    pub inverted: bool,
 }
 
 /// Newell's normal of the face `face` (indices into `pts`).
@@ -132,22 +134,6 @@ fn offset_for(normals: &[[f64; 3]], h: f64) -> [f64; 3] {
     }
 }
 
-/// Solves a x = r by Cramer's rule; None when a is singular.
-fn solve3(a: [[f64; 3]; 3], r: [f64; 3]) -> Option<[f64; 3]> {
-    let det = |m: [[f64; 3]; 3]| dot(m[0], cross(m[1], m[2]));
-    let d = det(a);
-    if d.abs() < 1e-9 {
-        return None;
-    }
-    Some(std::array::from_fn(|k| {
-        let mut m = a;
-        for (row, rv) in m.iter_mut().zip(r) {
-            row[k] = rv;
-        }
-        det(m) / d
-    }))
-}
-
 impl Shape {
     /// A box from corner `a` to `b` with its faces `faces[axis][min, max]` drawn.
     pub fn cuboid(matter: Matter, a: [f64; 3], b: [f64; 3], faces: [[bool; 2]; 3]) -> Self {
@@ -172,6 +158,7 @@ impl Shape {
             points,
             faces: all.iter().map(|(f, _)| f.to_vec()).collect(),
             drawn: all.iter().map(|(_, (k, s))| faces[*k][*s]).collect(),
+            inverted: false,
         }
     }
 
@@ -214,6 +201,28 @@ impl Shape {
             points,
             faces,
             drawn,
+            inverted: false,
+        }
+    }
+
+    /// The sheet swept by the polyline `line` along `e` (`drawextrude`): a quad per segment,
+    /// corners a, b, b + e, a + e (facing (b - a) x e).
+    pub fn sheet(matter: Matter, line: &[[f64; 3]], e: [f64; 3]) -> Self {
+        let n = line.len();
+        let points = line
+            .iter()
+            .copied()
+            .chain(line.iter().map(|p| std::array::from_fn(|k| p[k] + e[k])))
+            .collect();
+        let faces: Vec<Vec<usize>> = (0..n.saturating_sub(1))
+            .map(|i| vec![i, i + 1, n + i + 1, n + i])
+            .collect();
+        Shape {
+            matter,
+            points,
+            drawn: vec![true; faces.len()],
+            faces,
+            inverted: false,
         }
     }
 
@@ -274,6 +283,7 @@ impl Shape {
             points,
             faces,
             drawn,
+            inverted: false,
         };
         // The winding above is outward for a right-handed frame; make sure of it.
         if dot(newell(&s.points, &s.faces[0]), sub(s.points[0], c)) < 0.0 {
@@ -290,6 +300,7 @@ impl Shape {
             points: pts.to_vec(),
             faces: vec![(0..pts.len()).collect()],
             drawn: vec![true],
+            inverted: false,
         }
     }
 
@@ -302,6 +313,7 @@ impl Shape {
                 .map(|t| vec![3 * t, 3 * t + 1, 3 * t + 2])
                 .collect(),
             drawn: vec![true; tris.len()],
+            inverted: false,
         }
     }
 
@@ -317,8 +329,16 @@ impl Shape {
             .collect()
     }
 
-    /// The shape with every face moved out by `h` (GenCase's `dp` version, h = dp/2).
+    /// The shape facing the other way: every face's corners in the opposite order.
+    pub fn invert(&mut self) {
+        self.faces.iter_mut().for_each(|f| f.reverse());
+        self.inverted = !self.inverted;
+    }
+
+    /// The shape with every face moved out by `h` (GenCase's `dp` version, h = dp/2): out of
+    /// the body, whichever way its faces are turned.
     pub fn inflated(&self, h: f64) -> Shape {
+        let h = if self.inverted { -h } else { h };
         let mut around: Vec<Vec<[f64; 3]>> = vec![Vec::new(); self.points.len()];
         if self.faces.len() == 1 {
             // A flat polygon grows in its plane: the outward normals of its edges.

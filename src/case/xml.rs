@@ -220,10 +220,38 @@ pub fn child<'a, 'i>(n: Node<'a, 'i>, name: &str) -> Option<Node<'a, 'i>> {
     elements(n).find(|c| c.tag_name().name().eq_ignore_ascii_case(name))
 }
 
-/// Collects `<newvarcte name="value" …/>` variables (any depth under `node`, in document order).
-pub fn collect_vars(ctx: &mut Ctx, node: Node) -> Result<()> {
+/// Collects `<newvarcte name="value" …/>` variables (any depth under `node`, in document
+/// order), and returns those `<exportvar vars="a,b*">` exports (their values where it stands;
+/// sorted by name, each once), which GenCase writes into `Name.xml`'s `<uservars>`.
+pub fn collect_vars(ctx: &mut Ctx, node: Node) -> Result<Vec<(String, f64)>> {
+    let mut exported: std::collections::BTreeMap<String, f64> = Default::default();
     for n in node.descendants().filter(|n| n.is_element()) {
+        if n.tag_name().name() == "exportvar" {
+            let list = n
+                .attribute("vars")
+                .ok_or_else(|| ctx.err(n, "missing attribute vars"))?;
+            for pat in list.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+                let found = ctx.vars.matching(pat);
+                if found.is_empty() {
+                    return Err(
+                        ctx.err(n, format!("exportvar: no numeric variable matches '{pat}'"))
+                    );
+                }
+                exported.extend(found);
+            }
+        }
         if matches!(n.tag_name().name(), "newvarcte" | "newvar" | "setvar") {
+            // Evaluated once, in document order: one in a list, which may run later or many
+            // times, would take the wrong value.
+            if n.ancestors().any(|a| a.tag_name().name() == "list") {
+                return Err(ctx.err(
+                    n,
+                    format!(
+                        "<{}> inside a <list>: variables set while lists run are not supported (set them in the mainlist)",
+                        n.tag_name().name()
+                    ),
+                ));
+            }
             for a in n.attributes() {
                 if a.name().starts_with('_') || a.name() == "comment" {
                     continue;
@@ -233,7 +261,7 @@ pub fn collect_vars(ctx: &mut Ctx, node: Node) -> Result<()> {
             }
         }
     }
-    Ok(())
+    Ok(exported.into_iter().collect())
 }
 
 #[cfg(test)]

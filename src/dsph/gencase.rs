@@ -139,9 +139,9 @@ pub fn run(args: &[String]) -> Result<()> {
     prepare_parent(TOOL, &a.output, a.createdirs)?;
     let (case, src) =
         crate::case::def::load_def(&a.input, a.dp, crate::case::def::Purpose::GenCase)?;
-    let shape_files = crate::case::def::write_gencase(&case, &src, &a.output)?;
+    let files = crate::case::def::write_gencase(&case, &src, &a.output)?;
     let mut log = summary(&case);
-    for f in &shape_files {
+    for f in &files.shape_files {
         log.push(format!(
             "FileShapes> {}  shapes:{}  points:{}",
             f.name, f.shapes, f.points
@@ -154,9 +154,41 @@ pub fn run(args: &[String]) -> Result<()> {
     }
     log.push(a.output.with_extension("bi4").display().to_string());
     log.push(a.output.with_extension("xml").display().to_string());
+    if let Some(n) = &files.normals {
+        log.extend(normals_log(n));
+    }
     let text = log.join("\n") + "\n";
     print!("{text}");
     crate::output::bi4::write_atomic(&a.output.with_extension("out"), text.as_bytes())
+}
+
+/// The normals' lines of the log, in GenCase's words (its counts: the particles evaluated,
+/// the geometry's faces, the candidate faces found).
+fn normals_log(n: &crate::case::normals::NormalsReport) -> Vec<String> {
+    let g = crate::output::csvfmt::fmt_g;
+    let mut l = vec![
+        "Computing normals data...".to_string(),
+        format!("  Geometry: {}", n.files[0].display()),
+        format!(
+            "  Evaluating {} particles with {} shapes (distance {}x H = {}).",
+            n.evaluated,
+            n.faces,
+            g(n.distanceh),
+            g(n.reach)
+        ),
+        format!(
+            "  Time for computing {} normals: {:.3}s.",
+            n.candidates, n.seconds
+        ),
+    ];
+    if n.without > 0 {
+        l.push(format!(
+            "  *** {} of {} particles have no boundary within reach (normal zero).",
+            n.without, n.evaluated
+        ));
+    }
+    l.extend(n.files[1..].iter().map(|f| f.display().to_string()));
+    l
 }
 
 /// The particle summary of the log, as GenCase prints it.

@@ -187,7 +187,8 @@ pub fn parse_args(cl: &CommandLine) -> Result<SolverArgs> {
                     None => 0,
                 })
             }
-            "stable" | "dbc" => {}
+            "stable" => {}
+            "dbc" => p.dbc = true,
             "saveposdouble" => p.save_pos_double = Some(f.switch(TOOL)?),
             "svextraparts" => f.only(TOOL, "0", "saving extra PART data")?,
             "cellmode" => {
@@ -372,6 +373,7 @@ mod tests {
         let a = args("-gpu Case_out/Case Case_out -dirdataout data -svres -cellmode:full -dbc")
             .unwrap();
         assert_eq!(a.device, Device::Gpu(0));
+        assert!(a.overrides.params.dbc);
         let a = args("-name c/Case -dirout c -gpu:1 -runname R").unwrap();
         assert_eq!(
             (a.case, a.out),

@@ -145,7 +145,7 @@ fn part_values(it: &mut Item, s: &PartStats, symplectic: bool, blank: bool) {
 }
 
 /// GenCase's `Case.bi4` (formats.md §2.3): id order, `Posd`, real date, GenCase values.
-pub fn case_bi4(case: &Case) -> Vec<u8> {
+pub fn case_bi4(case: &Case, bound_normals: Option<&[[f32; 3]]>) -> Vec<u8> {
     let h = RunHeader {
         run_code: String::new(),
         date: now_string(),
@@ -167,6 +167,10 @@ pub fn case_bi4(case: &Case) -> Vec<u8> {
         .array("Posd", Array::Double3(p.pos.clone()))
         .array("Vel", Array::Float3(p.vel.clone()))
         .array("Rhop", Array::Float(p.rho.clone()));
+    if let Some(n) = bound_normals {
+        // GenCase 5.4's mDBC normals: one per boundary particle, to the boundary.
+        part.array("BoundNor", Array::Float3(n.to_vec()));
+    }
     root.items.push(part);
     encode_file(&root)
 }
