@@ -19,11 +19,32 @@ pub enum Error {
     Bi4 { path: PathBuf, msg: String },
     #[error("{0}")]
     Run(String),
+    /// A run that stopped before its TimeMax for a reason of the simulation itself, with the
+    /// exit status that tells which (README, "Exit status").
+    #[error("{msg}")]
+    Stopped { status: u8, msg: String },
+}
+
+/// Exit statuses of a run that stopped before its TimeMax (1 is any other failure).
+pub mod status {
+    /// The fluid fell below `MinFluidStop`.
+    pub const MIN_FLUID_STOP: u8 = 3;
+    /// More fluid left the simulation than `PartsOutMax` allows, or all of it.
+    pub const FLUID_OUT: u8 = 4;
+    /// The state or the time step became NaN or infinite.
+    pub const NOT_FINITE: u8 = 5;
 }
 
 pub type Result<T> = std::result::Result<T, Error>;
 
 impl Error {
+    /// The process exit status this failure gives: `Stopped`'s own, else 1.
+    pub fn exit_status(&self) -> u8 {
+        match self {
+            Error::Stopped { status, .. } => *status,
+            _ => 1,
+        }
+    }
     pub fn io(path: &Path, source: std::io::Error) -> Self {
         Error::Io {
             path: path.to_path_buf(),

@@ -24,6 +24,7 @@ pub mod post;
 pub mod probes;
 pub mod run;
 pub mod shared;
+pub mod sysmem;
 pub mod validation;
 pub mod vec3;
 

@@ -46,8 +46,8 @@ enum Cmd {
         #[arg(long)]
         device: Option<usize>,
         /// Number of CPU threads (default: all cores).
-        #[arg(long)]
-        threads: Option<usize>,
+        #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+        threads: Option<u16>,
         /// Continue from the last Part file in OUTDIR/data.
         #[arg(long)]
         restart: bool,
@@ -266,7 +266,7 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("sphyrna: error: {e}");
-            ExitCode::FAILURE
+            ExitCode::from(e.exit_status())
         }
     }
 }
@@ -448,7 +448,7 @@ fn real_main(cli: Cli) -> sphyrna::Result<()> {
             };
             if let Some(n) = threads {
                 rayon::ThreadPoolBuilder::new()
-                    .num_threads(n)
+                    .num_threads(usize::from(n))
                     .build_global()
                     .map_err(|e| sphyrna::Error::Run(format!("--threads {n}: {e}")))?;
             }

@@ -373,15 +373,25 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
     let mut t_part = Instant::now();
     let (mut output, mut parts_written) = (0.0f64, 0u32);
     let max_steps = opts.overrides.nsteps.map(|n| step0 + n);
+    // Why the run stopped before TimeMax, with its exit status.
+    let mut stop: Option<(u8, String)> = None;
     while be.time() < tmax - 1e-12 * tmax.max(1.0) && max_steps.is_none_or(|m| steps < m) {
         let np = be.np();
-        let dt = be.step().map_err(|e| match e {
-            Error::Run(m) => Error::Run(format!(
-                "step {}: {m}; the last good Part file is Part_{cpart:04}.bi4",
-                steps + 1
-            )),
-            other => other,
-        })?;
+        let dt = match be.step() {
+            Ok(dt) => dt,
+            Err(Error::Run(m)) => {
+                let msg = format!(
+                    "step {}: {m}; the last good Part file is Part_{cpart:04}.bi4",
+                    steps + 1
+                );
+                log.line(format!("Run stopped: {msg}"))?;
+                return Err(Error::Stopped {
+                    status: crate::error::status::NOT_FINITE,
+                    msg,
+                });
+            }
+            Err(other) => return Err(other),
+        };
         steps += 1;
         steps_in_part += 1;
         if let Some(g) = &mut gauges {
@@ -453,12 +463,9 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
                 log.line(format!("TERMINATE file found: TimeMax changed to {nt} s"))?;
                 tmax = nt;
             }
-            if case.params.min_fluid_stop > 0.0 {
-                let nf = be.np() - npb;
-                if (nf as f64) < case.params.min_fluid_stop * case.count(BlockKind::Fluid) as f64 {
-                    log.line("Fluid particles below MinFluidStop: run stopped")?;
-                    break;
-                }
+            if let Some(s) = fluid_stop(&case.params, case.count(BlockKind::Fluid), be.np() - npb) {
+                stop = Some(s);
+                break;
             }
         }
     }
@@ -533,7 +540,39 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
         &*be,
         t_start.elapsed().as_secs_f64(),
     )?;
+    if let Some((status, msg)) = stop {
+        log.line(format!("Run stopped at t={:.6} s: {msg}", be.time()))?;
+        return Err(Error::Stopped { status, msg });
+    }
     Ok(summary)
+}
+
+/// Whether the fluid left (`nf` of `nf0` particles) stops the run, and why: below
+/// `MinFluidStop` (of the initial fluid), more out than `PartsOutMax` allows (DualSPHysics's
+/// fraction, 1 by default), or none left.
+fn fluid_stop(p: &crate::case::Params, nf0: usize, nf: usize) -> Option<(u8, String)> {
+    use crate::error::status;
+    let (nf0f, nff) = (nf0 as f64, nf as f64);
+    if p.min_fluid_stop > 0.0 && nff < p.min_fluid_stop * nf0f {
+        return Some((
+            status::MIN_FLUID_STOP,
+            format!(
+                "{nf} fluid particles of {nf0} are fewer than MinFluidStop ({}) allows",
+                p.min_fluid_stop
+            ),
+        ));
+    }
+    if nf0 > 0 && (nf == 0 || nf0f - nff > p.parts_out_max * nf0f) {
+        return Some((
+            status::FLUID_OUT,
+            format!(
+                "{} fluid particles of {nf0} were excluded (PartsOutMax {})",
+                nf0 - nf,
+                p.parts_out_max
+            ),
+        ));
+    }
+    None
 }
 
 /// Builds the backend the options ask for (numerics.md Part B for the GPU).

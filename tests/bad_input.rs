@@ -25,6 +25,20 @@ fn dam_break() -> String {
         .unwrap()
 }
 
+/// `sphyrna run DEF OUT --dp DP --tmax TMAX -q`.
+fn run_dp(def: &Path, out: &Path, dp: &str, tmax: &str) -> (i32, String) {
+    sphyrna(&[
+        "run",
+        def.to_str().unwrap(),
+        out.to_str().unwrap(),
+        "--dp",
+        dp,
+        "--tmax",
+        tmax,
+        "-q",
+    ])
+}
+
 fn run_def(dir: &Path, name: &str, text: &str) -> (i32, String) {
     let def = dir.join(name);
     std::fs::write(&def, text).unwrap();
@@ -221,4 +235,192 @@ fn unstable_step_names_particle_and_quantity() {
     let ace = [[0.0; 4], [0.0; 4], [0.0; 4]];
     let e = diagnose_unstable("dt not finite", 0.25, &snap, &ace).to_string();
     assert!(e.contains("particle id 9 has a non-finite position"), "{e}");
+}
+
+/// A run that loses its fluid says so by its exit status (README, "Exit status"): here the
+/// dam break's water falls upwards (gravity +30 m/s^2) out of the domain: below
+/// `MinFluidStop` 3, more out than `PartsOutMax` (or all of it) 4; each with a line in
+/// `Run.out`. The same dam break under gravity reaches its TimeMax and exits 0.
+#[test]
+fn runs_that_lose_their_fluid_exit_with_their_status() {
+    let d = tmp("fluidstop");
+    let case = |name: &str, gz: &str, params: &str| -> (i32, String, String) {
+        let dir = d.join(name);
+        std::fs::create_dir_all(&dir).unwrap();
+        let def = dir.join("Case_Def.xml");
+        let text = dam_break()
+            .replacen(
+                r#"<gravity x="0" y="0" z="-9.81""#,
+                &format!(r#"<gravity x="0" y="0" z="{gz}""#),
+                1,
+            )
+            .replacen("<parameters>", &format!("<parameters>{params}"), 1);
+        std::fs::write(&def, text).unwrap();
+        let out = dir.join("out");
+        let (code, err) = run_dp(&def, &out, "0.05", "1.0");
+        let log = std::fs::read_to_string(out.join("Run.out")).unwrap_or_default();
+        (code, err, log)
+    };
+    let (code, err, _) = case("ok", "-9.81", "");
+    assert_eq!(code, 0, "{err}");
+    let (code, err, log) = case("out", "30", "");
+    assert_eq!(code, 4, "{err}");
+    assert!(
+        err.contains("800 fluid particles of 800 were excluded"),
+        "{err}"
+    );
+    assert!(log.contains("Run stopped at t="), "{log}");
+    let (code, err, _) = case(
+        "some",
+        "30",
+        r#"<parameter key="PartsOutMax" value="0.1" />"#,
+    );
+    assert_eq!(code, 4, "{err}");
+    assert!(err.contains("PartsOutMax 0.1"), "{err}");
+    let (code, err, _) = case(
+        "min",
+        "30",
+        r#"<parameter key="MinFluidStop" value="0.5" />"#,
+    );
+    assert_eq!(code, 3, "{err}");
+    assert!(err.contains("MinFluidStop"), "{err}");
+    let (code, err, _) = case(
+        "frac",
+        "-9.81",
+        r#"<parameter key="PartsOutMax" value="1.5" />"#,
+    );
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("PartsOutMax"), "{err}");
+    std::fs::remove_dir_all(&d).ok();
+}
+
+/// Numbers a case cannot run with are refused when it loads, naming the key (and the line),
+/// before anything is allocated or run: a lattice too big for the memory (both figures
+/// named), a non-finite or too deeply nested expression, a zero smoothing length or CFL
+/// number, a StepAlgorithm that is not 1 or 2, negative VerletSteps, DtFixed or mk, a
+/// negative rho0, no gravity (B = 0), RhopOutMin above RhopOutMax, TimeMax 0. A box 1e15 m
+/// wide costs no loop over nodes that are not there.
+#[test]
+fn numbers_a_case_cannot_run_with_are_refused_when_it_loads() {
+    let d = tmp("numbers");
+    let deep = format!("#{}1{}", "(".repeat(100_000), ")".repeat(100_000));
+    let size = r#"<size x="1" y="0" z="2" />"#;
+    let cases: Vec<(&str, String, String, &str)> = vec![
+        ("tinydp", String::new(), String::new(), "more than the"),
+        (
+            "inf",
+            size.into(),
+            r##"<size x="#1/0" y="0" z="2" />"##.into(),
+            "not a finite number",
+        ),
+        (
+            "deep",
+            size.into(),
+            format!(r#"<size x="{deep}" y="0" z="2" />"#),
+            "nested more than",
+        ),
+        (
+            "coefh",
+            r#"<coefh value="1""#.into(),
+            r#"<coefh value="0""#.into(),
+            "constant h = 0",
+        ),
+        (
+            "cfl",
+            r#"<cflnumber value="0.2""#.into(),
+            r#"<cflnumber value="0""#.into(),
+            "cflnumber",
+        ),
+        (
+            "step",
+            r#"key="StepAlgorithm" value="1""#.into(),
+            r#"key="StepAlgorithm" value="1.5""#.into(),
+            "StepAlgorithm=1.5 is not a whole number",
+        ),
+        (
+            "verlet",
+            r#"key="VerletSteps" value="40""#.into(),
+            r#"key="VerletSteps" value="-5""#.into(),
+            "VerletSteps=-5",
+        ),
+        (
+            "dtfixed",
+            r#"key="DtFixed" value="0""#.into(),
+            r#"key="DtFixed" value="-0.001""#.into(),
+            "DtFixed=-0.001",
+        ),
+        (
+            "mk",
+            r#"<setmkbound mk="0" />"#.into(),
+            r#"<setmkbound mk="-3" />"#.into(),
+            "mk=\"-3\"",
+        ),
+        (
+            "rho0",
+            r#"<rhop0 value="1000""#.into(),
+            r#"<rhop0 value="-1000""#.into(),
+            "constant rhop0 = -1000",
+        ),
+        (
+            "gravity",
+            r#"z="-9.81" comment"#.into(),
+            r#"z="0" comment"#.into(),
+            "constant b",
+        ),
+        (
+            "rhopout",
+            r#"key="RhopOutMin" value="700""#.into(),
+            r#"key="RhopOutMin" value="1400""#.into(),
+            "RhopOutMin=1400 is not below",
+        ),
+    ];
+    for (name, from, to, want) in cases {
+        let text = dam_break().replacen(&from, &to, 1);
+        assert!(
+            from.is_empty() || text != dam_break(),
+            "{name}: {from} not in the case"
+        );
+        let def = d.join(format!("{name}_Def.xml"));
+        std::fs::write(&def, text).unwrap();
+        let dp = if name == "tinydp" { "1e-5" } else { "0.05" };
+        let out = d.join(format!("out_{name}"));
+        let (code, err) = run_dp(&def, &out, dp, "0.01");
+        assert_eq!(code, 1, "{name}: {err}");
+        assert!(
+            err.contains(want) && err.contains(&format!("{name}_Def.xml")),
+            "{name}: {err}"
+        );
+        assert!(
+            err.len() < 600,
+            "{name}: the message quotes too much: {}",
+            err.len()
+        );
+    }
+    // TimeMax 0 on the command line.
+    let (code, err) = sphyrna(&[
+        "run",
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("cases/DamBreak2D_Def.xml")
+            .to_str()
+            .unwrap(),
+        d.join("out_t0").to_str().unwrap(),
+        "--tmax",
+        "0",
+        "-q",
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("TimeMax=0"), "{err}");
+    // A wall 1e15 m long is cut to the lattice.
+    let text = dam_break().replacen(
+        r#"<size x="4" y="0" z="3" />"#,
+        r#"<size x="1e15" y="0" z="3" />"#,
+        1,
+    );
+    let def = d.join("Wide_Def.xml");
+    std::fs::write(&def, text).unwrap();
+    let t = std::time::Instant::now();
+    let (code, err) = run_dp(&def, &d.join("out_wide"), "0.05", "0.01");
+    assert_eq!(code, 0, "{err}");
+    assert!(t.elapsed().as_secs() < 30);
+    std::fs::remove_dir_all(&d).ok();
 }

@@ -560,7 +560,8 @@ fn initial_velocities() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// `drawfilestl` with an ASCII STL of the test's own, a unit cube of 12 triangles, scaled by
+/// `drawfilestl` with an ASCII STL of the test's own, a unit cube of 12 triangles (and
+/// `drawfilevtk` with the same cube as 6 quads of a VTK surface), scaled by
 /// 0.5 and moved by 1 in x (dp 0.1, lattice through 0: the cube [1, 1.5] x [0, 0.5]^2 holds
 /// 6^3 nodes): drawn `full` with `autofill` it holds them all, as faces its surface's
 /// 6^3 - 4^3; in a 2-D case (y = 0.25) its cut, a square of 6 x 6 nodes, or its outline of 20.
@@ -590,7 +591,24 @@ fn stl_surfaces_and_their_fill() {
     let dir = std::env::temp_dir().join(format!("sphyrna-stl-case-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("cube.stl"), stl).unwrap();
+    // The same cube as a VTK surface of 6 quads (`drawfilevtk`).
+    let mut vtk =
+        String::from("# vtk DataFile Version 3.0\ncube\nASCII\nDATASET POLYDATA\nPOINTS 8 float\n");
+    for i in 0..8 {
+        let p = v(i);
+        vtk += &format!("{} {} {}\n", p[0], p[1], p[2]);
+    }
+    vtk += "POLYGONS 6 30\n";
+    for q in quads {
+        vtk += &format!("4 {} {} {} {}\n", q[0], q[1], q[2], q[3]);
+    }
+    std::fs::write(dir.join("cube.vtk"), vtk).unwrap();
+    let tag = std::cell::Cell::new("drawfilestl");
     let count = |template: &str, y: (f64, f64), mode: &str, autofill: bool| -> usize {
+        let (cmd, file) = match tag.get() {
+            "drawfilestl" => ("drawfilestl", "cube.stl"),
+            _ => ("drawfilevtk", "cube.vtk"),
+        };
         let geometry = format!(
             r#"<geometry>
         <definition dp="0.1"><pointref x="0" y="0" z="0" />
@@ -600,9 +618,9 @@ fn stl_surfaces_and_their_fill() {
             <drawbox><boxfill>solid</boxfill><point x="-0.5" y="{}" z="1.6" /><size x="0.1" y="0" z="0.1" /></drawbox>
             <setdrawmode mode="{mode}" />
             <setmkbound mk="0" />
-            <drawfilestl file="cube.stl" autofill="{autofill}">
+            <{cmd} file="{file}" autofill="{autofill}">
                 <drawscale x="0.5" y="0.5" z="0.5" /><drawmove x="1" y="0" z="0" />
-            </drawfilestl>
+            </{cmd}>
         </mainlist></commands>
     </geometry>"#,
             y.0, y.1, y.0
@@ -621,6 +639,9 @@ fn stl_surfaces_and_their_fill() {
         216 - 64
     );
     assert_eq!(count("DamBreak2D_Def.xml", (0.25, 0.25), "full", true), 36);
+    assert_eq!(count("DamBreak2D_Def.xml", (0.25, 0.25), "face", false), 20);
+    tag.set("drawfilevtk");
+    assert_eq!(count("Spheric2_Def.xml", (-1.0, 2.0), "full", true), 216);
     assert_eq!(count("DamBreak2D_Def.xml", (0.25, 0.25), "face", false), 20);
     std::fs::remove_dir_all(&dir).ok();
 }

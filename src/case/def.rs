@@ -198,7 +198,7 @@ pub fn load_def(
     let mkboundfirst = fluidcount + 1;
 
     let rhop0 = required(&ctx, cdef, "rhop0")?;
-    let mut lat = Lattice::new(dp, pref, pmin, pmax, data2d);
+    let mut lat = Lattice::new(dp, pref, pmin, pmax, data2d).map_err(|e| ctx.err(defn, e))?;
     let g = generate(
         &ctx,
         geometry,

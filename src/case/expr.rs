@@ -50,6 +50,7 @@ pub fn eval(src: &str, vars: &Vars) -> Result<f64, String> {
         s: src.as_bytes(),
         i: 0,
         vars,
+        depth: 0,
     };
     let v = p.expr()?;
     p.ws();
@@ -85,7 +86,13 @@ struct Parser<'a> {
     s: &'a [u8],
     i: usize,
     vars: &'a Vars,
+    /// How deep the parse has nested (parentheses, signs, powers), bounded by `MAX_DEPTH`.
+    depth: usize,
 }
+
+/// The deepest an expression may nest: no case needs more, and the parser's recursion stays
+/// far from the stack's end.
+const MAX_DEPTH: usize = 200;
 
 impl Parser<'_> {
     fn ws(&mut self) {
@@ -135,12 +142,28 @@ impl Parser<'_> {
         let b = self.unary()?;
         if self.peek() == Some(b'^') {
             self.i += 1;
-            let e = self.power()?;
-            return Ok(b.powf(e));
+            self.deeper()?;
+            let e = self.power();
+            self.depth -= 1;
+            return Ok(b.powf(e?));
         }
         Ok(b)
     }
+    /// Enters one level of nesting, or fails past `MAX_DEPTH`.
+    fn deeper(&mut self) -> Result<(), String> {
+        self.depth += 1;
+        if self.depth > MAX_DEPTH {
+            return Err(format!("expression nested more than {MAX_DEPTH} deep"));
+        }
+        Ok(())
+    }
     fn unary(&mut self) -> Result<f64, String> {
+        self.deeper()?;
+        let v = self.unary_inner();
+        self.depth -= 1;
+        v
+    }
+    fn unary_inner(&mut self) -> Result<f64, String> {
         match self.peek() {
             Some(b'-') => {
                 self.i += 1;
@@ -158,7 +181,9 @@ impl Parser<'_> {
             None => Err("expression ends too early".into()),
             Some(b'(') => {
                 self.i += 1;
+                self.deeper()?;
                 let v = self.expr()?;
+                self.depth -= 1;
                 if self.peek() != Some(b')') {
                     return Err("missing ')'".into());
                 }

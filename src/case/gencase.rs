@@ -14,12 +14,14 @@
 //! (`boxfill` solid / faces / all, `|` and `^`, `layers vdp`), `fillbox` (`modefill void`,
 //! `setboxlimitmode`), `drawpoint`, `drawpoints`, `drawline`, `drawlines`, `drawpolygon`
 //! (2-D), `drawprism` (2-D, and 3-D with the top its base moved), `drawextrude` (open, with
-//! `layers`), `drawfilestl` (with `autofill`), `drawsphere`, `drawcylinder`, `drawellipsoid`
-//! (solid fill), `move`, `matrixreset`, `list` / `runlist`, `setactive drawpoints
-//! drawshapes`, `resetdraw`, `setshapemode` and `shapeout` (the shape files of
-//! `super::shapes`), `setnormalinvert` (the side the shapes face, for the boundary normals
-//! of `super::normals`), `abort`; the variables (`newvarcte`, `newvar`, `setvar`,
-//! `exportvar`) are evaluated before. Any other command is rejected with its name and line.
+//! `layers`), `drawbeach` (2-D), `drawfilestl` and `drawfilevtk` (with `autofill`),
+//! `drawsphere`, `drawcylinder`, `drawellipsoid` (solid fill), `fillvoidpoint`, `move`,
+//! `matrixreset`, `matrixsave` / `matrixload`, `setmknextbound` / `setmknextfluid`, `list` /
+//! `runlist` (`times`), `setactive drawpoints drawshapes`, `resetdraw`, `setshapemode` and
+//! `shapeout` (the shape files of `super::shapes`), `setnormalinvert` (the side the shapes
+//! face, for the boundary normals of `super::normals`), `abort`; the variables (`newvarcte`,
+//! `newvar`, `setvar`, `exportvar`) are evaluated before. Any other command is rejected with
+//! its name and line.
 
 use super::shapes::{Matter, Shape, ShapeMode, ShapeOut, ShapeRecorder};
 use super::xml::{Ctx, Node, child, elements};
@@ -49,9 +51,18 @@ pub struct Lattice {
 }
 
 impl Lattice {
-    pub fn new(dp: f64, pref: [f64; 3], pmin: [f64; 3], pmax: [f64; 3], data2d: bool) -> Self {
+    /// The lattice of `dp` from `pmin` to `pmax`; an error, with both figures, when its nodes
+    /// (4 bytes each) would not fit in the memory the machine has free.
+    pub fn new(
+        dp: f64,
+        pref: [f64; 3],
+        pmin: [f64; 3],
+        pmax: [f64; 3],
+        data2d: bool,
+    ) -> std::result::Result<Self, String> {
         let mut lo = [0i64; 3];
         let mut n = [1usize; 3];
+        let mut total: u128 = 1;
         for k in 0..3 {
             if data2d && k == 1 {
                 lo[k] = 0;
@@ -60,18 +71,26 @@ impl Lattice {
             }
             lo[k] = ((pmin[k] - pref[k]) / dp - LATTICE_EPS).ceil() as i64;
             let hi = ((pmax[k] - pref[k]) / dp - LATTICE_EPS).ceil() as i64 - 1;
-            n[k] = (hi - lo[k] + 1).max(0) as usize;
+            let count = (i128::from(hi) - i128::from(lo[k]) + 1).max(0) as u128;
+            total = total.saturating_mul(count);
+            n[k] = usize::try_from(count).unwrap_or(usize::MAX);
         }
-        let total = n[0] * n[1] * n[2];
-        Lattice {
+        let bytes = total.saturating_mul(4);
+        let free = crate::sysmem::memory_available_bytes();
+        if bytes > u128::from(free) {
+            return Err(format!(
+                "the lattice of dp {dp} from pointmin to pointmax has {total} nodes, {bytes} bytes, more than the {free} bytes of memory free"
+            ));
+        }
+        Ok(Lattice {
             dp,
             pref,
             lo,
             n,
             data2d,
             drawing: true,
-            nodes: vec![0; total],
-        }
+            nodes: vec![0; total as usize],
+        })
     }
     fn idx(&self, i: [i64; 3]) -> Option<usize> {
         let mut r = 0usize;
@@ -132,8 +151,14 @@ impl Lattice {
             let lo = pts.iter().map(|p| p[k]).fold(f64::INFINITY, f64::min) - pad;
             let hi = pts.iter().map(|p| p[k]).fold(f64::NEG_INFINITY, f64::max) + pad;
             let at = |x: f64| (x - self.pref[k]) / self.dp;
-            (at(lo).floor() as i64, at(hi).ceil() as i64)
+            self.clip(k, (at(lo).floor() as i64, at(hi).ceil() as i64))
         })
+    }
+    /// The index range `r` along axis k cut to the lattice's nodes (so that a shape reaching
+    /// far past the domain costs no loop over nodes that are not there).
+    fn clip(&self, k: usize, r: (i64, i64)) -> (i64, i64) {
+        let last = self.lo[k].saturating_add(self.n[k] as i64 - 1);
+        (r.0.max(self.lo[k]), r.1.min(last))
     }
     fn nearest(&self, p: [f64; 3]) -> [i64; 3] {
         std::array::from_fn(|k| {
@@ -320,8 +345,8 @@ fn run_list(
     for n in elements(list) {
         let tag = n.tag_name().name();
         match tag {
-            "setmkfluid" => st.mk = FLUID | ctx.num(n, "mk")? as u32,
-            "setmkbound" => st.mk = BOUND | ctx.num(n, "mk")? as u32,
+            "setmkfluid" => st.mk = FLUID | mk_value(ctx, n)?,
+            "setmkbound" => st.mk = BOUND | mk_value(ctx, n)?,
             "setmkvoid" => st.mk = 0,
             "setdrawmode" => {
                 st.mode = match n.attribute("mode").unwrap_or("full").trim() {
@@ -469,7 +494,7 @@ fn run_list(
             "drawpolygon" => draw_polygon(ctx, n, lat, st)?,
             "drawprism" => draw_prism(ctx, n, lat, st)?,
             "drawsphere" | "drawcylinder" | "drawellipsoid" => draw_round(ctx, n, lat, st)?,
-            "drawfilestl" => draw_file_stl(ctx, n, lat, st)?,
+            "drawfilestl" | "drawfilevtk" => draw_file_stl(ctx, n, lat, st)?,
             "drawextrude" => draw_extrude(ctx, n, lat, st)?,
             "drawbeach" => draw_beach(ctx, n, lat, st)?,
             "fillvoidpoint" => fill_void_point(ctx, n, lat, st)?,
@@ -493,6 +518,16 @@ fn points(ctx: &Ctx, n: Node) -> Result<Vec<[f64; 3]>> {
         .filter(|c| c.tag_name().name() == "point")
         .map(|c| ctx.xyz(c))
         .collect()
+}
+
+/// The `mk` attribute of `n`: a whole number from 0 to 65535.
+fn mk_value(ctx: &Ctx, n: Node) -> Result<u32> {
+    let v = ctx.num(n, "mk")?;
+    if v.fract() == 0.0 && (0.0..=MK_MASK as f64).contains(&v) {
+        Ok(v as u32)
+    } else {
+        Err(ctx.err(n, format!("mk=\"{v}\": a whole number from 0 to {MK_MASK}")))
+    }
 }
 
 /// The `<point>`s of `n`, shifted by the current `move`.
@@ -606,9 +641,9 @@ fn draw_box(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &mut State) -> Result<()>
         // Drawn in mode solid (the volume without its surface), a solid box holds the nodes
         // strictly inside it (07_WavemakerFile's piston: GenCase's 545 particles, 5 x 109).
         let rs: [(i64, i64); 3] = if st.mode == DrawMode::Solid {
-            std::array::from_fn(|k| lat.strictly_inside(k, a[k], b[k]))
+            std::array::from_fn(|k| lat.clip(k, lat.strictly_inside(k, a[k], b[k])))
         } else {
-            r
+            std::array::from_fn(|k| lat.clip(k, r[k]))
         };
         for z in rs[2].0..=rs[2].1 {
             for y in rs[1].0..=rs[1].1 {
@@ -638,9 +673,13 @@ fn draw_box(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &mut State) -> Result<()>
                     continue;
                 }
                 let plane = if side == 0 { rr[k].0 } else { rr[k].1 };
+                if lat.clip(k, (plane, plane)) != (plane, plane) {
+                    continue;
+                }
                 let (u, w) = ((k + 1) % 3, (k + 2) % 3);
-                for i in rr[u].0..=rr[u].1 {
-                    for j in rr[w].0..=rr[w].1 {
+                let (ru, rw) = (lat.clip(u, rr[u]), lat.clip(w, rr[w]));
+                for i in ru.0..=ru.1 {
+                    for j in rw.0..=rw.1 {
                         let mut c = [0i64; 3];
                         c[k] = plane;
                         c[u] = i;
@@ -681,6 +720,12 @@ fn fill_box(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &State) -> Result<()> {
     let data2d = lat.data2d;
     let inside =
         move |c: [i64; 3]| (0..3).all(|k| (data2d && k == 1) || (c[k] >= r[k].0 && c[k] <= r[k].1));
+    if n.attribute("mkbound").is_some() {
+        return Err(ctx.err(
+            n,
+            "fillbox mkbound=\"...\" (a fill bounded by some boundaries only) is not supported",
+        ));
+    }
     flood_void(lat, lat.nearest(seed), st.mk, inside);
     Ok(())
 }
@@ -728,6 +773,29 @@ fn flood_void(lat: &mut Lattice, s: [i64; 3], mk: u32, inside: impl Fn([i64; 3])
 
 /// Rasterised segment: the nearest node of every point sampled every dp/4.
 fn draw_segment(lat: &mut Lattice, a: [f64; 3], b: [f64; 3], mk: u32) {
+    // Only the part of the segment over the lattice (a spacing around it) is sampled.
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for k in (0..3).filter(|&k| !(lat.data2d && k == 1)) {
+        let lo = lat.pref[k] + (lat.lo[k] - 1) as f64 * lat.dp;
+        let hi = lat.pref[k] + (lat.lo[k] + lat.n[k] as i64) as f64 * lat.dp;
+        let d = b[k] - a[k];
+        if d == 0.0 {
+            if a[k] < lo || a[k] > hi {
+                return;
+            }
+        } else {
+            let (ta, tb) = ((lo - a[k]) / d, (hi - a[k]) / d);
+            t0 = t0.max(ta.min(tb));
+            t1 = t1.min(ta.max(tb));
+        }
+    }
+    if t0 > t1 {
+        return;
+    }
+    let (a, b): ([f64; 3], [f64; 3]) = (
+        std::array::from_fn(|k| a[k] + t0 * (b[k] - a[k])),
+        std::array::from_fn(|k| a[k] + t1 * (b[k] - a[k])),
+    );
     let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2) + (b[2] - a[2]).powi(2)).sqrt();
     let steps = ((len / (lat.dp * 0.25)).ceil() as usize).max(1);
     for s in 0..=steps {
@@ -763,8 +831,8 @@ fn fill_polygon_xz(lat: &mut Lattice, pts: &[[f64; 3]], mk: u32) {
             hi[k] = hi[k].max(p[k]);
         }
     }
-    let rx = lat.range(0, lo[0], hi[0]);
-    let rz = lat.range(2, lo[2], hi[2]);
+    let rx = lat.clip(0, lat.range(0, lo[0], hi[0]));
+    let rz = lat.clip(2, lat.range(2, lo[2], hi[2]));
     let ring: Vec<[f64; 2]> = pts.iter().map(|p| [p[0], p[2]]).collect();
     for z in rz.0..=rz.1 {
         for x in rx.0..=rx.1 {
@@ -1135,8 +1203,10 @@ fn draw_face_polygon(
     }
 }
 
-/// `drawfilestl file="..." [autofill="true"]`: the triangles of an STL file (binary or ASCII,
-/// relative to the definition's folder) placed by `<drawscale>`, `<drawrotate>` and
+/// `drawfilestl file="..." [autofill="true"]`, and `drawfilevtk` the same of a legacy-VTK
+/// surface's polygons (polydata or an unstructured grid, each polygon a fan of triangles):
+/// the triangles of an STL file (binary or ASCII, relative to the definition's folder) placed
+/// by `<drawscale>`, `<drawrotate>` and
 /// `<drawmove>` (`super::stl::Placement`) and then by the current `move`. Their surface
 /// (modes full and face): in 3-D each triangle takes the nodes within `FACE_DISTANCE_DP` of
 /// its plane whose projection falls on it; in 2-D the triangles are cut by the plane y =
@@ -1146,7 +1216,7 @@ fn draw_face_polygon(
 /// `<depth>`) is refused by name.
 fn draw_file_stl(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &mut State) -> Result<()> {
     use super::planar::PlanarPolygon;
-    use super::stl::{Placement, read_stl};
+    use super::stl::{Placement, read_stl, read_vtk_triangles};
     if st.mode == DrawMode::Wire {
         return Err(ctx.err(n, "draw mode wire is not supported for an STL surface"));
     }
@@ -1156,11 +1226,17 @@ fn draw_file_stl(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &mut State) -> Resul
             "GenCase's advanced filling (advanced=\"true\", <depth>) is not supported by sphyrna",
         ));
     }
+    let tag = n.tag_name().name();
     let name = ctx
         .attr_str(n, "file")
-        .ok_or_else(|| ctx.err(n, "<drawfilestl> needs file="))?;
+        .ok_or_else(|| ctx.err(n, format!("<{tag}> needs file=")))?;
     let dir = ctx.path.parent().unwrap_or(std::path::Path::new("."));
-    let raw = read_stl(&dir.join(name.trim())).map_err(|e| ctx.err(n, e))?;
+    let path = dir.join(name.trim());
+    let raw = if tag == "drawfilevtk" {
+        read_vtk_triangles(&path).map_err(|e| ctx.err(n, e))?
+    } else {
+        read_stl(&path).map_err(|e| ctx.err(n, e))?
+    };
     let vec3 = |tag: &str, names: [&str; 3], def: f64| -> Result<[f64; 3]> {
         match child(n, tag) {
             Some(c) => Ok([
@@ -1426,19 +1502,19 @@ mod lattice_tests {
     fn box_sides_go_to_their_nearest_node_and_ties_go_up() {
         // Through pointmin (-0.05) with dp 0.0085, as GenCase's 3-D dam break: the side at 0
         // goes to node 6 (x = 0.001) and the one at 0.4 to node 53 (x = 0.4005).
-        let lat = Lattice::new(0.0085, [-0.05; 3], [-0.05; 3], [2.0; 3], false);
+        let lat = Lattice::new(0.0085, [-0.05; 3], [-0.05; 3], [2.0; 3], false).unwrap();
         assert_eq!(lat.range(0, 0.0, 0.4), (6, 53));
         // Sides half-way between nodes go up, as GenCase rounds: x = -0.05 (between -3 and
         // -2 at dp 0.02) to -2, x = 0.05 to 3; 16_SolitaryWaves' box from z 0.5 to 0.58 on
         // dp 0.008 (62.5 and 72.5) holds 11 rows (GenCase's 33 particles of 3 columns).
-        let lat = Lattice::new(0.02, [0.0; 3], [-1.0; 3], [1.0; 3], false);
+        let lat = Lattice::new(0.02, [0.0; 3], [-1.0; 3], [1.0; 3], false).unwrap();
         assert_eq!(lat.range(0, -0.05, 0.05), (-2, 3));
         // A fill box keeps the nodes strictly inside: a side on a node leaves that node out,
         // a side half-way keeps the node under it (05_SloshingTank: top 0.093 on dp 0.002).
         assert_eq!(lat.strictly_inside(2, 0.0, 0.1), (1, 4));
-        let lat = Lattice::new(0.008, [0.0; 3], [-1.0; 3], [1.0; 3], false);
+        let lat = Lattice::new(0.008, [0.0; 3], [-1.0; 3], [1.0; 3], false).unwrap();
         assert_eq!(lat.range(2, 0.5, 0.58), (63, 73));
-        let lat = Lattice::new(0.002, [0.0; 3], [-1.0; 3], [1.0; 3], false);
+        let lat = Lattice::new(0.002, [0.0; 3], [-1.0; 3], [1.0; 3], false).unwrap();
         assert_eq!(lat.strictly_inside(2, 0.0, 0.093), (1, 46));
     }
 }

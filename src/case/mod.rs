@@ -73,6 +73,38 @@ pub struct Constants {
 }
 
 impl Constants {
+    /// Checks that the constants can run: each finite, and dp, h, B, gamma, rho0, the CFL
+    /// number and the masses positive (B is zero where the fluid has no depth, as
+    /// DualSPHysics says).
+    pub fn validate(&self, path: &Path) -> Result<()> {
+        if self.gravity.iter().any(|g| !g.is_finite()) {
+            return Err(Error::case(
+                path,
+                format!("gravity {:?} is not finite", self.gravity),
+            ));
+        }
+        for (name, v) in [
+            ("dp", self.dp),
+            ("rhop0", self.rhop0),
+            ("gamma", self.gamma),
+            ("h", self.h),
+            (
+                "b (the equation of state's constant; zero when the fluid has no depth)",
+                self.b,
+            ),
+            ("cflnumber", self.cfl),
+            ("massbound", self.mass_bound),
+            ("massfluid", self.mass_fluid),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(Error::case(
+                    path,
+                    format!("constant {name} = {v}: must be a positive number"),
+                ));
+            }
+        }
+        Ok(())
+    }
     /// |g| [m/s^2].
     pub fn gravity_magnitude(&self) -> f64 {
         self.gravity.iter().map(|g| g * g).sum::<f64>().sqrt()
@@ -307,6 +339,17 @@ pub fn apply_overrides(c: &mut Case, ov: &Overrides) -> Result<()> {
         None => {}
     }
     c.params.validate(&c.source)?;
+    c.constants.validate(&c.source)?;
+    let (lo, hi) = (c.params.rhop_out_min, c.params.rhop_out_max);
+    if c.multiphase().is_none() && !(lo..=hi).contains(&c.constants.rhop0) {
+        return Err(Error::case(
+            &c.source,
+            format!(
+                "rhop0 {} is outside RhopOutMin={lo} / RhopOutMax={hi}: every fluid particle would be excluded",
+                c.constants.rhop0
+            ),
+        ));
+    }
     if let Some(t) = c.multiphase() {
         let (lo, hi) = (c.params.rhop_out_min, c.params.rhop_out_max);
         for f in &t.phases {

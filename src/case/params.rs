@@ -58,6 +58,8 @@ pub struct Params {
     pub rhop_out_min: f64,
     pub rhop_out_max: f64,
     pub min_fluid_stop: f64,
+    /// `PartsOutMax`: the fraction of the fluid that may leave before the run stops (1).
+    pub parts_out_max: f64,
     pub save_pos_double: bool,
     pub multiphase: MultiphaseParams,
     /// The line of a `Boundary` other than 1 (mDBC), refused when the case loads unless the
@@ -123,6 +125,7 @@ impl Default for Params {
             rhop_out_min: 700.0,
             rhop_out_max: 1300.0,
             min_fluid_stop: 0.0,
+            parts_out_max: 1.0,
             save_pos_double: false,
             multiphase: MultiphaseParams::default(),
             mdbc_line: None,
@@ -133,7 +136,6 @@ impl Default for Params {
 /// Keys that DualSPHysics accepts and sphyrna reads as no-ops (deprecated or output-only),
 /// or that keep their default meaning here.
 const IGNORED_KEYS: &[&str] = &[
-    "PartsOutMax",
     "WrnPartsOut",
     "TimeOutExtra",
     "FtPause",
@@ -169,8 +171,33 @@ impl Params {
             let Some(key) = n.attribute("key") else {
                 return Err(ctx.err(n, "parameter without 'key'"));
             };
-            let v = || ctx.num(n, "value");
-            let iv = || -> Result<i64> { Ok(v()?.round() as i64) };
+            // Every value a finite number; whole numbers where the key counts or chooses.
+            let v = || -> Result<f64> {
+                let x = ctx.num(n, "value")?;
+                if x.is_finite() {
+                    Ok(x)
+                } else {
+                    Err(ctx.err(n, format!("{key}={x} is not a finite number")))
+                }
+            };
+            let iv = || -> Result<i64> {
+                let x = v()?;
+                if x.fract() == 0.0 && x.abs() < 1e15 {
+                    Ok(x as i64)
+                } else {
+                    Err(ctx.err(n, format!("{key}={x} is not a whole number")))
+                }
+            };
+            // A value of at least `lo` (above it when `strict`).
+            let at_least = |lo: f64, strict: bool| -> Result<f64> {
+                let x = v()?;
+                if x > lo || (!strict && x == lo) {
+                    Ok(x)
+                } else {
+                    let rel = if strict { "above" } else { "at least" };
+                    Err(ctx.err(n, format!("{key}={x}: must be {rel} {lo}")))
+                }
+            };
             // A switch that takes only 0 or 1.
             let switch01 = || -> Result<bool> {
                 match iv()? {
@@ -181,7 +208,12 @@ impl Params {
             };
             match key {
                 "StepAlgorithm" => algo = iv()?,
-                "VerletSteps" => verlet_steps = iv()?.max(1) as u32,
+                "VerletSteps" => {
+                    verlet_steps = match iv()? {
+                        k @ 1..=1_000_000 => k as u32,
+                        k => return Err(ctx.err(n, format!("VerletSteps={k}: must be 1 or more"))),
+                    }
+                }
                 "Kernel" => {
                     p.kernel = match iv()? {
                         1 => KernelKind::CubicSpline,
@@ -202,8 +234,8 @@ impl Params {
                         k => return Err(ctx.err(n, format!("ViscoTreatment={k} is not 1, 2 or 3"))),
                     }
                 }
-                "Visco" => p.visco = v()?,
-                "ViscoBoundFactor" => p.visco_bound_factor = v()?,
+                "Visco" => p.visco = at_least(0.0, false)?,
+                "ViscoBoundFactor" => p.visco_bound_factor = at_least(0.0, false)?,
                 "DensityDT" | "DeltaSPH" => {
                     p.ddt = match iv()? {
                         0 => DensityDiffusion::None,
@@ -213,17 +245,28 @@ impl Params {
                         k => return Err(ctx.err(n, format!("DensityDT={k} is not 0-3"))),
                     }
                 }
-                "DensityDTvalue" => p.ddt_value = v()?,
-                "CoefDtMin" => p.coef_dt_min = v()?,
-                "DtIni" => p.dt_ini = v()?,
-                "DtMin" => p.dt_min = v()?,
-                "DtFixed" => p.dt_fixed = v()?,
+                "DensityDTvalue" => p.ddt_value = at_least(0.0, false)?,
+                "CoefDtMin" => p.coef_dt_min = at_least(0.0, true)?,
+                "DtIni" => p.dt_ini = at_least(0.0, false)?,
+                "DtMin" => p.dt_min = at_least(0.0, false)?,
+                "DtFixed" => p.dt_fixed = at_least(0.0, false)?,
                 "DtAllParticles" => p.dt_all_particles = iv()? != 0,
                 "TimeMax" => p.time_max = v()?,
                 "TimeOut" => p.time_out = v()?,
                 "RhopOutMin" => p.rhop_out_min = v()?,
                 "RhopOutMax" => p.rhop_out_max = v()?,
-                "MinFluidStop" => p.min_fluid_stop = v()?,
+                "MinFluidStop" => {
+                    p.min_fluid_stop = v()?;
+                    if !(0.0..=1.0).contains(&p.min_fluid_stop) {
+                        return Err(ctx.err(n, "MinFluidStop is a fraction from 0 to 1"));
+                    }
+                }
+                "PartsOutMax" => {
+                    p.parts_out_max = v()?;
+                    if !(0.0..=1.0).contains(&p.parts_out_max) {
+                        return Err(ctx.err(n, "PartsOutMax is a fraction from 0 to 1"));
+                    }
+                }
                 "SavePosDouble" | "PosDouble" => p.save_pos_double = iv()? != 0,
                 "MPInterfaceEps" => p.multiphase.interface_eps = v()?,
                 "MPBackgroundPressure" => p.multiphase.background_pressure = v()?,
@@ -277,6 +320,21 @@ impl Params {
         need(self.time_out, "TimeOut")?;
         if self.time_out <= 0.0 {
             return Err(Error::case(path, "TimeOut must be positive"));
+        }
+        if self.time_max <= 0.0 {
+            return Err(Error::case(
+                path,
+                format!("TimeMax={}: must be positive", self.time_max),
+            ));
+        }
+        if self.rhop_out_min >= self.rhop_out_max {
+            return Err(Error::case(
+                path,
+                format!(
+                    "RhopOutMin={} is not below RhopOutMax={}",
+                    self.rhop_out_min, self.rhop_out_max
+                ),
+            ));
         }
         Ok(())
     }

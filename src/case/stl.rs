@@ -1,5 +1,6 @@
-//! STL surfaces for GenCase's `drawfilestl`: binary (80-byte header, triangle count, 50 bytes a
-//! triangle) or ASCII (`solid` ... `facet` ... `vertex x y z` ...), and the transformation
+//! Surface files for GenCase's `drawfilestl` and `drawfilevtk`: STL, binary (80-byte header,
+//! triangle count, 50 bytes a triangle) or ASCII (`solid` ... `facet` ... `vertex x y z` ...),
+//! and legacy VTK (its polygons as fans of triangles), and the transformation
 //! of `<drawscale>`, `<drawrotate>` and `<drawmove>` (in that order: scaled about the origin,
 //! turned about x, then y, then z, in degrees, then moved).
 
@@ -7,6 +8,30 @@ use crate::error::{Error, Result};
 use std::path::Path;
 
 pub type Triangle = [[f64; 3]; 3];
+
+/// The triangles of a legacy-VTK surface (`output::vtk_read`), each polygon a fan from its
+/// first corner.
+pub fn read_vtk_triangles(path: &Path) -> Result<Vec<Triangle>> {
+    let s = crate::output::vtk_read::read_surface(path)?;
+    let mut tris = Vec::new();
+    for poly in &s.polys {
+        let corner = |i: u32| {
+            s.points.get(i as usize).copied().ok_or_else(|| {
+                Error::case(
+                    path,
+                    format!("a polygon names point {i} of {}", s.points.len()),
+                )
+            })
+        };
+        for k in 1..poly.len().saturating_sub(1) {
+            tris.push([corner(poly[0])?, corner(poly[k])?, corner(poly[k + 1])?]);
+        }
+    }
+    if tris.is_empty() {
+        return Err(Error::case(path, "the VTK file holds no polygons"));
+    }
+    Ok(tris)
+}
 
 /// The triangles of an STL file.
 pub fn read_stl(path: &Path) -> Result<Vec<Triangle>> {

@@ -179,7 +179,21 @@ impl<'a> Ctx<'a> {
     pub fn eval_str(&self, n: Node, name: &str, s: &str) -> Result<f64> {
         let s = s.trim();
         let e = s.strip_prefix('#').unwrap_or(s);
-        eval(e, &self.vars).map_err(|m| self.err(n, format!("attribute {name}=\"{s}\": {m}")))
+        // A long value is quoted by its start.
+        let shown: String = if s.chars().count() > 80 {
+            s.chars().take(80).chain("...".chars()).collect()
+        } else {
+            s.to_string()
+        };
+        let v = eval(e, &self.vars)
+            .map_err(|m| self.err(n, format!("attribute {name}=\"{shown}\": {m}")))?;
+        if !v.is_finite() {
+            return Err(self.err(
+                n,
+                format!("attribute {name}=\"{shown}\" is {v}, not a finite number"),
+            ));
+        }
+        Ok(v)
     }
     pub fn num(&self, n: Node, name: &str) -> Result<f64> {
         self.num_opt(n, name)?

@@ -128,7 +128,7 @@ pub fn run(tool: Tool, args: &[String]) -> i32 {
         Ok(()) => 0,
         Err(e) => {
             eprintln!("\n*** Exception: {e}");
-            1
+            i32::from(e.exit_status())
         }
     };
     println!("\nFinished execution (code={code}).");

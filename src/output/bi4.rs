@@ -371,7 +371,13 @@ pub fn encode_list(code: &str, items: &[Item]) -> Vec<u8> {
 struct Reader<'a> {
     b: &'a [u8],
     p: usize,
+    /// How deep the items being read nest (bounded by `MAX_ITEM_DEPTH`).
+    depth: usize,
 }
+
+/// The deepest items may nest: DualSPHysics's files nest two or three deep; the reader's
+/// recursion stays far from the stack's end.
+const MAX_ITEM_DEPTH: usize = 64;
 
 impl<'a> Reader<'a> {
     fn take(&mut self, n: usize, what: &str) -> std::result::Result<&'a [u8], String> {
@@ -524,9 +530,17 @@ impl<'a> Reader<'a> {
             };
             it.arrays.push((aname, ahide, a));
         }
+        self.depth += 1;
+        if self.depth > MAX_ITEM_DEPTH {
+            return Err(format!(
+                "items nested more than {MAX_ITEM_DEPTH} deep (item '{}')",
+                it.name
+            ));
+        }
         for _ in 0..nitems {
             it.items.push(self.item()?);
         }
+        self.depth -= 1;
         Ok(it)
     }
 }
@@ -555,7 +569,11 @@ pub fn decode_bytes(bytes: &[u8], code: &str) -> std::result::Result<Vec<Item>, 
     if bytes[61] != 0 || bytes[60] >= 10 {
         return Err("64-bit size mode files are not supported".into());
     }
-    let mut r = Reader { b: bytes, p: 64 };
+    let mut r = Reader {
+        b: bytes,
+        p: 64,
+        depth: 0,
+    };
     let mut items = Vec::new();
     while r.p < bytes.len() {
         items.push(r.item()?);
@@ -589,12 +607,37 @@ pub fn decode_file(path: &Path, code: &str) -> Result<Vec<Item>> {
 /// Writes `bytes` to `path` through a temporary file and a rename, so that an interrupted run
 /// never leaves a torn file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    use std::io::Write;
     let tmp = path.with_extension(format!(
         "{}.tmp",
         path.extension().and_then(|e| e.to_str()).unwrap_or("")
     ));
-    std::fs::write(&tmp, bytes).map_err(|e| Error::io(&tmp, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e))
+    // The data on the disk before the rename (a power cut leaves the old file or the new,
+    // never an empty one); on a fault, no temporary file is left behind.
+    let written = std::fs::File::create(&tmp).and_then(|mut f| {
+        f.write_all(bytes)?;
+        f.sync_all()
+    });
+    if let Err(e) = written {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(Error::io(&tmp, e));
+    }
+    if let Err(e) = std::fs::rename(&tmp, path) {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(Error::io(path, e));
+    }
+    // The rename itself on the disk: the folder's entry synced.
+    if let Some(dir) = path.parent() {
+        let dir = if dir.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            dir
+        };
+        if let Ok(d) = std::fs::File::open(dir) {
+            let _ = d.sync_all();
+        }
+    }
+    Ok(())
 }
 
 /// Appends encoded items to a list file atomically (copy, append, rename).
