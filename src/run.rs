@@ -214,6 +214,50 @@ fn read_resume_file(path: &Path, case: &Case) -> Result<Resume> {
     if p.len() > case.np() {
         return Err(Error::bi4(path, "holds more particles than the case"));
     }
+    if !(time.is_finite() && time >= 0.0) {
+        return Err(Error::bi4(
+            path,
+            format!("its time, TimeStep = {time}, is not a time a run resumes from"),
+        ));
+    }
+    if time > case.params.time_max {
+        return Err(Error::bi4(
+            path,
+            format!(
+                "its time, {time} s, is past TimeMax ({} s): nothing is left to run",
+                case.params.time_max
+            ),
+        ));
+    }
+    if let Some(dt) = dt_next
+        && !(dt.is_finite() && dt >= 0.0)
+    {
+        return Err(Error::bi4(
+            path,
+            format!("SymplecticDtPre = {dt} is not a time step"),
+        ));
+    }
+    if let Some(i) = (0..p.len()).find(|&i| {
+        p.pos[i].iter().any(|x| !x.is_finite())
+            || p.vel[i].iter().any(|x| !x.is_finite())
+            || !p.rho[i].is_finite()
+    }) {
+        return Err(Error::bi4(
+            path,
+            format!(
+                "particle id {} has a non-finite position, velocity or density",
+                p.idp[i]
+            ),
+        ));
+    }
+    if p.idp.windows(2).any(|w| w[0] == w[1])
+        || p.idp.last().is_some_and(|&m| m as usize >= case.np())
+    {
+        return Err(Error::bi4(
+            path,
+            "its particle ids repeat or exceed the case's",
+        ));
+    }
     Ok(Resume {
         cpart,
         time,

@@ -1006,3 +1006,27 @@ fn beaches_void_fills_repeated_lists_and_saved_matrices() {
     assert!(e.contains("<setvar> inside a <list>"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A definition saved in Latin-1 (a comment's "é" as the byte 0xE9, as some of DualSPHysics's
+/// examples are) is read, and its text reaches `Name.xml` whole.
+#[test]
+fn a_latin1_definition_is_read_and_passed_on() {
+    let dir = std::env::temp_dir().join(format!("sphyrna-latin1-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(case_path("DamBreak2D_Def.xml")).unwrap();
+    let mut bytes = text
+        .replacen("<casedef>", "<casedef><!-- r\u{1}sum\u{1} -->", 1)
+        .into_bytes();
+    bytes
+        .iter_mut()
+        .filter(|b| **b == 1)
+        .for_each(|b| *b = 0xE9);
+    let def = dir.join("Latin_Def.xml");
+    std::fs::write(&def, bytes).unwrap();
+    let (c, src) = case::def::load_def(&def, Some(0.05), case::def::Purpose::GenCase).unwrap();
+    case::def::write_gencase(&c, &src, &dir.join("out/Latin")).unwrap();
+    let xml = std::fs::read_to_string(dir.join("out/Latin.xml")).unwrap();
+    assert!(xml.contains("<!-- résumé -->"), "{}", &xml[..400]);
+    assert!(xml.contains("<particles np="));
+    std::fs::remove_dir_all(&dir).ok();
+}

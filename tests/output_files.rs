@@ -190,6 +190,29 @@ fn restart_continues_from_the_last_part() {
         .map(|(x, y)| (0..3).map(|k| (x[k] - y[k]).abs()).fold(0.0, f64::max))
         .fold(0.0, f64::max);
     assert!(dmax < 0.05 / 10.0, "max deviation {dmax}");
+    // A last Part whose time is not a time (NaN), or past TimeMax, is refused by name.
+    let part = a.join("data/Part_0008.bi4");
+    for bad in [f64::NAN, 1e300] {
+        let mut items = decode_file(&part, "JPartDataBi4").unwrap();
+        let p = items[0]
+            .items
+            .iter_mut()
+            .find(|i| i.name.starts_with("PART_"))
+            .unwrap();
+        for (name, v) in p.values.iter_mut() {
+            if name == "TimeStep" {
+                *v = Value::Double(bad);
+            }
+        }
+        std::fs::write(&part, sphyrna::output::bi4::encode_file(&items[0])).unwrap();
+        let e = run(&opts(&a, 0.12, true)).unwrap_err().to_string();
+        let why = if bad.is_nan() {
+            "TimeStep = NaN"
+        } else {
+            "past TimeMax"
+        };
+        assert!(e.contains("Part_0008.bi4") && e.contains(why), "{bad}: {e}");
+    }
     std::fs::remove_dir_all(&a).ok();
     std::fs::remove_dir_all(&b).ok();
 }

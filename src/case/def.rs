@@ -384,7 +384,7 @@ pub fn load_def(
         .trim_end_matches(".xml")
         .trim_end_matches("_Def")
         .to_string();
-    let text = std::fs::read_to_string(path).unwrap_or_default();
+    let text = doc.source.clone();
     Ok((
         Case {
             name,

@@ -122,7 +122,10 @@ fn starts_entity(s: &str) -> bool {
 /// A parsed document with its path, for error messages with line numbers.
 pub struct XmlDoc {
     pub path: PathBuf,
+    /// The text as parsed (`make_well_formed`).
     pub text: String,
+    /// The text as the file has it (Latin-1 bytes read as such).
+    pub source: String,
 }
 
 impl XmlDoc {
@@ -136,6 +139,7 @@ impl XmlDoc {
         Ok(XmlDoc {
             path: path.to_path_buf(),
             text: make_well_formed(&text),
+            source: text,
         })
     }
     pub fn parse(&self) -> Result<roxmltree::Document<'_>> {
