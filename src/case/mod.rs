@@ -182,6 +182,41 @@ impl Case {
             .as_ref()
             .filter(|t| t.is_multiphase(&self.blocks))
     }
+    /// Checks that the particles can be simulated where they are: every position finite, and
+    /// the cell grid over the domain they span (cells of h, the smallest the solver uses, 16
+    /// bytes each) within the memory the machine has free, refused with both figures (a
+    /// particle far off stretches it: a case file's wrong position).
+    pub fn check_domain_size(&self) -> Result<()> {
+        if let Some(i) =
+            (0..self.np()).find(|&i| self.particles.pos[i].iter().any(|x| !x.is_finite()))
+        {
+            return Err(Error::case(
+                &self.source,
+                format!(
+                    "particle id {} has a non-finite position",
+                    self.particles.idp[i]
+                ),
+            ));
+        }
+        let h = self.constants.h;
+        let (lo, hi) = self.pos_bounds();
+        let (min, max) = self.domain.resolve(lo, hi, h, self.constants.data2d);
+        let cells: f64 = (0..3)
+            .filter(|&k| !(self.constants.data2d && k == 1))
+            .map(|k| ((max[k] - min[k]) / h).floor() + 1.0)
+            .product();
+        let bytes = cells * 16.0;
+        let free = crate::sysmem::memory_available_bytes() as f64;
+        if bytes.is_nan() || bytes > free {
+            return Err(Error::case(
+                &self.source,
+                format!(
+                    "the particles span {lo:?} to {hi:?} m: a grid of {cells:.3e} cells of h = {h} m, {bytes:.3e} bytes, more than the {free:.3e} bytes of memory free"
+                ),
+            ));
+        }
+        Ok(())
+    }
     pub fn pos_bounds(&self) -> ([f64; 3], [f64; 3]) {
         let mut lo = [f64::INFINITY; 3];
         let mut hi = [f64::NEG_INFINITY; 3];
@@ -340,6 +375,7 @@ pub fn apply_overrides(c: &mut Case, ov: &Overrides) -> Result<()> {
     }
     c.params.validate(&c.source)?;
     c.constants.validate(&c.source)?;
+    c.check_domain_size()?;
     let (lo, hi) = (c.params.rhop_out_min, c.params.rhop_out_max);
     if c.multiphase().is_none() && !(lo..=hi).contains(&c.constants.rhop0) {
         return Err(Error::case(
