@@ -361,6 +361,9 @@ pub fn run(opts: &RunOptions) -> Result<RunSummary> {
         opts.restart,
         opts.overrides.save.unwrap_or_default(),
     )?;
+    for m in &writer.repaired {
+        log.line(m)?;
+    }
     let mut gauges = crate::probes::GaugeSystem::new(
         &case.special.gauges,
         &case.blocks,

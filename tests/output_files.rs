@@ -217,6 +217,27 @@ fn restart_continues_from_the_last_part() {
     std::fs::remove_dir_all(&b).ok();
 }
 
+/// A run killed while appending to `PartInfo.ibi4` leaves its last record torn: `--restart`
+/// cuts it back to its last whole record, says so in `Run.out`, and continues a file every
+/// record of which reads (PARTs 0 to 3 and 5 to 8: the torn PART 4's record is gone).
+#[test]
+fn restart_cuts_a_torn_list_file_back() {
+    let a = out_dir("torn");
+    run(&opts(&a, 0.04, false)).unwrap();
+    let info = a.join("data/PartInfo.ibi4");
+    let bytes = std::fs::read(&info).unwrap();
+    std::fs::write(&info, &bytes[..bytes.len() - 7]).unwrap();
+    run(&opts(&a, 0.08, true)).unwrap();
+    let log = std::fs::read_to_string(a.join("Run.out")).unwrap();
+    assert!(
+        log.contains("PartInfo.ibi4: its last record was torn"),
+        "{log}"
+    );
+    let items = decode_file(&info, "JPartDataBi4_Info").unwrap();
+    assert_eq!(items.len(), 1 + 8);
+    std::fs::remove_dir_all(&a).ok();
+}
+
 /// Part files are written on a thread of their own (src/output/queue.rs): a file that cannot
 /// be written ends the run with an error naming it, and the files before it are whole.
 #[test]

@@ -598,6 +598,43 @@ pub fn decode_any_file(path: &Path) -> Result<(String, Vec<Item>)> {
     Ok((code, items))
 }
 
+/// Cuts a list file (`PartInfo.ibi4`, `PartOut_000.obi4`, ...: a header, then items one after
+/// another) back to its last whole item when its end is torn (a run killed while appending);
+/// returns the bytes cut, 0 when it was whole. An error when not even its first item reads.
+pub fn repair_list(path: &Path, code: &str) -> Result<usize> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let mut good = 64usize;
+    let mut r = Reader {
+        b: &bytes,
+        p: 64,
+        depth: 0,
+    };
+    // Whole (or not a list of this code at all: its header's error).
+    match decode_bytes(&bytes, code) {
+        Ok(_) => return Ok(0),
+        Err(m) if bytes.len() < 64 || bytes[..50] != header(code)[..50] => {
+            return Err(Error::bi4(path, m));
+        }
+        Err(_) => {}
+    }
+    while r.p < bytes.len() {
+        match r.item() {
+            Ok(_) => good = r.p,
+            Err(_) => break,
+        }
+    }
+    if good == 64 {
+        return Err(Error::bi4(
+            path,
+            "not even its first record reads: the file cannot be continued",
+        ));
+    }
+    if good < bytes.len() {
+        write_atomic(path, &bytes[..good])?;
+    }
+    Ok(bytes.len() - good)
+}
+
 /// Decodes a JBinaryData file whose title names `code`.
 pub fn decode_file(path: &Path, code: &str) -> Result<Vec<Item>> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;

@@ -255,6 +255,8 @@ pub struct PartWriter {
     eos: ParticleEos,
     /// The reference points of the moving bodies (`PartMotionRef.ibi4`), with `binx`.
     motion_ref: Option<super::motionref::MotionRef>,
+    /// What a restart found torn and cut back, for the log.
+    pub repaired: Vec<String>,
 }
 
 impl PartWriter {
@@ -270,14 +272,35 @@ impl PartWriter {
     ) -> Result<Self> {
         let dir = out.join("data");
         std::fs::create_dir_all(&dir).map_err(|e| crate::error::Error::io(&dir, e))?;
-        let w = PartWriter {
+        let mut w = PartWriter {
             dir,
             header,
             save_pos_double: case.params.save_pos_double,
             formats,
             eos: ParticleEos::new(case),
             motion_ref: super::motionref::MotionRef::of_case(case).filter(|_| formats.binx),
+            repaired: Vec::new(),
         };
+        // A restart continues the list files: each cut back to its last whole record first
+        // (a run killed while appending leaves a torn one), never appended to when broken.
+        if restart {
+            for (name, code) in [
+                ("PartInfo.ibi4", "JPartDataBi4_Info"),
+                ("PartOut_000.obi4", "JPartOutBi4"),
+                (super::motionref::FILE, "JPartMotRefBi4"),
+            ] {
+                let path = w.dir.join(name);
+                if path.exists() {
+                    let cut = super::bi4::repair_list(&path, code)?;
+                    if cut > 0 {
+                        w.repaired.push(format!(
+                            "{}: its last record was torn: cut back to its last whole one ({cut} bytes dropped)",
+                            path.display()
+                        ));
+                    }
+                }
+            }
+        }
         if let Some(m) = &w.motion_ref {
             let path = w.dir.join(super::motionref::FILE);
             if !restart || !path.exists() {
