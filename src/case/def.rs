@@ -132,19 +132,22 @@ pub fn load_def(
     // GenCase's predefined variables (Dp, PosMin_x, ...) exist before the case's own
     // (`newvarcte`, `newvar`, `setvar`), which may use them; a definition whose dp or limits
     // use the case's variables has them collected first.
+    let uservars;
     let Definition {
         dp,
         pmin,
         pmax,
         pref,
     } = match definition(&mut ctx, defn, dp_override) {
-        Ok(d) => d,
+        Ok(d) => {
+            uservars = collect_vars(&mut ctx, casedef)?;
+            d
+        }
         Err(_) => {
-            collect_vars(&mut ctx, casedef)?;
+            uservars = collect_vars(&mut ctx, casedef)?;
             definition(&mut ctx, defn, dp_override)?
         }
     };
-    let uservars = collect_vars(&mut ctx, casedef)?;
     let data2d = pmin[1] == pmax[1];
     let posy = pmin[1];
 

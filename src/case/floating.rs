@@ -12,7 +12,7 @@
 //! Printed with `%g`, as GenCase 5.0 prints them (11_Floating: a 2 m cube of 10,000 kg has
 //! I = 7333.33 kg m^2 on its 21 nodes an edge).
 
-use super::xml::{Ctx, Node, elements};
+use super::xml::{Ctx, Node, elements, parse_mk_list};
 use super::{BlockKind, MkBlock, Particles};
 use crate::error::Result;
 use crate::output::csvfmt::fmt_g;
@@ -51,12 +51,14 @@ pub fn read(ctx: &Ctx, n: Node) -> Result<Vec<FloatingDef>> {
         let list = f
             .attribute("mkbound")
             .ok_or_else(|| ctx.err(f, "missing attribute mkbound"))?;
-        let mkbounds = parse_ranges(list).ok_or_else(|| {
-            ctx.err(
-                f,
-                format!("mkbound=\"{list}\" is not a list of values and ranges"),
-            )
-        })?;
+        let mkbounds = parse_mk_list(list)
+            .filter(|v| !v.is_empty())
+            .ok_or_else(|| {
+                ctx.err(
+                    f,
+                    format!("mkbound=\"{list}\" is not a list of values and ranges"),
+                )
+            })?;
         let mut mass = match (f.attribute("relativeweight"), f.attribute("rhopbody")) {
             (Some(_), Some(_)) => {
                 return Err(ctx.err(f, "relativeweight and rhopbody are both given"));
@@ -109,24 +111,6 @@ pub fn read(ctx: &Ctx, n: Node) -> Result<Vec<FloatingDef>> {
         });
     }
     Ok(out)
-}
-
-/// "1,3-5" as [1, 3, 4, 5]; None when malformed.
-pub fn parse_ranges(s: &str) -> Option<Vec<u32>> {
-    let mut v = Vec::new();
-    for part in s.split(',').map(str::trim).filter(|p| !p.is_empty()) {
-        match part.split_once('-') {
-            Some((a, b)) => {
-                let (a, b): (u32, u32) = (a.trim().parse().ok()?, b.trim().parse().ok()?);
-                if b < a {
-                    return None;
-                }
-                v.extend(a..=b);
-            }
-            None => v.push(part.parse().ok()?),
-        }
-    }
-    (!v.is_empty()).then_some(v)
 }
 
 /// A floating body of a generated case.
@@ -273,13 +257,5 @@ mod tests {
         // Tilted in x-y: the product of inertia is minus sum m x y.
         let (_, i) = rigid_properties(&[[-1.0, -1.0, 0.0], [1.0, 1.0, 0.0]], 2.0);
         assert_eq!(i[0][1], -2.0);
-    }
-
-    #[test]
-    fn mkbound_lists() {
-        assert_eq!(parse_ranges("50"), Some(vec![50]));
-        assert_eq!(parse_ranges("1,3-5"), Some(vec![1, 3, 4, 5]));
-        assert_eq!(parse_ranges("5-3"), None);
-        assert_eq!(parse_ranges("a"), None);
     }
 }

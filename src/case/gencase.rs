@@ -604,13 +604,7 @@ fn draw_box(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &mut State) -> Result<()>
         }
     }
     let shape_faces = if solid { [[true; 2]; 3] } else { faces };
-    let layers: Vec<f64> = match child(n, "layers").and_then(|l| l.attribute("vdp")) {
-        Some(s) => s
-            .split(',')
-            .map(|v| ctx.eval_str(n, "vdp", v))
-            .collect::<Result<_>>()?,
-        None => vec![0.0],
-    };
+    let layers = layer_offsets(ctx, n)?;
     // A layer moves the drawn faces v dp outwards; a side not drawn stays where it is
     // (mdbc/04_Dambreak: the tank's walls end at its top, z = 1, in every layer, and the
     // geometry for its normals gives the side not drawn its dp/2 by hand).
@@ -966,13 +960,7 @@ fn draw_extrude(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &mut State) -> Result
         return Err(ctx.err(n, "drawextrude needs at least 2 points"));
     }
     let e = ctx.xyz(child(n, "extrude").ok_or_else(|| ctx.err(n, "missing <extrude>"))?)?;
-    let layers: Vec<f64> = match child(n, "layers").and_then(|l| l.attribute("vdp")) {
-        Some(s) => s
-            .split(',')
-            .map(|v| ctx.eval_str(n, "vdp", v))
-            .collect::<Result<_>>()?,
-        None => vec![0.0],
-    };
+    let layers = layer_offsets(ctx, n)?;
     // Each segment's unit normal, in the plane across the sweep.
     let normals: Vec<[f64; 3]> = line
         .windows(2)
@@ -1045,6 +1033,14 @@ fn draw_extrude(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &mut State) -> Result
         }
     }
     Ok(())
+}
+
+/// The offsets of `<layers vdp="0,-0.5,...">`, in dp (one layer at 0 without it).
+fn layer_offsets(ctx: &Ctx, n: Node) -> Result<Vec<f64>> {
+    match child(n, "layers").and_then(|l| l.attribute("vdp")) {
+        Some(s) => s.split(',').map(|v| ctx.eval_str(n, "vdp", v)).collect(),
+        None => Ok(vec![0.0]),
+    }
 }
 
 /// The faces `mask="1|2|..."` leaves undrawn (GenCase's numbers: 1 the base, 2 the top, 3 + k

@@ -87,21 +87,7 @@ impl PhaseTable {
 
 /// Parses an mk list such as `0`, `0,2` or `1-3`.
 fn mk_list(ctx: &Ctx, n: Node, s: &str) -> Result<Vec<u32>> {
-    let mut v = Vec::new();
-    for part in s.split(',').map(str::trim).filter(|p| !p.is_empty()) {
-        let bad = || ctx.err(n, format!("bad mk list '{s}'"));
-        if let Some((a, b)) = part.split_once('-') {
-            let a: u32 = a.trim().parse().map_err(|_| bad())?;
-            let b: u32 = b.trim().parse().map_err(|_| bad())?;
-            if b < a {
-                return Err(bad());
-            }
-            v.extend(a..=b);
-        } else {
-            v.push(part.parse().map_err(|_| bad())?);
-        }
-    }
-    Ok(v)
+    super::xml::parse_mk_list(s).ok_or_else(|| ctx.err(n, format!("bad mk list '{s}'")))
 }
 
 fn read_phase(ctx: &Ctx, n: Node) -> Result<Phase> {

@@ -9,22 +9,15 @@ use std::path::Path;
 
 pub type Triangle = [[f64; 3]; 3];
 
-/// The triangles of a legacy-VTK surface (`output::vtk_read`), each polygon a fan from its
-/// first corner.
+/// The triangles of a legacy-VTK surface (`output::vtk_read`, which checks that every corner
+/// is a point of the file), each polygon a fan from its first corner.
 pub fn read_vtk_triangles(path: &Path) -> Result<Vec<Triangle>> {
     let s = crate::output::vtk_read::read_surface(path)?;
+    let corner = |i: u32| s.points[i as usize];
     let mut tris = Vec::new();
     for poly in &s.polys {
-        let corner = |i: u32| {
-            s.points.get(i as usize).copied().ok_or_else(|| {
-                Error::case(
-                    path,
-                    format!("a polygon names point {i} of {}", s.points.len()),
-                )
-            })
-        };
         for k in 1..poly.len().saturating_sub(1) {
-            tris.push([corner(poly[0])?, corner(poly[k])?, corner(poly[k + 1])?]);
+            tris.push([corner(poly[0]), corner(poly[k]), corner(poly[k + 1])]);
         }
     }
     if tris.is_empty() {

@@ -238,6 +238,25 @@ pub fn child<'a, 'i>(n: Node<'a, 'i>, name: &str) -> Option<Node<'a, 'i>> {
     elements(n).find(|c| c.tag_name().name().eq_ignore_ascii_case(name))
 }
 
+/// An mk list such as `0`, `0,2`, `1-3` or `1,3-5` as its values; None when malformed (an
+/// empty list is empty).
+pub fn parse_mk_list(s: &str) -> Option<Vec<u32>> {
+    let mut v = Vec::new();
+    for part in s.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+        match part.split_once('-') {
+            Some((a, b)) => {
+                let (a, b): (u32, u32) = (a.trim().parse().ok()?, b.trim().parse().ok()?);
+                if b < a {
+                    return None;
+                }
+                v.extend(a..=b);
+            }
+            None => v.push(part.parse().ok()?),
+        }
+    }
+    Some(v)
+}
+
 /// Collects `<newvarcte name="value" …/>` variables (any depth under `node`, in document
 /// order), and returns those `<exportvar vars="a,b*">` exports (their values where it stands;
 /// sorted by name, each once), which GenCase writes into `Name.xml`'s `<uservars>`.
@@ -284,7 +303,16 @@ pub fn collect_vars(ctx: &mut Ctx, node: Node) -> Result<Vec<(String, f64)>> {
 
 #[cfg(test)]
 mod tests {
-    use super::make_well_formed;
+    use super::{make_well_formed, parse_mk_list};
+
+    #[test]
+    fn mk_lists() {
+        assert_eq!(parse_mk_list("50"), Some(vec![50]));
+        assert_eq!(parse_mk_list("1,3-5"), Some(vec![1, 3, 4, 5]));
+        assert_eq!(parse_mk_list(""), Some(vec![]));
+        assert_eq!(parse_mk_list("5-3"), None);
+        assert_eq!(parse_mk_list("a"), None);
+    }
 
     fn parses(s: &str) -> bool {
         roxmltree::Document::parse(&make_well_formed(s)).is_ok()
