@@ -1004,6 +1004,23 @@ fn beaches_void_fills_repeated_lists_and_saved_matrices() {
         .unwrap()
         .to_string();
     assert!(e.contains("<setvar> inside a <list>"), "{e}");
+    // Layers of a round shape are refused, not drawn as one.
+    let path = write_def(
+        "DamBreak2D_Def.xml",
+        &lattice_01(
+            3,
+            r#"<mainlist><setmkbound mk="0" /><drawcylinder radius="0.3">
+                <point x="1" y="-1" z="1" /><point x="1" y="1" z="1" /><layers vdp="0,1" />
+            </drawcylinder></mainlist>"#,
+        ),
+        &dir,
+        "RoundLayers",
+    );
+    let e = case::def::load_def(&path, None, case::def::Purpose::GenCase)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("<layers> is not supported"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }
 

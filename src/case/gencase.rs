@@ -1385,6 +1385,12 @@ fn draw_round(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &mut State) -> Result<(
         ));
     }
     let tag = n.tag_name().name();
+    if child(n, "layers").is_some() {
+        return Err(ctx.err(
+            n,
+            format!("{tag}: <layers> is not supported for round shapes"),
+        ));
+    }
     if face_mask(ctx, n)?.iter().any(|&f| f != 0) {
         return Err(ctx.err(
             n,
