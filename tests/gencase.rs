@@ -567,27 +567,9 @@ fn initial_velocities() {
 /// 6^3 - 4^3; in a 2-D case (y = 0.25) its cut, a square of 6 x 6 nodes, or its outline of 20.
 #[test]
 fn stl_surfaces_and_their_fill() {
-    let v = |i: u32| [(i & 1) as f64, (i >> 1 & 1) as f64, (i >> 2 & 1) as f64];
-    let quads = [
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-    ];
-    let mut stl = String::from("solid cube\n");
-    for q in quads {
-        for t in [[q[0], q[1], q[2]], [q[0], q[2], q[3]]] {
-            stl += " facet normal 0 0 0\n  outer loop\n";
-            for i in t {
-                let p = v(i);
-                stl += &format!("   vertex {} {} {}\n", p[0], p[1], p[2]);
-            }
-            stl += "  endloop\n endfacet\n";
-        }
-    }
-    stl += "endsolid cube\n";
+    let v = |i: u32| cube_corner(i, 0.0);
+    let quads = CUBE_FACES;
+    let stl = ascii_stl(&quads.map(|q| q.map(v)));
     let dir = std::env::temp_dir().join(format!("sphyrna-stl-case-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("cube.stl"), stl).unwrap();
@@ -643,6 +625,99 @@ fn stl_surfaces_and_their_fill() {
     tag.set("drawfilevtk");
     assert_eq!(count("Spheric2_Def.xml", (-1.0, 2.0), "full", true), 216);
     assert_eq!(count("DamBreak2D_Def.xml", (0.25, 0.25), "face", false), 20);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The faces of a cube as rings of its corners' numbers (`cube_corner`), outward; the
+/// second is the top (z = 1).
+const CUBE_FACES: [[u32; 4]; 6] = [
+    [0, 2, 3, 1],
+    [4, 5, 7, 6],
+    [0, 1, 5, 4],
+    [2, 6, 7, 3],
+    [0, 4, 6, 2],
+    [1, 3, 7, 5],
+];
+
+/// Corner `i` of the unit cube from (`o`, `o`, `o`): its bits 0, 1 and 2 are x, y and z.
+fn cube_corner(i: u32, o: f64) -> [f64; 3] {
+    [0, 1, 2].map(|b| o + (i >> b & 1) as f64)
+}
+
+/// An ASCII STL file of the quadrilaterals `quads`, each as two triangles.
+fn ascii_stl(quads: &[[[f64; 3]; 4]]) -> String {
+    let mut stl = String::from("solid cube\n");
+    for q in quads {
+        for t in [[q[0], q[1], q[2]], [q[0], q[2], q[3]]] {
+            stl += " facet normal 0 0 0\n  outer loop\n";
+            for p in t {
+                stl += &format!("   vertex {} {} {}\n", p[0], p[1], p[2]);
+            }
+            stl += "  endloop\n endfacet\n";
+        }
+    }
+    stl + "endsolid cube\n"
+}
+
+/// A closed STL surface is watertight for a fill whatever its orientation (each triangle takes
+/// the nodes whose cell it overlaps), and `fillbox mkbound` is bounded by the boundaries it
+/// names only: it crosses the others without taking their nodes.
+#[test]
+fn closed_surfaces_hold_their_fill_and_fill_boxes_pick_their_walls() {
+    // The unit cube about the origin; its top is two rectangles either side of a slit 0.3 dp
+    // wide at x = 0, as a mesh with a crack between its triangles.
+    let sides = CUBE_FACES.iter().filter(|q| q != &&CUBE_FACES[1]);
+    let mut quads: Vec<[[f64; 3]; 4]> = sides.map(|q| q.map(|i| cube_corner(i, -0.5))).collect();
+    for (x0, x1) in [(-0.5, -0.015), (0.015, 0.5)] {
+        quads.push([
+            [x0, -0.5, 0.5],
+            [x1, -0.5, 0.5],
+            [x1, 0.5, 0.5],
+            [x0, 0.5, 0.5],
+        ]);
+    }
+    let stl = ascii_stl(&quads);
+    let dir = std::env::temp_dir().join(format!("sphyrna-fill-walls-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("cube.stl"), stl).unwrap();
+    // The unit cube about the origin, turned and then centred on (1.5, 0.5, 0.5), on dp 0.1,
+    // an inner box's faces of mk 1, and a fill from a node between them.
+    let fluid = |rotate: &str, inner: &str, fill: &str| -> (usize, usize) {
+        let geometry = format!(
+            r#"<geometry>
+        <definition dp="0.1"><pointref x="0" y="0" z="0" />
+            <pointmin x="-1" y="-1" z="-1" /><pointmax x="4" y="2" z="2" /></definition>
+        <commands><mainlist>
+            <setmkbound mk="0" />
+            <drawfilestl file="cube.stl">
+                <drawrotate {rotate} /><drawmove x="1.5" y="0.5" z="0.5" />
+            </drawfilestl>
+            {inner}
+            <setmkfluid mk="0" />
+            <fillbox x="1.1" y="0.5" z="0.5" {fill}><modefill>void</modefill>
+                <point x="-1" y="-1" z="-1" /><size x="5" y="3" z="3" /></fillbox>
+        </mainlist></commands>
+    </geometry>"#
+        );
+        let path = write_def("Spheric2_Def.xml", &geometry, &dir, "Walls");
+        let (c, _) = case::def::load_def(&path, None, case::def::Purpose::GenCase).unwrap();
+        (c.count(BlockKind::Fluid), c.count(BlockKind::Fixed))
+    };
+    let box_faces = r#"<setmkbound mk="1" /><drawbox><boxfill>all</boxfill>
+        <point x="1.3" y="0.3" z="0.3" /><size x="0.4" y="0.4" z="0.4" /></drawbox>"#;
+    // Axis-aligned: the cube's faces hold 11^3 - 9^3 = 602 nodes and 9^3 = 729 inside; the
+    // inner box's faces from 1.3 to 1.7 hold 5^3 - 3^3 = 98 and 27 inside.
+    let aligned = r#"angx="0" angy="0" angz="0""#;
+    assert_eq!(fluid(aligned, "", ""), (729, 602));
+    assert_eq!(fluid(aligned, box_faces, ""), (729 - 125, 700));
+    assert_eq!(fluid(aligned, box_faces, r#"mkbound="0""#), (729 - 98, 700));
+    // Turned on three axes the cube still holds its fill, slit and all: its 1,000 cells of
+    // volume less its walls, not the 50 x 30 x 30 nodes of the fill box.
+    let (inside, walls) = fluid(r#"angx="30" angy="40" angz="10""#, "", "");
+    assert!(
+        inside > 500 && inside < 1000 && walls > 500,
+        "{inside} {walls}"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 

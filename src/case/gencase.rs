@@ -714,13 +714,20 @@ fn fill_box(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &State) -> Result<()> {
     let data2d = lat.data2d;
     let inside =
         move |c: [i64; 3]| (0..3).all(|k| (data2d && k == 1) || (c[k] >= r[k].0 && c[k] <= r[k].1));
-    if n.attribute("mkbound").is_some() {
-        return Err(ctx.err(
-            n,
-            "fillbox mkbound=\"...\" (a fill bounded by some boundaries only) is not supported",
-        ));
-    }
-    flood_void(lat, lat.nearest(seed), st.mk, inside);
+    let walls = match n.attribute("mkbound") {
+        None => None,
+        Some(list) => Some(super::xml::parse_mk_list(list).ok_or_else(|| {
+            ctx.err(
+                n,
+                format!("mkbound=\"{list}\" is not a list of values and ranges"),
+            )
+        })?),
+    };
+    let passable = move |v: u32| match &walls {
+        None => v == 0,
+        Some(mks) => v == 0 || (v & KIND_MASK == BOUND && !mks.contains(&(v & MK_MASK))),
+    };
+    flood_void(lat, lat.nearest(seed), st.mk, inside, passable);
     Ok(())
 }
 
@@ -729,19 +736,37 @@ fn fill_box(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &State) -> Result<()> {
 fn fill_void_point(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &State) -> Result<()> {
     let seed = shifted(ctx.xyz(n)?, st);
     if lat.drawing {
-        flood_void(lat, lat.nearest(seed), st.mk, |_| true);
+        flood_void(lat, lat.nearest(seed), st.mk, |_| true, |v| v == 0);
     }
     Ok(())
 }
 
 /// Flood fill with `mk` of the empty nodes connected (through faces) to the node `s`, among
-/// those `inside` accepts; nothing when `s` is drawn or not inside.
-fn flood_void(lat: &mut Lattice, s: [i64; 3], mk: u32, inside: impl Fn([i64; 3]) -> bool) {
-    if !inside(s) || lat.get(s) != Some(0) {
+/// those `inside` accepts; the fill crosses the nodes `passable` accepts (the empty ones, and
+/// under `fillbox mkbound` the boundaries it does not name) and takes only the empty ones;
+/// nothing when `s` is not passable or not inside.
+fn flood_void(
+    lat: &mut Lattice,
+    s: [i64; 3],
+    mk: u32,
+    inside: impl Fn([i64; 3]) -> bool,
+    passable: impl Fn(u32) -> bool,
+) {
+    if !inside(s) || !lat.get(s).is_some_and(&passable) {
         return;
     }
+    // One bit a node: the nodes crossed, so that a boundary node crossed is not crossed again.
+    let mut seen = vec![0u64; lat.nodes.len().div_ceil(64)];
+    let is_seen = |seen: &[u64], j: usize| seen[j / 64] >> (j % 64) & 1 == 1;
     let mut q = VecDeque::from([s]);
-    lat.set(s, mk);
+    let take = |lat: &mut Lattice, seen: &mut [u64], c: [i64; 3]| {
+        let j = lat.idx(c).expect("a passable node is on the lattice");
+        seen[j / 64] |= 1 << (j % 64);
+        if lat.nodes[j] == 0 {
+            lat.set(c, mk);
+        }
+    };
+    take(lat, &mut seen, s);
     let dirs: &[[i64; 3]] = if lat.data2d {
         &[[1, 0, 0], [-1, 0, 0], [0, 0, 1], [0, 0, -1]]
     } else {
@@ -757,8 +782,11 @@ fn flood_void(lat: &mut Lattice, s: [i64; 3], mk: u32, inside: impl Fn([i64; 3])
     while let Some(c) = q.pop_front() {
         for d in dirs {
             let nb = [c[0] + d[0], c[1] + d[1], c[2] + d[2]];
-            if inside(nb) && lat.get(nb) == Some(0) {
-                lat.set(nb, mk);
+            let open = lat
+                .idx(nb)
+                .is_some_and(|j| !is_seen(&seen, j) && passable(lat.nodes[j]));
+            if open && inside(nb) {
+                take(lat, &mut seen, nb);
                 q.push_back(nb);
             }
         }
@@ -1204,14 +1232,16 @@ fn draw_face_polygon(
 /// the triangles of an STL file (binary or ASCII, relative to the definition's folder) placed
 /// by `<drawscale>`, `<drawrotate>` and
 /// `<drawmove>` (`super::stl::Placement`) and then by the current `move`. Their surface
-/// (modes full and face): in 3-D each triangle takes the nodes within `FACE_DISTANCE_DP` of
-/// its plane whose projection falls on it; in 2-D the triangles are cut by the plane y =
+/// (modes full and face): in 3-D each triangle takes the nodes whose lattice cell it overlaps
+/// (`draw_triangle_cells`: watertight, so that a fill stays inside a closed surface even
+/// where its mesh has cracks narrower than dp, as 13_Pump's; GenCase's own count is between
+/// this rule's and the nodes within dp/2 (|nx| + |ny| + |nz|) of a triangle's plane that
+/// project onto it, which leaks there); in 2-D the triangles are cut by the plane y =
 /// data2dposy and each cut segment takes the nodes within that distance, as a 2-D prism's
 /// faces. `autofill` (modes full and solid) fills the nodes inside the closed surface, by the
 /// even-odd rule along lines of constant x (and y). GenCase's advanced filling (`advanced`,
 /// `<depth>`) is refused by name.
 fn draw_file_stl(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &mut State) -> Result<()> {
-    use super::planar::PlanarPolygon;
     use super::stl::{Placement, read_stl, read_vtk_triangles};
     if st.mode == DrawMode::Wire {
         return Err(ctx.err(n, "draw mode wire is not supported for an STL surface"));
@@ -1309,12 +1339,59 @@ fn draw_file_stl(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &mut State) -> Resul
     }
     if st.mode != DrawMode::Solid {
         for t in &tris {
-            if let Some(poly) = PlanarPolygon::new(t) {
-                draw_face_polygon(lat, &poly, t, mk, |_, _| true);
-            }
+            draw_triangle_cells(lat, t, mk);
         }
     }
     Ok(())
+}
+
+/// The nodes whose lattice cell (the cube of side dp about the node) the triangle `t`
+/// overlaps: a conservative voxelisation, watertight for a closed surface (a fill through
+/// face-neighbours cannot cross it).
+fn draw_triangle_cells(lat: &mut Lattice, t: &[[f64; 3]; 3], mk: u32) {
+    let h = 0.5 * lat.dp * (1.0 - 1e-6);
+    let r = lat.node_span(t, h);
+    for z in r[2].0..=r[2].1 {
+        for y in r[1].0..=r[1].1 {
+            for x in r[0].0..=r[0].1 {
+                let c = lat.pos([x, y, z], 0.0);
+                if triangle_overlaps_cube(t, c, h) {
+                    lat.set([x, y, z], mk);
+                }
+            }
+        }
+    }
+}
+
+/// Whether the triangle `t` and the cube of centre `c` and half side `h` overlap, by the
+/// separating axis theorem (Akenine-Moller 2001): the cube's three axes, the triangle's
+/// normal and the nine cross products of their edges.
+fn triangle_overlaps_cube(t: &[[f64; 3]; 3], c: [f64; 3], h: f64) -> bool {
+    let v: [[f64; 3]; 3] = t.map(|p| [p[0] - c[0], p[1] - c[1], p[2] - c[2]]);
+    let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+    let cross = |a: [f64; 3], b: [f64; 3]| {
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
+    };
+    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let separates = |axis: [f64; 3]| {
+        let p = v.map(|q| dot(q, axis));
+        let lo = p[0].min(p[1]).min(p[2]);
+        let hi = p[0].max(p[1]).max(p[2]);
+        let reach = h * (axis[0].abs() + axis[1].abs() + axis[2].abs());
+        lo > reach || hi < -reach
+    };
+    let e = [sub(v[1], v[0]), sub(v[2], v[1]), sub(v[0], v[2])];
+    let unit = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    if unit.iter().any(|&a| separates(a)) || separates(cross(e[0], e[1])) {
+        return false;
+    }
+    !unit
+        .iter()
+        .any(|&a| e.iter().any(|&ed| separates(cross(a, ed))))
 }
 
 /// The segment where the plane y = y0 cuts a triangle (None when it misses it or only
