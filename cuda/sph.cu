@@ -1080,3 +1080,4 @@ extern "C" __global__ void update_symplectic_cor(const SphParams p, double dt, c
 
 #include "multiphase.cuh"
 #include "flume.cuh"
+#include "mdbc.cuh"

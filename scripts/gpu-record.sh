@@ -3,7 +3,10 @@
 # BIN; with BASE, the bitwise A/B of BASE against BIN on the six cases of gpu-bitwise-ab.sh and
 # the throughput A/B on the two bar cases (bench-gpu-ab.sh); then the throughput table of
 # bench-gpu.sh; on request the two-phase costs (bench-gpu-twophase.sh) and run time against
-# error (`sphyrna bench` at dp 0.01 to 0.0025). Each step's output goes to OUT (default
+# error (`sphyrna bench` at dp 0.01 to 0.0025), and mDBC (`mdbc`: the still wedge's wall pressure
+# by bench-mdbc.sh, and the mDBC step against the DBC step by bench-mdbc-speed.sh on the 2-D
+# dam break at 1 M and 4 M particles and on the 3-D dam break of the mDBC examples, whose
+# definitions it takes from $EXAMPLES, default ../shared/dsph-examples). Each step's output goes to OUT (default
 # bench-out/record) as it runs, so a stopped run keeps what it did; the steps listed in STEPS
 # (default "check bitwise ab table"; also twophase, accuracy) run in that order.
 # Usage: scripts/gpu-record.sh BIN [BASE]
@@ -24,7 +27,14 @@ for step in ${STEPS:-check bitwise ab table}; do
     twophase) OUT=/tmp/sphyrna-twophase scripts/bench-gpu-twophase.sh "$bin" 2>&1 | tee "$out/twophase.txt" ;;
     accuracy) rm -f "$out/accuracy.csv"
       "$bin" bench --dp 0.01,0.005,0.0025 --work /tmp/sphyrna-accuracy --csv "$out/accuracy.csv" 2>&1 | tail -8 ;;
-    *) echo "unknown step $step (check, bitwise, ab, table, twophase, accuracy)" ;;
+    mdbc) ex=${EXAMPLES:-../shared/dsph-examples}
+      EXAMPLES=$ex OUT=/tmp/sphyrna-mdbc scripts/bench-mdbc.sh "$bin" HR 2 --gpu 2>&1 | tee "$out/mdbc-wedge.txt"
+      : >"$out/mdbc-speed.txt"
+      for dp in 0.0014 0.0007; do
+        DP=$dp OUT=/tmp/sphyrna-mdbc scripts/bench-mdbc-speed.sh "$bin" cases/DamBreak2D_mDBC_Def.xml 0.005 --gpu 3 2>&1 | tee -a "$out/mdbc-speed.txt"
+      done
+      OUT=/tmp/sphyrna-mdbc scripts/bench-mdbc-speed.sh "$bin" "$ex/v5.2/mdbc/04_Dambreak/CaseDamBreak3D_Def.xml" 0.02 --gpu 3 2>&1 | tee -a "$out/mdbc-speed.txt" ;;
+    *) echo "unknown step $step (check, bitwise, ab, table, twophase, accuracy, mdbc)" ;;
   esac
 done
 echo "== done $(date -u +%H:%M:%S)"

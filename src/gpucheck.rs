@@ -146,6 +146,86 @@ pub fn random_pair_inputs(k: &crate::physics::KernelConsts, n: usize) -> Vec<f32
     v
 }
 
+/// Rows of one ghost node's neighbourhood in the mDBC twin check (`MDBC_CHECK_GROUP` of
+/// cuda/mdbc.cuh).
+pub const MDBC_CHECK_GROUP: usize = 24;
+
+/// Random neighbourhoods of ghost nodes for the mDBC check (layout of `mdbc_check` in
+/// cuda/mdbc.cuh): in group g, `MDBC_CHECK_GROUP` neighbours within reach 2h (a third of the
+/// groups reaching only 1.4h on one side, so that their moment matrix is poorly conditioned,
+/// and one group in ten of a single neighbour: the Shepard fallback), densities 990 to 1010,
+/// r_b - r_g of up to 2 dp, the mass (dp^dim rho0) and rho0 1000, in `dim` dimensions.
+pub fn random_mdbc_inputs(
+    k: &crate::physics::KernelConsts,
+    dp: f32,
+    dim: usize,
+    groups: usize,
+) -> Vec<f32> {
+    let mut g = Rng(0xA076_1D64_78BD_642F);
+    let mut v = vec![0f32; 8 * MDBC_CHECK_GROUP * groups];
+    for grp in 0..groups {
+        let lone = grp % 10 == 9;
+        let half = grp % 3 == 1;
+        for q in 0..MDBC_CHECK_GROUP {
+            let row = &mut v[8 * (MDBC_CHECK_GROUP * grp + q)..][..8];
+            let reach = if lone && q > 0 { 3.0 } else { 2.0 } * k.h;
+            row[0] = reach * (2.0 * g.next() - 1.0);
+            row[1] = if dim == 3 {
+                reach * (2.0 * g.next() - 1.0)
+            } else {
+                0.0
+            };
+            row[2] = reach * (2.0 * g.next() - 1.0);
+            if lone && q > 0 {
+                row[0] = row[0].signum() * (2.0 * k.h + row[0].abs());
+            }
+            if half {
+                row[2] = row[2].min(0.7 * k.h);
+            }
+            row[3] = 990.0 + 20.0 * g.next();
+            row[4] = 2.0 * dp * (2.0 * g.next() - 1.0);
+            row[5] = 2.0 * dp * (2.0 * g.next() - 1.0);
+            row[6] = -2.0 * dp * g.next();
+        }
+        let base = 8 * MDBC_CHECK_GROUP * grp;
+        v[base + 7] = 1000.0 * dp.powi(dim as i32);
+        v[base + 8 + 7] = 1000.0;
+        v[base + 16 + 7] = dim as f32;
+    }
+    v
+}
+
+/// The CPU value of `mdbc_check` for one group of rows (src/physics/mdbc.rs): the boundary
+/// density, NaN when left as it is.
+pub fn cpu_mdbc_check(k: &crate::physics::KernelConsts, a: &[f32]) -> f32 {
+    use crate::physics::kernel::{wendland_fac, wendland_w};
+    use crate::physics::mdbc::{GhostSums, mdbc_boundary_density, mdbc_ghost_pair};
+    let d3 = a[16 + 7] > 2.5;
+    let mut s = GhostSums::default();
+    for row in a.chunks(8).take(MDBC_CHECK_GROUP) {
+        let r = [row[0], if d3 { row[1] } else { 0.0 }, row[2]];
+        let d = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
+        if d >= 2.0 * k.h {
+            continue;
+        }
+        mdbc_ghost_pair(
+            &mut s,
+            r,
+            wendland_w(d, k),
+            wendland_fac(d, k),
+            a[7],
+            row[3],
+        );
+    }
+    let dpos = [a[4], if d3 { a[5] } else { 0.0 }, a[6]];
+    let rho = if d3 {
+        mdbc_boundary_density::<true>(&s, dpos, 0.0, a[8 + 7])
+    } else {
+        mdbc_boundary_density::<false>(&s, dpos, 0.0, a[8 + 7])
+    };
+    rho.unwrap_or(f32::NAN)
+}
+
 fn line(ok: bool, what: &str, detail: String) -> bool {
     println!("{} {what}: {detail}", if ok { "PASS" } else { "FAIL" });
     ok
@@ -299,6 +379,47 @@ fn mp_pair_check() -> Result<bool> {
         );
     }
     Ok(ok)
+}
+
+/// The mDBC twins on random ghost-node neighbourhoods, in 2-D and 3-D: the boundary density
+/// of the first-order extrapolation, or of its Shepard fallback.
+#[cfg(sphyrna_cuda)]
+fn mdbc_check() -> Result<bool> {
+    use crate::case::params::KernelKind;
+    let mut ok = true;
+    for (dim, dp) in [(2usize, 0.01f32), (3, 0.02)] {
+        let h = 1.2 * dp * (dim as f32).sqrt();
+        let k = crate::physics::KernelConsts::new(KernelKind::Wendland, h as f64, dp as f64, dim);
+        let groups = 20_000;
+        let input = random_mdbc_inputs(&k, dp, dim, groups);
+        let gpu = crate::backend::cuda::gpu_mdbc_check(k, &input, 0)?;
+        let mut worst = 0f32;
+        let mut shepard = 0usize;
+        for g in 0..groups {
+            let rows = &input[8 * MDBC_CHECK_GROUP * g..][..8 * MDBC_CHECK_GROUP];
+            let c = cpu_mdbc_check(&k, rows);
+            let d = gpu[MDBC_CHECK_GROUP * g];
+            shepard += (g % 10 == 9) as usize;
+            worst = worst.max(if c.is_nan() && d.is_nan() {
+                0.0
+            } else {
+                (c - d).abs() / c.abs().max(1.0)
+            });
+        }
+        ok &= line(
+            worst < 1e-5,
+            &format!(
+                "mdbc_ghost_pair + mdbc_boundary_density ({dim}-D, {groups} random ghost nodes of {MDBC_CHECK_GROUP} neighbours, {shepard} of one)"
+            ),
+            format!("max relative difference {worst:.2e}"),
+        );
+    }
+    Ok(ok)
+}
+
+#[cfg(not(sphyrna_cuda))]
+fn mdbc_check() -> Result<bool> {
+    pair_check()
 }
 
 /// The damping-zone twin on random distances and steps (zone 4 m + 1 m, redumax 10,
@@ -465,8 +586,10 @@ pub fn gpu_check(cases: &Path) -> Result<bool> {
     let mut ok = pair_check()?;
     ok &= mp_pair_check()?;
     ok &= damping_check()?;
+    ok &= mdbc_check()?;
     for (file, dp, steps) in [
         ("DamBreak2D_Def.xml", 0.01, 100),
+        ("DamBreak2D_mDBC_Def.xml", 0.01, 100),
         ("Spheric2_Def.xml", 0.04, 100),
         ("Droplet2D_Def.xml", 0.0005, 100),
         ("DamBreakAir2D_Def.xml", 0.02, 100),

@@ -88,6 +88,25 @@ enum Cmd {
         #[arg(long, default_value_t = 0.1)]
         zlim: f64,
     },
+    /// Wall pressure of a tank at rest: the first layer of boundary particles (normal about
+    /// dp/2 long, BoundNor of Name.bi4) against rho0 |g| (H - z), per PART; CSV. CASE is the
+    /// GenCase output (OUTDIR/Name of a run of Name_Def.xml).
+    Wallpressure {
+        case: PathBuf,
+        outdir: PathBuf,
+        /// x range of the wall particles [m].
+        #[arg(long, num_args = 2, allow_hyphen_values = true, default_values_t = [f64::MIN, f64::MAX])]
+        x: Vec<f64>,
+        /// z range of the wall particles [m].
+        #[arg(long, num_args = 2, allow_hyphen_values = true, default_values_t = [f64::MIN, f64::MAX])]
+        z: Vec<f64>,
+        /// Still-water level H [m] (default: the highest fluid particle plus dp/2).
+        #[arg(long)]
+        level: Option<f64>,
+        /// Least depth H - z of a particle compared [m].
+        #[arg(long, default_value_t = 0.0)]
+        depth: f64,
+    },
     /// Droplet metrics of a two-phase run: Laplace jump against sigma/R, spurious currents,
     /// drop semi-axes; with --series, the semi-axes per PART (oscillating droplet).
     Droplet {
@@ -530,6 +549,33 @@ fn real_main(cli: Cli) -> sphyrna::Result<()> {
         Cmd::GpuCheck { cases_dir } => {
             if !sphyrna::gpucheck::gpu_check(&cases_dir)? {
                 return Err(sphyrna::Error::Run("gpu-check: some checks failed".into()));
+            }
+        }
+        Cmd::Wallpressure {
+            case,
+            outdir,
+            x,
+            z,
+            level,
+            depth,
+        } => {
+            // The normals are read whatever the case's Boundary.
+            let mut ov = Overrides::default();
+            ov.params.dbc = true;
+            let c = sphyrna::case::load(&case, &ov)?;
+            let sel = sphyrna::validation::hydrostatic::WallSelection {
+                x: (x[0], x[1]),
+                z: (z[0], z[1]),
+                level,
+                min_depth: depth,
+            };
+            println!("time [s];level [m];particles;mean;rms;max");
+            for f in sphyrna::post::part_files(&outdir)? {
+                let w = sphyrna::validation::hydrostatic::wall_pressure(&c, &f, &sel)?;
+                println!(
+                    "{:.6};{:.5};{};{:.5e};{:.5e};{:.5e}",
+                    w.time, w.level, w.n, w.mean, w.rms, w.max
+                );
             }
         }
         Cmd::Droplet {

@@ -96,7 +96,19 @@ pub fn formulation_lines(case: &Case, s: &Setup) -> Vec<String> {
             }
         ),
         "EOS: Tait (Monaghan 1994, J. Comput. Phys. 110:399-406; Batchelor 1967)".to_string(),
-        "Boundary: DBC (Crespo, Gomez-Gesteira & Dalrymple 2007, CMC 5:173-184)".to_string(),
+        match &s.mdbc {
+            None => "Boundary: DBC (Crespo, Gomez-Gesteira & Dalrymple 2007, CMC 5:173-184)".to_string(),
+            Some(m) => {
+                let npb = case.nbound();
+                let without = m.ghost_by_id.iter().filter(|n| **n == [0.0; 3]).count();
+                format!(
+                    "Boundary: mDBC (English et al. 2022, Comput. Part. Mech. 9:1-15, doi:10.1007/s40571-021-00403-3), SlipMode=1 (DBC vel=0): density of the ghost node by the first-order interpolation of Liu & Liu 2006 (Arch. Comput. Methods Eng. 17:25-76), MdbcThreshold={} MdbcCorrector={}; {} of {npb} boundary particles without normal keep DBC",
+                    fmt_g(m.threshold as f64),
+                    m.corrector as u8,
+                    without
+                )
+            }
+        },
         "Time step: variable, CFL with force and viscous-acoustic limits (Monaghan & Kos 1999; DualSPHysics, Dominguez et al. 2022, Comput. Part. Mech. 9:867-895, doi:10.1007/s40571-021-00404-2)".to_string(),
         format!(
             "Dp={} H={} (h/dp={:.4}) CteB={} Gamma={} RhopZero={} Cs0={:.6} CFLnumber={}",
@@ -814,7 +826,11 @@ fn load_and_gencase(opts: &RunOptions) -> Result<Case> {
         case::apply_overrides(&mut case, &opts.overrides)?;
         // As GenCase would: write Name.xml + Name.bi4 next to the results.
         std::fs::create_dir_all(&opts.out).map_err(|e| Error::io(&opts.out, e))?;
-        case::def::write_gencase(&case, &src, &opts.out.join(&case.name))?;
+        let files = case::def::write_gencase(&case, &src, &opts.out.join(&case.name))?;
+        if case.params.mdbc_line.is_some() {
+            case.bound_normals = files.normals.map(|n| n.normals);
+        }
+        case.check_boundary_condition()?;
         Ok(case)
     } else {
         let case = case::load(&opts.case, &opts.overrides)?;

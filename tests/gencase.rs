@@ -214,7 +214,8 @@ fn load_geometry(name: &str, geometry: &str) -> sphyrna::case::Case {
 /// a box drawn while `setactive drawpoints="0"` marks nothing, `resetdraw` draws again; box
 /// sides go to the nearest node, a half-way one up (0 -> 0.5 -> node 1 at 0.05, 1.0 -> 10.5
 /// -> node 11 at 1.05);
-/// `boxfill all^top` draws every face but the top; `newvarcte` may use `Dp` and GenCase's
+/// `boxfill all^top` draws every face but the top; `newvarcte` may use `Dp` (in the
+/// definition and in the GenCase output the solver reads) and GenCase's
 /// `roundposx()`; a fill box fills the nodes strictly inside it.
 #[test]
 fn lattice_through_pointmin_nearest_nodes_and_inactive_draws() {
@@ -265,6 +266,10 @@ fn lattice_through_pointmin_nearest_nodes_and_inactive_draws() {
         (f0 - 0.15).abs() < 1e-12 && (f1 - 0.95).abs() < 1e-12,
         "{f0} {f1}"
     );
+    // The solver reads its GenCase output back: Name.xml's `newvarcte` sees Dp too.
+    let (_, _, base) = gencase_of("LatticeOut", geometry);
+    let back = case::load(&base, &Overrides::default()).unwrap();
+    assert_eq!(back.np(), c.np());
 }
 
 /// `drawprism` in 2-D (dp 0.1, lattice through 0): a right triangle (0,0), (2,0), (2,1)
@@ -830,10 +835,14 @@ fn boundary_normals_from_the_geometry_for_normals() {
     ] {
         assert!(close(at(x, z), want), "({x}, {z}): {:?}", at(x, z));
     }
-    // The solver reads the case back (DBC: the normals are data it does not use).
+    // The solver reads the case back with its normals, by id.
     let back = case::load(&base, &Overrides::default()).unwrap();
     assert_eq!(back.np(), c.np());
-    // Asked for mDBC (Boundary 2), it refuses, unless run with DBC (DualSPHysics's -dbc).
+    let by_id = back.bound_normals.as_ref().expect("BoundNor read");
+    for i in 0..126 {
+        assert_eq!(by_id[back.particles.idp[i] as usize], nor[i]);
+    }
+    // Asked for mDBC (Boundary 2), it runs it with them; -dbc runs DBC.
     let xml = base.with_extension("xml");
     let text = std::fs::read_to_string(&xml).unwrap();
     std::fs::write(
@@ -845,13 +854,28 @@ fn boundary_normals_from_the_geometry_for_normals() {
         ),
     )
     .unwrap();
+    let mdbc = case::load(&base, &Overrides::default()).unwrap();
+    assert!(mdbc.params.mdbc_line.is_some());
+    let setup = sphyrna::backend::Setup::new(&mdbc);
+    let ghost = &setup.mdbc.as_ref().expect("mDBC set up").ghost_by_id;
+    assert_eq!(
+        ghost[back.particles.idp[0] as usize],
+        nor[0].map(|v| 2.0 * v)
+    );
+    let mut dbc = Overrides::default();
+    dbc.params.dbc = true;
+    let d = case::load(&base, &dbc).unwrap();
+    assert!(sphyrna::backend::Setup::new(&d).mdbc.is_none());
+    // Without normals in Name.bi4, mDBC is refused, naming <normals> and -dbc.
+    let bi4 = sphyrna::output::part::case_bi4(&d, None);
+    std::fs::write(base.with_extension("bi4"), bi4).unwrap();
     let e = case::load(&base, &Overrides::default())
         .unwrap_err()
         .to_string();
-    assert!(e.contains("Boundary=1") && e.contains("-dbc"), "{e}");
-    let mut dbc = Overrides::default();
-    dbc.params.dbc = true;
-    case::load(&base, &dbc).unwrap();
+    assert!(
+        e.contains("Boundary=2") && e.contains("<normals>") && e.contains("-dbc"),
+        "{e}"
+    );
     assert!(PathBuf::from(format!("{}_Normals.vtk", base.display())).is_file());
     // A geometry file that is not there is named.
     let dir = std::env::temp_dir().join(format!("sphyrna-gc-{}-NoGeo", std::process::id()));

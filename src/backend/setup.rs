@@ -45,6 +45,21 @@ pub struct Setup {
     pub bodies: Vec<crate::motion::MovingBody>,
     /// Damping zones (empty: no damping pass).
     pub damping: Vec<crate::physics::damping::DampingZone>,
+    /// mDBC (`Boundary=2`); None runs DBC, with no mDBC array or pass.
+    pub mdbc: Option<MdbcSetup>,
+}
+
+/// What the mDBC pass needs (numerics.md A11.2).
+#[derive(Debug, Clone)]
+pub struct MdbcSetup {
+    /// `MdbcThreshold`.
+    pub threshold: f32,
+    /// `MdbcCorrector`: the pass runs before the Symplectic corrector too.
+    pub corrector: bool,
+    /// Each boundary particle's vector to its ghost node by id, twice GenCase's vector to the
+    /// boundary (as DualSPHysics doubles it when it loads a case); zero: no ghost node, the
+    /// particle keeps DBC's density.
+    pub ghost_by_id: Vec<[f32; 3]>,
 }
 
 impl Setup {
@@ -118,6 +133,14 @@ impl Setup {
             mp,
             bodies: case.motion.clone(),
             damping: case.special.damping.clone(),
+            mdbc: match (p.mdbc_line, &case.bound_normals) {
+                (Some(_), Some(n)) => Some(MdbcSetup {
+                    threshold: p.mdbc_threshold as f32,
+                    corrector: p.mdbc_corrector,
+                    ghost_by_id: n.iter().map(|v| v.map(|c| 2.0 * c)).collect(),
+                }),
+                _ => None,
+            },
         }
     }
 }

@@ -66,7 +66,11 @@ fn required(ctx: &Ctx, parent: Node, tag: &str) -> Result<f64> {
 /// reference (`pointref`, or `pointmin` where there is none, as GenCase's), set as GenCase's
 /// predefined variables `Dp`, `PosMin_x` ... `PosMax_z`, `Data2D` and `Data2DPosy` (and the
 /// reference that `roundposx()` rounds to).
-fn definition(ctx: &mut Ctx, defn: Node, dp_override: Option<f64>) -> Result<Definition> {
+pub(super) fn definition(
+    ctx: &mut Ctx,
+    defn: Node,
+    dp_override: Option<f64>,
+) -> Result<Definition> {
     let dp = match dp_override {
         Some(d) => d,
         None => ctx.num(defn, "dp")?,
@@ -102,7 +106,7 @@ fn definition(ctx: &mut Ctx, defn: Node, dp_override: Option<f64>) -> Result<Def
 }
 
 /// What `<definition>` gives: the spacing, the case limits and the lattice's reference.
-struct Definition {
+pub(super) struct Definition {
     dp: f64,
     pmin: [f64; 3],
     pmax: [f64; 3],
@@ -404,6 +408,7 @@ pub fn load_def(
             motion,
             motion_xml,
             special,
+            bound_normals: None,
         },
         DefSource {
             text,

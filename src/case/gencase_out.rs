@@ -147,6 +147,26 @@ pub fn load_gencase(base: &Path) -> Result<Case> {
         doc: &xml,
         vars: Default::default(),
     };
+    // The definition's variables may use GenCase's predefined ones (`newvarcte Dpm="Dp/2"`,
+    // `roundposx()`): those of its <definition> come first, with the spacing GenCase wrote
+    // among the constants (that of a GenCase -dp).
+    let dp = match child(root, "execution")
+        .and_then(|e| child(e, "constants"))
+        .and_then(|c| child(c, "dp"))
+    {
+        Some(n) => Some(ctx.num(n, "value")?),
+        None => None,
+    };
+    let definition = child(root, "casedef")
+        .and_then(|c| child(c, "geometry"))
+        .and_then(|g| child(g, "definition"));
+    match (definition, dp) {
+        (Some(d), _) => {
+            super::def::definition(&mut ctx, d, dp)?;
+        }
+        (None, Some(dp)) => ctx.vars.set("Dp", dp),
+        (None, None) => {}
+    }
     if let Some(cd) = child(root, "casedef") {
         super::xml::collect_vars(&mut ctx, cd)?;
     }
@@ -250,7 +270,8 @@ pub fn load_gencase(base: &Path) -> Result<Case> {
     let params_node = child(exe, "parameters");
     let (params, ignored) = Params::read(&ctx, params_node)?;
     let domain = DomainDef::read(&ctx, params_node)?;
-    let particles = read_case_bi4(&bi4_path, np)?;
+    let (particles, normals) = read_part_arrays_and_normals(&bi4_path, np)?;
+    let particles = particles.into_id_order();
     // The execution section may use the definition's spacing in expressions.
     ctx.vars.set("Dp", constants.dp);
     let dir = xml_path.parent().unwrap_or(Path::new("."));
@@ -295,6 +316,7 @@ pub fn load_gencase(base: &Path) -> Result<Case> {
         motion,
         motion_xml,
         special,
+        bound_normals: normals,
     })
 }
 
@@ -306,6 +328,15 @@ pub fn read_case_bi4(path: &Path, np_expected: usize) -> Result<Particles> {
 /// Particle arrays of a `JPartDataBi4` file in the file's own order (a Part file's is the
 /// order its run held them in).
 pub fn read_part_arrays(path: &Path, np_expected: usize) -> Result<Particles> {
+    Ok(read_part_arrays_and_normals(path, np_expected)?.0)
+}
+
+/// [`read_part_arrays`] and GenCase's boundary normals (`BoundNor`, formats.md §2.3), by id:
+/// the file's first entries are the boundary particles, as many as the array holds.
+pub fn read_part_arrays_and_normals(
+    path: &Path,
+    np_expected: usize,
+) -> Result<(Particles, Option<Vec<[f32; 3]>>)> {
     let items = decode_file(path, "JPartDataBi4")?;
     let root = &items[0];
     let part = root
@@ -353,5 +384,26 @@ pub fn read_part_arrays(path: &Path, np_expected: usize) -> Result<Particles> {
             format!("holds {npok} particles, the case XML says {np_expected}"),
         ));
     }
-    Ok(Particles { idp, pos, vel, rho })
+    let normals = match part.get_array("BoundNor") {
+        None => None,
+        Some(Array::Float3(v)) if v.len() > npok => {
+            return Err(bad("array 'BoundNor' is longer than Npok"));
+        }
+        Some(Array::Float3(v)) => {
+            let mut by_id = vec![[0.0f32; 3]; v.len()];
+            for (k, n) in v.iter().enumerate() {
+                match by_id.get_mut(idp[k] as usize) {
+                    Some(slot) => *slot = *n,
+                    None => {
+                        return Err(bad(
+                            "array 'BoundNor' covers a particle whose id is not a boundary's",
+                        ));
+                    }
+                }
+            }
+            Some(by_id)
+        }
+        Some(_) => return Err(bad("array 'BoundNor' is not of type float3")),
+    };
+    Ok((Particles { idp, pos, vel, rho }, normals))
 }

@@ -171,6 +171,10 @@ pub struct Case {
     pub motion_xml: Vec<String>,
     /// Damping zones and gauges of `<special>`.
     pub special: special::Special,
+    /// The boundary normals of mDBC by id (ids 0 to nbound - 1): GenCase's vector from each
+    /// boundary particle to the boundary (`BoundNor` of `Name.bi4`), zero where it has none;
+    /// None where the case has no normals.
+    pub bound_normals: Option<Vec<[f32; 3]>>,
 }
 
 impl Case {
@@ -277,11 +281,17 @@ pub struct ParamOverrides {
     pub save_pos_double: Option<bool>,
     /// `-dbc`: the boundaries by DBC whatever the case's `Boundary`.
     pub dbc: bool,
+    /// `-mdbc`: the boundaries by mDBC (SlipMode 1) whatever the case's `Boundary`.
+    pub mdbc: bool,
 }
 
 impl ParamOverrides {
     fn apply(&self, c: &mut Case) {
         let p = &mut c.params;
+        if self.mdbc && p.mdbc_line.is_none() {
+            // Line 0: asked for on the command line.
+            p.mdbc_line = Some(0);
+        }
         if let Some(k) = self.kernel {
             p.kernel = k;
         }
@@ -330,7 +340,14 @@ pub fn load(case: &Path, ov: &Overrides) -> Result<Case> {
         } else {
             PathBuf::from(format!("{s}.xml"))
         };
-        def::load_def(&p, ov.dp, def::Purpose::Run)?.0
+        let (mut c, src) = def::load_def(&p, ov.dp, def::Purpose::Run)?;
+        if src.normals.is_some()
+            && (c.params.mdbc_line.is_some() || ov.params.mdbc)
+            && !ov.params.dbc
+        {
+            c.bound_normals = normals_of_def(&c, &src)?;
+        }
+        c
     } else {
         let base = PathBuf::from(s.strip_suffix(".xml").unwrap_or(&s).to_string());
         if ov.dp.is_some() {
@@ -342,7 +359,48 @@ pub fn load(case: &Path, ov: &Overrides) -> Result<Case> {
         gencase_out::load_gencase(&base)?
     };
     apply_overrides(&mut c, ov)?;
+    c.check_boundary_condition()?;
     Ok(c)
+}
+
+/// The normals GenCase computes for a definition's `<normals>`: its output written to a
+/// folder of its own under the system's temporary folder (the normals read the shape file it
+/// writes), which is removed afterwards.
+fn normals_of_def(c: &Case, src: &def::DefSource) -> Result<Option<Vec<[f32; 3]>>> {
+    let dir =
+        std::env::temp_dir().join(format!("sphyrna-normals-{}-{}", std::process::id(), c.name));
+    let files = def::write_gencase(c, src, &dir.join(&c.name));
+    let _ = std::fs::remove_dir_all(&dir);
+    Ok(files?.normals.map(|n| n.normals))
+}
+
+impl Case {
+    /// What a `Boundary=2` (mDBC) case needs beyond DBC: boundary normals for its boundary
+    /// particles, and a single fluid phase. Checked once the normals are in place (read from
+    /// `Name.bi4`, or computed from the definition's `<normals>`).
+    pub fn check_boundary_condition(&self) -> Result<()> {
+        let Some(line) = self.params.mdbc_line else {
+            return Ok(());
+        };
+        let at = |m: String| match line {
+            0 => Error::case(&self.source, format!("-mdbc: {m}")),
+            _ => Error::case(&self.source, format!("line {line}: <parameter>: {m}")),
+        };
+        match &self.bound_normals {
+            None => Err(at(
+                "Boundary=2 (mDBC) needs the boundary normals: <normals> in the case definition, BoundNor in Name.bi4 (DualSPHysics's -dbc runs the case with DBC)".into(),
+            )),
+            Some(n) if n.len() != self.nbound() => Err(at(format!(
+                "Boundary=2 (mDBC): Name.bi4 holds {} boundary normals for {} boundary particles",
+                n.len(),
+                self.nbound()
+            ))),
+            Some(_) if self.multiphase().is_some() => Err(at(
+                "Boundary=2 (mDBC) with the two-phase model is not supported".into(),
+            )),
+            Some(_) => Ok(()),
+        }
+    }
 }
 
 /// Applies the run options that override the XML (all but `dp`, which the definition needs
@@ -357,14 +415,6 @@ pub fn apply_overrides(c: &mut Case, ov: &Overrides) -> Result<()> {
     ov.params.apply(c);
     if ov.params.dbc {
         c.params.mdbc_line = None;
-    }
-    if let Some(line) = c.params.mdbc_line {
-        return Err(Error::case(
-            &c.source,
-            format!(
-                "line {line}: <parameter>: only Boundary=1 (DBC) is supported; mDBC is not (DualSPHysics's -dbc runs the case with DBC)"
-            ),
-        ));
     }
     match ov.step {
         Some(StepChoice::Symplectic) => c.params.step = params::StepAlgorithm::Symplectic,

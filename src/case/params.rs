@@ -64,9 +64,14 @@ pub struct Params {
     pub parts_out_max: f64,
     pub save_pos_double: bool,
     pub multiphase: MultiphaseParams,
-    /// The line of a `Boundary` other than 1 (mDBC), refused when the case loads unless the
-    /// command line runs it with DBC (DualSPHysics's `-dbc`).
+    /// `Boundary=2` (mDBC, numerics.md A11.2): the line that asks for it; None runs DBC
+    /// (`Boundary=1`, or DualSPHysics's `-dbc` on the command line).
     pub mdbc_line: Option<u32>,
+    /// `MdbcThreshold` (0): a ghost node whose kernel sum sum V_j W falls below it leaves its
+    /// boundary particle's density as it is.
+    pub mdbc_threshold: f64,
+    /// `MdbcCorrector` (0): the mDBC pass also runs before the Symplectic corrector.
+    pub mdbc_corrector: bool,
 }
 
 /// Execution parameters of the two-phase model (numerics.md C1-C3); read only when the case
@@ -132,6 +137,8 @@ impl Default for Params {
             save_pos_double: false,
             multiphase: MultiphaseParams::default(),
             mdbc_line: None,
+            mdbc_threshold: 0.0,
+            mdbc_corrector: false,
         }
     }
 }
@@ -143,8 +150,6 @@ const IGNORED_KEYS: &[&str] = &[
     "FtPause",
     "FtIgnoreRadius",
     "RigidAlgorithm",
-    "NoPenetration",
-    "SlipMode",
     "ShiftCoef",
     "ShiftTFS",
     "ShiftAdvCoef",
@@ -153,8 +158,8 @@ const IGNORED_KEYS: &[&str] = &[
     "DivCleanKp",
     "SaveExtraParts",
     "FtSaveAce",
-    "MdbcCorrector",
-    "MdbcThreshold",
+    // The GPU's single-precision ghost positions of DualSPHysics (1, the default) or double
+    // ones (0): sphyrna takes r_g - r_j in double precision on both backends.
     "MdbcFastSingle",
 ];
 
@@ -290,6 +295,27 @@ impl Params {
                     2 => p.mdbc_line = Some(ctx.line(n)),
                     b => return Err(ctx.err(n, format!("Boundary={b}: 1 (DBC) or 2 (mDBC)"))),
                 },
+                "SlipMode" => {
+                    let m = iv()?;
+                    if m != 1 {
+                        return Err(ctx.err(
+                            n,
+                            format!(
+                                "SlipMode={m}: only mDBC's SlipMode=1 (DBC vel=0) is supported, not the no-slip (2) and free-slip (3) of mDBC2"
+                            ),
+                        ));
+                    }
+                }
+                "NoPenetration" => {
+                    if switch01()? {
+                        return Err(ctx.err(
+                            n,
+                            "NoPenetration=1 (mDBC2's no-penetration correction) is not supported",
+                        ));
+                    }
+                }
+                "MdbcThreshold" => p.mdbc_threshold = v()?,
+                "MdbcCorrector" => p.mdbc_corrector = switch01()?,
                 "Shifting" => {
                     if iv()? != 0 {
                         return Err(ctx.err(n, "particle shifting (Shifting>0) is not supported"));

@@ -83,7 +83,7 @@ const USAGE: &str = "  DualSPHysics [name_case [dir_out]] [options]
 
   Execution:     -cpu (default), -ompthreads:<int>, -gpu[:id], -stable,
                  -cellmode:full|half|2h|h, -cellfixed:<0/1> (sphyrna keeps its own cell grid)
-  Formulation:   -dbc, -symplectic, -verlet[:steps], -wendland, -cubic,
+  Formulation:   -dbc, -mdbc, -symplectic, -verlet[:steps], -wendland, -cubic,
                  -viscoart:<float>, -viscolam:<float>, -viscoboundfactor:<float>,
                  -ddt:none|1|2|3, -ddtvalue:<float>, -shifting:none
   Simulation:    -name <case>, -runname <name>, -dirout <dir>, -dirdataout data,
@@ -93,7 +93,7 @@ const USAGE: &str = "  DualSPHysics [name_case [dir_out]] [options]
   Output:        -sv:binx,info,vtk,csv|none (data/Part_XXXX.bi4, PartInfo.ibi4,
                  PartVtk_XXXX.vtk, PartCsv_XXXX.csv), -nsteps:<int>, -svres[:1], -svnormals:0, -svtimers:0, -svdomainvtk:0,
                  -svpips:0, -createdirs:<0/1>, -csvsep:0, -svsteps:0, -nortimes:0
-  Not supported by sphyrna (an error): -opt, mDBC (-mdbc...), -initnorpla, -initnorpart,
+  Not supported by sphyrna (an error): -opt, -mdbc_noslip, -mdbc_freeslip, -initnorpla, -initnorpart,
   -viscolamsps, -ddtramp, shifting other than none, -partbegin:n:first, -restartchrono, -toutx,
   -domain_fixed, -svextraparts, -vres...";
 
@@ -201,8 +201,12 @@ pub fn parse_args(cl: &CommandLine) -> Result<SolverArgs> {
             "cellfixed" => {
                 f.switch(TOOL)?;
             }
-            "mdbc" | "mdbc_noslip" | "mdbc_freeslip" => {
-                return Err(f.unsupported(TOOL, "mDBC (the modified dynamic boundary condition)"));
+            "mdbc" => p.mdbc = true,
+            "mdbc_noslip" | "mdbc_freeslip" => {
+                return Err(f.unsupported(
+                    TOOL,
+                    "mDBC2's no-slip and free-slip modes (SlipMode 2 and 3; -mdbc is SlipMode 1)",
+                ));
             }
             "initnorpla" | "initnorpart" => return Err(f.unsupported(TOOL, "boundary normals")),
             "symplectic" => ov.step = Some(StepChoice::Symplectic),
@@ -432,9 +436,11 @@ mod tests {
 
     #[test]
     fn what_sphyrna_cannot_do_is_refused_by_name() {
+        // -mdbc (SlipMode 1) is done; mDBC2's modes are refused.
+        assert!(args("c o -mdbc").unwrap().overrides.params.mdbc);
         let e = |s: &str| args(s).unwrap_err().to_string();
         for (line, word) in [
-            ("c o -mdbc", "'-mdbc'"),
+            ("c o -mdbc_noslip", "'-mdbc_noslip'"),
             ("c o -shifting:full", "'-shifting:full'"),
             ("c o -viscolamsps:1e-6", "'-viscolamsps:1e-6'"),
             ("c o -sv:binx,vtu", "'-sv:binx,vtu'"),

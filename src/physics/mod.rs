@@ -6,6 +6,7 @@ pub mod ddt;
 pub mod eos;
 pub mod force;
 pub mod kernel;
+pub mod mdbc;
 pub mod multiphase;
 pub mod timestep;
 pub mod viscosity;

@@ -7,6 +7,7 @@ use crate::post::measure::interpolate;
 
 pub mod deck;
 pub mod droplet;
+pub mod hydrostatic;
 pub mod interface;
 pub mod twophase;
 pub mod waves;

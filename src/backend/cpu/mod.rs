@@ -16,6 +16,7 @@ use crate::physics::viscosity::{self, Viscosity};
 use rayon::prelude::*;
 
 mod boundary;
+mod mdbc;
 mod multiphase;
 mod neighbours;
 mod probes;
@@ -82,6 +83,8 @@ pub struct CpuBackend {
     mp: Option<multiphase::MpState>,
     /// Moving bodies and the displacement applied so far.
     motion: crate::motion::Motion,
+    /// The boundary's new densities of the mDBC pass (empty without mDBC).
+    mdbc_rho: Vec<f32>,
 }
 
 struct Forces {
@@ -156,6 +159,7 @@ impl CpuBackend {
             dt_modif: st.dt_modified,
             mp: None,
             motion: crate::motion::Motion::new(s.bodies.clone(), time),
+            mdbc_rho: Vec::new(),
             s,
         };
         if b.s.mp.is_some() {
@@ -343,6 +347,44 @@ impl CpuBackend {
         }
     }
 
+    /// The mDBC pass (numerics.md A11.2) before an interaction: the boundary particles with
+    /// a ghost node take its extrapolated density. Nothing without mDBC, or before the
+    /// Symplectic corrector (`corrector`) unless `MdbcCorrector` asks for it.
+    fn mdbc_pass(&mut self, corrector: bool) {
+        let Some(m) = &self.s.mdbc else {
+            return;
+        };
+        if corrector && !m.corrector {
+            return;
+        }
+        let npb = self.npb;
+        self.mdbc_rho.resize(npb, f32::NAN);
+        let (p, idp, s, fc) = (&self.p, &self.idp, &self.s, &self.fcells);
+        let out = &mut self.mdbc_rho;
+        match (s.kernel, s.data2d) {
+            (KernelKind::Wendland, true) => {
+                mdbc::ghost_densities::<kernel::Wendland, false>(p, idp, s, m, fc, out)
+            }
+            (KernelKind::Wendland, false) => {
+                mdbc::ghost_densities::<kernel::Wendland, true>(p, idp, s, m, fc, out)
+            }
+            (KernelKind::CubicSpline, true) => {
+                mdbc::ghost_densities::<kernel::CubicSpline, false>(p, idp, s, m, fc, out)
+            }
+            (KernelKind::CubicSpline, false) => {
+                mdbc::ghost_densities::<kernel::CubicSpline, true>(p, idp, s, m, fc, out)
+            }
+        }
+        self.p[..npb]
+            .par_iter_mut()
+            .zip(self.mdbc_rho.par_iter())
+            .for_each(|(q, &r)| {
+                if !r.is_nan() {
+                    q.rho = r;
+                }
+            });
+    }
+
     /// Pressure from the EOS and 1/rho for every particle, and max |v| over the fluid: one
     /// pass before the interaction.
     fn pre_interaction(&mut self) -> f64 {
@@ -524,6 +566,7 @@ impl CpuBackend {
     }
 
     fn step_verlet(&mut self, nsteps: u32) -> Result<f64> {
+        self.mdbc_pass(false);
         let vmax = self.pre_interaction();
         let f = self.interaction();
         let dt = self.compute_dt(&f, vmax)?;
@@ -585,6 +628,7 @@ impl CpuBackend {
         let g = self.s.gravity;
         let rho0 = self.s.rho0;
         // Predictor.
+        self.mdbc_pass(false);
         let vmax = self.pre_interaction();
         let f = self.interaction();
         let dt_pre = self.compute_dt(&f, vmax)?;
@@ -620,6 +664,7 @@ impl CpuBackend {
         self.move_bodies(self.time + 0.5 * dt);
         self.sort_fluid();
         // Corrector.
+        self.mdbc_pass(true);
         let vmax = self.pre_interaction();
         let f = self.interaction();
         let dt_cor = self.compute_dt(&f, vmax)?;
@@ -741,6 +786,7 @@ impl Backend for CpuBackend {
             + self.scratch_s.capacity() * size_of::<PreState>()
             + self.scratch_i.capacity() * 4
             + self.mp.as_ref().map_or(0, |m| m.bytes())
+            + self.mdbc_rho.capacity() * 4
     }
     fn ncells(&self) -> usize {
         self.s.grid.ncells()

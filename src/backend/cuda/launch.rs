@@ -327,7 +327,21 @@ mod tests {
             ("damp", &["damping"]),
             (
                 "run_check_kernel",
-                &["pair_terms_check", "mp_pair_terms_check", "damping_check"],
+                &[
+                    "pair_terms_check",
+                    "mp_pair_terms_check",
+                    "damping_check",
+                    "mdbc_check",
+                ],
+            ),
+            (
+                "mdbc_pass",
+                &[
+                    "mdbc_ghost_density_wendland_2d",
+                    "mdbc_ghost_density_wendland_3d",
+                    "mdbc_ghost_density_cubic_2d",
+                    "mdbc_ghost_density_cubic_3d",
+                ],
             ),
         ];
         let entries = |prefix: &str, mp: Option<bool>| -> Vec<String> {
@@ -387,7 +401,7 @@ mod tests {
             }
         }
         assert_eq!(
-            sites, 31,
+            sites, 32,
             "launch sites found in device/ (update when adding one)"
         );
         assert!(checked > 100, "{checked} kernel launches checked");

@@ -11,7 +11,9 @@ mod launch;
 #[cfg(sphyrna_cuda)]
 mod profile;
 #[cfg(sphyrna_cuda)]
-pub use device::{CudaBackend, gpu_damping_factors, gpu_mp_pair_terms, gpu_pair_terms};
+pub use device::{
+    CudaBackend, gpu_damping_factors, gpu_mdbc_check, gpu_mp_pair_terms, gpu_pair_terms,
+};
 
 /// Whether this binary carries the PTX kernels.
 pub const BUILT_WITH_CUDA: bool = cfg!(sphyrna_cuda);

@@ -58,3 +58,10 @@ pub fn gpu_mp_pair_terms(
 pub fn gpu_damping_factors(z: DampingZones, input: &[f32], device: usize) -> Result<Vec<f32>> {
     run_check_kernel("damping_check", z, input, 3, device)
 }
+
+/// Evaluates the mDBC twins (cuda/mdbc.cuh `mdbc_check`) on groups of
+/// `crate::gpucheck::MDBC_CHECK_GROUP` rows of 8 floats, each group a ghost node's
+/// neighbourhood; returns one output per row (the boundary density at each group's first row).
+pub fn gpu_mdbc_check(k: KernelConsts, input: &[f32], device: usize) -> Result<Vec<f32>> {
+    run_check_kernel("mdbc_check", k, input, 1, device)
+}

@@ -42,6 +42,8 @@ pub(super) struct Funcs {
     pub(super) max_z: Kernel,
     /// Force gauges (launched only when a case has them).
     pub(super) forces: Kernel,
+    /// The mDBC pass (cuda/mdbc.cuh), loaded for `Boundary=2` cases.
+    pub(super) mdbc: Option<Kernel>,
 }
 
 /// The two-phase kernels (cuda/multiphase.cuh), loaded only for two-phase cases.
@@ -99,6 +101,15 @@ pub fn variant_names(s: &Setup) -> (String, String) {
     (
         format!("fluid_forces_{k}_{v}_ddt{d}_{dim}"),
         format!("bound_continuity_{k}_{dim}"),
+    )
+}
+
+/// The mDBC pass's variant (kernel, dimension).
+pub fn mdbc_variant_name(s: &Setup) -> String {
+    format!(
+        "mdbc_ghost_density_{}_{}",
+        kernel_name(s.kernel),
+        if s.data2d { "2d" } else { "3d" }
     )
 }
 
@@ -184,7 +195,14 @@ impl Funcs {
                 kernel_name(s.kernel),
                 if s.data2d { "2d" } else { "3d" }
             ))?,
+            mdbc: match &s.mdbc {
+                Some(_) => Some(lf(&mdbc_variant_name(s))?),
+                None => None,
+            },
         };
+        if s.mdbc.is_some() {
+            kernels = format!("{}, {kernels}", mdbc_variant_name(s));
+        }
         if !s.bodies.is_empty() {
             kernels += ", move_bodies";
         }

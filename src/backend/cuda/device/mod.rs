@@ -63,7 +63,7 @@ mod kept;
 mod kernels;
 mod memory;
 
-pub use checks::{gpu_damping_factors, gpu_mp_pair_terms, gpu_pair_terms};
+pub use checks::{gpu_damping_factors, gpu_mdbc_check, gpu_mp_pair_terms, gpu_pair_terms};
 
 use super::params::{DampingZones, SphParams};
 use super::profile::PhaseTimer;
@@ -194,6 +194,9 @@ pub struct CudaBackend {
     skin: f64,
     /// Fluid particles excluded by an update that kept the cell lists (one word).
     nout: CudaSlice<u32>,
+    /// mDBC: each boundary particle's vector to its ghost node by id (3 floats each; one
+    /// float without mDBC).
+    ghost: CudaSlice<f32>,
     /// Device time per phase of a step by CUDA events (`SPHYRNA_PROFILE=1`, or `=sync` to
     /// wait for the stream at each phase's end; each kernel of the sort is a phase of its own).
     prof: Option<PhaseTimer>,
@@ -324,6 +327,13 @@ impl CudaBackend {
             partial: af(3 * partial_blocks(np))?,
             result: af(4)?,
             s_u8: st.alloc_zeros::<u8>(np.max(1)).map_err(cu)?,
+            ghost: match &s.mdbc {
+                Some(m) => {
+                    let g: Vec<f32> = m.ghost_by_id.iter().flatten().copied().collect();
+                    st.clone_htod(&g).map_err(cu)?
+                }
+                None => af(1)?,
+            },
             time,
             verlet_count: state.verlet_count,
             dt_next: state.dt_next,
@@ -364,6 +374,30 @@ impl CudaBackend {
             Some(p) => p.mark(&self.stream, phase),
             None => Ok(()),
         }
+    }
+
+    /// The mDBC pass (cuda/mdbc.cuh) before an interaction: nothing without mDBC, or before
+    /// the Symplectic corrector (`corrector`) unless `MdbcCorrector` asks for it.
+    fn mdbc_pass(&mut self, corrector: bool) -> Result<()> {
+        let (Some(m), Some(f)) = (&self.s.mdbc, &self.f.mdbc) else {
+            return Ok(());
+        };
+        let npb = self.p.npb as usize;
+        if (corrector && !m.corrector) || npb == 0 {
+            return Ok(());
+        }
+        let threshold = m.threshold;
+        let mut l = f.args(&self.stream);
+        l.arg(&self.p)
+            .arg(&self.pos)
+            .arg(&self.idp)
+            .arg(&self.ghost)
+            .arg(&self.posc)
+            .arg(&self.begin_f)
+            .arg(&mut self.velrho)
+            .arg(&threshold);
+        unsafe { l.launch(cfg(npb, BS_FORCES)) }?;
+        self.mark("mdbc")
     }
 
     /// Interaction (boundary and fluid kernels) and the fused dt reduction; returns
@@ -561,6 +595,7 @@ impl CudaBackend {
     }
 
     fn step_verlet(&mut self, nsteps: u32) -> Result<f64> {
+        self.mdbc_pass(false)?;
         let (a, v, c) = self.interaction()?;
         let dt = self.compute_dt(a, v, c)?;
         self.verlet_count += 1;
@@ -595,6 +630,7 @@ impl CudaBackend {
 
     fn step_symplectic(&mut self) -> Result<f64> {
         let dt = self.dt_next;
+        self.mdbc_pass(false)?;
         let (a, v, c) = self.interaction()?;
         let dt_pre = self.compute_dt(a, v, c)?;
         let vmax_n = v;
@@ -615,6 +651,7 @@ impl CudaBackend {
         self.move_bodies(self.time + 0.5 * dt)?;
         self.mark("update")?;
         self.after_update(after, moved)?;
+        self.mdbc_pass(true)?;
         let (a, v, c) = self.interaction()?;
         let dt_cor = self.compute_dt(a, v, c)?;
         let np_now = self.np();
