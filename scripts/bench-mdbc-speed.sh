@@ -21,8 +21,10 @@ cd "$work"
 dp_opt=()
 [[ -n ${DP:-} ]] && dp_opt=(-dp:"$DP")
 "$bin" dsph GenCase "${def%.xml}" "gc/$name" -save:-all "${dp_opt[@]}" >/dev/null
+# The solver's device flag, as in DualSPHysics (whose default is the CPU).
 solver=DualSPHysics5.4CPU_linux64
-[[ $dev == --gpu ]] && solver=DualSPHysics5.4_linux64
+flag=-cpu
+[[ $dev == --gpu ]] && solver=DualSPHysics5.4_linux64 && flag=-gpu
 median() { sort -g | awk '{v[NR]=$1} END {print v[int((NR+1)/2)]}'; }
 np=$(sed -nE 's/^Total particles: ([0-9]+).*/\1/p' "gc/$name.out" 2>/dev/null || true)
 echo "| boundary | device | particles | steps | particle-steps/s (each run) |"
@@ -32,12 +34,13 @@ for bc in dbc mdbc; do
   rates=()
   for r in $(seq "$repeat"); do
     out="out_${bc}_$r"
-    "$bin" dsph "$solver" "-$bc" "gc/$name" "$out" -tmax:"$tmax" -tout:"$tmax" >/dev/null
+    "$bin" dsph "$solver" "$flag" "-$bc" "gc/$name" "$out" -tmax:"$tmax" -tout:"$tmax" >/dev/null
     rates+=("$(sed -nE 's/.*the steps alone: ([0-9.e+]+) particle-steps per second.*/\1/p' "$out/Run.out" | tail -1)")
   done
   steps=$(sed -nE 's/^Steps: ([0-9]+) .*/\1/p' "$out/Run.out" | tail -1)
   parts=$(sed -nE 's/^Particles: ([0-9,]+).*/\1/p' "$out/Run.out" | head -1)
+  backend=$(sed -nE 's/^Backend: ([^,(]*).*/\1/p' "$out/Run.out" | head -1)
   med[$bc]=$(printf '%s\n' "${rates[@]}" | median)
-  echo "| ${bc^^} | ${dev#--} | ${parts:-$np} | $steps | ${rates[*]} |"
+  echo "| ${bc^^} | ${backend% } | ${parts:-$np} | $steps | ${rates[*]} |"
 done
 awk -v d="${med[dbc]}" -v m="${med[mdbc]}" 'BEGIN { printf "mDBC step / DBC step (medians): %.3f\n", d / m }'
