@@ -226,6 +226,35 @@ fn restart_continues_from_the_last_part() {
     std::fs::remove_dir_all(&b).ok();
 }
 
+/// An mDBC run (cases/DamBreak2D_mDBC_Def.xml) resumed from a PART continues bit for bit:
+/// the boundary's densities come from the fluid's state each step, the normals from the case.
+#[test]
+fn mdbc_restart_continues_bit_for_bit() {
+    let a = out_dir("mdbc-restart");
+    let b = out_dir("mdbc-straight");
+    let mdbc = |out: &Path, tmax: f64, restart: bool| RunOptions {
+        case: Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/DamBreak2D_mDBC_Def.xml"),
+        ..opts(out, tmax, restart)
+    };
+    run(&mdbc(&a, 0.04, false)).unwrap();
+    run(&mdbc(&a, 0.08, true)).unwrap();
+    run(&mdbc(&b, 0.08, false)).unwrap();
+    let log = std::fs::read_to_string(a.join("Run.out")).unwrap();
+    assert!(
+        log.contains("Boundary: mDBC") && log.contains("bit for bit"),
+        "{log}"
+    );
+    for k in 4..=8 {
+        let f = format!("data/Part_{k:04}.bi4");
+        assert!(
+            std::fs::read(a.join(&f)).unwrap() == std::fs::read(b.join(&f)).unwrap(),
+            "{f} differs from the straight run's"
+        );
+    }
+    std::fs::remove_dir_all(&a).ok();
+    std::fs::remove_dir_all(&b).ok();
+}
+
 /// A run killed while appending to `PartInfo.ibi4` leaves its last record torn: `--restart`
 /// cuts it back to its last whole record, says so in `Run.out`, and continues a file every
 /// record of which reads (PARTs 0 to 3 and 5 to 8: the torn PART 4's record is gone).
@@ -269,7 +298,12 @@ fn measure_csv_layout() {
     let out = out_dir("measure");
     run(&opts(&out, 0.02, false)).unwrap();
     let pts = out.join("pts.txt");
-    std::fs::write(&pts, "POINTSLIST\n0.5 0 0.2\n0 0 0.2\n1 1 2\n").unwrap();
+    // A comment may follow a section's keyword (mdbc/04's elevation.txt: "POINTSLIST #H1").
+    std::fs::write(
+        &pts,
+        "POINTSLIST #H1\n0.5 0 0.2\n0 0 0.2\n1 1 2 # two points\n",
+    )
+    .unwrap();
     let prefix = out.join("Probe");
     use sphyrna::post::measure::{Var, measure_command};
     measure_command(&out, &pts, &[Var::Press, Var::Vel], &prefix).unwrap();

@@ -75,8 +75,9 @@ pub fn read_points(path: &Path) -> Result<Vec<[f64; 3]>> {
     let mut last_line = 0;
     for (ln, line) in text.lines().enumerate() {
         last_line = ln + 1;
-        let l = line.trim();
-        if l.is_empty() || l.starts_with('#') {
+        // '#' starts a comment, also after a section's keyword ("POINTSLIST #H1").
+        let l = line.split('#').next().unwrap_or("").trim();
+        if l.is_empty() {
             continue;
         }
         let up = l.to_ascii_uppercase();
