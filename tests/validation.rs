@@ -156,6 +156,15 @@ fn mdbc_wall_pressure_is_hydrostatic() {
         let c = case::load(&out.join(stem), &ov).unwrap();
         let log = std::fs::read_to_string(out.join("Run.out")).unwrap();
         assert_eq!(log.contains("Boundary: mDBC"), boundary == 2, "{log}");
+        if boundary == 2 {
+            // The definition loaded directly computes the same normals as the run's GenCase.
+            let ov = Overrides {
+                dp: Some(0.02),
+                ..Default::default()
+            };
+            let direct = case::load(&def, &ov).unwrap();
+            assert_eq!(direct.bound_normals, c.bound_normals);
+        }
         let last = sphyrna::post::part_files(&out).unwrap().pop().unwrap();
         let sel = WallSelection {
             x: (-1.0, 2.0),

@@ -363,15 +363,25 @@ pub fn load(case: &Path, ov: &Overrides) -> Result<Case> {
     Ok(c)
 }
 
-/// The normals GenCase computes for a definition's `<normals>`: its output written to a
-/// folder of its own under the system's temporary folder (the normals read the shape file it
-/// writes), which is removed afterwards.
+/// The normals GenCase computes for a definition's `<normals>`: only its shape files (the
+/// normals read the one they name) are written, into a folder of its own under the system's
+/// temporary folder, which is removed afterwards; not its `Name.xml` and `Name.bi4`.
 fn normals_of_def(c: &Case, src: &def::DefSource) -> Result<Option<Vec<[f32; 3]>>> {
+    let Some(nd) = &src.normals else {
+        return Ok(None);
+    };
     let dir =
         std::env::temp_dir().join(format!("sphyrna-normals-{}-{}", std::process::id(), c.name));
-    let files = def::write_gencase(c, src, &dir.join(&c.name));
+    let base = dir.join(&c.name);
+    let report = std::fs::create_dir_all(&dir)
+        .map_err(|e| Error::io(&dir, e))
+        .and_then(|_| {
+            let k = &c.constants;
+            shapes::write_shape_files(&src.shapes, &base, k.dp, c.mkboundfirst, c.mkfluidfirst)
+        })
+        .and_then(|_| normals::gencase_normals(c, nd, &base));
     let _ = std::fs::remove_dir_all(&dir);
-    Ok(files?.normals.map(|n| n.normals))
+    Ok(Some(report?.normals))
 }
 
 impl Case {
