@@ -200,6 +200,14 @@ fn write_def(template: &str, geometry: &str, dir: &std::path::Path, name: &str) 
     path
 }
 
+/// The message of GenCase's refusal of the definition at `path` (it must refuse it).
+fn gencase_error(path: &std::path::Path, dp: Option<f64>) -> String {
+    case::def::load_def(path, dp, case::def::Purpose::GenCase)
+        .err()
+        .expect("GenCase refuses the definition")
+        .to_string()
+}
+
 /// The 2-D dam break's definition with its `<geometry>` replaced by `geometry`, loaded.
 fn load_geometry(name: &str, geometry: &str) -> sphyrna::case::Case {
     let dir = std::env::temp_dir().join(format!("sphyrna-geometry-{}-{name}", std::process::id()));
@@ -557,10 +565,7 @@ fn initial_velocities() {
         with(r#"<moverandom mkfluid="0" randomseed="0" dpxyz="0.001" />"#),
     )
     .unwrap();
-    let e = case::def::load_def(&path, Some(0.05), case::def::Purpose::GenCase)
-        .err()
-        .unwrap()
-        .to_string();
+    let e = gencase_error(&path, Some(0.05));
     assert!(e.contains("<moverandom>"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -960,10 +965,7 @@ fn extrusions_exported_variables_aborts_and_full_fill_boxes() {
     case::load(&base, &Overrides::default()).unwrap();
     let dir = base.parent().unwrap().parent().unwrap().to_path_buf();
     let path = write_def("DamBreak2D_Def.xml", &geometry("0.5"), &dir, "Abort");
-    let e = case::def::load_def(&path, None, case::def::Purpose::GenCase)
-        .err()
-        .unwrap()
-        .to_string();
+    let e = gencase_error(&path, None);
     assert!(
         e.contains("<abort") && e.contains("the wall is too high"),
         "{e}"
@@ -1098,10 +1100,7 @@ fn beaches_void_fills_repeated_lists_and_saved_matrices() {
         &dir,
         "ListVar",
     );
-    let e = case::def::load_def(&path, None, case::def::Purpose::GenCase)
-        .err()
-        .unwrap()
-        .to_string();
+    let e = gencase_error(&path, None);
     assert!(e.contains("<setvar> inside a <list>"), "{e}");
     // Layers of a round shape are refused, not drawn as one.
     let path = write_def(
@@ -1115,10 +1114,7 @@ fn beaches_void_fills_repeated_lists_and_saved_matrices() {
         &dir,
         "RoundLayers",
     );
-    let e = case::def::load_def(&path, None, case::def::Purpose::GenCase)
-        .err()
-        .unwrap()
-        .to_string();
+    let e = gencase_error(&path, None);
     assert!(e.contains("<layers> is not supported"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }
