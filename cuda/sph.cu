@@ -887,14 +887,16 @@ BOUND_VARIANT(bound_continuity_cubic_3d, K_CUBIC, true, true)
 // ---------------------------------------------------------------- fused reduction
 // One pass over the particles of the pass (the force kernels' own blocks, or reduce_dt over
 // the arrays for the two-phase kernels): max |a|^2 and max |v|^2 over the fluid, max
-// viscous-dt term over all particles; warp shuffles, then one partial per block. A second
-// launch with one block over the partials gives the three numbers.
+// viscous-dt term over all particles (none where viscdt is null: the force kernels' partials
+// hold it); warp shuffles, then one partial per block. A second launch with one block over the
+// partials gives the three numbers. copy (may be null): the periodic copies, left out of |a|
+// and |v| (a copy at the outer edge of its band misses neighbours beyond it).
 extern "C" __global__ void reduce_dt(const SphParams p, const float4* acear, const float4* velrho, const float* viscdt,
-                                     float* partial) {
+                                     const unsigned char* copy, float* partial) {
     DtTerms t = {0.f, 0.f, 0.f};
     for (unsigned i = blockIdx.x * blockDim.x + threadIdx.x; i < p.np; i += gridDim.x * blockDim.x) {
-        t.c = fmaxf(t.c, viscdt[i]);
-        if (i >= p.npb) {
+        if (viscdt != nullptr) t.c = fmaxf(t.c, viscdt[i]);
+        if (i >= p.npb && (copy == nullptr || !copy[i])) {
             float4 q = acear[i], w = velrho[i];
             DtTerms u = dt_terms(q.x, q.y, q.z, w, 0.f);
             t.a = nan_max(t.a, u.a);
@@ -1081,3 +1083,4 @@ extern "C" __global__ void update_symplectic_cor(const SphParams p, double dt, c
 #include "multiphase.cuh"
 #include "flume.cuh"
 #include "mdbc.cuh"
+#include "periodic.cuh"

@@ -140,4 +140,20 @@ typedef struct DampingZones {
     int _pad;
 } DampingZones;
 
+/** Periodic boundaries (src/neighbour/periodic.rs Periodic), passed only to the periodic
+ * kernels (cuda/periodic.cuh). */
+typedef struct PeriodicConsts {
+    /** Lower and upper faces of each periodic axis. */
+    double lo[3];
+    double hi[3];
+    /** Period vector of each axis: inc[k] is added to a position beyond the upper face of
+     * axis k (its own component lo_k - hi_k). */
+    double inc[3][3];
+    /** Width of the band of copies along each face: the support 2h. */
+    double band;
+    /** 1 for a periodic axis. */
+    int axes[3];
+    int _pad;
+} PeriodicConsts;
+
 #endif

@@ -8,6 +8,8 @@
 # $DP (a definition's dp) overrides the definition's spacing. Work folder: $OUT/mdbc-speed
 # (default bench-out/mdbc-speed).
 set -euo pipefail
+# shellcheck source=scripts/runout.sh
+source "$(dirname "$0")/runout.sh"
 bin=$(realpath "${1:?binary}")
 def=$(realpath "${2:?case definition}")
 tmax=${3:?TMAX}
@@ -25,8 +27,6 @@ dp_opt=()
 solver=DualSPHysics5.4CPU_linux64
 flag=-cpu
 [[ $dev == --gpu ]] && solver=DualSPHysics5.4_linux64 && flag=-gpu
-median() { sort -g | awk '{v[NR]=$1} END {print v[int((NR+1)/2)]}'; }
-np=$(sed -nE 's/^Total particles: ([0-9]+).*/\1/p' "gc/$name.out" 2>/dev/null || true)
 echo "| boundary | device | particles | steps | particle-steps/s (each run) |"
 echo "| --- | --- | --- | --- | --- |"
 declare -A med
@@ -35,12 +35,9 @@ for bc in dbc mdbc; do
   for r in $(seq "$repeat"); do
     out="out_${bc}_$r"
     "$bin" dsph "$solver" "$flag" "-$bc" "gc/$name" "$out" -tmax:"$tmax" -tout:"$tmax" >/dev/null
-    rates+=("$(sed -nE 's/.*the steps alone: ([0-9.e+]+) particle-steps per second.*/\1/p' "$out/Run.out" | tail -1)")
+    rates+=("$(runout_rate "$out")")
   done
-  steps=$(sed -nE 's/^Steps: ([0-9]+) .*/\1/p' "$out/Run.out" | tail -1)
-  parts=$(sed -nE 's/^Particles: ([0-9,]+).*/\1/p' "$out/Run.out" | head -1)
-  backend=$(sed -nE 's/^Backend: ([^,(]*).*/\1/p' "$out/Run.out" | head -1)
   med[$bc]=$(printf '%s\n' "${rates[@]}" | median)
-  echo "| ${bc^^} | ${backend% } | ${parts:-$np} | $steps | ${rates[*]} |"
+  runout_row "${bc^^}" "$out" "${rates[*]}"
 done
 awk -v d="${med[dbc]}" -v m="${med[mdbc]}" 'BEGIN { printf "mDBC step / DBC step (medians): %.3f\n", d / m }'

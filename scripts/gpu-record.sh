@@ -6,7 +6,11 @@
 # error (`sphyrna bench` at dp 0.01 to 0.0025), and mDBC (`mdbc`: the still wedge's wall pressure
 # by bench-mdbc.sh, and the mDBC step against the DBC step by bench-mdbc-speed.sh on the 2-D
 # dam break at 1 M and 4 M particles and on the 3-D dam break of the mDBC examples, whose
-# definitions it takes from $EXAMPLES, default ../shared/dsph-examples). Each step's output goes to OUT (default
+# definitions it takes from $EXAMPLES, default ../shared/dsph-examples), and periodic
+# boundaries (`periodic`: the periodic step against the same particles without periodicity by
+# bench-periodic-speed.sh on PeriodicChannel2D at 0.25 M and 1 M particles, the Poiseuille
+# start-up of Poiseuille2D against the series, and the periodic examples 02_Periodicity and
+# 06_Wavemaker to their TimeMax by examples-timemax.sh). Each step's output goes to OUT (default
 # bench-out/record) as it runs, so a stopped run keeps what it did; the steps listed in STEPS
 # (default "check bitwise ab table"; also twophase, accuracy) run in that order.
 # Usage: scripts/gpu-record.sh BIN [BASE]
@@ -34,7 +38,18 @@ for step in ${STEPS:-check bitwise ab table}; do
         DP=$dp OUT=/tmp/sphyrna-mdbc scripts/bench-mdbc-speed.sh "$bin" cases/DamBreak2D_mDBC_Def.xml 0.005 --gpu 3 2>&1 | tee -a "$out/mdbc-speed.txt"
       done
       OUT=/tmp/sphyrna-mdbc scripts/bench-mdbc-speed.sh "$bin" "$ex/v5.2/mdbc/04_Dambreak/CaseDamBreak3D_Def.xml" 0.02 --gpu 3 2>&1 | tee -a "$out/mdbc-speed.txt" ;;
-    *) echo "unknown step $step (check, bitwise, ab, table, twophase, accuracy, mdbc)" ;;
+    periodic) ex=${EXAMPLES:-../shared/dsph-examples}
+      : >"$out/periodic-speed.txt"
+      for dp in 0.0004 0.0002; do
+        OUT=/tmp/sphyrna-periodic scripts/bench-periodic-speed.sh "$bin" cases/PeriodicChannel2D_Def.xml $dp 0.003 --gpu 3 2>&1 | tee -a "$out/periodic-speed.txt"
+      done
+      rm -rf /tmp/sphyrna-poiseuille
+      "$bin" run cases/Poiseuille2D_Def.xml /tmp/sphyrna-poiseuille --gpu -q
+      { grep -E '^(Backend|Steps|Total runtime)' /tmp/sphyrna-poiseuille/Run.out
+        "$bin" poiseuille cases/Poiseuille2D_Def.xml /tmp/sphyrna-poiseuille --z0 0 --gap 1e-3; } 2>&1 | tee "$out/poiseuille.txt"
+      EXAMPLES=$ex SOLVER_FLAGS= OUT=/tmp/sphyrna-periodic scripts/examples-timemax.sh "$bin" --gpu \
+        "main/02_Periodicity/CasePeriodicity main/06_Wavemaker/CaseWavemaker" 2>&1 | tee "$out/periodic-examples.txt" ;;
+    *) echo "unknown step $step (check, bitwise, ab, table, twophase, accuracy, mdbc, periodic)" ;;
   esac
 done
 echo "== done $(date -u +%H:%M:%S)"

@@ -422,6 +422,80 @@ fn mdbc_check() -> Result<bool> {
     pair_check()
 }
 
+/// A box periodic along all three axes, with offsets on each (an inclined and sheared
+/// periodicity), its band a fifth of the shortest period: corners have up to 7 copies.
+pub fn periodic_check_box() -> crate::neighbour::periodic::Periodic {
+    crate::neighbour::periodic::Periodic::new(
+        [true, true, true],
+        [[0.0, 0.05, -0.1], [0.02, 0.0, 0.03], [0.07, -0.04, 0.0]],
+        [0.0, -0.2, 0.1],
+        [0.99, 0.29, 0.69],
+        0.01,
+        0.1,
+    )
+}
+
+/// Random positions in and around `per`'s box (a tenth of a period beyond each face), 4
+/// doubles a row (the layout of `periodic_check` in cuda/periodic.cuh).
+pub fn random_periodic_inputs(per: &crate::neighbour::periodic::Periodic, n: usize) -> Vec<f64> {
+    let mut r = Rng(0x005e_ed0f_9e41);
+    let mut v = Vec::with_capacity(4 * n);
+    for _ in 0..n {
+        for k in 0..3 {
+            let l = per.length(k);
+            v.push(per.lo[k] - 0.1 * l + 1.2 * l * r.next() as f64);
+        }
+        v.push(0.0);
+    }
+    v
+}
+
+/// The CPU value of `periodic_check` for one row: the wrapped position, the number of copies
+/// and up to 20 components of their offsets from it (src/neighbour/periodic.rs).
+pub fn cpu_periodic_check(per: &crate::neighbour::periodic::Periodic, row: &[f64]) -> [f64; 24] {
+    use crate::neighbour::periodic::{MAX_IMAGES, periodic_images, periodic_wrap};
+    let q = periodic_wrap(per, [row[0], row[1], row[2]]);
+    let mut img = [[0.0; 3]; MAX_IMAGES];
+    let m = periodic_images(per, q, &mut img);
+    let mut o = [0.0; 24];
+    o[..3].copy_from_slice(&q);
+    o[3] = m as f64;
+    for j in 0..20 {
+        if j / 3 < m {
+            o[4 + j] = img[j / 3][j % 3] - q[j % 3];
+        }
+    }
+    o
+}
+
+/// The periodic twins (wrap and copies) on random positions: the same bits.
+#[cfg(sphyrna_cuda)]
+fn periodic_check() -> Result<bool> {
+    let per = periodic_check_box();
+    let n = 20_000;
+    let input = random_periodic_inputs(&per, n);
+    let gpu = crate::backend::cuda::gpu_periodic_check(per.consts(), &input, 0)?;
+    let mut differ = 0usize;
+    let mut copies = [0usize; 8];
+    for t in 0..n {
+        let c = cpu_periodic_check(&per, &input[4 * t..4 * t + 4]);
+        differ += (c[..] != gpu[24 * t..24 * t + 24]) as usize;
+        copies[c[3] as usize] += 1;
+    }
+    Ok(line(
+        differ == 0,
+        &format!(
+            "periodic_wrap + periodic_images ({n} random positions in a box periodic along x, y, z with offsets; with 0..7 copies: {copies:?})"
+        ),
+        format!("{differ} rows differ"),
+    ))
+}
+
+#[cfg(not(sphyrna_cuda))]
+fn periodic_check() -> Result<bool> {
+    pair_check()
+}
+
 /// The damping-zone twin on random distances and steps (zone 4 m + 1 m, redumax 10,
 /// factor (1, 0.5, 0)).
 #[cfg(sphyrna_cuda)]
@@ -587,6 +661,7 @@ pub fn gpu_check(cases: &Path) -> Result<bool> {
     ok &= mp_pair_check()?;
     ok &= damping_check()?;
     ok &= mdbc_check()?;
+    ok &= periodic_check()?;
     for (file, dp, steps) in [
         ("DamBreak2D_Def.xml", 0.01, 100),
         ("DamBreak2D_mDBC_Def.xml", 0.01, 100),
@@ -595,6 +670,8 @@ pub fn gpu_check(cases: &Path) -> Result<bool> {
         ("DamBreakAir2D_Def.xml", 0.02, 100),
         ("WaveFlume2D_Def.xml", 0.04, 300),
         ("DeckImpact2D_Air_Def.xml", 0.04, 100),
+        ("PeriodicChannel2D_Def.xml", 0.01, 600),
+        ("Poiseuille2D_Def.xml", 5e-5, 300),
     ] {
         let c = case::load(
             &cases.join(file),

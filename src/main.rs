@@ -107,6 +107,22 @@ enum Cmd {
         #[arg(long, default_value_t = 0.0)]
         depth: f64,
     },
+    /// Plane Poiseuille start-up (Morris et al. 1997): the fluid's v_x per layer of dp across
+    /// the gap against the series solution, per PART (CSV: time, RMS and largest error
+    /// relative to F L^2 / (8 nu)); the body force is the case's gravity along x, nu its Visco.
+    /// With --profile, the layers of the PART nearest that time instead.
+    Poiseuille {
+        case: PathBuf,
+        outdir: PathBuf,
+        /// Height of the lower wall [m].
+        #[arg(long, allow_hyphen_values = true)]
+        z0: f64,
+        /// Gap between the walls [m].
+        #[arg(long)]
+        gap: f64,
+        #[arg(long)]
+        profile: Option<f64>,
+    },
     /// Droplet metrics of a two-phase run: Laplace jump against sigma/R, spurious currents,
     /// drop semi-axes; with --series, the semi-axes per PART (oscillating droplet).
     Droplet {
@@ -576,6 +592,52 @@ fn real_main(cli: Cli) -> sphyrna::Result<()> {
                     "{:.6};{:.5};{};{:.5e};{:.5e};{:.5e}",
                     w.time, w.level, w.n, w.mean, w.rms, w.max
                 );
+            }
+        }
+        Cmd::Poiseuille {
+            case,
+            outdir,
+            z0,
+            gap,
+            profile,
+        } => {
+            let c = sphyrna::case::load(&case, &Overrides::default())?;
+            let ch = sphyrna::validation::poiseuille::Channel {
+                z0,
+                gap,
+                force: c.constants.gravity[0],
+                nu: c.params.visco,
+            };
+            let dp = c.constants.dp;
+            let files = sphyrna::post::part_files(&outdir)?;
+            match profile {
+                Some(t) => {
+                    let mut best: Option<sphyrna::validation::poiseuille::Profile> = None;
+                    for f in &files {
+                        let p = sphyrna::validation::poiseuille::profile(f, &ch, dp)?;
+                        if best
+                            .as_ref()
+                            .is_none_or(|b| (b.time - t).abs() > (p.time - t).abs())
+                        {
+                            best = Some(p);
+                        }
+                    }
+                    let b = best.ok_or_else(|| {
+                        sphyrna::Error::Run(format!("{}: no Part file", outdir.display()))
+                    })?;
+                    println!("# time {:.6} s", b.time);
+                    println!("z - z0 [m];vx [m/s];vx series [m/s]");
+                    for (y, v, s) in &b.layers {
+                        println!("{y:.6e};{v:.6e};{s:.6e}");
+                    }
+                }
+                None => {
+                    println!("time [s];rms;max");
+                    for f in &files {
+                        let p = sphyrna::validation::poiseuille::profile(f, &ch, dp)?;
+                        println!("{:.6};{:.5e};{:.5e}", p.time, p.rms, p.max);
+                    }
+                }
             }
         }
         Cmd::Droplet {

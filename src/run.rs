@@ -109,6 +109,28 @@ pub fn formulation_lines(case: &Case, s: &Setup) -> Vec<String> {
                 )
             }
         },
+        match &s.periodic {
+            None => "Periodic boundaries: none".to_string(),
+            Some(per) => {
+                let axes: Vec<String> = (0..3)
+                    .filter(|&k| per.axes[k])
+                    .map(|k| {
+                        let v = per.inc[k];
+                        format!(
+                            "{} over [{}, {}) m, period vector ({}, {}, {})",
+                            ["x", "y", "z"][k],
+                            fmt_g(per.lo[k]), fmt_g(per.hi[k]),
+                            fmt_g(v[0]), fmt_g(v[1]), fmt_g(v[2])
+                        )
+                    })
+                    .collect();
+                format!(
+                    "Periodic boundaries (DualSPHysics, Dominguez et al. 2022): {}; copies of the particles within 2h={} m of a face",
+                    axes.join("; "),
+                    fmt_g(per.band)
+                )
+            }
+        },
         "Time step: variable, CFL with force and viscous-acoustic limits (Monaghan & Kos 1999; DualSPHysics, Dominguez et al. 2022, Comput. Part. Mech. 9:867-895, doi:10.1007/s40571-021-00404-2)".to_string(),
         format!(
             "Dp={} H={} (h/dp={:.4}) CteB={} Gamma={} RhopZero={} Cs0={:.6} CFLnumber={}",

@@ -5,12 +5,14 @@
 use sphyrna::backend::cuda::params::bits_for;
 use std::path::{Path, PathBuf};
 
-/// The Rust mirror of `cuda/sph_params.h` as bindgen writes it: the six structs and the three
+/// The Rust mirror of `cuda/sph_params.h` as bindgen writes it: the seven structs and the three
 /// array bounds, with their doc comments, Default and PartialEq, and bindgen's layout checks.
 fn fresh_bindings(header: &Path) -> String {
     let b = bindgen::Builder::default()
         .header(header.to_string_lossy())
-        .allowlist_type("KernelConsts|SphParams|PhaseConsts|MpConsts|BodySteps|DampingZones")
+        .allowlist_type(
+            "KernelConsts|SphParams|PhaseConsts|MpConsts|BodySteps|DampingZones|PeriodicConsts",
+        )
         .allowlist_var("MAX_BODIES|MAX_ZONES|MAX_PHASES")
         .derive_default(true)
         .derive_partialeq(true)

@@ -244,13 +244,47 @@ fn mdbc_restart_continues_bit_for_bit() {
         log.contains("Boundary: mDBC") && log.contains("bit for bit"),
         "{log}"
     );
-    for k in 4..=8 {
+    assert_same_parts(&a, &b, 4..=8);
+    std::fs::remove_dir_all(&a).ok();
+    std::fs::remove_dir_all(&b).ok();
+}
+
+/// Part files `parts` of runs `a` and `b` are byte for byte the same.
+fn assert_same_parts(a: &Path, b: &Path, parts: std::ops::RangeInclusive<u32>) {
+    for k in parts {
         let f = format!("data/Part_{k:04}.bi4");
         assert!(
             std::fs::read(a.join(&f)).unwrap() == std::fs::read(b.join(&f)).unwrap(),
             "{f} differs from the straight run's"
         );
     }
+}
+
+/// A periodic run resumed from a PART continues bit for bit: the copies are rebuilt from
+/// the Part file's particles, and each cell's particles and copies are ordered by id, as in
+/// the run not stopped.
+#[test]
+fn a_periodic_restart_continues_bit_for_bit() {
+    let a = out_dir("periodic-restart");
+    let b = out_dir("periodic-straight");
+    let channel = |out: &Path, tmax: f64, restart: bool| RunOptions {
+        case: Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/PeriodicChannel2D_Def.xml"),
+        overrides: Overrides {
+            tmax: Some(tmax),
+            tout: Some(0.02),
+            ..Default::default()
+        },
+        ..opts(out, tmax, restart)
+    };
+    run(&channel(&a, 0.1, false)).unwrap();
+    run(&channel(&a, 0.2, true)).unwrap();
+    run(&channel(&b, 0.2, false)).unwrap();
+    let log = std::fs::read_to_string(a.join("Run.out")).unwrap();
+    assert!(
+        log.contains("Periodic boundaries") && log.contains("bit for bit"),
+        "{log}"
+    );
+    assert_same_parts(&a, &b, 5..=10);
     std::fs::remove_dir_all(&a).ok();
     std::fs::remove_dir_all(&b).ok();
 }

@@ -122,7 +122,9 @@ pub trait Backend {
     fn settle(&mut self) -> Result<()> {
         Ok(())
     }
-    /// Bytes held in per-particle and per-cell arrays.
+    /// Bytes of the per-particle and per-cell arrays in use (their lengths, not what the
+    /// allocator holds: a run resumed from a Part file reports what the run it continues
+    /// reports, and writes the same Part files).
     fn memory_bytes(&self) -> usize;
     fn ncells(&self) -> usize;
     /// Number of times dt fell below DtMin and was raised to it.

@@ -47,6 +47,8 @@ pub struct Setup {
     pub damping: Vec<crate::physics::damping::DampingZone>,
     /// mDBC (`Boundary=2`); None runs DBC, with no mDBC array or pass.
     pub mdbc: Option<MdbcSetup>,
+    /// Periodic boundaries; None: no copies, no wrap, no pass.
+    pub periodic: Option<crate::neighbour::periodic::Periodic>,
 }
 
 /// What the mDBC pass needs (numerics.md A11.2).
@@ -71,7 +73,16 @@ impl Setup {
         // dt and DtIni follow the largest phase speed of sound (numerics.md C3).
         let cs0 = mp.map_or(c.cs0(), |m| m.cs0_max() as f64);
         let (lo, hi) = case.pos_bounds();
-        let (map_min, map_max) = case.domain.resolve(lo, hi, h, c.data2d);
+        let (mut map_min, mut map_max) = case.domain.resolve(lo, hi, h, c.data2d);
+        // Periodic axes: the faces, widened by the band of copies (DualSPHysics widens its
+        // map by the kernel support there); <simulationdomain> does not move them.
+        let periodic = case.periodic().ok().flatten();
+        if let Some(per) = &periodic {
+            for k in (0..3).filter(|&k| per.axes[k]) {
+                map_min[k] = per.lo[k] - per.band;
+                map_max[k] = per.hi[k] + per.band;
+            }
+        }
         let cell = 2.0 * h;
         let grid = CellGrid::new(map_min, map_max, cell, CELL_REACH, c.data2d);
         let dt_ini_default = h / cs0;
@@ -141,6 +152,7 @@ impl Setup {
                 }),
                 _ => None,
             },
+            periodic,
         }
     }
 }

@@ -385,6 +385,41 @@ fn normals_of_def(c: &Case, src: &def::DefSource) -> Result<Option<Vec<[f32; 3]>
 }
 
 impl Case {
+    /// The periodic boundaries of the case resolved against its particles (numerics.md A13),
+    /// `None` without periodic keys. Refused: y in 2-D (as DualSPHysics), and a period under
+    /// twice the band of copies (2 x 2h), where a copy would meet the other face's band.
+    pub fn periodic(&self) -> Result<Option<crate::neighbour::periodic::Periodic>> {
+        let keys = &self.params.periodic;
+        if !keys.any() {
+            return Ok(None);
+        }
+        let at = |m: String| match keys.line {
+            Some(l) => Error::case(&self.source, format!("line {l}: <parameter>: {m}")),
+            None => Error::case(&self.source, m),
+        };
+        let k = &self.constants;
+        if k.data2d && keys.axes[1] {
+            return Err(at(
+                "periodic boundaries in y are not possible in a 2-D case".into(),
+            ));
+        }
+        let (lo, hi) = self.pos_bounds();
+        let band = 2.0 * k.h;
+        let per =
+            crate::neighbour::periodic::Periodic::new(keys.axes, keys.offsets, lo, hi, k.dp, band);
+        for a in (0..3).filter(|&a| keys.axes[a]) {
+            if per.length(a) <= 2.0 * band {
+                return Err(at(format!(
+                    "the periodic length along {} is {} m, which must exceed twice the kernel support 2h ({} m)",
+                    ["x", "y", "z"][a],
+                    per.length(a),
+                    2.0 * band
+                )));
+            }
+        }
+        Ok(Some(per))
+    }
+
     /// What a `Boundary=2` (mDBC) case needs beyond DBC: boundary normals for its boundary
     /// particles, and a single fluid phase. Checked once the normals are in place (read from
     /// `Name.bi4`, or computed from the definition's `<normals>`).
@@ -447,6 +482,7 @@ pub fn apply_overrides(c: &mut Case, ov: &Overrides) -> Result<()> {
     c.params.validate(&c.source)?;
     c.constants.validate(&c.source)?;
     c.check_domain_size()?;
+    c.periodic()?;
     let (lo, hi) = (c.params.rhop_out_min, c.params.rhop_out_max);
     if c.multiphase().is_none() && !(lo..=hi).contains(&c.constants.rhop0) {
         return Err(Error::case(

@@ -72,6 +72,69 @@ pub struct Params {
     pub mdbc_threshold: f64,
     /// `MdbcCorrector` (0): the mDBC pass also runs before the Symplectic corrector.
     pub mdbc_corrector: bool,
+    /// Periodic axes and their offsets as the keys give them (numerics.md A13).
+    pub periodic: PeriodicKeys,
+}
+
+/// The periodic boundaries a case asks for: `XPeriodicIncY`, `XPeriodicIncZ`,
+/// `YPeriodicIncX`, ... (the presence of a key makes its axis periodic, its value is the
+/// offset along the other axis a period), then `XYPeriodic`, `XZPeriodic`, `YZPeriodic` (two
+/// axes without offsets, each overriding what came before), as DualSPHysics reads them.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PeriodicKeys {
+    pub axes: [bool; 3],
+    /// offsets[k][a]: the offset along axis a of a period of axis k (0 for a == k).
+    pub offsets: [[f64; 3]; 3],
+    /// The line of the first periodic key, for messages.
+    pub line: Option<u32>,
+}
+
+const PERIODIC_AXIS_KEYS: [(&str, usize, usize); 6] = [
+    ("XPeriodicIncY", 0, 1),
+    ("XPeriodicIncZ", 0, 2),
+    ("YPeriodicIncX", 1, 0),
+    ("YPeriodicIncZ", 1, 2),
+    ("ZPeriodicIncX", 2, 0),
+    ("ZPeriodicIncY", 2, 1),
+];
+const PERIODIC_PLANE_KEYS: [(&str, [bool; 3]); 3] = [
+    ("XYPeriodic", [true, true, false]),
+    ("XZPeriodic", [true, false, true]),
+    ("YZPeriodic", [false, true, true]),
+];
+
+impl PeriodicKeys {
+    pub fn any(&self) -> bool {
+        self.axes.iter().any(|&a| a)
+    }
+
+    /// Whether `key` is a periodic key.
+    fn is_key(key: &str) -> bool {
+        PERIODIC_AXIS_KEYS.iter().any(|(n, ..)| *n == key)
+            || PERIODIC_PLANE_KEYS.iter().any(|(n, _)| *n == key)
+    }
+
+    /// The periodicity of the keys `keys` (name, value), in DualSPHysics's order of
+    /// precedence: the axis keys, then XY, XZ and YZ, each plane key replacing all before it.
+    fn resolve(keys: &[(String, f64)], line: Option<u32>) -> PeriodicKeys {
+        let mut p = PeriodicKeys {
+            line,
+            ..Default::default()
+        };
+        for (name, value) in keys {
+            if let Some(&(_, k, a)) = PERIODIC_AXIS_KEYS.iter().find(|(n, ..)| n == name) {
+                p.offsets[k][a] = *value;
+                p.axes[k] = true;
+            }
+        }
+        for (plane, axes) in PERIODIC_PLANE_KEYS {
+            if keys.iter().any(|(n, _)| n == plane) {
+                p.axes = axes;
+                p.offsets = [[0.0; 3]; 3];
+            }
+        }
+        p
+    }
 }
 
 /// Execution parameters of the two-phase model (numerics.md C1-C3); read only when the case
@@ -139,6 +202,7 @@ impl Default for Params {
             mdbc_line: None,
             mdbc_threshold: 0.0,
             mdbc_corrector: false,
+            periodic: PeriodicKeys::default(),
         }
     }
 }
@@ -173,6 +237,8 @@ impl Params {
         };
         let mut verlet_steps = 40u32;
         let mut algo = 1i64;
+        let mut periodic_keys: Vec<(String, f64)> = Vec::new();
+        let mut periodic_line: Option<u32> = None;
         for n in elements(node).filter(|n| n.tag_name().name() == "parameter") {
             let Some(key) = n.attribute("key") else {
                 return Err(ctx.err(n, "parameter without 'key'"));
@@ -321,13 +387,18 @@ impl Params {
                         return Err(ctx.err(n, "particle shifting (Shifting>0) is not supported"));
                     }
                 }
+                k if PeriodicKeys::is_key(k) => {
+                    periodic_line.get_or_insert(ctx.line(n));
+                    periodic_keys.push((k.to_string(), v()?));
+                }
                 k if k.contains("Periodic") => {
-                    return Err(ctx.err(n, format!("periodic boundaries ({k}) are not supported")));
+                    return Err(ctx.err(n, format!("{k} is not a periodic key of DualSPHysics (XPeriodicIncY, XPeriodicIncZ, YPeriodicIncX, YPeriodicIncZ, ZPeriodicIncX, ZPeriodicIncY, XYPeriodic, XZPeriodic, YZPeriodic)")));
                 }
                 k if IGNORED_KEYS.contains(&k) => ignored.push(k.to_string()),
                 k => ignored.push(format!("{k} (unknown key)")),
             }
         }
+        p.periodic = PeriodicKeys::resolve(&periodic_keys, periodic_line);
         p.step = match algo {
             1 => StepAlgorithm::Verlet {
                 steps: verlet_steps,

@@ -115,6 +115,23 @@ impl CellList {
         }
     }
 
+    /// Orders each cell's particles in `perm` (a permutation from [`CellList::sort`] of the
+    /// range that starts at `base`) by `key` of their old index: with the ids of the
+    /// particles, an order that depends on the particles alone and not on their order before
+    /// (as the GPU's sort; numerics.md B2), for cases whose sort sees particles come and go
+    /// (periodic copies).
+    pub fn order_cells_by<K: Ord>(&self, perm: &mut [u32], base: usize, key: impl Fn(u32) -> K) {
+        for c in 0..self.begin.len() - 1 {
+            let (b, e) = (
+                self.begin[c] as usize - base,
+                self.begin[c + 1] as usize - base,
+            );
+            if e - b > 1 {
+                perm[b..e].sort_unstable_by_key(|&i| key(i));
+            }
+        }
+    }
+
     /// Particle index range of the cells `x0..=x1` of row (y, z).
     #[inline(always)]
     pub fn row(&self, grid: &CellGrid, x0: usize, x1: usize, y: usize, z: usize) -> (usize, usize) {

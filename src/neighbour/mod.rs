@@ -2,5 +2,6 @@
 //! boundary first (numerics.md B1), and the row-range traversal of B2.
 
 pub mod cells;
+pub mod periodic;
 pub mod window;
 pub use cells::{CellGrid, CellList};

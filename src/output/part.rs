@@ -43,6 +43,17 @@ pub struct PartStats {
     pub mem: i64,
 }
 
+/// DualSPHysics's `PeriMode` (1 x, 2 y, 4 z, summed) and period vectors of a run.
+fn periodic_fields(case: &Case) -> (i32, [[f64; 3]; 3]) {
+    match case.periodic().ok().flatten() {
+        Some(per) => (
+            (0..3).filter(|&k| per.axes[k]).map(|k| 1 << k).sum(),
+            std::array::from_fn(|k| if per.axes[k] { per.inc[k] } else { [0.0; 3] }),
+        ),
+        None => (0, [[0.0; 3]; 3]),
+    }
+}
+
 fn counts(case: &Case) -> [(&'static str, u64); 5] {
     [
         ("CaseNp", case.np() as u64),
@@ -58,6 +69,10 @@ fn part_root(case: &Case, h: &RunHeader, gencase: bool, blank: bool) -> Item {
     let c = &case.constants;
     let mut r = Item::new("JPartDataBi4");
     let (lo, hi) = case.pos_bounds();
+    let (pmode, pinc) = match gencase {
+        true => (96, [[0.0; 3]; 3]),
+        false => periodic_fields(case),
+    };
     let (mmin, mmax) = if gencase {
         ([0.0; 3], [0.0; 3])
     } else {
@@ -84,10 +99,10 @@ fn part_root(case: &Case, h: &RunHeader, gencase: bool, blank: bool) -> Item {
         .set("Data2dPosY", Value::Double(c.data2d_posy))
         .set("MapPosMin", Value::Double3(mmin))
         .set("MapPosMax", Value::Double3(mmax))
-        .set("PeriMode", Value::Int(if gencase { 96 } else { 0 }))
-        .set("PeriXinc", Value::Double3([0.0; 3]))
-        .set("PeriYinc", Value::Double3([0.0; 3]))
-        .set("PeriZinc", Value::Double3([0.0; 3]))
+        .set("PeriMode", Value::Int(if gencase { 96 } else { pmode }))
+        .set("PeriXinc", Value::Double3(pinc[0]))
+        .set("PeriYinc", Value::Double3(pinc[1]))
+        .set("PeriZinc", Value::Double3(pinc[2]))
         .set("AxisDiv", Value::Int(if gencase { 99 } else { 0 }));
     for (n, v) in counts(case) {
         r.set(n, Value::Ullong(v));
@@ -338,6 +353,7 @@ impl PartWriter {
         let c = &case.constants;
         let p = &case.params;
         let (lo, hi) = case.pos_bounds();
+        let (pmode, pinc) = periodic_fields(case);
         let mut r = Item::new("JPartDataHead");
         r.set("FmtVersion", Value::Uint(180324))
             .set("AppName", Value::Text(APP_NAME.into()))
@@ -354,10 +370,10 @@ impl PartWriter {
             .set("ReuseIds", Value::Bool(false))
             .set("MapPosMin", Value::Double3(self.header.map_min))
             .set("MapPosMax", Value::Double3(self.header.map_max))
-            .set("PeriMode", Value::Int(0))
-            .set("PeriXinc", Value::Double3([0.0; 3]))
-            .set("PeriYinc", Value::Double3([0.0; 3]))
-            .set("PeriZinc", Value::Double3([0.0; 3]))
+            .set("PeriMode", Value::Int(pmode))
+            .set("PeriXinc", Value::Double3(pinc[0]))
+            .set("PeriYinc", Value::Double3(pinc[1]))
+            .set("PeriZinc", Value::Double3(pinc[2]))
             .set(
                 "ViscoType",
                 Value::Uint(match p.visco_kind {

@@ -18,4 +18,5 @@ mod device_repr {
     unsafe impl cudarc::driver::DeviceRepr for super::MpConsts {}
     unsafe impl cudarc::driver::DeviceRepr for super::BodySteps {}
     unsafe impl cudarc::driver::DeviceRepr for super::DampingZones {}
+    unsafe impl cudarc::driver::DeviceRepr for super::PeriodicConsts {}
 }

@@ -419,3 +419,43 @@ const _: () = {
         "Offset of field: DampingZones::_pad",
     ][::std::mem::offset_of!(DampingZones, _pad) - 388usize];
 };
+/** Periodic boundaries (src/neighbour/periodic.rs Periodic), passed only to the periodic
+ kernels (cuda/periodic.cuh).*/
+#[repr(C)]
+#[derive(Debug, Default, Copy, Clone, PartialEq)]
+pub struct PeriodicConsts {
+    /// Lower and upper faces of each periodic axis.
+    pub lo: [f64; 3usize],
+    pub hi: [f64; 3usize],
+    /** Period vector of each axis: inc[k] is added to a position beyond the upper face of
+ axis k (its own component lo_k - hi_k).*/
+    pub inc: [[f64; 3usize]; 3usize],
+    /// Width of the band of copies along each face: the support 2h.
+    pub band: f64,
+    /// 1 for a periodic axis.
+    pub axes: [::std::os::raw::c_int; 3usize],
+    pub _pad: ::std::os::raw::c_int,
+}
+#[allow(clippy::unnecessary_operation, clippy::identity_op)]
+const _: () = {
+    ["Size of PeriodicConsts"][::std::mem::size_of::<PeriodicConsts>() - 144usize];
+    ["Alignment of PeriodicConsts"][::std::mem::align_of::<PeriodicConsts>() - 8usize];
+    [
+        "Offset of field: PeriodicConsts::lo",
+    ][::std::mem::offset_of!(PeriodicConsts, lo) - 0usize];
+    [
+        "Offset of field: PeriodicConsts::hi",
+    ][::std::mem::offset_of!(PeriodicConsts, hi) - 24usize];
+    [
+        "Offset of field: PeriodicConsts::inc",
+    ][::std::mem::offset_of!(PeriodicConsts, inc) - 48usize];
+    [
+        "Offset of field: PeriodicConsts::band",
+    ][::std::mem::offset_of!(PeriodicConsts, band) - 120usize];
+    [
+        "Offset of field: PeriodicConsts::axes",
+    ][::std::mem::offset_of!(PeriodicConsts, axes) - 128usize];
+    [
+        "Offset of field: PeriodicConsts::_pad",
+    ][::std::mem::offset_of!(PeriodicConsts, _pad) - 140usize];
+};

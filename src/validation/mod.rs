@@ -9,6 +9,7 @@ pub mod deck;
 pub mod droplet;
 pub mod hydrostatic;
 pub mod interface;
+pub mod poiseuille;
 pub mod twophase;
 pub mod waves;
 

@@ -19,6 +19,7 @@ mod boundary;
 mod mdbc;
 mod multiphase;
 mod neighbours;
+mod periodic;
 mod probes;
 mod symmetric;
 
@@ -74,6 +75,7 @@ pub struct CpuBackend {
     scratch_v: Vec<VelRho>,
     scratch_s: Vec<PreState>,
     scratch_i: Vec<u32>,
+    scratch_u8: Vec<u8>,
     time: f64,
     verlet_count: u32,
     dt_next: f64,
@@ -85,6 +87,8 @@ pub struct CpuBackend {
     motion: crate::motion::Motion,
     /// The boundary's new densities of the mDBC pass (empty without mDBC).
     mdbc_rho: Vec<f32>,
+    /// 1 for a periodic copy (`periodic`), one a particle; empty without periodic boundaries.
+    ghost: Vec<u8>,
 }
 
 struct Forces {
@@ -152,6 +156,7 @@ impl CpuBackend {
             scratch_v: Vec::new(),
             scratch_s: Vec::new(),
             scratch_i: Vec::new(),
+            scratch_u8: Vec::new(),
             time,
             verlet_count: st.verlet_count,
             dt_next: st.dt_next,
@@ -160,6 +165,7 @@ impl CpuBackend {
             mp: None,
             motion: crate::motion::Motion::new(s.bodies.clone(), time),
             mdbc_rho: Vec::new(),
+            ghost: Vec::new(),
             s,
         };
         if b.s.mp.is_some() {
@@ -198,9 +204,23 @@ impl CpuBackend {
                 )));
             }
         }
+        if b.s.periodic.is_some() {
+            b.ghost = vec![0; np];
+            b.rebuild_periodic();
+        }
         b.sort_bound();
         b.sort_fluid();
         Ok(b)
+    }
+
+    /// The sort after an update: the fluid, and with periodic boundaries the copies rebuilt
+    /// and both ranges sorted.
+    fn resort(&mut self) {
+        if self.s.periodic.is_some() {
+            self.rebuild_periodic();
+            self.sort_bound();
+        }
+        self.sort_fluid();
     }
 
     fn sort_bound(&mut self) {
@@ -212,9 +232,13 @@ impl CpuBackend {
             &mut self.keys,
             &mut self.perm,
         );
-        let perm = std::mem::take(&mut self.perm);
+        let mut perm = std::mem::take(&mut self.perm);
+        self.order_copies(&mut perm, 0, true);
         gather(&mut self.p, &perm, 0, &mut self.scratch_p);
         gather(&mut self.idp, &perm, 0, &mut self.scratch_i);
+        if !self.ghost.is_empty() {
+            gather(&mut self.ghost, &perm, 0, &mut self.scratch_u8);
+        }
         if !self.m1.is_empty() {
             gather(&mut self.m1, &perm, 0, &mut self.scratch_v);
         }
@@ -282,9 +306,13 @@ impl CpuBackend {
             &mut self.keys,
             &mut self.perm,
         );
-        let perm = std::mem::take(&mut self.perm);
+        let mut perm = std::mem::take(&mut self.perm);
+        self.order_copies(&mut perm, npb, false);
         gather(&mut self.p, &perm, npb, &mut self.scratch_p);
         gather(&mut self.idp, &perm, npb, &mut self.scratch_i);
+        if !self.ghost.is_empty() {
+            gather(&mut self.ghost, &perm, npb, &mut self.scratch_u8);
+        }
         if !self.m1.is_empty() {
             gather(&mut self.m1, &perm, npb, &mut self.scratch_v);
         }
@@ -300,6 +328,9 @@ impl CpuBackend {
     fn remove_excluded(&mut self) {
         let mut w = self.npb;
         for r in self.npb..self.p.len() {
+            if self.out[r] != 0 && self.is_copy(r) {
+                continue;
+            }
             if self.out[r] != 0 {
                 let q = self.p[r];
                 self.excluded.push(Excluded {
@@ -317,6 +348,9 @@ impl CpuBackend {
             }
             self.p[w] = self.p[r];
             self.idp[w] = self.idp[r];
+            if !self.ghost.is_empty() {
+                self.ghost[w] = self.ghost[r];
+            }
             if let Some(m) = &mut self.mp {
                 m.phase[w] = m.phase[r];
             }
@@ -331,6 +365,9 @@ impl CpuBackend {
         let n = w;
         self.p.truncate(n);
         self.idp.truncate(n);
+        if !self.ghost.is_empty() {
+            self.ghost.truncate(n);
+        }
         if let Some(m) = &mut self.mp {
             m.phase.truncate(n);
         }
@@ -375,6 +412,9 @@ impl CpuBackend {
                 mdbc::ghost_densities::<kernel::CubicSpline, true>(p, idp, s, m, fc, out)
             }
         }
+        let mut rho = std::mem::take(&mut self.mdbc_rho);
+        self.copy_bound_values(&mut rho);
+        self.mdbc_rho = rho;
         self.p[..npb]
             .par_iter_mut()
             .zip(self.mdbc_rho.par_iter())
@@ -478,6 +518,11 @@ impl CpuBackend {
             multiphase::forces::<K, D3, false>(&st, &sc, &mut self.ace, &mut self.ar)
         };
         self.mp = Some(st);
+        let amax = if self.ghost.is_empty() {
+            amax
+        } else {
+            self.fluid_amax2()
+        };
         Forces {
             amax: amax.sqrt(),
             visc,
@@ -531,14 +576,24 @@ impl CpuBackend {
             &mut self.ar,
             &mut self.near_bound,
         );
-        let amax = self.ace[npb..]
-            .par_iter()
-            .with_min_len(1024)
-            .map(|a| a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
-            .reduce(|| 0.0, nan_max);
         Forces {
-            amax: amax.sqrt(),
+            amax: self.fluid_amax2().sqrt(),
             visc: visc_b.max(visc_f),
+        }
+    }
+
+    /// max |a|^2 over the fluid (NaN if any is NaN), periodic copies aside: a copy at the
+    /// outer edge of its band misses neighbours beyond it.
+    fn fluid_amax2(&self) -> f32 {
+        let npb = self.npb;
+        let a2 = |a: &[f32; 3]| a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
+        let ace = self.ace[npb..].par_iter().with_min_len(1024);
+        if self.ghost.is_empty() {
+            ace.map(a2).reduce(|| 0.0, nan_max)
+        } else {
+            ace.zip(self.ghost[npb..].par_iter())
+                .map(|(a, &g)| if g == 0 { a2(a) } else { 0.0 })
+                .reduce(|| 0.0, nan_max)
         }
     }
 
@@ -560,7 +615,9 @@ impl CpuBackend {
             .ace
             .iter()
             .zip(&self.ar)
-            .map(|(a, &d)| [a[0], a[1], a[2], d])
+            .enumerate()
+            .filter(|&(i, _)| !self.is_copy(i))
+            .map(|(_, (a, &d))| [a[0], a[1], a[2], d])
             .collect();
         super::diagnose_unstable(what, self.time, &self.snapshot(), &ace)
     }
@@ -618,7 +675,7 @@ impl CpuBackend {
         self.damp(dt);
         self.move_bodies(self.time + dt);
         self.time += dt;
-        self.sort_fluid();
+        self.resort();
         Ok(dt)
     }
 
@@ -662,7 +719,7 @@ impl CpuBackend {
                 });
         }
         self.move_bodies(self.time + 0.5 * dt);
-        self.sort_fluid();
+        self.resort();
         // Corrector.
         self.mdbc_pass(true);
         let vmax = self.pre_interaction();
@@ -701,7 +758,7 @@ impl CpuBackend {
         } else {
             dt_pre.min(dt_cor)
         };
-        self.sort_fluid();
+        self.resort();
         Ok(dt)
     }
 }
@@ -744,14 +801,17 @@ impl Backend for CpuBackend {
         self.time
     }
     fn np(&self) -> usize {
-        self.p.len()
+        self.p.len() - self.ghost.iter().filter(|&&g| g != 0).count()
     }
     fn snapshot(&self) -> Snapshot {
+        let real = self.real_mask();
+        let keep = |i: &usize| real.as_ref().is_none_or(|m| m[*i]);
+        let n = self.p.len();
         Snapshot {
-            idp: self.idp.clone(),
-            pos: self.p.iter().map(|q| q.pos).collect(),
-            vel: self.p.iter().map(|q| q.vel).collect(),
-            rho: self.p.iter().map(|q| q.rho).collect(),
+            idp: (0..n).filter(keep).map(|i| self.idp[i]).collect(),
+            pos: (0..n).filter(keep).map(|i| self.p[i].pos).collect(),
+            vel: (0..n).filter(keep).map(|i| self.p[i].vel).collect(),
+            rho: (0..n).filter(keep).map(|i| self.p[i].rho).collect(),
         }
     }
     fn drain_excluded(&mut self) -> Vec<Excluded> {
@@ -764,29 +824,37 @@ impl Backend for CpuBackend {
         StepState {
             dt_next: self.dt_next,
             verlet_count: self.verlet_count,
-            prev_vel: self.m1.iter().map(|m| m.vel).collect(),
-            prev_rho: self.m1.iter().map(|m| m.rho).collect(),
+            prev_vel: (0..self.m1.len())
+                .filter(|&i| !self.is_copy(i))
+                .map(|i| self.m1[i].vel)
+                .collect(),
+            prev_rho: (0..self.m1.len())
+                .filter(|&i| !self.is_copy(i))
+                .map(|i| self.m1[i].rho)
+                .collect(),
             dt_modified: self.dt_modif,
         }
     }
     fn memory_bytes(&self) -> usize {
         use std::mem::size_of;
-        self.p.capacity() * size_of::<Particle>()
-            + self.idp.capacity() * 4
-            + self.m1.capacity() * size_of::<VelRho>()
-            + self.pre.capacity() * size_of::<PreState>()
-            + self.ace.capacity() * 12
-            + self.ar.capacity() * 4
-            + self.near_bound.capacity()
-            + self.out.capacity()
-            + (self.bcells.begin.capacity() + self.fcells.begin.capacity()) * 4
-            + (self.keys.capacity() + self.perm.capacity()) * 4
-            + self.scratch_p.capacity() * size_of::<Particle>()
-            + self.scratch_v.capacity() * size_of::<VelRho>()
-            + self.scratch_s.capacity() * size_of::<PreState>()
-            + self.scratch_i.capacity() * 4
+        self.p.len() * size_of::<Particle>()
+            + self.idp.len() * 4
+            + self.m1.len() * size_of::<VelRho>()
+            + self.pre.len() * size_of::<PreState>()
+            + self.ace.len() * 12
+            + self.ar.len() * 4
+            + self.near_bound.len()
+            + self.out.len()
+            + (self.bcells.begin.len() + self.fcells.begin.len()) * 4
+            + (self.keys.len() + self.perm.len()) * 4
+            + self.scratch_p.len() * size_of::<Particle>()
+            + self.scratch_v.len() * size_of::<VelRho>()
+            + self.scratch_s.len() * size_of::<PreState>()
+            + self.scratch_i.len() * 4
             + self.mp.as_ref().map_or(0, |m| m.bytes())
-            + self.mdbc_rho.capacity() * 4
+            + self.mdbc_rho.len() * 4
+            + self.ghost.len()
+            + self.scratch_u8.len()
     }
     fn ncells(&self) -> usize {
         self.s.grid.ncells()

@@ -44,10 +44,7 @@ impl MpState {
         }
     }
     pub fn bytes(&self) -> usize {
-        self.phase.capacity()
-            + self.scratch.capacity()
-            + self.colour.capacity() * 8
-            + self.gradc.capacity() * 16
+        self.phase.len() + self.scratch.len() + self.colour.len() * 8 + self.gradc.len() * 16
     }
 }
 

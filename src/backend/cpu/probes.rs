@@ -145,9 +145,10 @@ impl CpuBackend {
         (0..self.npb)
             .into_par_iter()
             .filter(|&b| {
-                ranges
-                    .iter()
-                    .any(|&(lo, hi)| (lo..hi).contains(&self.idp[b]))
+                !self.is_copy(b)
+                    && ranges
+                        .iter()
+                        .any(|&(lo, hi)| (lo..hi).contains(&self.idp[b]))
             })
             .fold(
                 || (vec![[0f64; 3]; n], NbBuf::new()),

@@ -114,7 +114,8 @@ by_value!(
     super::params::BodySteps,
     super::params::DampingZones,
     crate::physics::KernelConsts,
-    crate::physics::multiphase::MpConsts
+    crate::physics::multiphase::MpConsts,
+    crate::shared::PeriodicConsts
 );
 
 impl<T: ByValue> ParamBytes for &T {

@@ -89,7 +89,8 @@ pub(super) fn box_words(np: usize) -> usize {
 const WINDOW_SLACK: i32 = 16;
 
 /// The initial window, fitted to the fluid of `pos[npb..]` (the whole grid where there is no
-/// fluid), and its margins; `skin`: that of the kept cell lists.
+/// fluid, or with periodic boundaries: their copies lie beyond the fluid), and its margins;
+/// `skin`: that of the kept cell lists.
 pub(super) fn initial_window(
     s: &Setup,
     pos: &[[f64; 3]],
@@ -116,8 +117,8 @@ pub(super) fn initial_window(
         }
     }
     let w = match window::extent([lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]]) {
-        Some((lo, hi)) => window::fit(lo, hi, g.n, m),
-        None => CellWindow::full(g.n),
+        Some((lo, hi)) if s.periodic.is_none() => window::fit(lo, hi, g.n, m),
+        _ => CellWindow::full(g.n),
     };
     (w, m)
 }
@@ -144,12 +145,15 @@ impl CudaBackend {
     /// stays as it is (`window::refit` of the last sort's extent, which the sort then finds
     /// the same).
     pub(super) fn fluid_keys_in_update(&self) -> bool {
-        self.motion.is_empty() && self.window_stays()
+        self.motion.is_empty() && self.per.is_none() && self.window_stays()
     }
 
     /// Whether the next sort keeps the window (`window::refit` of the last sort's extent).
     pub(super) fn window_stays(&self) -> bool {
         let w = &self.window;
+        if self.per.is_some() {
+            return true;
+        }
         match w.extent {
             Some((lo, hi)) => window::refit(w.w, lo, hi, w.full, w.margins).is_none(),
             None => true,
@@ -262,34 +266,50 @@ impl CudaBackend {
     /// into the old buffer of the previous velocities; the sort keys for the ids; only the
     /// flags have a scratch of their own. Each swap keeps buffer sizes with their roles.
     fn gather_all(&mut self) -> Result<()> {
-        let st = self.stream.clone();
         let nn = self.p.np;
-        let c = cfg(nn as usize, BS);
-        macro_rules! gather {
-            ($func:expr, $arr:expr, $scratch:expr) => {{
-                let mut l = $func.args(&st);
-                l.arg(&0u32)
-                    .arg(&nn)
-                    .arg(&self.perm)
-                    .arg(&$arr)
-                    .arg(&mut $scratch);
-                unsafe { l.launch(c) }?;
-                std::mem::swap(&mut $arr, &mut $scratch);
-            }};
-        }
-        gather!(self.f.gather_f4, self.velrho, self.posc);
-        gather!(self.f.gather_f4, self.prev, self.posc);
-        let mut l = self.f.gather_pos_cell.args(&st);
+        self.gather_velocities(nn)?;
+        let mut l = self.f.gather_pos_cell.args(&self.stream);
         l.arg(&self.p)
             .arg(&self.perm)
             .arg(&self.pos)
             .arg(&mut self.acear)
             .arg(&mut self.posc);
-        unsafe { l.launch(c) }?;
+        unsafe { l.launch(cfg(nn as usize, BS)) }?;
         std::mem::swap(&mut self.pos, &mut self.acear);
+        self.gather_ids_and_flags(nn, true)
+    }
+
+    /// The velocity and density, and the previous ones, of slots [0, n) by `perm`, through
+    /// the cell positions' buffer (rewritten after them).
+    pub(super) fn gather_velocities(&mut self, n: u32) -> Result<()> {
+        let st = self.stream.clone();
+        let c = cfg(n as usize, BS);
+        for prev in [false, true] {
+            let arr = if prev {
+                &mut self.prev
+            } else {
+                &mut self.velrho
+            };
+            let mut l = self.f.gather_f4.args(&st);
+            l.arg(&0u32)
+                .arg(&n)
+                .arg(&self.perm)
+                .arg(&*arr)
+                .arg(&mut self.posc);
+            unsafe { l.launch(c) }?;
+            std::mem::swap(arr, &mut self.posc);
+        }
+        Ok(())
+    }
+
+    /// The ids and exclusion flags of slots [0, n) by `perm` (through `key` and `s_u8`), the
+    /// phases, and with `copies` the periodic copies' flags.
+    pub(super) fn gather_ids_and_flags(&mut self, n: u32, copies: bool) -> Result<()> {
+        let st = self.stream.clone();
+        let c = cfg(n as usize, BS);
         let mut l = self.f.gather_id_out.args(&st);
         l.arg(&0u32)
-            .arg(&nn)
+            .arg(&n)
             .arg(&self.perm)
             .arg(&self.idp)
             .arg(&mut self.key)
@@ -298,8 +318,19 @@ impl CudaBackend {
         unsafe { l.launch(c) }?;
         std::mem::swap(&mut self.idp, &mut self.key);
         std::mem::swap(&mut self.out, &mut self.s_u8);
-        if let Some(m) = self.mp.as_mut() {
-            gather!(self.f.gather_u8, m.phase, self.s_u8);
+        let flags = [
+            self.mp.as_mut().map(|m| &mut m.phase),
+            self.per.as_mut().filter(|_| copies).map(|p| &mut p.copy),
+        ];
+        for arr in flags.into_iter().flatten() {
+            let mut l = self.f.gather_u8.args(&st);
+            l.arg(&0u32)
+                .arg(&n)
+                .arg(&self.perm)
+                .arg(&*arr)
+                .arg(&mut self.s_u8);
+            unsafe { l.launch(c) }?;
+            std::mem::swap(arr, &mut self.s_u8);
         }
         Ok(())
     }
@@ -332,10 +363,14 @@ impl CudaBackend {
     /// Sort (boundary too at start-up and whenever bodies move), drop excluded particles,
     /// cell-relative positions.
     pub(super) fn sort(&mut self, init: bool, keyed: bool) -> Result<()> {
-        let mut bound = init || !self.motion.is_empty();
-        // A new window re-indexes the cells: the boundary is sorted again.
+        // Periodic boundaries: the copies rebuilt, and the boundary sorted with its own.
+        self.rebuild_periodic()?;
+        let mut bound = init || !self.motion.is_empty() || self.per.is_some();
+        // A new window re-indexes the cells: the boundary is sorted again (never with
+        // periodic boundaries: their window is the whole grid).
         let w = &mut self.window;
-        if let Some((lo, hi)) = w.extent
+        if self.per.is_none()
+            && let Some((lo, hi)) = w.extent
             && let Some(n) = window::refit(w.w, lo, hi, w.full, w.margins)
         {
             w.w = n;

@@ -9,6 +9,24 @@ use crate::error::{Error, Result};
 use crate::physics::KernelConsts;
 use cudarc::driver::CudaContext;
 
+/// The default stream of `device` and the check kernel `name` loaded from the embedded PTX.
+fn check_kernel(
+    name: &str,
+    device: usize,
+) -> Result<(std::sync::Arc<cudarc::driver::CudaStream>, Kernel)> {
+    if !crate::backend::cuda::driver_present() {
+        return Err(Error::Run(
+            "no CUDA driver (libcuda) on this machine".into(),
+        ));
+    }
+    let ctx = CudaContext::new(device).map_err(cu)?;
+    let m = load_module(&ctx)?;
+    Ok((
+        ctx.default_stream(),
+        Kernel::load(&m, &ptx_signatures(PTX), name)?,
+    ))
+}
+
 /// Runs a pair-term check kernel `name(consts, n, in, out)` on rows of 8 inputs and returns
 /// `nout` outputs per row.
 fn run_check_kernel<T: crate::backend::cuda::launch::ByValue>(
@@ -18,15 +36,7 @@ fn run_check_kernel<T: crate::backend::cuda::launch::ByValue>(
     nout: usize,
     device: usize,
 ) -> Result<Vec<f32>> {
-    if !crate::backend::cuda::driver_present() {
-        return Err(Error::Run(
-            "no CUDA driver (libcuda) on this machine".into(),
-        ));
-    }
-    let ctx = CudaContext::new(device).map_err(cu)?;
-    let st = ctx.default_stream();
-    let m = load_module(&ctx)?;
-    let f = Kernel::load(&m, &ptx_signatures(PTX), name)?;
+    let (st, f) = check_kernel(name, device)?;
     let n = input.len() / 8;
     let din = st.clone_htod(input).map_err(cu)?;
     let mut dout = st.alloc_zeros::<f32>(nout * n).map_err(cu)?;
@@ -64,4 +74,23 @@ pub fn gpu_damping_factors(z: DampingZones, input: &[f32], device: usize) -> Res
 /// neighbourhood; returns one output per row (the boundary density at each group's first row).
 pub fn gpu_mdbc_check(k: KernelConsts, input: &[f32], device: usize) -> Result<Vec<f32>> {
     run_check_kernel("mdbc_check", k, input, 1, device)
+}
+
+/// Evaluates the periodic twins (cuda/periodic.cuh `periodic_check`) on positions (4 doubles
+/// a row: x, y, z, unused); returns 24 doubles a row: the wrapped position, the number of
+/// copies and their offsets from it.
+pub fn gpu_periodic_check(
+    c: crate::shared::PeriodicConsts,
+    input: &[f64],
+    device: usize,
+) -> Result<Vec<f64>> {
+    let (st, f) = check_kernel("periodic_check", device)?;
+    let n = input.len() / 4;
+    let din = st.clone_htod(input).map_err(cu)?;
+    let mut dout = st.alloc_zeros::<f64>(24 * n).map_err(cu)?;
+    let n_u = n as u32;
+    let mut l = f.args(&st);
+    l.arg(&c).arg(&n_u).arg(&din).arg(&mut dout);
+    unsafe { l.launch(cfg(n, BS)) }?;
+    st.clone_dtoh(&dout).map_err(cu)
 }

@@ -134,16 +134,19 @@ impl CudaBackend {
         let mut out = st.alloc_zeros::<f64>(3 * n).map_err(cu)?;
         let n_u = n as u32;
         let npb = self.p.npb as usize;
+        // The periodic copies carry their particle's id: ids without them, in `key`.
+        self.ids_without_copies()?;
         let mut l = self.f.forces.args(&st);
         l.arg(&self.p);
         if let Some(m) = &self.mp {
             l.arg(&m.consts);
         }
-        l.arg(&n_u)
-            .arg(&dr)
-            .arg(&self.idp)
-            .arg(&self.pos)
-            .arg(&self.velrho);
+        l.arg(&n_u).arg(&dr);
+        match self.per.is_some() {
+            true => l.arg(&self.key),
+            false => l.arg(&self.idp),
+        };
+        l.arg(&self.pos).arg(&self.velrho);
         if let Some(m) = &self.mp {
             l.arg(&m.phase);
         }

@@ -30,11 +30,12 @@ pub(super) const SKIN_2D: f64 = 0.2;
 pub(super) const SKIN_3D: f64 = 0.05;
 
 /// The skin of a run in metres: `SKIN_2D` or `SKIN_3D` of the smaller cell edge; 0 (a sort
-/// after every update) for the two-phase model and with moving bodies (`moving`: their
-/// boundary is sorted after every update, and the fluid with it).
+/// after every update) for the two-phase model, with moving bodies (`moving`: their
+/// boundary is sorted after every update, and the fluid with it) and with periodic
+/// boundaries (their copies are rebuilt before every sort).
 pub(super) fn skin_limit(s: &Setup, moving: bool) -> f64 {
     let frac = if s.data2d { SKIN_2D } else { SKIN_3D };
-    let keep = s.mp.is_none() && !moving;
+    let keep = s.mp.is_none() && !moving && s.periodic.is_none();
     if keep {
         frac * s.grid.size.min(s.grid.size_x)
     } else {

@@ -44,6 +44,8 @@ pub(super) struct Funcs {
     pub(super) forces: Kernel,
     /// The mDBC pass (cuda/mdbc.cuh), loaded for `Boundary=2` cases.
     pub(super) mdbc: Option<Kernel>,
+    /// The periodic copies' kernels (cuda/periodic.cuh), loaded for periodic cases.
+    pub(super) periodic: Option<super::periodic::PeriodicFuncs>,
 }
 
 /// The two-phase kernels (cuda/multiphase.cuh), loaded only for two-phase cases.
@@ -199,6 +201,10 @@ impl Funcs {
                 Some(_) => Some(lf(&mdbc_variant_name(s))?),
                 None => None,
             },
+            periodic: match &s.periodic {
+                Some(_) => Some(super::periodic::PeriodicFuncs::load(lf)?),
+                None => None,
+            },
         };
         if s.mdbc.is_some() {
             kernels = format!("{}, {kernels}", mdbc_variant_name(s));
@@ -208,6 +214,9 @@ impl Funcs {
         }
         if !s.damping.is_empty() {
             kernels += ", damping";
+        }
+        if s.periodic.is_some() {
+            kernels += ", periodic copies";
         }
         Ok((f, kernels))
     }

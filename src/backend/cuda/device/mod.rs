@@ -62,8 +62,11 @@ mod flume;
 mod kept;
 mod kernels;
 mod memory;
+mod periodic;
 
-pub use checks::{gpu_damping_factors, gpu_mdbc_check, gpu_mp_pair_terms, gpu_pair_terms};
+pub use checks::{
+    gpu_damping_factors, gpu_mdbc_check, gpu_mp_pair_terms, gpu_pair_terms, gpu_periodic_check,
+};
 
 use super::params::{DampingZones, SphParams};
 use super::profile::PhaseTimer;
@@ -197,6 +200,11 @@ pub struct CudaBackend {
     /// mDBC: each boundary particle's vector to its ghost node by id (3 floats each; one
     /// float without mDBC).
     ghost: CudaSlice<f32>,
+    /// Particle slots of the per-particle arrays: the particles, and with periodic boundaries
+    /// room for their copies (`periodic::grow` enlarges it).
+    cap: usize,
+    /// Periodic boundaries: the copies' flags and the rebuild's arrays (None without).
+    per: Option<periodic::PeriodicState>,
     /// Device time per phase of a step by CUDA events (`SPHYRNA_PROFILE=1`, or `=sync` to
     /// wait for the stream at each phase's end; each kernel of the sort is a phase of its own).
     prof: Option<PhaseTimer>,
@@ -222,12 +230,30 @@ impl CudaBackend {
         let np = snap.idp.len();
         let mut s = s;
         s.grid = gpu_grid(&s);
+        // Room for the periodic copies: twice those of the start, and more as they come.
+        let cap = match &s.periodic {
+            Some(per) => {
+                let mut img = [[0.0; 3]; crate::neighbour::periodic::MAX_IMAGES];
+                let n0: usize = snap
+                    .pos
+                    .iter()
+                    .map(|&q| {
+                        let w = crate::neighbour::periodic::periodic_wrap(per, q);
+                        crate::neighbour::periodic::periodic_images(per, w, &mut img)
+                    })
+                    .sum();
+                np + 2 * n0 + 1024
+            }
+            None => np,
+        };
         let mut p = SphParams::new(&s, npb, np)?;
         let nc = p.ncells as usize;
         let skin_max = kept::skin_limit(&s, !s.bodies.is_empty());
         let (win, margins) = initial_window(&s, &snap.pos, npb, skin_max);
         p.set_window(win);
-        let need = device_bytes(np, nc, s.mp.map(|m| m.csf()));
+        let need = device_bytes(cap, nc, s.mp.map(|m| m.csf()))
+            + s.periodic
+                .map_or(0, |_| cap * periodic::PeriodicState::PER_SLOT);
         let (free, total) = cudarc::driver::result::mem_get_info().map_err(cu)?;
         if need > free {
             return Err(Error::Run(format!(
@@ -241,7 +267,7 @@ impl CudaBackend {
         let pos_h: Vec<f64> = snap.pos.iter().flatten().copied().collect();
         let vr_h: Vec<f32> = (0..np)
             .flat_map(|i| [snap.vel[i][0], snap.vel[i][1], snap.vel[i][2], snap.rho[i]])
-            .chain([0.0; 4 * POS_PAD])
+            .chain(std::iter::repeat_n(0.0, 4 * (cap - np + POS_PAD)))
             .collect();
         let state = state.unwrap_or(StepState {
             dt_next: s.dt_ini,
@@ -254,7 +280,7 @@ impl CudaBackend {
                     let v = state.prev_vel[i];
                     [v[0], v[1], v[2], state.prev_rho[i]]
                 })
-                .chain([0.0; 4 * POS_PAD])
+                .chain(std::iter::repeat_n(0.0, 4 * (cap - np + POS_PAD)))
                 .collect()
         } else {
             vr_h.clone()
@@ -262,7 +288,20 @@ impl CudaBackend {
         let st = &stream;
         let a32 = |n: usize| st.alloc_zeros::<u32>(n.max(1)).map_err(cu);
         let af = |n: usize| st.alloc_zeros::<f32>(n.max(1)).map_err(cu);
-        let perm_h: Vec<u32> = (0..np as u32).collect();
+        let perm_h: Vec<u32> = (0..cap as u32).collect();
+        // The host arrays of np particles in device arrays of `cap` slots.
+        let padded = |v: &[f64]| -> Vec<f64> {
+            v.iter()
+                .copied()
+                .chain(std::iter::repeat_n(0.0, 3 * (cap - np)))
+                .collect()
+        };
+        let idp_h: Vec<u32> = snap
+            .idp
+            .iter()
+            .copied()
+            .chain(std::iter::repeat_n(0, cap - np))
+            .collect();
         let nblocks = (nc + 1).div_ceil(1024);
         let mp = match &s.mp {
             Some(m) => {
@@ -270,14 +309,15 @@ impl CudaBackend {
                     .idp
                     .iter()
                     .map(|&id| s.phase_of_id[id as usize])
+                    .chain(std::iter::repeat_n(0, cap - np))
                     .collect();
                 let csf = m.csf();
-                let n_csf = if csf { np } else { 0 };
+                let n_csf = if csf { cap } else { 0 };
                 Some(MpArrays {
                     consts: *m,
                     csf,
                     phase: st.clone_htod(&ph).map_err(cu)?,
-                    press: af(np)?,
+                    press: af(cap)?,
                     colour: af(2 * n_csf)?,
                     gradc: af(4 * n_csf)?,
                 })
@@ -289,7 +329,7 @@ impl CudaBackend {
             full: s.grid.n,
             margins,
             bbox: st.alloc_zeros::<u32>(cells::BBOX_WORDS).map_err(cu)?,
-            boxes: a32(cells::box_words(np))?,
+            boxes: a32(cells::box_words(cap))?,
             extent: None,
             changes: 0,
         };
@@ -308,15 +348,15 @@ impl CudaBackend {
             kernels,
             motion: crate::motion::Motion::new(s.bodies.clone(), time),
             damping_zones: (!s.damping.is_empty()).then(|| DampingZones::new(&s.damping)),
-            pos: st.clone_htod(&pos_h).map_err(cu)?,
+            pos: st.clone_htod(&padded(&pos_h)).map_err(cu)?,
             velrho: st.clone_htod(&vr_h).map_err(cu)?,
             prev: st.clone_htod(&prev_h).map_err(cu)?,
-            idp: st.clone_htod(&snap.idp).map_err(cu)?,
-            out: st.alloc_zeros::<u8>(np.max(1)).map_err(cu)?,
-            posc: af(4 * (np + POS_PAD))?,
-            acear: st.alloc_zeros::<f64>(3 * np.max(1)).map_err(cu)?,
-            viscdt: af(if s.mp.is_some() { np } else { 1 })?,
-            key: a32(np)?,
+            idp: st.clone_htod(&idp_h).map_err(cu)?,
+            out: st.alloc_zeros::<u8>(cap.max(1)).map_err(cu)?,
+            posc: af(4 * (cap + POS_PAD))?,
+            acear: st.alloc_zeros::<f64>(3 * cap.max(1)).map_err(cu)?,
+            viscdt: af(if s.mp.is_some() { cap } else { 1 })?,
+            key: a32(cap)?,
             perm: st.clone_htod(&perm_h).map_err(cu)?,
             begin_b: a32(nc + 2)?,
             begin_f: a32(nc + 2)?,
@@ -324,9 +364,9 @@ impl CudaBackend {
                 .alloc_zeros::<u8>(if s.mp.is_some() { 1 } else { nc.max(1) })
                 .map_err(cu)?,
             block_sum: a32(nblocks)?,
-            partial: af(3 * partial_blocks(np))?,
+            partial: af(3 * partial_blocks(cap))?,
             result: af(4)?,
-            s_u8: st.alloc_zeros::<u8>(np.max(1)).map_err(cu)?,
+            s_u8: st.alloc_zeros::<u8>(cap.max(1)).map_err(cu)?,
             ghost: match &s.mdbc {
                 Some(m) => {
                     let g: Vec<f32> = m.ghost_by_id.iter().flatten().copied().collect();
@@ -340,6 +380,11 @@ impl CudaBackend {
             excluded: Vec::new(),
             dt_modif: state.dt_modified,
             np0: np,
+            cap,
+            per: match &s.periodic {
+                Some(per) => Some(periodic::PeriodicState::new(st, per.consts(), cap, npb)?),
+                None => None,
+            },
             prof: match std::env::var_os("SPHYRNA_PROFILE") {
                 Some(v) => Some(PhaseTimer::new(&stream, v == "sync")?),
                 None => None,
@@ -397,6 +442,7 @@ impl CudaBackend {
             .arg(&mut self.velrho)
             .arg(&threshold);
         unsafe { l.launch(cfg(npb, BS_FORCES)) }?;
+        self.copy_bound_densities()?;
         self.mark("mdbc")
     }
 
@@ -413,7 +459,13 @@ impl CudaBackend {
             // The force kernels reduce the dt terms per block themselves.
             let blocks = self.interaction_single(npb, nf)?;
             self.mark("interaction")?;
-            self.reduce_partials(blocks)
+            let (a, v, c) = self.reduce_partials(blocks)?;
+            if self.per.is_none() {
+                return Ok((a, v, c));
+            }
+            // Their |a| and |v| count the periodic copies: those of the particles alone.
+            let (a, v, _) = self.reduce()?;
+            Ok((a, v, c))
         }
     }
 
@@ -523,17 +575,24 @@ impl CudaBackend {
         Ok((blocks_f + blocks_b) as u32)
     }
 
-    /// The dt reduction over the arrays (two-phase kernels); returns (max |a|, max |v|, max
-    /// viscous-dt term).
+    /// The dt reduction over the arrays (two-phase kernels; the periodic copies left out of
+    /// |a| and |v|); returns (max |a|, max |v|, max viscous-dt term, 0 for single-phase
+    /// kernels, whose own partials hold it).
     fn reduce(&mut self) -> Result<(f64, f64, f64)> {
         let st = self.stream.clone();
         let blocks = (self.np() as u32).div_ceil(BS).clamp(1, REDUCE_BLOCKS);
+        let null = 0u64;
         let mut l = self.f.reduce_dt.args(&st);
-        l.arg(&self.p)
-            .arg(&self.acear)
-            .arg(&self.velrho)
-            .arg(&self.viscdt)
-            .arg(&mut self.partial);
+        l.arg(&self.p).arg(&self.acear).arg(&self.velrho);
+        match self.mp.is_some() {
+            true => l.arg(&self.viscdt),
+            false => l.arg(&null),
+        };
+        match &self.per {
+            Some(per) => l.arg(&per.copy),
+            None => l.arg(&null),
+        };
+        l.arg(&mut self.partial);
         unsafe {
             l.launch(LaunchConfig {
                 grid_dim: (blocks, 1, 1),
@@ -591,7 +650,23 @@ impl CudaBackend {
                     .collect()
             })
             .unwrap_or_default();
+        let ace = match self.copy_flags() {
+            Some(c) => ace
+                .into_iter()
+                .zip(c)
+                .filter(|(_, c)| *c == 0)
+                .map(|(a, _)| a)
+                .collect(),
+            None => ace,
+        };
         crate::backend::diagnose_unstable(what, self.time, &Backend::snapshot(self), &ace)
+    }
+
+    /// The periodic copies' flags of the slots in use (None without periodic boundaries, or
+    /// where the copy fails).
+    fn copy_flags(&self) -> Option<Vec<u8>> {
+        let per = self.per.as_ref()?;
+        self.stream.clone_dtoh(&per.copy.slice(0..self.np())).ok()
     }
 
     fn step_verlet(&mut self, nsteps: u32) -> Result<f64> {
@@ -727,7 +802,7 @@ impl Backend for CudaBackend {
         self.time
     }
     fn np(&self) -> usize {
-        self.p.np as usize
+        self.p.np as usize - self.per.as_ref().map_or(0, |p| p.ncopies)
     }
     fn snapshot(&self) -> Snapshot {
         let np = self.p.np as usize;
@@ -740,12 +815,17 @@ impl Backend for CudaBackend {
             .memcpy_dtoh(&self.pos.slice(0..3 * np), pos.as_flattened_mut())
             .and_then(|_| st.memcpy_dtoh(&self.velrho.slice(0..4 * np), vr.as_flattened_mut()));
         let idp = st.clone_dtoh(&self.idp.slice(0..np));
+        let keep = |i: &usize, c: &Option<Vec<u8>>| c.as_ref().is_none_or(|c| c[*i] == 0);
+        let c = self.copy_flags();
         match (copied, idp) {
             (Ok(()), Ok(idp)) => Snapshot {
-                idp,
-                pos,
-                vel: vr.iter().map(|c| [c[0], c[1], c[2]]).collect(),
-                rho: vr.iter().map(|c| c[3]).collect(),
+                idp: (0..np).filter(|i| keep(i, &c)).map(|i| idp[i]).collect(),
+                pos: (0..np).filter(|i| keep(i, &c)).map(|i| pos[i]).collect(),
+                vel: (0..np)
+                    .filter(|i| keep(i, &c))
+                    .map(|i| [vr[i][0], vr[i][1], vr[i][2]])
+                    .collect(),
+                rho: (0..np).filter(|i| keep(i, &c)).map(|i| vr[i][3]).collect(),
             },
             _ => Snapshot::default(),
         }
@@ -765,6 +845,14 @@ impl Backend for CudaBackend {
                 .stream
                 .memcpy_dtoh(&self.prev.slice(0..4 * np), prev.as_flattened_mut())
                 .is_ok();
+        if let Some(c) = self.copy_flags().filter(|_| verlet) {
+            prev = prev
+                .into_iter()
+                .zip(c)
+                .filter(|(_, c)| *c == 0)
+                .map(|(v, _)| v)
+                .collect();
+        }
         StepState {
             dt_next: self.dt_next,
             verlet_count: self.verlet_count,
@@ -794,7 +882,9 @@ impl Backend for CudaBackend {
             self.settle_sorts += 1;
         }
         let w = &mut self.window;
-        if let Some((lo, hi)) = w.extent {
+        if self.per.is_none()
+            && let Some((lo, hi)) = w.extent
+        {
             let fitted = crate::neighbour::window::fit(lo, hi, w.full, w.margins);
             if fitted != w.w {
                 w.w = fitted;
@@ -808,7 +898,16 @@ impl Backend for CudaBackend {
         Ok(())
     }
     fn memory_bytes(&self) -> usize {
-        device_bytes(self.np0, self.nc_full, self.mp.as_ref().map(|m| m.csf))
+        let slots = if self.per.is_some() {
+            self.cap
+        } else {
+            self.np0
+        };
+        device_bytes(slots, self.nc_full, self.mp.as_ref().map(|m| m.csf))
+            + self
+                .per
+                .as_ref()
+                .map_or(0, |_| self.cap * periodic::PeriodicState::PER_SLOT)
     }
     fn ncells(&self) -> usize {
         self.nc_full

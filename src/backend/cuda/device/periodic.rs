@@ -1,0 +1,251 @@
+//! Periodic boundaries on the GPU (numerics.md A13, cuda/periodic.cuh): before every sort the
+//! copies are rebuilt as on the CPU (`backend::cpu::periodic`), the particles in their order,
+//! each followed by its copies; the sort then orders both ranges by cell. A periodic case
+//! sorts after every update (no kept cell lists, no keys written by the update) over the
+//! whole grid (no window): the copies of the boundary change with it.
+
+use super::{BS, CudaBackend, cfg, cu};
+use crate::backend::cuda::launch::Kernel;
+use crate::error::{Error, Result};
+use crate::shared::PeriodicConsts;
+use cudarc::driver::{CudaSlice, CudaStream};
+use std::sync::Arc;
+
+/// The periodic kernels and arrays of a run.
+pub(super) struct PeriodicState {
+    pub(super) consts: PeriodicConsts,
+    /// 1 for a copy, one byte a particle slot (sorted with the particles).
+    pub(super) copy: CudaSlice<u8>,
+    /// Counts and then first slots of the rebuild (n + 2 words), and the scan's block sums.
+    count: CudaSlice<u32>,
+    block_sum: CudaSlice<u32>,
+    /// The new boundary count and total (2 words).
+    totals: CudaSlice<u32>,
+    /// The slot of each boundary particle by id (mDBC only: the copies' densities).
+    index: CudaSlice<u32>,
+    /// Copies in the arrays now.
+    pub(super) ncopies: usize,
+}
+
+/// The periodic kernels (cuda/periodic.cuh), loaded for periodic cases only.
+pub(super) struct PeriodicFuncs {
+    count: Kernel,
+    totals: Kernel,
+    scatter: Kernel,
+    gather_pos: Kernel,
+    index_bound: Kernel,
+    copy_bound_density: Kernel,
+    mask_ids: Kernel,
+}
+
+impl PeriodicFuncs {
+    pub(super) fn load(load: impl Fn(&str) -> Result<Kernel>) -> Result<Self> {
+        Ok(PeriodicFuncs {
+            count: load("periodic_count")?,
+            totals: load("periodic_totals")?,
+            scatter: load("periodic_scatter")?,
+            gather_pos: load("periodic_gather_pos")?,
+            index_bound: load("periodic_index_bound")?,
+            copy_bound_density: load("periodic_copy_bound_density")?,
+            mask_ids: load("periodic_mask_ids")?,
+        })
+    }
+}
+
+impl PeriodicState {
+    pub(super) fn new(
+        st: &Arc<CudaStream>,
+        consts: PeriodicConsts,
+        cap: usize,
+        nbound: usize,
+    ) -> Result<Self> {
+        Ok(PeriodicState {
+            consts,
+            copy: st.alloc_zeros::<u8>(cap.max(1)).map_err(cu)?,
+            count: st.alloc_zeros::<u32>(cap + 2).map_err(cu)?,
+            block_sum: st
+                .alloc_zeros::<u32>((cap + 1).div_ceil(1024))
+                .map_err(cu)?,
+            totals: st.alloc_zeros::<u32>(2).map_err(cu)?,
+            index: st.alloc_zeros::<u32>(nbound.max(1)).map_err(cu)?,
+            ncopies: 0,
+        })
+    }
+
+    /// Device bytes a particle slot: the copy flag and the rebuild's count.
+    pub(super) const PER_SLOT: usize = 1 + 4;
+}
+
+impl CudaBackend {
+    /// Rebuilds the periodic copies (nothing without periodic boundaries): drops the last
+    /// ones, wraps the particles, and writes each particle's copies right after it; the
+    /// arrays grow first when the copies need more room than they have.
+    pub(super) fn rebuild_periodic(&mut self) -> Result<()> {
+        let (Some(per), Some(pf)) = (self.per.as_mut(), self.f.periodic.as_ref()) else {
+            return Ok(());
+        };
+        let st = self.stream.clone();
+        let n = self.p.np;
+        let npb = self.p.npb;
+        let nn = n as usize;
+        let mut l = pf.count.args(&st);
+        l.arg(&per.consts)
+            .arg(&n)
+            .arg(&mut self.pos)
+            .arg(&per.copy)
+            .arg(&self.out)
+            .arg(&mut per.count);
+        unsafe { l.launch(cfg(nn + 1, BS)) }?;
+        let nkeys = n + 1;
+        let nblocks = nkeys.div_ceil(1024);
+        let mut l = self.f.scan_blocks.args(&st);
+        l.arg(&nkeys).arg(&mut per.count).arg(&mut per.block_sum);
+        unsafe { l.launch(super::blocks_of_1024(nblocks)) }?;
+        let mut l = self.f.scan_sums.args(&st);
+        l.arg(&nblocks).arg(&mut per.block_sum);
+        unsafe { l.launch(super::blocks_of_1024(1)) }?;
+        let zero = 0u32;
+        let mut l = self.f.scan_add.args(&st);
+        l.arg(&nkeys)
+            .arg(&zero)
+            .arg(&per.block_sum)
+            .arg(&mut per.count);
+        unsafe { l.launch(cfg(nkeys as usize, BS)) }?;
+        let mut l = pf.totals.args(&st);
+        l.arg(&n).arg(&npb).arg(&per.count).arg(&mut per.totals);
+        unsafe { l.launch(cfg(1, BS)) }?;
+        let mut t = [0u32; 2];
+        st.memcpy_dtoh(&per.totals, &mut t).map_err(cu)?;
+        let (npb_new, total) = (t[0] as usize, t[1] as usize);
+        let reals = nn - per.ncopies;
+        per.ncopies = total - reals;
+        if total > self.cap {
+            self.grow(total + total / 4 + 1024)?;
+        }
+        let per = self.per.as_mut().expect("periodic state");
+        let pf = self.f.periodic.as_ref().expect("periodic kernels");
+        let total_u = total as u32;
+        let mut l = pf.scatter.args(&st);
+        l.arg(&n)
+            .arg(&per.count)
+            .arg(&mut self.perm)
+            .arg(&mut self.s_u8);
+        unsafe { l.launch(cfg(nn, BS)) }?;
+        let c = cfg(total, BS);
+        let mut l = pf.gather_pos.args(&st);
+        l.arg(&per.consts)
+            .arg(&total_u)
+            .arg(&self.perm)
+            .arg(&self.s_u8)
+            .arg(&self.pos)
+            .arg(&mut self.acear)
+            .arg(&mut per.copy);
+        unsafe { l.launch(c) }?;
+        std::mem::swap(&mut self.pos, &mut self.acear);
+        // The copies' flags are in the new order already.
+        self.gather_velocities(total_u)?;
+        self.gather_ids_and_flags(total_u, false)?;
+        self.p.npb = npb_new as u32;
+        self.p.np = total_u;
+        self.mark("periodic copies")
+    }
+
+    /// After the mDBC pass: the boundary copies take their particle's density.
+    pub(super) fn copy_bound_densities(&mut self) -> Result<()> {
+        let (Some(per), Some(pf)) = (self.per.as_mut(), self.f.periodic.as_ref()) else {
+            return Ok(());
+        };
+        let st = self.stream.clone();
+        let npb = self.p.npb;
+        let c = cfg(npb as usize, BS);
+        let mut l = pf.index_bound.args(&st);
+        l.arg(&npb)
+            .arg(&self.idp)
+            .arg(&per.copy)
+            .arg(&mut per.index);
+        unsafe { l.launch(c) }?;
+        let mut l = pf.copy_bound_density.args(&st);
+        l.arg(&npb)
+            .arg(&self.idp)
+            .arg(&per.copy)
+            .arg(&per.index)
+            .arg(&mut self.velrho);
+        unsafe { l.launch(c) }?;
+        Ok(())
+    }
+
+    /// The ids with the copies' replaced by one in no range, into `key` (free between
+    /// steps: a periodic case's updates write no keys); for the force gauges.
+    pub(super) fn ids_without_copies(&mut self) -> Result<()> {
+        let (Some(per), Some(pf)) = (self.per.as_ref(), self.f.periodic.as_ref()) else {
+            return Ok(());
+        };
+        let n = self.p.np;
+        let mut l = pf.mask_ids.args(&self.stream);
+        l.arg(&n).arg(&self.idp).arg(&per.copy).arg(&mut self.key);
+        unsafe { l.launch(cfg(n as usize, BS)) }?;
+        Ok(())
+    }
+
+    /// Reallocates every per-particle array for `cap` slots, keeping the particles (and the
+    /// rebuild's counts) of the slots in use.
+    fn grow(&mut self, cap: usize) -> Result<()> {
+        let need = super::memory::device_bytes(cap, self.nc_full, self.mp.as_ref().map(|m| m.csf))
+            + cap * PeriodicState::PER_SLOT;
+        let (free, _) = cudarc::driver::result::mem_get_info().map_err(cu)?;
+        let have =
+            super::memory::device_bytes(self.cap, self.nc_full, self.mp.as_ref().map(|m| m.csf));
+        if need > free + have {
+            return Err(Error::Run(format!(
+                "periodic copies: {cap} particle slots need {} MiB of device memory, {} MiB are free",
+                need >> 20,
+                (free + have) >> 20
+            )));
+        }
+        let st = self.stream.clone();
+        let n = self.p.np as usize;
+        fn regrow<T: cudarc::driver::DeviceRepr + cudarc::driver::ValidAsZeroBits>(
+            st: &Arc<CudaStream>,
+            v: &mut CudaSlice<T>,
+            len: usize,
+            keep: usize,
+        ) -> Result<()> {
+            let mut w = st.alloc_zeros::<T>(len.max(1)).map_err(cu)?;
+            if keep > 0 {
+                st.memcpy_dtod(&v.slice(0..keep), &mut w.slice_mut(0..keep))
+                    .map_err(cu)?;
+            }
+            *v = w;
+            Ok(())
+        }
+        let pad = super::POS_PAD;
+        regrow(&st, &mut self.pos, 3 * cap, 3 * n)?;
+        regrow(&st, &mut self.velrho, 4 * (cap + pad), 4 * n)?;
+        regrow(&st, &mut self.prev, 4 * (cap + pad), 4 * n)?;
+        regrow(&st, &mut self.idp, cap, n)?;
+        regrow(&st, &mut self.out, cap, n)?;
+        regrow(&st, &mut self.posc, 4 * (cap + pad), 0)?;
+        regrow(&st, &mut self.acear, 3 * cap, 0)?;
+        regrow(&st, &mut self.key, cap, 0)?;
+        regrow(&st, &mut self.perm, cap, 0)?;
+        regrow(&st, &mut self.s_u8, cap, 0)?;
+        regrow(&st, &mut self.partial, 3 * super::partial_blocks(cap), 0)?;
+        regrow(&st, &mut self.window.boxes, super::cells::box_words(cap), 0)?;
+        if self.mp.is_some() {
+            regrow(&st, &mut self.viscdt, cap, 0)?;
+        }
+        if let Some(m) = self.mp.as_mut() {
+            let csf = if m.csf { cap } else { 0 };
+            regrow(&st, &mut m.phase, cap, n)?;
+            regrow(&st, &mut m.press, cap, 0)?;
+            regrow(&st, &mut m.colour, 2 * csf, 0)?;
+            regrow(&st, &mut m.gradc, 4 * csf, 0)?;
+        }
+        let per = self.per.as_mut().expect("periodic state");
+        regrow(&st, &mut per.copy, cap, n)?;
+        regrow(&st, &mut per.count, cap + 2, n + 2)?;
+        regrow(&st, &mut per.block_sum, (cap + 1).div_ceil(1024), 0)?;
+        self.cap = cap;
+        Ok(())
+    }
+}
