@@ -19,11 +19,12 @@ __device__ __forceinline__ void periodic_wrap(const PeriodicConsts& c, double q[
     }
 }
 
-// The twin of periodic_images: the copies of a particle at q (inside [lo, hi)), in the same
-// order; writes them to img and returns how many (at most PERIODIC_MAX_IMAGES).
+// The twin of all_periodic_images: every copy of a particle at q (inside [lo, hi)) by the band
+// rule, in the same order; writes them to img and returns how many (at most
+// PERIODIC_MAX_IMAGES).
 #define PERIODIC_MAX_IMAGES 7
-__device__ __forceinline__ int periodic_images(const PeriodicConsts& c, const double q[3],
-                                               double img[PERIODIC_MAX_IMAGES][3]) {
+__device__ __forceinline__ int all_periodic_images(const PeriodicConsts& c, const double q[3],
+                                                   double img[PERIODIC_MAX_IMAGES][3]) {
     int n = 0;
     for (int k = 0; k < 3; k++) {
         if (!c.axes[k]) continue;
@@ -42,6 +43,23 @@ __device__ __forceinline__ int periodic_images(const PeriodicConsts& c, const do
         }
     }
     return n;
+}
+
+// The twin of periodic_images: the copies of all_periodic_images inside the box keep_min ..
+// keep_max, in their order, moved to the front of img; returns how many.
+__device__ __forceinline__ int periodic_images(const PeriodicConsts& c, const double q[3],
+                                               double img[PERIODIC_MAX_IMAGES][3]) {
+    const int n = all_periodic_images(c, q, img);
+    int kept = 0;
+    for (int m = 0; m < n; m++) {
+        bool in = true;
+        for (int a = 0; a < 3; a++) in = in && img[m][a] >= c.keep_min[a] && img[m][a] <= c.keep_max[a];
+        if (in) {
+            for (int a = 0; a < 3; a++) img[kept][a] = img[m][a];
+            kept++;
+        }
+    }
+    return kept;
 }
 
 // count[i + 1] for particle i < n: 0 for a copy of the last sort, else 1 plus its copies

@@ -1084,3 +1084,4 @@ extern "C" __global__ void update_symplectic_cor(const SphParams p, double dt, c
 #include "flume.cuh"
 #include "mdbc.cuh"
 #include "periodic.cuh"
+#include "sps.cuh"

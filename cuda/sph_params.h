@@ -151,6 +151,9 @@ typedef struct PeriodicConsts {
     double inc[3][3];
     /** Width of the band of copies along each face: the support 2h. */
     double band;
+    /** The box copies are kept in (the run's domain). */
+    double keep_min[3];
+    double keep_max[3];
     /** 1 for a periodic axis. */
     int axes[3];
     int _pad;

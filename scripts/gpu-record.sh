@@ -10,7 +10,10 @@
 # boundaries (`periodic`: the periodic step against the same particles without periodicity by
 # bench-periodic-speed.sh on PeriodicChannel2D at 0.25 M and 1 M particles, the Poiseuille
 # start-up of Poiseuille2D against the series, and the periodic examples 02_Periodicity and
-# 06_Wavemaker to their TimeMax by examples-timemax.sh). Each step's output goes to OUT (default
+# 06_Wavemaker to their TimeMax by examples-timemax.sh), and laminar+SPS (`sps`: its step
+# against the laminar step of the 2-D dam break at 1 M particles by bench-variant-speed.sh,
+# and the Poiseuille example 15 to its TimeMax, its profile against the series). Each step's
+# output goes to OUT (default
 # bench-out/record) as it runs, so a stopped run keeps what it did; the steps listed in STEPS
 # (default "check bitwise ab table"; also twophase, accuracy) run in that order.
 # Usage: scripts/gpu-record.sh BIN [BASE]
@@ -41,15 +44,24 @@ for step in ${STEPS:-check bitwise ab table}; do
     periodic) ex=${EXAMPLES:-../shared/dsph-examples}
       : >"$out/periodic-speed.txt"
       for dp in 0.0004 0.0002; do
-        OUT=/tmp/sphyrna-periodic scripts/bench-periodic-speed.sh "$bin" cases/PeriodicChannel2D_Def.xml $dp 0.003 --gpu 3 2>&1 | tee -a "$out/periodic-speed.txt"
+        OUT=/tmp/sphyrna-periodic scripts/bench-variant-speed.sh "$bin" cases/PeriodicChannel2D_Def.xml $dp 0.003 --gpu 3 \
+          periodic: 'open:/Periodic/d' 2>&1 | tee -a "$out/periodic-speed.txt"
       done
       rm -rf /tmp/sphyrna-poiseuille
       "$bin" run cases/Poiseuille2D_Def.xml /tmp/sphyrna-poiseuille --gpu -q
       { grep -E '^(Backend|Steps|Total runtime)' /tmp/sphyrna-poiseuille/Run.out
         "$bin" poiseuille cases/Poiseuille2D_Def.xml /tmp/sphyrna-poiseuille --z0 0 --gap 1e-3; } 2>&1 | tee "$out/poiseuille.txt"
       EXAMPLES=$ex SOLVER_FLAGS= OUT=/tmp/sphyrna-periodic scripts/examples-timemax.sh "$bin" --gpu \
-        "main/02_Periodicity/CasePeriodicity main/06_Wavemaker/CaseWavemaker" 2>&1 | tee "$out/periodic-examples.txt" ;;
-    *) echo "unknown step $step (check, bitwise, ab, table, twophase, accuracy, mdbc, periodic)" ;;
+        "${PERIODIC_EXAMPLES:-main/02_Periodicity/CasePeriodicity main/06_Wavemaker/CaseWavemaker}" 2>&1 | tee "$out/periodic-examples.txt" ;;
+    sps) ex=${EXAMPLES:-../shared/dsph-examples}
+      lam='s/"ViscoTreatment" value="1"/"ViscoTreatment" value="3"/;s/"Visco" value="[^"]*"/"Visco" value="1e-6"/'
+      OUT=/tmp/sphyrna-sps scripts/bench-variant-speed.sh "$bin" cases/DamBreak2D_Def.xml 0.0014 0.005 --gpu 3 \
+        "sps:${lam/value=\"3\"/value=\"2\"}" "laminar:$lam" 2>&1 | tee "$out/sps-speed.txt"
+      EXAMPLES=$ex SOLVER_FLAGS= TOUT=0.01 OUT=/tmp/sphyrna-sps scripts/examples-timemax.sh "$bin" --gpu \
+        "main/15_Poiseuille/CasePoiseuille" 2>&1 | tee "$out/sps-examples.txt"
+      "$bin" poiseuille "$ex/v5.2/main/15_Poiseuille/CasePoiseuille_Def.xml" /tmp/sphyrna-sps/examples-timemax/out_CasePoiseuille \
+        --z0 -0.0005 --gap 1e-3 2>&1 | tee "$out/sps-poiseuille.txt" ;;
+    *) echo "unknown step $step (check, bitwise, ab, table, twophase, accuracy, mdbc, periodic, sps)" ;;
   esac
 done
 echo "== done $(date -u +%H:%M:%S)"

@@ -423,16 +423,19 @@ fn mdbc_check() -> Result<bool> {
 }
 
 /// A box periodic along all three axes, with offsets on each (an inclined and sheared
-/// periodicity), its band a fifth of the shortest period: corners have up to 7 copies.
+/// periodicity), its band a fifth of the shortest period: corners have up to 7 copies, and
+/// the copies kept within 1.5 bands beyond the faces (those the offsets move farther dropped).
 pub fn periodic_check_box() -> crate::neighbour::periodic::Periodic {
-    crate::neighbour::periodic::Periodic::new(
+    let p = crate::neighbour::periodic::Periodic::new(
         [true, true, true],
         [[0.0, 0.05, -0.1], [0.02, 0.0, 0.03], [0.07, -0.04, 0.0]],
         [0.0, -0.2, 0.1],
         [0.99, 0.29, 0.69],
         0.01,
         0.1,
-    )
+    );
+    let (min, max) = (p.lo.map(|v| v - 0.15), p.hi.map(|v| v + 0.15));
+    p.within(min, max)
 }
 
 /// Random positions in and around `per`'s box (a tenth of a period beyond each face), 4
@@ -493,6 +496,107 @@ fn periodic_check() -> Result<bool> {
 
 #[cfg(not(sphyrna_cuda))]
 fn periodic_check() -> Result<bool> {
+    pair_check()
+}
+
+/// Random rows of 24 floats for the SPS twins (the layout of `sps_check` in cuda/sps.cuh):
+/// masses, volumes and densities of water particles, the model's constants at dp 0.01,
+/// kernel gradients, velocity differences, stress sums and strain rates of the scales of a
+/// dam break.
+pub fn random_sps_inputs(n: usize) -> Vec<f32> {
+    let mut r = Rng(0x0005_b5a1_7e57);
+    let c = crate::physics::sps::SpsConsts::new(0.01, false);
+    let mut v = Vec::with_capacity(24 * n);
+    for _ in 0..n {
+        let mut u = |lo: f32, hi: f32| lo + (hi - lo) * r.next();
+        let rho = u(950.0, 1050.0);
+        v.extend([0.1, 0.1 / rho, rho, c.smag, c.blin]);
+        (0..3).for_each(|_| v.push(u(-2e4, 2e4)));
+        (0..3).for_each(|_| v.push(u(-2.0, 2.0)));
+        (0..6).for_each(|_| v.push(u(-1e-5, 1e-5)));
+        (0..6).for_each(|_| v.push(u(-50.0, 50.0)));
+        v.push(0.0);
+    }
+    v
+}
+
+/// The CPU value of `sps_check` for one row (src/physics/sps.rs).
+pub fn cpu_sps_check(a: &[f32]) -> [f32; 15] {
+    use crate::physics::sps::{
+        SpsConsts, sps_strain_pair, sps_stress_acceleration, sps_tau_over_rho2,
+    };
+    let g = [a[5], a[6], a[7]];
+    let t: [f32; 6] = std::array::from_fn(|k| a[11 + k]);
+    let s: [f32; 6] = std::array::from_fn(|k| a[17 + k]);
+    let acc = sps_stress_acceleration(a[0], &t, g);
+    let ds = sps_strain_pair(a[1], [a[8], a[9], a[10]], g);
+    let tau = sps_tau_over_rho2(
+        &s,
+        a[2],
+        &SpsConsts {
+            smag: a[3],
+            blin: a[4],
+        },
+    );
+    let mut o = [0.0; 15];
+    o[..3].copy_from_slice(&acc);
+    o[3..9].copy_from_slice(&ds);
+    o[9..].copy_from_slice(&tau);
+    o
+}
+
+/// The SPS twins on random rows: relative differences within float rounding.
+#[cfg(sphyrna_cuda)]
+fn sps_check() -> Result<bool> {
+    let n = 100_000;
+    let input = random_sps_inputs(n);
+    let gpu = crate::backend::cuda::gpu_sps_check(&input, 0)?;
+    let names = [
+        "sps_stress_acceleration",
+        "sps_strain_pair",
+        "sps_tau_over_rho2",
+    ];
+    let mut worst = [0f32; 3];
+    for t in 0..n {
+        let c = cpu_sps_check(&input[24 * t..24 * t + 24]);
+        let g = &gpu[15 * t..15 * t + 15];
+        let row = &input[24 * t..24 * t + 24];
+        // The acceleration is a sum of products that may cancel: its difference is taken
+        // relative to the size of its terms, m_j (sum |T|) max |g|; the others relative to
+        // the row's largest output.
+        let g_max = row[5..8].iter().fold(0f32, |m, v| m.max(v.abs()));
+        let terms = row[0] * row[11..17].iter().map(|v| v.abs()).sum::<f32>() * g_max;
+        for (k, range) in [(0, 0..3), (1, 3..9), (2, 9..15)] {
+            let largest = c[range.clone()]
+                .iter()
+                .fold(1e-30f32, |m, v| m.max(v.abs()));
+            let scale = if k == 0 { terms.max(1e-30) } else { largest };
+            for q in range {
+                worst[k] = worst[k].max((c[q] - g[q]).abs() / scale);
+            }
+        }
+    }
+    let mut ok = true;
+    for k in 0..3 {
+        ok &= line(
+            worst[k] < 1e-6,
+            &format!("SPS twin {} ({n} random rows)", names[k]),
+            format!(
+                "max difference {:.2e} of the {}",
+                worst[k],
+                if k == 0 {
+                    "terms' size"
+                } else {
+                    "row's largest"
+                }
+            ),
+        );
+    }
+    Ok(ok)
+}
+
+#[cfg(not(sphyrna_cuda))]
+fn sps_check() -> Result<bool> {
     pair_check()
 }
 
@@ -662,29 +766,43 @@ pub fn gpu_check(cases: &Path) -> Result<bool> {
     ok &= damping_check()?;
     ok &= mdbc_check()?;
     ok &= periodic_check()?;
-    for (file, dp, steps) in [
-        ("DamBreak2D_Def.xml", 0.01, 100),
-        ("DamBreak2D_mDBC_Def.xml", 0.01, 100),
-        ("Spheric2_Def.xml", 0.04, 100),
-        ("Droplet2D_Def.xml", 0.0005, 100),
-        ("DamBreakAir2D_Def.xml", 0.02, 100),
-        ("WaveFlume2D_Def.xml", 0.04, 300),
-        ("DeckImpact2D_Air_Def.xml", 0.04, 100),
-        ("PeriodicChannel2D_Def.xml", 0.01, 600),
-        ("Poiseuille2D_Def.xml", 5e-5, 300),
+    ok &= sps_check()?;
+    // The last field: run with laminar+SPS viscosity (ViscoTreatment=2, Visco 1e-6).
+    for (file, dp, steps, sps) in [
+        ("DamBreak2D_Def.xml", 0.01, 100, false),
+        ("DamBreak2D_mDBC_Def.xml", 0.01, 100, false),
+        ("Spheric2_Def.xml", 0.04, 100, false),
+        ("Droplet2D_Def.xml", 0.0005, 100, false),
+        ("DamBreakAir2D_Def.xml", 0.02, 100, false),
+        ("WaveFlume2D_Def.xml", 0.04, 300, false),
+        ("DeckImpact2D_Air_Def.xml", 0.04, 100, false),
+        ("PeriodicChannel2D_Def.xml", 0.01, 600, false),
+        ("Poiseuille2D_Def.xml", 5e-5, 300, false),
+        ("DamBreak2D_Def.xml", 0.01, 100, true),
+        ("Spheric2_Def.xml", 0.04, 100, true),
+        ("PeriodicChannel2D_Def.xml", 0.01, 600, true),
     ] {
-        let c = case::load(
+        let mut c = case::load(
             &cases.join(file),
             &Overrides {
                 dp: Some(dp),
                 ..Default::default()
             },
         )?;
+        if sps {
+            c.params.sps = true;
+            c.params.visco_kind = crate::case::params::ViscoKind::Laminar;
+            c.params.visco = 1e-6;
+        }
         let setup = Setup::new(&c);
         let (cpu, tc) = run_steps(Device::Cpu, &setup, &c, steps)?;
         let (gpu, tg) = run_steps(Device::Gpu(0), &setup, &c, steps)?;
         let (gpu2, _) = run_steps(Device::Gpu(0), &setup, &c, steps)?;
-        let name = file.trim_end_matches("_Def.xml");
+        let name = format!(
+            "{}{}",
+            file.trim_end_matches("_Def.xml"),
+            if sps { "+SPS" } else { "" }
+        );
         match deviation(&cpu, &gpu) {
             Some((dx, dv, dr)) => {
                 ok &= line(

@@ -74,6 +74,7 @@ pub fn formulation_lines(case: &Case, s: &Setup) -> Vec<String> {
             "Viscosity: {}, Visco={} ViscoBoundFactor={}",
             match p.visco_kind {
                 ViscoKind::Artificial => "Artificial (Monaghan 1992, Annu. Rev. Astron. Astrophys. 30:543-574, doi:10.1146/annurev.aa.30.090192.002551)",
+                ViscoKind::Laminar if p.sps => "Laminar (Lo & Shao 2002, Appl. Ocean Res. 24:275-286, doi:10.1016/S0141-1187(03)00002-6) + SPS turbulence (Dalrymple & Rogers 2006, Coastal Eng. 53:141-147, doi:10.1016/j.coastaleng.2005.10.004; Smagorinsky 0.12, Blinn 0.0066)",
                 ViscoKind::Laminar => "Laminar (Lo & Shao 2002, Appl. Ocean Res. 24:275-286, doi:10.1016/S0141-1187(03)00002-6)",
             },
             fmt_g(p.visco),

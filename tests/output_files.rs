@@ -262,13 +262,27 @@ fn assert_same_parts(a: &Path, b: &Path, parts: std::ops::RangeInclusive<u32>) {
 
 /// A periodic run resumed from a PART continues bit for bit: the copies are rebuilt from
 /// the Part file's particles, and each cell's particles and copies are ordered by id, as in
-/// the run not stopped.
+/// the run not stopped. With laminar+SPS viscosity (ViscoTreatment=2), whose stresses the
+/// restart file keeps.
 #[test]
-fn a_periodic_restart_continues_bit_for_bit() {
+fn a_periodic_sps_restart_continues_bit_for_bit() {
     let a = out_dir("periodic-restart");
     let b = out_dir("periodic-straight");
+    let src = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/PeriodicChannel2D_Def.xml"),
+    )
+    .unwrap()
+    .replace(
+        r#"key="ViscoTreatment" value="1""#,
+        r#"key="ViscoTreatment" value="2""#,
+    )
+    .replace(r#"key="Visco" value="0.01""#, r#"key="Visco" value="1e-6""#);
+    let dir = out_dir("periodic-sps");
+    std::fs::create_dir_all(&dir).unwrap();
+    let def = dir.join("PeriodicChannelSps_Def.xml");
+    std::fs::write(&def, src).unwrap();
     let channel = |out: &Path, tmax: f64, restart: bool| RunOptions {
-        case: Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/PeriodicChannel2D_Def.xml"),
+        case: def.clone(),
         overrides: Overrides {
             tmax: Some(tmax),
             tout: Some(0.02),
@@ -284,9 +298,11 @@ fn a_periodic_restart_continues_bit_for_bit() {
         log.contains("Periodic boundaries") && log.contains("bit for bit"),
         "{log}"
     );
+    assert!(log.contains("SPS turbulence"), "{log}");
     assert_same_parts(&a, &b, 5..=10);
     std::fs::remove_dir_all(&a).ok();
     std::fs::remove_dir_all(&b).ok();
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 /// A run killed while appending to `PartInfo.ibi4` leaves its last record torn: `--restart`

@@ -67,7 +67,8 @@ fn a_layer_crossing_the_faces_keeps_its_particles_and_stays_uniform() {
     std::fs::remove_dir_all(&out).ok();
 }
 
-/// Start-up of plane Poiseuille flow, 20 particles across the gap (validation.md §3): within
+/// Start-up of plane Poiseuille flow, 20 particles across the gap (validation.md §3), laminar
+/// and laminar+SPS: within
 /// 2 % of the series' steady maximum at t = 0.0225 s, and at steady state within 14 %: DBC's
 /// no-slip lies 0.66 dp beyond the fluid's edge instead of dp/2 (BENCHMARKS.md, "Periodic
 /// boundaries"). The profile is symmetric about mid-gap to 1e-3 of the maximum.
@@ -97,7 +98,43 @@ fn poiseuille_start_up_follows_the_series() {
             19 - k
         );
     }
+    // Laminar+SPS: at Re = 0.025 the eddy viscosity (C_s Delta)^2 |S| is 1e-6 of nu, and the
+    // profile at t = 0.1125 s is the laminar one to 1e-4 of the maximum.
+    let src = std::fs::read_to_string(case_path("Poiseuille2D_Def.xml"))
+        .unwrap()
+        .replace(
+            r#"key="ViscoTreatment" value="3""#,
+            r#"key="ViscoTreatment" value="2""#,
+        );
+    let sps_out = out_dir("poiseuille-sps");
+    std::fs::create_dir_all(&sps_out).unwrap();
+    let def = sps_out.join("PoiseuilleSps_Def.xml");
+    std::fs::write(&def, src).unwrap();
+    let mut o = opts(
+        "Poiseuille2D_Def.xml",
+        &sps_out.join("run"),
+        0.1125,
+        0.0225,
+        false,
+    );
+    o.case = def;
+    run(&o).unwrap();
+    let laminar = profile(&files[5], &ch, 5e-5).unwrap();
+    let last = part_files(&sps_out.join("run")).unwrap();
+    let sps = profile(last.last().unwrap(), &ch, 5e-5).unwrap();
+    assert!(
+        (laminar.time - sps.time).abs() < 1e-9,
+        "{} {}",
+        laminar.time,
+        sps.time
+    );
+    for (a, b) in laminar.layers.iter().zip(&sps.layers) {
+        assert!((a.1 - b.1).abs() < 1e-4 * vmax, "laminar {a:?} SPS {b:?}");
+    }
+    let log = std::fs::read_to_string(sps_out.join("run/Run.out")).unwrap();
+    assert!(log.contains("SPS turbulence"), "{log}");
     std::fs::remove_dir_all(&out).ok();
+    std::fs::remove_dir_all(&sps_out).ok();
 }
 
 /// The channel with its periodic key's line replaced by `line`, loaded: its error.

@@ -34,6 +34,9 @@ pub struct StepState {
     pub prev_rho: Vec<f32>,
     /// Times dt fell below DtMin so far.
     pub dt_modified: u64,
+    /// SPS: each particle's tau/rho^2 (xx, xy, xz, yy, yz, zz), in the snapshot's order;
+    /// empty without SPS (and where not known: then zero, as at the start of a run).
+    pub sps_tau: Vec<[f32; 6]>,
 }
 
 /// A particle excluded during the run (formats.md §2.7).

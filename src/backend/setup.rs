@@ -49,6 +49,8 @@ pub struct Setup {
     pub mdbc: Option<MdbcSetup>,
     /// Periodic boundaries; None: no copies, no wrap, no pass.
     pub periodic: Option<crate::neighbour::periodic::Periodic>,
+    /// The SPS turbulence model (`ViscoTreatment = 2`); None: no stress array, no pass.
+    pub sps: Option<crate::physics::sps::SpsConsts>,
 }
 
 /// What the mDBC pass needs (numerics.md A11.2).
@@ -76,12 +78,13 @@ impl Setup {
         let (mut map_min, mut map_max) = case.domain.resolve(lo, hi, h, c.data2d);
         // Periodic axes: the faces, widened by the band of copies (DualSPHysics widens its
         // map by the kernel support there); <simulationdomain> does not move them.
-        let periodic = case.periodic().ok().flatten();
-        if let Some(per) = &periodic {
+        let mut periodic = case.periodic().ok().flatten();
+        if let Some(per) = &mut periodic {
             for k in (0..3).filter(|&k| per.axes[k]) {
                 map_min[k] = per.lo[k] - per.band;
                 map_max[k] = per.hi[k] + per.band;
             }
+            *per = per.within(map_min, map_max);
         }
         let cell = 2.0 * h;
         let grid = CellGrid::new(map_min, map_max, cell, CELL_REACH, c.data2d);
@@ -153,6 +156,9 @@ impl Setup {
                 _ => None,
             },
             periodic,
+            sps: p
+                .sps
+                .then(|| crate::physics::sps::SpsConsts::new(c.dp, c.data2d)),
         }
     }
 }

@@ -483,6 +483,12 @@ pub fn apply_overrides(c: &mut Case, ov: &Overrides) -> Result<()> {
     c.constants.validate(&c.source)?;
     c.check_domain_size()?;
     c.periodic()?;
+    if c.params.sps && c.multiphase().is_some() {
+        return Err(Error::case(
+            &c.source,
+            "ViscoTreatment=2 (laminar+SPS) with the two-phase model is not supported (use 3, laminar)",
+        ));
+    }
     let (lo, hi) = (c.params.rhop_out_min, c.params.rhop_out_max);
     if c.multiphase().is_none() && !(lo..=hi).contains(&c.constants.rhop0) {
         return Err(Error::case(

@@ -74,6 +74,9 @@ pub struct Params {
     pub mdbc_corrector: bool,
     /// Periodic axes and their offsets as the keys give them (numerics.md A13).
     pub periodic: PeriodicKeys,
+    /// `ViscoTreatment = 2`: the SPS turbulence model on top of the laminar viscosity
+    /// (`visco_kind` Laminar; numerics.md A6.3).
+    pub sps: bool,
 }
 
 /// The periodic boundaries a case asks for: `XPeriodicIncY`, `XPeriodicIncZ`,
@@ -203,6 +206,7 @@ impl Default for Params {
             mdbc_threshold: 0.0,
             mdbc_corrector: false,
             periodic: PeriodicKeys::default(),
+            sps: false,
         }
     }
 }
@@ -298,10 +302,8 @@ impl Params {
                         1 => ViscoKind::Artificial,
                         3 => ViscoKind::Laminar,
                         2 => {
-                            return Err(ctx.err(
-                                n,
-                                "ViscoTreatment=2 (laminar+SPS) is not supported; use 1 or 3",
-                            ));
+                            p.sps = true;
+                            ViscoKind::Laminar
                         }
                         k => return Err(ctx.err(n, format!("ViscoTreatment={k} is not 1, 2 or 3"))),
                     }

@@ -25,6 +25,11 @@ pub struct Periodic {
     pub inc: [[f64; 3]; 3],
     /// Width of the band along each face whose particles have copies: the support 2h.
     pub band: f64,
+    /// The box copies are kept in (the run's domain; unbounded until `within` sets it): a
+    /// copy that an offset moves out of it has no neighbour (02_Periodicity's step wall,
+    /// 0.3 m high, would have copies 0.3 m below the bed).
+    pub keep_min: [f64; 3],
+    pub keep_max: [f64; 3],
 }
 
 /// Ghost copies of one particle at most: one a subset of three axes, the empty one aside.
@@ -52,7 +57,16 @@ impl Periodic {
             hi,
             inc,
             band,
+            keep_min: [f64::NEG_INFINITY; 3],
+            keep_max: [f64::INFINITY; 3],
         }
+    }
+
+    /// The same with copies kept only inside the box `min..=max` (the run's domain).
+    pub fn within(mut self, min: [f64; 3], max: [f64; 3]) -> Self {
+        self.keep_min = min;
+        self.keep_max = max;
+        self
     }
 
     /// The kernels' parameter block (cuda/sph_params.h `PeriodicConsts`).
@@ -62,6 +76,8 @@ impl Periodic {
             hi: self.hi,
             inc: self.inc,
             band: self.band,
+            keep_min: self.keep_min,
+            keep_max: self.keep_max,
             axes: self.axes.map(|a| a as i32),
             _pad: 0,
         }
@@ -102,10 +118,27 @@ pub fn periodic_wrap(per: &Periodic, mut pos: [f64; 3]) -> [f64; 3] {
 /// The ghost copies of a particle at `pos` (inside [lo, hi)): for each periodic axis in
 /// order x, y, z, every position found so far (the particle and its earlier copies) within
 /// `band` of the axis's lower face gets a copy moved by -inc (to beyond the upper face), and
-/// within `band` of the upper face one moved by +inc. Writes them to `out` in that order and
-/// returns how many (at most [`MAX_IMAGES`]).
+/// within `band` of the upper face one moved by +inc. Writes those inside the box
+/// `keep_min..=keep_max` to `out` in that order and returns how many (at most
+/// [`MAX_IMAGES`]); the others still make their own copies along later axes (a copy moved out
+/// by one axis's offset may come back in by another's period).
 #[inline]
 pub fn periodic_images(per: &Periodic, pos: [f64; 3], out: &mut [[f64; 3]; MAX_IMAGES]) -> usize {
+    let mut all = [[0.0; 3]; MAX_IMAGES];
+    let n = all_periodic_images(per, pos, &mut all);
+    let mut kept = 0usize;
+    for q in &all[..n] {
+        if (0..3).all(|a| q[a] >= per.keep_min[a] && q[a] <= per.keep_max[a]) {
+            out[kept] = *q;
+            kept += 1;
+        }
+    }
+    kept
+}
+
+/// Every copy of `pos` by the band rule of [`periodic_images`], inside the domain or not.
+#[inline]
+fn all_periodic_images(per: &Periodic, pos: [f64; 3], out: &mut [[f64; 3]; MAX_IMAGES]) -> usize {
     let mut n = 0usize;
     for k in 0..3 {
         if !per.axes[k] {
@@ -178,6 +211,16 @@ mod tests {
         // Near the upper face: a copy below the lower one.
         assert_eq!(periodic_images(&p, [0.9, 0.0, 0.5], &mut out), 1);
         assert!((out[0][0] + 0.1).abs() < 1e-12 && (out[0][2] - 0.8).abs() < 1e-12);
+    }
+
+    #[test]
+    fn copies_an_offset_moves_out_of_the_domain_are_dropped() {
+        let p = channel().within([-0.2, 0.0, 0.0], [1.2, 0.0, 1.0]);
+        let mut out = [[0.0; 3]; MAX_IMAGES];
+        // z + 0.3 beyond the top at the upper face; z - 0.3 below the bed at the lower one.
+        assert_eq!(periodic_images(&p, [0.9, 0.0, 0.8], &mut out), 0);
+        assert_eq!(periodic_images(&p, [0.1, 0.0, 0.2], &mut out), 0);
+        assert_eq!(periodic_images(&p, [0.1, 0.0, 0.5], &mut out), 1);
     }
 
     #[test]

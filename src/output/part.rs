@@ -376,9 +376,10 @@ impl PartWriter {
             .set("PeriZinc", Value::Double3(pinc[2]))
             .set(
                 "ViscoType",
-                Value::Uint(match p.visco_kind {
-                    crate::case::params::ViscoKind::Artificial => 1,
-                    crate::case::params::ViscoKind::Laminar => 3,
+                Value::Uint(match (p.visco_kind, p.sps) {
+                    (crate::case::params::ViscoKind::Artificial, _) => 1,
+                    (crate::case::params::ViscoKind::Laminar, true) => 2,
+                    (crate::case::params::ViscoKind::Laminar, false) => 3,
                 }),
             )
             .set("ViscoValue", Value::Float(p.visco as f32))

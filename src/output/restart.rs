@@ -1,9 +1,9 @@
 //! What a run needs, beyond its Part file, to continue bit for bit from a PART:
 //! `data/PartRestart_XXXX.bi4`, a JBinaryData file (code `JPartRestartBi4`) that DualSPHysics's
 //! tools never read (they open `Part_XXXX.bi4` by name). A Part file holds positions in single
-//! precision (unless `SavePosDouble`), and neither Verlet's state n-1, nor the integrator's
-//! counters, nor the gauges' schedules; this file holds those, its arrays in the Part file's
-//! order (the backend's), with the ids to check that order against.
+//! precision (unless `SavePosDouble`), and neither Verlet's state n-1, nor the SPS stresses,
+//! nor the integrator's counters, nor the gauges' schedules; this file holds those, its
+//! arrays in the Part file's order (the backend's), with the ids to check that order against.
 //!
 //! Only the newest is kept: PART k's is written before `Part_k.bi4` and PART k-1's removed
 //! after it, so wherever a run stops, its last whole Part file has its own beside it.
@@ -58,6 +58,10 @@ pub fn write(
     if !st.prev_vel.is_empty() {
         root.array("VelPre", Array::Float3(st.prev_vel.clone()))
             .array("RhopPre", Array::Float(st.prev_rho.clone()));
+    }
+    if !st.sps_tau.is_empty() {
+        let t = st.sps_tau.iter().flatten().copied().collect();
+        root.array("SpsTauRho2", Array::Float(t));
     }
     // The byte counts as doubles: exact to 2^53 bytes.
     let g = &extra.gauges;
@@ -164,6 +168,14 @@ pub fn read(
             ));
         }
     };
+    let sps_tau = match r.get_array("SpsTauRho2") {
+        Some(Array::Float(t)) if t.len() == 6 * idp.len() => t
+            .chunks_exact(6)
+            .map(|c| std::array::from_fn(|k| c[k]))
+            .collect(),
+        None => Vec::new(),
+        _ => return Err(bad("array 'SpsTauRho2' is not of 6 Np floats".into())),
+    };
     let dt_next = r.get_f64("DtNext").map_err(bad)?;
     if !(dt_next.is_finite() && dt_next >= 0.0) {
         return Err(bad(format!("DtNext = {dt_next} is not a time step")));
@@ -197,6 +209,7 @@ pub fn read(
                 prev_vel,
                 prev_rho,
                 dt_modified: r.get_u64("DtModified").map_err(bad)?,
+                sps_tau,
             },
             gauges,
         },
@@ -224,6 +237,7 @@ mod tests {
                 prev_vel: vec![[1.0, 2.0, 3.0]; 3],
                 prev_rho: vec![999.5, 1000.5, 1001.0],
                 dt_modified: 4,
+                sps_tau: vec![[1.0, -2.0, 3.5e-3, 4.0, 5.0, 6.0]; 3],
             },
             gauges: vec![
                 GaugeMark {

@@ -432,13 +432,16 @@ pub struct PeriodicConsts {
     pub inc: [[f64; 3usize]; 3usize],
     /// Width of the band of copies along each face: the support 2h.
     pub band: f64,
+    /// The box copies are kept in (the run's domain).
+    pub keep_min: [f64; 3usize],
+    pub keep_max: [f64; 3usize],
     /// 1 for a periodic axis.
     pub axes: [::std::os::raw::c_int; 3usize],
     pub _pad: ::std::os::raw::c_int,
 }
 #[allow(clippy::unnecessary_operation, clippy::identity_op)]
 const _: () = {
-    ["Size of PeriodicConsts"][::std::mem::size_of::<PeriodicConsts>() - 144usize];
+    ["Size of PeriodicConsts"][::std::mem::size_of::<PeriodicConsts>() - 192usize];
     ["Alignment of PeriodicConsts"][::std::mem::align_of::<PeriodicConsts>() - 8usize];
     [
         "Offset of field: PeriodicConsts::lo",
@@ -453,9 +456,15 @@ const _: () = {
         "Offset of field: PeriodicConsts::band",
     ][::std::mem::offset_of!(PeriodicConsts, band) - 120usize];
     [
+        "Offset of field: PeriodicConsts::keep_min",
+    ][::std::mem::offset_of!(PeriodicConsts, keep_min) - 128usize];
+    [
+        "Offset of field: PeriodicConsts::keep_max",
+    ][::std::mem::offset_of!(PeriodicConsts, keep_max) - 152usize];
+    [
         "Offset of field: PeriodicConsts::axes",
-    ][::std::mem::offset_of!(PeriodicConsts, axes) - 128usize];
+    ][::std::mem::offset_of!(PeriodicConsts, axes) - 176usize];
     [
         "Offset of field: PeriodicConsts::_pad",
-    ][::std::mem::offset_of!(PeriodicConsts, _pad) - 140usize];
+    ][::std::mem::offset_of!(PeriodicConsts, _pad) - 188usize];
 };

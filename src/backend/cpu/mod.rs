@@ -21,6 +21,7 @@ mod multiphase;
 mod neighbours;
 mod periodic;
 mod probes;
+mod sps;
 mod symmetric;
 
 use boundary::bound_continuity;
@@ -76,6 +77,7 @@ pub struct CpuBackend {
     scratch_s: Vec<PreState>,
     scratch_i: Vec<u32>,
     scratch_u8: Vec<u8>,
+    scratch_t: Vec<crate::physics::sps::Sym3>,
     time: f64,
     verlet_count: u32,
     dt_next: f64,
@@ -89,6 +91,9 @@ pub struct CpuBackend {
     mdbc_rho: Vec<f32>,
     /// 1 for a periodic copy (`periodic`), one a particle; empty without periodic boundaries.
     ghost: Vec<u8>,
+    /// SPS: each particle's tau/rho^2, and the next interaction's (empty without SPS).
+    tau: Vec<crate::physics::sps::Sym3>,
+    tau_next: Vec<crate::physics::sps::Sym3>,
 }
 
 struct Forces {
@@ -157,6 +162,7 @@ impl CpuBackend {
             scratch_s: Vec::new(),
             scratch_i: Vec::new(),
             scratch_u8: Vec::new(),
+            scratch_t: Vec::new(),
             time,
             verlet_count: st.verlet_count,
             dt_next: st.dt_next,
@@ -166,6 +172,12 @@ impl CpuBackend {
             motion: crate::motion::Motion::new(s.bodies.clone(), time),
             mdbc_rho: Vec::new(),
             ghost: Vec::new(),
+            tau: match (&s.sps, st.sps_tau.len() == np) {
+                (None, _) => Vec::new(),
+                (Some(_), true) => st.sps_tau.clone(),
+                (Some(_), false) => vec![[0.0; 6]; np],
+            },
+            tau_next: Vec::new(),
             s,
         };
         if b.s.mp.is_some() {
@@ -238,6 +250,9 @@ impl CpuBackend {
         gather(&mut self.idp, &perm, 0, &mut self.scratch_i);
         if !self.ghost.is_empty() {
             gather(&mut self.ghost, &perm, 0, &mut self.scratch_u8);
+        }
+        if !self.tau.is_empty() {
+            gather(&mut self.tau, &perm, 0, &mut self.scratch_t);
         }
         if !self.m1.is_empty() {
             gather(&mut self.m1, &perm, 0, &mut self.scratch_v);
@@ -313,6 +328,9 @@ impl CpuBackend {
         if !self.ghost.is_empty() {
             gather(&mut self.ghost, &perm, npb, &mut self.scratch_u8);
         }
+        if !self.tau.is_empty() {
+            gather(&mut self.tau, &perm, npb, &mut self.scratch_t);
+        }
         if !self.m1.is_empty() {
             gather(&mut self.m1, &perm, npb, &mut self.scratch_v);
         }
@@ -351,6 +369,9 @@ impl CpuBackend {
             if !self.ghost.is_empty() {
                 self.ghost[w] = self.ghost[r];
             }
+            if !self.tau.is_empty() {
+                self.tau[w] = self.tau[r];
+            }
             if let Some(m) = &mut self.mp {
                 m.phase[w] = m.phase[r];
             }
@@ -367,6 +388,9 @@ impl CpuBackend {
         self.idp.truncate(n);
         if !self.ghost.is_empty() {
             self.ghost.truncate(n);
+        }
+        if !self.tau.is_empty() {
+            self.tau.truncate(n);
         }
         if let Some(m) = &mut self.mp {
             m.phase.truncate(n);
@@ -576,6 +600,20 @@ impl CpuBackend {
             &mut self.ar,
             &mut self.near_bound,
         );
+        if let Some(c) = self.s.sps {
+            self.tau_next.resize(p.len(), [0.0; 6]);
+            sps::sps_pass::<K, D3>(
+                p,
+                s,
+                &c,
+                [bc, fc],
+                npb,
+                &self.tau,
+                &mut self.tau_next,
+                &mut self.ace,
+            );
+            std::mem::swap(&mut self.tau, &mut self.tau_next);
+        }
         Forces {
             amax: self.fluid_amax2().sqrt(),
             visc: visc_b.max(visc_f),
@@ -833,6 +871,10 @@ impl Backend for CpuBackend {
                 .map(|i| self.m1[i].rho)
                 .collect(),
             dt_modified: self.dt_modif,
+            sps_tau: (0..self.tau.len())
+                .filter(|&i| !self.is_copy(i))
+                .map(|i| self.tau[i])
+                .collect(),
         }
     }
     fn memory_bytes(&self) -> usize {
@@ -855,6 +897,7 @@ impl Backend for CpuBackend {
             + self.mdbc_rho.len() * 4
             + self.ghost.len()
             + self.scratch_u8.len()
+            + (self.tau.len() + self.tau_next.len() + self.scratch_t.len()) * 24
     }
     fn ncells(&self) -> usize {
         self.s.grid.ncells()

@@ -64,6 +64,7 @@ impl CpuBackend {
         take(&mut self.m1, &src);
         take(&mut self.pre, &src);
         take(&mut self.out, &src);
+        take(&mut self.tau, &src);
         if let Some(m) = &mut self.mp {
             take(&mut m.phase, &src);
         }

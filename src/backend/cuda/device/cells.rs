@@ -303,7 +303,7 @@ impl CudaBackend {
     }
 
     /// The ids and exclusion flags of slots [0, n) by `perm` (through `key` and `s_u8`), the
-    /// phases, and with `copies` the periodic copies' flags.
+    /// phases, with `copies` the periodic copies' flags, and the SPS stresses.
     pub(super) fn gather_ids_and_flags(&mut self, n: u32, copies: bool) -> Result<()> {
         let st = self.stream.clone();
         let c = cfg(n as usize, BS);
@@ -331,6 +331,17 @@ impl CudaBackend {
                 .arg(&mut self.s_u8);
             unsafe { l.launch(c) }?;
             std::mem::swap(arr, &mut self.s_u8);
+        }
+        // The SPS stresses, through the next interaction's (dead until it).
+        if let (Some(a), Some((_, g))) = (self.sps.as_mut(), self.f.sps.as_ref()) {
+            let mut l = g.args(&st);
+            l.arg(&0u32)
+                .arg(&n)
+                .arg(&self.perm)
+                .arg(&a.tau)
+                .arg(&mut a.tau_next);
+            unsafe { l.launch(c) }?;
+            std::mem::swap(&mut a.tau, &mut a.tau_next);
         }
         Ok(())
     }

@@ -94,3 +94,17 @@ pub fn gpu_periodic_check(
     unsafe { l.launch(cfg(n, BS)) }?;
     st.clone_dtoh(&dout).map_err(cu)
 }
+
+/// Evaluates the SPS twins (cuda/sps.cuh `sps_check`) on rows of 24 floats; returns 15 a row:
+/// the stress acceleration, the strain pair and tau/rho^2.
+pub fn gpu_sps_check(input: &[f32], device: usize) -> Result<Vec<f32>> {
+    let (st, f) = check_kernel("sps_check", device)?;
+    let n = input.len() / 24;
+    let din = st.clone_htod(input).map_err(cu)?;
+    let mut dout = st.alloc_zeros::<f32>(15 * n).map_err(cu)?;
+    let n_u = n as u32;
+    let mut l = f.args(&st);
+    l.arg(&n_u).arg(&din).arg(&mut dout);
+    unsafe { l.launch(cfg(n, BS)) }?;
+    st.clone_dtoh(&dout).map_err(cu)
+}

@@ -46,6 +46,8 @@ pub(super) struct Funcs {
     pub(super) mdbc: Option<Kernel>,
     /// The periodic copies' kernels (cuda/periodic.cuh), loaded for periodic cases.
     pub(super) periodic: Option<super::periodic::PeriodicFuncs>,
+    /// The SPS pass and the stresses' gather (cuda/sps.cuh), loaded for laminar+SPS cases.
+    pub(super) sps: Option<(Kernel, Kernel)>,
 }
 
 /// The two-phase kernels (cuda/multiphase.cuh), loaded only for two-phase cases.
@@ -103,6 +105,15 @@ pub fn variant_names(s: &Setup) -> (String, String) {
     (
         format!("fluid_forces_{k}_{v}_ddt{d}_{dim}"),
         format!("bound_continuity_{k}_{dim}"),
+    )
+}
+
+/// The SPS pass's variant (kernel, dimension).
+pub fn sps_variant_name(s: &Setup) -> String {
+    format!(
+        "sps_forces_{}_{}",
+        kernel_name(s.kernel),
+        if s.data2d { "2d" } else { "3d" }
     )
 }
 
@@ -205,7 +216,14 @@ impl Funcs {
                 Some(_) => Some(super::periodic::PeriodicFuncs::load(lf)?),
                 None => None,
             },
+            sps: match &s.sps {
+                Some(_) => Some((lf(&sps_variant_name(s))?, lf("gather_sym3")?)),
+                None => None,
+            },
         };
+        if s.sps.is_some() {
+            kernels = format!("{kernels}, {}", sps_variant_name(s));
+        }
         if s.mdbc.is_some() {
             kernels = format!("{}, {kernels}", mdbc_variant_name(s));
         }

@@ -66,6 +66,7 @@ mod periodic;
 
 pub use checks::{
     gpu_damping_factors, gpu_mdbc_check, gpu_mp_pair_terms, gpu_pair_terms, gpu_periodic_check,
+    gpu_sps_check,
 };
 
 use super::params::{DampingZones, SphParams};
@@ -120,6 +121,9 @@ fn cfg(n: usize, bs: u32) -> LaunchConfig {
     }
 }
 
+/// Device bytes a particle slot of the SPS stresses: tau and the next tau, 6 floats each.
+const SPS_BYTES: usize = 48;
+
 /// Two-phase device arrays: phase (sorted with the particles), and with surface tension the
 /// smoothed colour (C, mark) and grad C.
 struct MpArrays {
@@ -129,6 +133,13 @@ struct MpArrays {
     press: CudaSlice<f32>,
     colour: CudaSlice<f32>,
     gradc: CudaSlice<f32>,
+}
+
+/// The SPS stresses (numerics.md A6.3, cuda/sps.cuh).
+struct SpsArrays {
+    consts: crate::physics::sps::SpsConsts,
+    tau: CudaSlice<f32>,
+    tau_next: CudaSlice<f32>,
 }
 
 pub struct CudaBackend {
@@ -205,6 +216,9 @@ pub struct CudaBackend {
     cap: usize,
     /// Periodic boundaries: the copies' flags and the rebuild's arrays (None without).
     per: Option<periodic::PeriodicState>,
+    /// SPS: tau/rho^2 of every particle (6 floats) and the next interaction's, which is
+    /// also the stresses' gather scratch (None without SPS).
+    sps: Option<SpsArrays>,
     /// Device time per phase of a step by CUDA events (`SPHYRNA_PROFILE=1`, or `=sync` to
     /// wait for the stream at each phase's end; each kernel of the sort is a phase of its own).
     prof: Option<PhaseTimer>,
@@ -253,7 +267,8 @@ impl CudaBackend {
         p.set_window(win);
         let need = device_bytes(cap, nc, s.mp.map(|m| m.csf()))
             + s.periodic
-                .map_or(0, |_| cap * periodic::PeriodicState::PER_SLOT);
+                .map_or(0, |_| cap * periodic::PeriodicState::PER_SLOT)
+            + s.sps.map_or(0, |_| cap * SPS_BYTES);
         let (free, total) = cudarc::driver::result::mem_get_info().map_err(cu)?;
         if need > free {
             return Err(Error::Run(format!(
@@ -381,6 +396,21 @@ impl CudaBackend {
             dt_modif: state.dt_modified,
             np0: np,
             cap,
+            sps: match &s.sps {
+                Some(c) => {
+                    let mut t: Vec<f32> = state.sps_tau.iter().flatten().copied().collect();
+                    if t.len() != 6 * np {
+                        t = vec![0.0; 6 * np];
+                    }
+                    t.resize(6 * cap.max(1), 0.0);
+                    Some(SpsArrays {
+                        consts: *c,
+                        tau: st.clone_htod(&t).map_err(cu)?,
+                        tau_next: af(6 * cap)?,
+                    })
+                }
+                None => None,
+            },
             per: match &s.periodic {
                 Some(per) => Some(periodic::PeriodicState::new(st, per.consts(), cap, npb)?),
                 None => None,
@@ -460,10 +490,12 @@ impl CudaBackend {
             let blocks = self.interaction_single(npb, nf)?;
             self.mark("interaction")?;
             let (a, v, c) = self.reduce_partials(blocks)?;
-            if self.per.is_none() {
+            self.sps_pass(nf)?;
+            if self.per.is_none() && self.sps.is_none() {
                 return Ok((a, v, c));
             }
-            // Their |a| and |v| count the periodic copies: those of the particles alone.
+            // Their |a| and |v| count the periodic copies, or miss the SPS term: those of
+            // the particles alone, with it.
             let (a, v, _) = self.reduce()?;
             Ok((a, v, c))
         }
@@ -573,6 +605,31 @@ impl CudaBackend {
             unsafe { l.launch(cfg(npb, BS_FORCES)) }?;
         }
         Ok((blocks_f + blocks_b) as u32)
+    }
+
+    /// The SPS pass over the `nf` fluid particles (cuda/sps.cuh), after the fluid forces: its
+    /// stress term added to their accelerations, their new stresses; nothing without SPS.
+    fn sps_pass(&mut self, nf: usize) -> Result<()> {
+        let (Some(a), Some((f, _))) = (self.sps.as_mut(), self.f.sps.as_ref()) else {
+            return Ok(());
+        };
+        if nf > 0 {
+            let (smag, blin) = (a.consts.smag, a.consts.blin);
+            let mut l = f.args(&self.stream);
+            l.arg(&self.p)
+                .arg(&smag)
+                .arg(&blin)
+                .arg(&self.posc)
+                .arg(&self.velrho)
+                .arg(&self.begin_b)
+                .arg(&self.begin_f)
+                .arg(&a.tau)
+                .arg(&mut a.tau_next)
+                .arg(&mut self.acear);
+            unsafe { l.launch(cfg(nf, BS_FORCES)) }?;
+            std::mem::swap(&mut a.tau, &mut a.tau_next);
+        }
+        self.mark("sps")
     }
 
     /// The dt reduction over the arrays (two-phase kernels; the periodic copies left out of
@@ -853,7 +910,23 @@ impl Backend for CudaBackend {
                 .map(|(v, _)| v)
                 .collect();
         }
+        let sps_tau = match &self.sps {
+            Some(a) => {
+                let t = self
+                    .stream
+                    .clone_dtoh(&a.tau.slice(0..6 * np))
+                    .unwrap_or_default();
+                let c = self.copy_flags();
+                t.chunks_exact(6)
+                    .enumerate()
+                    .filter(|(i, _)| c.as_ref().is_none_or(|c| c[*i] == 0))
+                    .map(|(_, v)| std::array::from_fn(|k| v[k]))
+                    .collect()
+            }
+            None => Vec::new(),
+        };
         StepState {
+            sps_tau,
             dt_next: self.dt_next,
             verlet_count: self.verlet_count,
             // A failed copy leaves them out: a resumed run then starts Verlet afresh.
@@ -908,6 +981,7 @@ impl Backend for CudaBackend {
                 .per
                 .as_ref()
                 .map_or(0, |_| self.cap * periodic::PeriodicState::PER_SLOT)
+            + self.sps.as_ref().map_or(0, |_| slots * SPS_BYTES)
     }
     fn ncells(&self) -> usize {
         self.nc_full

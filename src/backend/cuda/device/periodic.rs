@@ -241,6 +241,10 @@ impl CudaBackend {
             regrow(&st, &mut m.colour, 2 * csf, 0)?;
             regrow(&st, &mut m.gradc, 4 * csf, 0)?;
         }
+        if let Some(a) = self.sps.as_mut() {
+            regrow(&st, &mut a.tau, 6 * cap, 6 * n)?;
+            regrow(&st, &mut a.tau_next, 6 * cap, 0)?;
+        }
         let per = self.per.as_mut().expect("periodic state");
         regrow(&st, &mut per.copy, cap, n)?;
         regrow(&st, &mut per.count, cap + 2, n + 2)?;
