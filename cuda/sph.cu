@@ -997,15 +997,24 @@ __device__ __forceinline__ void keep_moved_fluid(const SphParams& p, unsigned i,
     unpack_cell(p, code, cx, cy, cz);
     posc[i] = relative_to_cell(p, x, y, z, cx, cy, cz, __float_as_uint(code));
 }
+// Shifting (shift not null; cuda/shifting.cuh): fluid particle i's shift of the step added to its
+// new position (x, y, z) and to pos, after its exclusion test (as the CPU's update).
+__device__ __forceinline__ void add_shift(const float4* shift, unsigned i, double* pos, double& x, double& y, double& z) {
+    if (shift == nullptr) return;  // uniform: a kernel argument
+    const float4 d = shift[i];
+    x += (double)d.x; y += (double)d.y; z += (double)d.z;
+    pos[3 * i] = x; pos[3 * i + 1] = y; pos[3 * i + 2] = z;
+}
 // The Verlet update of every particle, and with key not null the fluid's sort keys
 // (key_moved_fluid), or with posc not null its cell-relative positions (keep_moved_fluid).
 extern "C" __global__ void update_verlet(const SphParams p, double dt, int euler, const float4* acear, double* pos,
-                                         float4* velrho, float4* velrho_m1, unsigned char* out, unsigned* key,
-                                         unsigned* begin, int* box, float4* posc, unsigned* nout) {
+                                         float4* velrho, float4* velrho_m1, unsigned char* out, const float4* shift,
+                                         unsigned* key, unsigned* begin, int* box, float4* posc, unsigned* nout) {
     const unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
     double x = 0.0, y = 0.0, z = 0.0;
     unsigned char o = 0;
     const bool fluid = i < p.np && verlet_particle(p, i, dt, euler, acear, pos, velrho, velrho_m1, out, x, y, z, o);
+    if (fluid) add_shift(shift, i, pos, x, y, z);
     key_moved_fluid(p, i, fluid, x, y, z, o, key, begin, box);
     keep_moved_fluid(p, i, fluid, x, y, z, o, posc, nout);
 }
@@ -1071,11 +1080,13 @@ __device__ __forceinline__ bool symplectic_cor_particle(const SphParams& p, unsi
 // (key_moved_fluid), or with posc not null its cell-relative positions (keep_moved_fluid).
 extern "C" __global__ void update_symplectic_cor(const SphParams p, double dt, const float4* acear, double* pos,
                                                  float4* velrho, const float4* velrho_pre, unsigned char* out,
-                                                 unsigned* key, unsigned* begin, int* box, float4* posc, unsigned* nout) {
+                                                 const float4* shift, unsigned* key, unsigned* begin, int* box,
+                                                 float4* posc, unsigned* nout) {
     const unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
     double x = 0.0, y = 0.0, z = 0.0;
     unsigned char o = 0;
     const bool fluid = i < p.np && symplectic_cor_particle(p, i, dt, acear, pos, velrho, velrho_pre, out, x, y, z, o);
+    if (fluid) add_shift(shift, i, pos, x, y, z);
     key_moved_fluid(p, i, fluid, x, y, z, o, key, begin, box);
     keep_moved_fluid(p, i, fluid, x, y, z, o, posc, nout);
 }
@@ -1085,3 +1096,4 @@ extern "C" __global__ void update_symplectic_cor(const SphParams p, double dt, c
 #include "mdbc.cuh"
 #include "periodic.cuh"
 #include "sps.cuh"
+#include "shifting.cuh"

@@ -600,6 +600,88 @@ fn sps_check() -> Result<bool> {
     pair_check()
 }
 
+/// Shifting constants of the twin check: A h for h = 0.0141, TFS 1.5 in 2-D, 0.1 dp = 0.001.
+pub fn shifting_check_consts() -> crate::physics::shifting::ShiftConsts {
+    crate::physics::shifting::ShiftConsts {
+        mode: crate::physics::shifting::ShiftMode::Full,
+        coef_h: -2.0 * 0.0141,
+        tfs: 1.5,
+        dim: 2.0,
+        max_dist: 0.001,
+        fixed_ids: 0,
+    }
+}
+
+/// Random rows of 16 doubles for the shifting twins (the layout of `shifting_check` in
+/// cuda/shifting.cuh): a neighbour's volume, r_ij and kernel gradient, sums (grad C, div r
+/// about the bulk's 2 and the surface's), a velocity and a step.
+pub fn random_shifting_inputs(n: usize) -> Vec<f64> {
+    let mut r = Rng(0x0051_f71e_d5ed);
+    let mut v = Vec::with_capacity(16 * n);
+    for _ in 0..n {
+        let mut u = |lo: f64, hi: f64| lo + (hi - lo) * r.next() as f64;
+        v.push(u(1e-5, 1e-4));
+        (0..3).for_each(|_| v.push(u(-0.02, 0.02)));
+        (0..3).for_each(|_| v.push(u(-2e4, 2e4)));
+        (0..3).for_each(|_| v.push(u(-50.0, 50.0)));
+        v.push(u(0.5, 2.5));
+        (0..3).for_each(|_| v.push(u(-3.0, 3.0)));
+        v.push(u(1e-5, 1e-4));
+        v.push(0.0);
+    }
+    v
+}
+
+/// The CPU value of `shifting_check` for one row (src/physics/shifting.rs).
+pub fn cpu_shifting_check(c: &crate::physics::shifting::ShiftConsts, a: &[f64]) -> [f64; 8] {
+    use crate::physics::shifting::{shifting_displacement, shifting_pair};
+    let f = |k: usize| a[k] as f32;
+    let mut s = [f(7), f(8), f(9), f(10)];
+    let d = shifting_displacement(&s, [f(11), f(12), f(13)], a[14], c);
+    shifting_pair(&mut s, f(0), [f(1), f(2), f(3)], [f(4), f(5), f(6)]);
+    [
+        s[0] as f64,
+        s[1] as f64,
+        s[2] as f64,
+        s[3] as f64,
+        d[0] as f64,
+        d[1] as f64,
+        d[2] as f64,
+        0.0,
+    ]
+}
+
+/// The shifting twins on random rows: the sums within float rounding, the shifts the same.
+#[cfg(sphyrna_cuda)]
+fn shifting_check() -> Result<bool> {
+    let c = shifting_check_consts();
+    let n = 100_000;
+    let input = random_shifting_inputs(n);
+    let gpu = crate::backend::cuda::gpu_shifting_check(&c, &input, 0)?;
+    let (mut ds, mut dd) = (0f64, 0f64);
+    for t in 0..n {
+        let a = cpu_shifting_check(&c, &input[16 * t..16 * t + 16]);
+        let g = &gpu[8 * t..8 * t + 8];
+        let scale = a[..4].iter().fold(1e-30f64, |m, v| m.max(v.abs()));
+        for k in 0..4 {
+            ds = ds.max((a[k] - g[k]).abs() / scale);
+            dd = dd.max((a[4 + k] - g[4 + k]).abs() / c.max_dist as f64);
+        }
+    }
+    Ok(line(
+        ds < 1e-6 && dd < 1e-6,
+        &format!("shifting_pair + shifting_displacement ({n} random rows)"),
+        format!(
+            "max difference of the sums {ds:.2e} of the largest, of the shifts {dd:.2e} of 0.1 dp"
+        ),
+    ))
+}
+
+#[cfg(not(sphyrna_cuda))]
+fn shifting_check() -> Result<bool> {
+    pair_check()
+}
+
 /// The damping-zone twin on random distances and steps (zone 4 m + 1 m, redumax 10,
 /// factor (1, 0.5, 0)).
 #[cfg(sphyrna_cuda)]
@@ -767,20 +849,25 @@ pub fn gpu_check(cases: &Path) -> Result<bool> {
     ok &= mdbc_check()?;
     ok &= periodic_check()?;
     ok &= sps_check()?;
-    // The last field: run with laminar+SPS viscosity (ViscoTreatment=2, Visco 1e-6).
-    for (file, dp, steps, sps) in [
-        ("DamBreak2D_Def.xml", 0.01, 100, false),
-        ("DamBreak2D_mDBC_Def.xml", 0.01, 100, false),
-        ("Spheric2_Def.xml", 0.04, 100, false),
-        ("Droplet2D_Def.xml", 0.0005, 100, false),
-        ("DamBreakAir2D_Def.xml", 0.02, 100, false),
-        ("WaveFlume2D_Def.xml", 0.04, 300, false),
-        ("DeckImpact2D_Air_Def.xml", 0.04, 100, false),
-        ("PeriodicChannel2D_Def.xml", 0.01, 600, false),
-        ("Poiseuille2D_Def.xml", 5e-5, 300, false),
-        ("DamBreak2D_Def.xml", 0.01, 100, true),
-        ("Spheric2_Def.xml", 0.04, 100, true),
-        ("PeriodicChannel2D_Def.xml", 0.01, 600, true),
+    ok &= shifting_check()?;
+    // The last field: the case as it is (""), with laminar+SPS viscosity ("SPS":
+    // ViscoTreatment=2, Visco 1e-6), or with shifting ("shifting": Shifting=3, ShiftTFS at
+    // the recommended 1.5 in 2-D and 2.75 in 3-D).
+    for (file, dp, steps, variant) in [
+        ("DamBreak2D_Def.xml", 0.01, 100, ""),
+        ("DamBreak2D_mDBC_Def.xml", 0.01, 100, ""),
+        ("Spheric2_Def.xml", 0.04, 100, ""),
+        ("Droplet2D_Def.xml", 0.0005, 100, ""),
+        ("DamBreakAir2D_Def.xml", 0.02, 100, ""),
+        ("WaveFlume2D_Def.xml", 0.04, 300, ""),
+        ("DeckImpact2D_Air_Def.xml", 0.04, 100, ""),
+        ("PeriodicChannel2D_Def.xml", 0.01, 600, ""),
+        ("Poiseuille2D_Def.xml", 5e-5, 300, ""),
+        ("DamBreak2D_Def.xml", 0.01, 100, "SPS"),
+        ("Spheric2_Def.xml", 0.04, 100, "SPS"),
+        ("PeriodicChannel2D_Def.xml", 0.01, 600, "SPS"),
+        ("DamBreak2D_Def.xml", 0.01, 100, "shifting"),
+        ("Spheric2_Def.xml", 0.04, 100, "shifting"),
     ] {
         let mut c = case::load(
             &cases.join(file),
@@ -789,19 +876,26 @@ pub fn gpu_check(cases: &Path) -> Result<bool> {
                 ..Default::default()
             },
         )?;
-        if sps {
-            c.params.sps = true;
-            c.params.visco_kind = crate::case::params::ViscoKind::Laminar;
-            c.params.visco = 1e-6;
+        match variant {
+            "SPS" => {
+                c.params.sps = true;
+                c.params.visco_kind = crate::case::params::ViscoKind::Laminar;
+                c.params.visco = 1e-6;
+            }
+            "shifting" => {
+                c.params.shifting = Some(crate::physics::shifting::ShiftMode::Full);
+                c.params.shift_tfs = if c.constants.data2d { 1.5 } else { 2.75 };
+            }
+            _ => {}
         }
         let setup = Setup::new(&c);
         let (cpu, tc) = run_steps(Device::Cpu, &setup, &c, steps)?;
         let (gpu, tg) = run_steps(Device::Gpu(0), &setup, &c, steps)?;
         let (gpu2, _) = run_steps(Device::Gpu(0), &setup, &c, steps)?;
         let name = format!(
-            "{}{}",
+            "{}{}{variant}",
             file.trim_end_matches("_Def.xml"),
-            if sps { "+SPS" } else { "" }
+            if variant.is_empty() { "" } else { "+" }
         );
         match deviation(&cpu, &gpu) {
             Some((dx, dv, dr)) => {

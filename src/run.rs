@@ -110,6 +110,24 @@ pub fn formulation_lines(case: &Case, s: &Setup) -> Vec<String> {
                 )
             }
         },
+        match &s.shifting {
+            None => "Shifting: none".to_string(),
+            Some(c) => format!(
+                "Shifting: Lind et al. 2012 (J. Comput. Phys. 231:1499-1523) with the free-surface factor of Skillen et al. 2013 (Comput. Methods Appl. Mech. Eng. 265:163-173), Shifting={} ({}), ShiftCoef={} ShiftTFS={}, each component within 0.1 dp",
+                match c.mode {
+                    crate::physics::shifting::ShiftMode::NoBound => "1",
+                    crate::physics::shifting::ShiftMode::NoFixed => "2",
+                    crate::physics::shifting::ShiftMode::Full => "3",
+                },
+                match c.mode {
+                    crate::physics::shifting::ShiftMode::NoBound => "none next to a boundary",
+                    crate::physics::shifting::ShiftMode::NoFixed => "none next to a fixed boundary",
+                    crate::physics::shifting::ShiftMode::Full => "full",
+                },
+                fmt_g(c.coef_h / s.h),
+                fmt_g(c.tfs)
+            ),
+        },
         match &s.periodic {
             None => "Periodic boundaries: none".to_string(),
             Some(per) => {

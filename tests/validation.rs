@@ -55,7 +55,8 @@ fn still_tank_is_hydrostatic() {
 }
 
 /// Surge front of the 2-D dam break within 15 % RMS of Koshizuka & Oka up to t = 0.7 s at
-/// dp = 0.02 m (validation.md §2.3), with DBC and with mDBC (cases/DamBreak2D_mDBC_Def.xml).
+/// dp = 0.02 m (validation.md §2.3), with DBC, with mDBC (cases/DamBreak2D_mDBC_Def.xml) and
+/// with shifting.
 #[test]
 fn dam_break_front_follows_koshizuka_oka() {
     let reference = read_front_reference(
@@ -83,6 +84,30 @@ fn dam_break_front_follows_koshizuka_oka() {
         fronts[1],
         fronts[0]
     );
+    // Shifting (Shifting=3, ShiftTFS=1.5 as DualSPHysics recommends in 2-D) keeps the front.
+    let dir = out_dir("shifting-def");
+    std::fs::create_dir_all(&dir).unwrap();
+    let def = dir.join("DamBreak2DShifting_Def.xml");
+    let src = std::fs::read_to_string(root().join("cases/DamBreak2D_Def.xml"))
+        .unwrap()
+        .replace(
+            r#"<parameter key="Shifting" value="0""#,
+            r#"<parameter key="ShiftTFS" value="1.5" /><parameter key="Shifting" value="3""#,
+        );
+    assert!(src.contains(r#"key="Shifting" value="3""#));
+    std::fs::write(&def, src).unwrap();
+    let out = out_dir("shifting");
+    run_def(&def, &out, 0.02, 0.72);
+    let rms = front_rms(&front_series(&out, 0.1).unwrap(), &reference, 0.7);
+    let log = std::fs::read_to_string(out.join("Run.out")).unwrap();
+    assert!(log.contains("Shifting: Lind"), "{log}");
+    assert!(
+        rms < 1.1 * fronts[0],
+        "shifting {rms} against DBC {}",
+        fronts[0]
+    );
+    std::fs::remove_dir_all(&out).ok();
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 /// cases/StillTank2D_Def.xml with three wall layers, its geometry for normals half a spacing

@@ -51,6 +51,8 @@ pub struct Setup {
     pub periodic: Option<crate::neighbour::periodic::Periodic>,
     /// The SPS turbulence model (`ViscoTreatment = 2`); None: no stress array, no pass.
     pub sps: Option<crate::physics::sps::SpsConsts>,
+    /// Particle shifting (`Shifting` 1-3); None: no shift array, no pass.
+    pub shifting: Option<crate::physics::shifting::ShiftConsts>,
 }
 
 /// What the mDBC pass needs (numerics.md A11.2).
@@ -159,6 +161,16 @@ impl Setup {
             sps: p
                 .sps
                 .then(|| crate::physics::sps::SpsConsts::new(c.dp, c.data2d)),
+            shifting: p
+                .shifting
+                .map(|mode| crate::physics::shifting::ShiftConsts {
+                    mode,
+                    coef_h: p.shift_coef * h,
+                    tfs: p.shift_tfs,
+                    dim: if c.data2d { 2.0 } else { 3.0 },
+                    max_dist: (0.1 * c.dp) as f32,
+                    fixed_ids: case.count(crate::case::BlockKind::Fixed) as u32,
+                }),
         }
     }
 }

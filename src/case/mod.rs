@@ -483,6 +483,12 @@ pub fn apply_overrides(c: &mut Case, ov: &Overrides) -> Result<()> {
     c.constants.validate(&c.source)?;
     c.check_domain_size()?;
     c.periodic()?;
+    if c.params.shifting.is_some() && c.multiphase().is_some() {
+        return Err(Error::case(
+            &c.source,
+            "Shifting with the two-phase model (the multiphase shifting of Mokos et al. 2017) is not supported",
+        ));
+    }
     if c.params.sps && c.multiphase().is_some() {
         return Err(Error::case(
             &c.source,

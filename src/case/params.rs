@@ -2,6 +2,7 @@
 
 use super::xml::{Ctx, Node, elements};
 use crate::error::{Error, Result};
+use crate::physics::shifting::ShiftMode;
 use std::path::Path;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -77,6 +78,11 @@ pub struct Params {
     /// `ViscoTreatment = 2`: the SPS turbulence model on top of the laminar viscosity
     /// (`visco_kind` Laminar; numerics.md A6.3).
     pub sps: bool,
+    /// `Shifting` 1-3 (numerics.md A8); None: 0, no shifting.
+    pub shifting: Option<ShiftMode>,
+    /// `ShiftCoef` (-2) and `ShiftTFS` (0: no free-surface detection).
+    pub shift_coef: f64,
+    pub shift_tfs: f64,
 }
 
 /// The periodic boundaries a case asks for: `XPeriodicIncY`, `XPeriodicIncZ`,
@@ -207,6 +213,9 @@ impl Default for Params {
             mdbc_corrector: false,
             periodic: PeriodicKeys::default(),
             sps: false,
+            shifting: None,
+            shift_coef: -2.0,
+            shift_tfs: 0.0,
         }
     }
 }
@@ -218,8 +227,6 @@ const IGNORED_KEYS: &[&str] = &[
     "FtPause",
     "FtIgnoreRadius",
     "RigidAlgorithm",
-    "ShiftCoef",
-    "ShiftTFS",
     "ShiftAdvCoef",
     "ShiftAdvALE",
     "ShiftAdvNCPress",
@@ -385,10 +392,22 @@ impl Params {
                 "MdbcThreshold" => p.mdbc_threshold = v()?,
                 "MdbcCorrector" => p.mdbc_corrector = switch01()?,
                 "Shifting" => {
-                    if iv()? != 0 {
-                        return Err(ctx.err(n, "particle shifting (Shifting>0) is not supported"));
+                    p.shifting = match iv()? {
+                        0 => None,
+                        1 => Some(ShiftMode::NoBound),
+                        2 => Some(ShiftMode::NoFixed),
+                        3 => Some(ShiftMode::Full),
+                        4 => {
+                            return Err(ctx.err(
+                                n,
+                                "Shifting=4 (advanced shifting, JSphShiftingAdv) is not supported: use 1, 2 or 3",
+                            ));
+                        }
+                        k => return Err(ctx.err(n, format!("Shifting={k} is not 0 to 4"))),
                     }
                 }
+                "ShiftCoef" => p.shift_coef = v()?,
+                "ShiftTFS" => p.shift_tfs = at_least(0.0, false)?,
                 k if PeriodicKeys::is_key(k) => {
                     periodic_line.get_or_insert(ctx.line(n));
                     periodic_keys.push((k.to_string(), v()?));

@@ -8,6 +8,7 @@ pub mod force;
 pub mod kernel;
 pub mod mdbc;
 pub mod multiphase;
+pub mod shifting;
 pub mod sps;
 pub mod timestep;
 pub mod viscosity;

@@ -21,6 +21,7 @@ mod multiphase;
 mod neighbours;
 mod periodic;
 mod probes;
+mod shifting;
 mod sps;
 mod symmetric;
 
@@ -94,6 +95,8 @@ pub struct CpuBackend {
     /// SPS: each particle's tau/rho^2, and the next interaction's (empty without SPS).
     tau: Vec<crate::physics::sps::Sym3>,
     tau_next: Vec<crate::physics::sps::Sym3>,
+    /// Shifting: each fluid particle's shift of the step (empty without shifting).
+    shift: Vec<[f32; 3]>,
 }
 
 struct Forces {
@@ -178,6 +181,7 @@ impl CpuBackend {
                 (Some(_), false) => vec![[0.0; 6]; np],
             },
             tau_next: Vec::new(),
+            shift: Vec::new(),
             s,
         };
         if b.s.mp.is_some() {
@@ -620,6 +624,48 @@ impl CpuBackend {
         }
     }
 
+    /// The shifting pass (numerics.md A8) for a step `dt`: every fluid particle's shift into
+    /// `shift`; nothing without shifting.
+    fn shifting_pass(&mut self, dt: f64) {
+        let Some(c) = self.s.shifting else {
+            return;
+        };
+        let (p, idp, s, npb) = (&self.p, &self.idp, &self.s, self.npb);
+        let cells = [&self.bcells, &self.fcells];
+        self.shift.resize(p.len(), [0.0; 3]);
+        let out = &mut self.shift;
+        match (s.kernel, s.data2d) {
+            (KernelKind::Wendland, true) => {
+                shifting::shifts::<kernel::Wendland, false>(p, idp, s, &c, cells, npb, dt, out)
+            }
+            (KernelKind::Wendland, false) => {
+                shifting::shifts::<kernel::Wendland, true>(p, idp, s, &c, cells, npb, dt, out)
+            }
+            (KernelKind::CubicSpline, true) => {
+                shifting::shifts::<kernel::CubicSpline, false>(p, idp, s, &c, cells, npb, dt, out)
+            }
+            (KernelKind::CubicSpline, false) => {
+                shifting::shifts::<kernel::CubicSpline, true>(p, idp, s, &c, cells, npb, dt, out)
+            }
+        }
+    }
+
+    /// Adds the shifts of the step to the fluid's positions (after its update).
+    fn apply_shifts(&mut self) {
+        if self.shift.is_empty() {
+            return;
+        }
+        let npb = self.npb;
+        self.p[npb..]
+            .par_iter_mut()
+            .zip(self.shift[npb..].par_iter())
+            .for_each(|(q, d)| {
+                for k in 0..3 {
+                    q.pos[k] += d[k] as f64;
+                }
+            });
+    }
+
     /// max |a|^2 over the fluid (NaN if any is NaN), periodic copies aside: a copy at the
     /// outer edge of its band misses neighbours beyond it.
     fn fluid_amax2(&self) -> f32 {
@@ -665,6 +711,7 @@ impl CpuBackend {
         let vmax = self.pre_interaction();
         let f = self.interaction();
         let dt = self.compute_dt(&f, vmax)?;
+        self.shifting_pass(dt);
         self.verlet_count += 1;
         let euler = self.verlet_count >= nsteps;
         if euler {
@@ -710,6 +757,7 @@ impl CpuBackend {
                     *o = mo as u8;
                 }
             });
+        self.apply_shifts();
         self.damp(dt);
         self.move_bodies(self.time + dt);
         self.time += dt;
@@ -763,6 +811,8 @@ impl CpuBackend {
         let vmax = self.pre_interaction();
         let f = self.interaction();
         let dt_cor = self.compute_dt(&f, vmax)?;
+        // Shifting in the corrector only (numerics.md A8), over the step's dt.
+        self.shifting_pass(dt);
         let lim = self.s.limits;
         {
             let (pb, pf) = self.p.split_at_mut(npb);
@@ -788,6 +838,7 @@ impl CpuBackend {
                     }
                 });
         }
+        self.apply_shifts();
         self.damp(dt);
         self.move_bodies(self.time + dt);
         self.time += dt;
@@ -898,6 +949,7 @@ impl Backend for CpuBackend {
             + self.ghost.len()
             + self.scratch_u8.len()
             + (self.tau.len() + self.tau_next.len() + self.scratch_t.len()) * 24
+            + self.shift.len() * 12
     }
     fn ncells(&self) -> usize {
         self.s.grid.ncells()

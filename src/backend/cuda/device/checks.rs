@@ -108,3 +108,27 @@ pub fn gpu_sps_check(input: &[f32], device: usize) -> Result<Vec<f32>> {
     unsafe { l.launch(cfg(n, BS)) }?;
     st.clone_dtoh(&dout).map_err(cu)
 }
+
+/// Evaluates the shifting twins (cuda/shifting.cuh `shifting_check`) on rows of 16 doubles;
+/// returns 8 a row: the sums after the pair and the shift of the given sums.
+pub fn gpu_shifting_check(
+    c: &crate::physics::shifting::ShiftConsts,
+    input: &[f64],
+    device: usize,
+) -> Result<Vec<f64>> {
+    let (st, f) = check_kernel("shifting_check", device)?;
+    let n = input.len() / 16;
+    let din = st.clone_htod(input).map_err(cu)?;
+    let mut dout = st.alloc_zeros::<f64>(8 * n).map_err(cu)?;
+    let n_u = n as u32;
+    let mut l = f.args(&st);
+    l.arg(&c.coef_h)
+        .arg(&c.tfs)
+        .arg(&c.dim)
+        .arg(&c.max_dist)
+        .arg(&n_u)
+        .arg(&din)
+        .arg(&mut dout);
+    unsafe { l.launch(cfg(n, BS)) }?;
+    st.clone_dtoh(&dout).map_err(cu)
+}

@@ -48,6 +48,8 @@ pub(super) struct Funcs {
     pub(super) periodic: Option<super::periodic::PeriodicFuncs>,
     /// The SPS pass and the stresses' gather (cuda/sps.cuh), loaded for laminar+SPS cases.
     pub(super) sps: Option<(Kernel, Kernel)>,
+    /// The shifting pass (cuda/shifting.cuh), loaded for cases with shifting.
+    pub(super) shifting: Option<Kernel>,
 }
 
 /// The two-phase kernels (cuda/multiphase.cuh), loaded only for two-phase cases.
@@ -105,6 +107,15 @@ pub fn variant_names(s: &Setup) -> (String, String) {
     (
         format!("fluid_forces_{k}_{v}_ddt{d}_{dim}"),
         format!("bound_continuity_{k}_{dim}"),
+    )
+}
+
+/// The shifting pass's variant (kernel, dimension).
+pub fn shifting_variant_name(s: &Setup) -> String {
+    format!(
+        "shifting_{}_{}",
+        kernel_name(s.kernel),
+        if s.data2d { "2d" } else { "3d" }
     )
 }
 
@@ -220,7 +231,14 @@ impl Funcs {
                 Some(_) => Some((lf(&sps_variant_name(s))?, lf("gather_sym3")?)),
                 None => None,
             },
+            shifting: match &s.shifting {
+                Some(_) => Some(lf(&shifting_variant_name(s))?),
+                None => None,
+            },
         };
+        if s.shifting.is_some() {
+            kernels = format!("{kernels}, {}", shifting_variant_name(s));
+        }
         if s.sps.is_some() {
             kernels = format!("{kernels}, {}", sps_variant_name(s));
         }

@@ -66,7 +66,7 @@ mod periodic;
 
 pub use checks::{
     gpu_damping_factors, gpu_mdbc_check, gpu_mp_pair_terms, gpu_pair_terms, gpu_periodic_check,
-    gpu_sps_check,
+    gpu_shifting_check, gpu_sps_check,
 };
 
 use super::params::{DampingZones, SphParams};
@@ -140,6 +140,12 @@ struct SpsArrays {
     consts: crate::physics::sps::SpsConsts,
     tau: CudaSlice<f32>,
     tau_next: CudaSlice<f32>,
+}
+
+/// The shifts of a step (numerics.md A8, cuda/shifting.cuh).
+struct ShiftArrays {
+    consts: crate::physics::shifting::ShiftConsts,
+    shift: CudaSlice<f32>,
 }
 
 pub struct CudaBackend {
@@ -219,6 +225,8 @@ pub struct CudaBackend {
     /// SPS: tau/rho^2 of every particle (6 floats) and the next interaction's, which is
     /// also the stresses' gather scratch (None without SPS).
     sps: Option<SpsArrays>,
+    /// Shifting: each fluid particle's shift of the step (float4; None without shifting).
+    shift: Option<ShiftArrays>,
     /// Device time per phase of a step by CUDA events (`SPHYRNA_PROFILE=1`, or `=sync` to
     /// wait for the stream at each phase's end; each kernel of the sort is a phase of its own).
     prof: Option<PhaseTimer>,
@@ -268,7 +276,8 @@ impl CudaBackend {
         let need = device_bytes(cap, nc, s.mp.map(|m| m.csf()))
             + s.periodic
                 .map_or(0, |_| cap * periodic::PeriodicState::PER_SLOT)
-            + s.sps.map_or(0, |_| cap * SPS_BYTES);
+            + s.sps.map_or(0, |_| cap * SPS_BYTES)
+            + s.shifting.map_or(0, |_| cap * 16);
         let (free, total) = cudarc::driver::result::mem_get_info().map_err(cu)?;
         if need > free {
             return Err(Error::Run(format!(
@@ -409,6 +418,13 @@ impl CudaBackend {
                         tau_next: af(6 * cap)?,
                     })
                 }
+                None => None,
+            },
+            shift: match &s.shifting {
+                Some(c) => Some(ShiftArrays {
+                    consts: *c,
+                    shift: af(4 * cap)?,
+                }),
                 None => None,
             },
             per: match &s.periodic {
@@ -607,6 +623,51 @@ impl CudaBackend {
         Ok((blocks_f + blocks_b) as u32)
     }
 
+    /// The shifting pass (cuda/shifting.cuh) for a step `dt`: every fluid particle's shift,
+    /// which the update adds; nothing without shifting.
+    fn shifting_pass(&mut self, dt: f64) -> Result<()> {
+        let (Some(sh), Some(f)) = (self.shift.as_mut(), self.f.shifting.as_ref()) else {
+            return Ok(());
+        };
+        let npb = self.p.npb as usize;
+        let nf = self.p.np as usize - npb;
+        if sh.shift.len() < 4 * self.cap {
+            sh.shift = self.stream.alloc_zeros::<f32>(4 * self.cap).map_err(cu)?;
+        }
+        if nf > 0 {
+            let c = &sh.consts;
+            let mode: i32 = match c.mode {
+                crate::physics::shifting::ShiftMode::NoBound => 1,
+                crate::physics::shifting::ShiftMode::NoFixed => 2,
+                crate::physics::shifting::ShiftMode::Full => 3,
+            };
+            let mut l = f.args(&self.stream);
+            l.arg(&self.p)
+                .arg(&c.coef_h)
+                .arg(&c.tfs)
+                .arg(&c.dim)
+                .arg(&c.max_dist)
+                .arg(&mode)
+                .arg(&c.fixed_ids)
+                .arg(&dt)
+                .arg(&self.posc)
+                .arg(&self.velrho)
+                .arg(&self.idp)
+                .arg(&self.begin_b)
+                .arg(&self.begin_f)
+                .arg(&mut sh.shift);
+            unsafe { l.launch(cfg(nf, BS_FORCES)) }?;
+        }
+        self.mark("shifting")
+    }
+
+    /// The largest move a step's shift adds (0.1 dp a component), for the kept cell lists.
+    fn shift_bound(&self) -> f64 {
+        self.shift
+            .as_ref()
+            .map_or(0.0, |sh| sh.consts.max_dist as f64 * 3f64.sqrt())
+    }
+
     /// The SPS pass over the `nf` fluid particles (cuda/sps.cuh), after the fluid forces: its
     /// stress term added to their accelerations, their new stresses; nothing without SPS.
     fn sps_pass(&mut self, nf: usize) -> Result<()> {
@@ -737,7 +798,8 @@ impl CudaBackend {
         }
         let euler_i = euler as i32;
         let np_now = self.np();
-        let moved = kept::verlet_move(dt, v, a, self.gravity_norm());
+        self.shifting_pass(dt)?;
+        let moved = kept::verlet_move(dt, v, a, self.gravity_norm()) + self.shift_bound();
         let after = self.before_update(moved, Excludes::Yes)?;
         let null = 0u64;
         let mut l = self.f.update_verlet.args(&self.stream);
@@ -749,6 +811,10 @@ impl CudaBackend {
             .arg(&mut self.velrho)
             .arg(&mut self.prev)
             .arg(&mut self.out);
+        match &self.shift {
+            Some(sh) => l.arg(&sh.shift),
+            None => l.arg(&null),
+        };
         keys_args!(self, l, after.keyed(), &null);
         keep_args!(self, l, after.keep(), &null);
         unsafe { l.launch(cfg(np_now, BS)) }?;
@@ -787,7 +853,10 @@ impl CudaBackend {
         let (a, v, c) = self.interaction()?;
         let dt_cor = self.compute_dt(a, v, c)?;
         let np_now = self.np();
-        let moved = kept::symplectic_corrector_move(dt, vmax_n, a, self.gravity_norm());
+        // Shifting in the corrector only (numerics.md A8), over the step's dt.
+        self.shifting_pass(dt)?;
+        let moved = kept::symplectic_corrector_move(dt, vmax_n, a, self.gravity_norm())
+            + self.shift_bound();
         let after = self.before_update(moved, Excludes::Yes)?;
         let null = 0u64;
         let mut l = self.f.update_sym_cor.args(&self.stream);
@@ -798,6 +867,10 @@ impl CudaBackend {
             .arg(&mut self.velrho)
             .arg(&self.prev)
             .arg(&mut self.out);
+        match &self.shift {
+            Some(sh) => l.arg(&sh.shift),
+            None => l.arg(&null),
+        };
         keys_args!(self, l, after.keyed(), &null);
         keep_args!(self, l, after.keep(), &null);
         unsafe { l.launch(cfg(np_now, BS)) }?;
@@ -982,6 +1055,7 @@ impl Backend for CudaBackend {
                 .as_ref()
                 .map_or(0, |_| self.cap * periodic::PeriodicState::PER_SLOT)
             + self.sps.as_ref().map_or(0, |_| slots * SPS_BYTES)
+            + self.shift.as_ref().map_or(0, |_| slots * 16)
     }
     fn ncells(&self) -> usize {
         self.nc_full
