@@ -12,7 +12,9 @@
 # start-up of Poiseuille2D against the series, and the periodic examples 02_Periodicity and
 # 06_Wavemaker to their TimeMax by examples-timemax.sh), and laminar+SPS (`sps`: its step
 # against the laminar step of the 2-D dam break at 1 M particles by bench-variant-speed.sh,
-# and the Poiseuille example 15 to its TimeMax, its profile against the series). Each step's
+# and the Poiseuille example 15 to its TimeMax, its profile against the series), and shifting
+# (`shifting`: its step against the same dam break without it, and the moving-square example
+# 03 to its TimeMax). Each step's
 # output goes to OUT (default
 # bench-out/record) as it runs, so a stopped run keeps what it did; the steps listed in STEPS
 # (default "check bitwise ab table"; also twophase, accuracy) run in that order.
@@ -61,7 +63,13 @@ for step in ${STEPS:-check bitwise ab table}; do
         "main/15_Poiseuille/CasePoiseuille" 2>&1 | tee "$out/sps-examples.txt"
       "$bin" poiseuille "$ex/v5.2/main/15_Poiseuille/CasePoiseuille_Def.xml" /tmp/sphyrna-sps/examples-timemax/out_CasePoiseuille \
         --z0 -0.0005 --gap 1e-3 2>&1 | tee "$out/sps-poiseuille.txt" ;;
-    *) echo "unknown step $step (check, bitwise, ab, table, twophase, accuracy, mdbc, periodic, sps)" ;;
+    shifting) ex=${EXAMPLES:-../shared/dsph-examples}
+      OUT=/tmp/sphyrna-shifting scripts/bench-variant-speed.sh "$bin" cases/DamBreak2D_Def.xml 0.0014 0.005 --gpu 3 \
+        'shifting:s/<parameter key="Shifting" value="0"/<parameter key="ShiftTFS" value="1.5" \/><parameter key="Shifting" value="3"/' \
+        none: 2>&1 | tee "$out/shifting-speed.txt"
+      EXAMPLES=$ex SOLVER_FLAGS= OUT=/tmp/sphyrna-shifting scripts/examples-timemax.sh "$bin" --gpu \
+        "main/03_MovingSquare/CaseMovingSquare" 2>&1 | tee "$out/shifting-examples.txt" ;;
+    *) echo "unknown step $step (check, bitwise, ab, table, twophase, accuracy, mdbc, periodic, sps, shifting)" ;;
   esac
 done
 echo "== done $(date -u +%H:%M:%S)"

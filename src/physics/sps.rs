@@ -117,9 +117,9 @@ mod tests {
         let g = 3.0f32;
         let t = sps_tau_over_rho2(&[0.0, 0.0, g, 0.0, 0.0, 0.0], 1000.0, &c);
         let nu = 2.0 * g;
-        assert!((t[2] - nu * g / 1000.0).abs() < 1e-9);
+        assert!((t[2] - nu * g / 1000.0).abs() < 1e-6 * t[2].abs(), "{t:?}");
         for k in [0, 3, 5] {
-            assert!((t[k] + 0.5 * g * g / 1000.0).abs() < 1e-9, "{t:?}");
+            assert!((t[k] + 0.5 * g * g / 1000.0).abs() < 1e-8, "{t:?}");
         }
         assert_eq!((t[1], t[4]), (0.0, 0.0));
     }

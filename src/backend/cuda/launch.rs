@@ -322,6 +322,17 @@ mod tests {
             ("self.f.max_z", "max_z_lines", None),
             ("self.f.forces", "boundary_forces_", None),
         ];
+        // Kernels held under another name (the periodic kernels, the stresses' gather).
+        let named: &[(&str, &str)] = &[
+            ("pf.count", "periodic_count"),
+            ("pf.totals", "periodic_totals"),
+            ("pf.scatter", "periodic_scatter"),
+            ("pf.gather_pos", "periodic_gather_pos"),
+            ("pf.index_bound", "periodic_index_bound"),
+            ("pf.copy_bound_density", "periodic_copy_bound_density"),
+            ("pf.mask_ids", "periodic_mask_ids"),
+            ("g", "gather_sym3"),
+        ];
         // A bare `f`, by the function it is launched in.
         let by_fn: &[(&str, &[&str])] = &[
             ("move_bodies", &["move_bodies"]),
@@ -344,6 +355,27 @@ mod tests {
                     "mdbc_ghost_density_cubic_3d",
                 ],
             ),
+            (
+                "sps_pass",
+                &[
+                    "sps_forces_wendland_2d",
+                    "sps_forces_wendland_3d",
+                    "sps_forces_cubic_2d",
+                    "sps_forces_cubic_3d",
+                ],
+            ),
+            (
+                "shifting_pass",
+                &[
+                    "shifting_wendland_2d",
+                    "shifting_wendland_3d",
+                    "shifting_cubic_2d",
+                    "shifting_cubic_3d",
+                ],
+            ),
+            ("gpu_periodic_check", &["periodic_check"]),
+            ("gpu_sps_check", &["sps_check"]),
+            ("gpu_shifting_check", &["shifting_check"]),
         ];
         let entries = |prefix: &str, mp: Option<bool>| -> Vec<String> {
             let mut v: Vec<String> = sigs
@@ -373,6 +405,8 @@ mod tests {
                     .collect()
             } else if let Some(name) = field.get(expr) {
                 vec![name.clone()]
+            } else if let Some(&(_, name)) = named.iter().find(|n| n.0 == expr) {
+                vec![name.to_string()]
             } else if let Some(&(_, prefix, mp)) = families.iter().find(|f| f.0 == expr) {
                 entries(prefix, mp)
             } else if expr == "f" {
@@ -402,7 +436,7 @@ mod tests {
             }
         }
         assert_eq!(
-            sites, 32,
+            sites, 39,
             "launch sites found in device/ (update when adding one)"
         );
         assert!(checked > 100, "{checked} kernel launches checked");
