@@ -871,6 +871,7 @@ fn load_and_gencase(opts: &RunOptions) -> Result<Case> {
         if case.params.mdbc_line.is_some() {
             case.bound_normals = files.normals.map(|n| n.normals);
         }
+        case.apply_initialize();
         case.check_boundary_condition()?;
         Ok(case)
     } else {

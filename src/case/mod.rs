@@ -7,6 +7,7 @@ pub mod expr;
 pub mod floating;
 pub mod gencase;
 pub mod gencase_out;
+pub mod initialize;
 pub mod normals;
 pub mod params;
 pub mod phases;
@@ -359,6 +360,7 @@ pub fn load(case: &Path, ov: &Overrides) -> Result<Case> {
         gencase_out::load_gencase(&base)?
     };
     apply_overrides(&mut c, ov)?;
+    c.apply_initialize();
     c.check_boundary_condition()?;
     Ok(c)
 }

@@ -13,6 +13,8 @@ pub struct Special {
     pub pistons: Vec<Piston>,
     pub damping: Vec<DampingZone>,
     pub gauges: Vec<Gauge>,
+    /// `<initialize>`'s boundary normal planes (mDBC only).
+    pub initialize: Vec<super::initialize::NormalPlane>,
 }
 
 /// What the gauge defaults depend on.
@@ -51,10 +53,11 @@ pub fn read(ctx: &Ctx, execution: Option<Node>, gc: &GaugeContext, dir: &Path) -
             "wavepaddles" => read_paddles(ctx, n, gc, &mut sp)?,
             "damping" => read_damping(ctx, n, &mut sp)?,
             "gauges" => read_gauges(ctx, n, gc, dir, &mut sp)?,
+            "initialize" => sp.initialize = super::initialize::read(ctx, n)?,
             other => {
                 return Err(ctx.err(
                     n,
-                    format!("<special><{other}> is not supported by sphyrna (wavepaddles, damping and gauges are)"),
+                    format!("<special><{other}> is not supported by sphyrna (wavepaddles, damping, gauges and initialize are)"),
                 ));
             }
         }
