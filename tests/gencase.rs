@@ -417,7 +417,8 @@ fn shape_files_hold_the_drawn_faces() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// GenCase builds what the solver will refuse: a rotating body (`mvrot`) and shifting pass
+/// GenCase builds what the solver will refuse: a rotating body (`mvrot`) and advanced shifting
+/// (`Shifting=4`) pass
 /// unread into `Name.xml` (with the movement's XML), as DualSPHysics's GenCase passes them,
 /// and the solver refuses them by name when it loads that case; a run of the definition
 /// itself refuses them at once.
@@ -440,7 +441,7 @@ fn gencase_passes_on_what_the_solver_refuses() {
     </objreal></motion>"#;
     let rest = rest.replacen(
         "<parameters>",
-        r#"<parameters><parameter key="Shifting" value="1" />"#,
+        r#"<parameters><parameter key="Shifting" value="4" />"#,
         1,
     );
     let dir = std::env::temp_dir().join(format!("sphyrna-passon-{}", std::process::id()));
