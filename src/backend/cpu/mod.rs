@@ -15,6 +15,19 @@ use crate::physics::kernel::{self, Kernel};
 use crate::physics::viscosity::{self, Viscosity};
 use rayon::prelude::*;
 
+/// Calls the pass `module::function::<K, D3>(args)` monomorphised on the case's kernel and
+/// dimension (`s`: the run's `Setup`).
+macro_rules! by_kernel_dim {
+    ($s:expr, $m:ident :: $f:ident ( $($arg:expr),* )) => {
+        match ($s.kernel, $s.data2d) {
+            (KernelKind::Wendland, true) => $m::$f::<kernel::Wendland, false>($($arg),*),
+            (KernelKind::Wendland, false) => $m::$f::<kernel::Wendland, true>($($arg),*),
+            (KernelKind::CubicSpline, true) => $m::$f::<kernel::CubicSpline, false>($($arg),*),
+            (KernelKind::CubicSpline, false) => $m::$f::<kernel::CubicSpline, true>($($arg),*),
+        }
+    };
+}
+
 mod boundary;
 mod mdbc;
 mod multiphase;
@@ -426,20 +439,7 @@ impl CpuBackend {
         self.mdbc_rho.resize(npb, f32::NAN);
         let (p, idp, s, fc) = (&self.p, &self.idp, &self.s, &self.fcells);
         let out = &mut self.mdbc_rho;
-        match (s.kernel, s.data2d) {
-            (KernelKind::Wendland, true) => {
-                mdbc::ghost_densities::<kernel::Wendland, false>(p, idp, s, m, fc, out)
-            }
-            (KernelKind::Wendland, false) => {
-                mdbc::ghost_densities::<kernel::Wendland, true>(p, idp, s, m, fc, out)
-            }
-            (KernelKind::CubicSpline, true) => {
-                mdbc::ghost_densities::<kernel::CubicSpline, false>(p, idp, s, m, fc, out)
-            }
-            (KernelKind::CubicSpline, false) => {
-                mdbc::ghost_densities::<kernel::CubicSpline, true>(p, idp, s, m, fc, out)
-            }
-        }
+        by_kernel_dim!(s, mdbc::ghost_densities(p, idp, s, m, fc, out));
         let mut rho = std::mem::take(&mut self.mdbc_rho);
         self.copy_bound_values(&mut rho);
         self.mdbc_rho = rho;
@@ -634,20 +634,7 @@ impl CpuBackend {
         let cells = [&self.bcells, &self.fcells];
         self.shift.resize(p.len(), [0.0; 3]);
         let out = &mut self.shift;
-        match (s.kernel, s.data2d) {
-            (KernelKind::Wendland, true) => {
-                shifting::shifts::<kernel::Wendland, false>(p, idp, s, &c, cells, npb, dt, out)
-            }
-            (KernelKind::Wendland, false) => {
-                shifting::shifts::<kernel::Wendland, true>(p, idp, s, &c, cells, npb, dt, out)
-            }
-            (KernelKind::CubicSpline, true) => {
-                shifting::shifts::<kernel::CubicSpline, false>(p, idp, s, &c, cells, npb, dt, out)
-            }
-            (KernelKind::CubicSpline, false) => {
-                shifting::shifts::<kernel::CubicSpline, true>(p, idp, s, &c, cells, npb, dt, out)
-            }
-        }
+        by_kernel_dim!(s, shifting::shifts(p, idp, s, &c, cells, npb, dt, out));
     }
 
     /// Adds the shifts of the step to the fluid's positions (after its update).

@@ -68,11 +68,6 @@ impl CpuBackend {
         if let Some(m) = &mut self.mp {
             take(&mut m.phase, &src);
         }
-        for (o, &c) in self.out.iter_mut().zip(&copy) {
-            if c != 0 {
-                *o = 0;
-            }
-        }
         self.ghost = copy;
         self.ace.resize(n, [0.0; 3]);
         self.ar.resize(n, 0.0);

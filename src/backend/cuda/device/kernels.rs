@@ -110,28 +110,11 @@ pub fn variant_names(s: &Setup) -> (String, String) {
     )
 }
 
-/// The shifting pass's variant (kernel, dimension).
-pub fn shifting_variant_name(s: &Setup) -> String {
+/// The variant of a per-particle pass (`mdbc_ghost_density`, `sps_forces`, `shifting`) for
+/// the case's kernel and dimension: `{pass}_{kernel}_{2d|3d}`.
+pub fn pass_variant_name(pass: &str, s: &Setup) -> String {
     format!(
-        "shifting_{}_{}",
-        kernel_name(s.kernel),
-        if s.data2d { "2d" } else { "3d" }
-    )
-}
-
-/// The SPS pass's variant (kernel, dimension).
-pub fn sps_variant_name(s: &Setup) -> String {
-    format!(
-        "sps_forces_{}_{}",
-        kernel_name(s.kernel),
-        if s.data2d { "2d" } else { "3d" }
-    )
-}
-
-/// The mDBC pass's variant (kernel, dimension).
-pub fn mdbc_variant_name(s: &Setup) -> String {
-    format!(
-        "mdbc_ghost_density_{}_{}",
+        "{pass}_{}_{}",
         kernel_name(s.kernel),
         if s.data2d { "2d" } else { "3d" }
     )
@@ -220,7 +203,7 @@ impl Funcs {
                 if s.data2d { "2d" } else { "3d" }
             ))?,
             mdbc: match &s.mdbc {
-                Some(_) => Some(lf(&mdbc_variant_name(s))?),
+                Some(_) => Some(lf(&pass_variant_name("mdbc_ghost_density", s))?),
                 None => None,
             },
             periodic: match &s.periodic {
@@ -228,22 +211,22 @@ impl Funcs {
                 None => None,
             },
             sps: match &s.sps {
-                Some(_) => Some((lf(&sps_variant_name(s))?, lf("gather_sym3")?)),
+                Some(_) => Some((lf(&pass_variant_name("sps_forces", s))?, lf("gather_sym3")?)),
                 None => None,
             },
             shifting: match &s.shifting {
-                Some(_) => Some(lf(&shifting_variant_name(s))?),
+                Some(_) => Some(lf(&pass_variant_name("shifting", s))?),
                 None => None,
             },
         };
         if s.shifting.is_some() {
-            kernels = format!("{kernels}, {}", shifting_variant_name(s));
+            kernels = format!("{kernels}, {}", pass_variant_name("shifting", s));
         }
         if s.sps.is_some() {
-            kernels = format!("{kernels}, {}", sps_variant_name(s));
+            kernels = format!("{kernels}, {}", pass_variant_name("sps_forces", s));
         }
         if s.mdbc.is_some() {
-            kernels = format!("{}, {kernels}", mdbc_variant_name(s));
+            kernels = format!("{}, {kernels}", pass_variant_name("mdbc_ghost_density", s));
         }
         if !s.bodies.is_empty() {
             kernels += ", move_bodies";
