@@ -1143,3 +1143,84 @@ fn a_latin1_definition_is_read_and_passed_on() {
     assert!(xml.contains("<particles np="));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Free drawing (`setfrdrawmode auto="true"`, dp 0.1, lattice through 0): the 2-D extrusion
+/// (0, 1), (0, 0), (1.04, 0) and its layer a spacing behind (mitred at (-0.1, -0.1)) become
+/// particles on the polylines themselves, each segment in round(length / dp) equal intervals:
+/// 10 + 10 + 1 and 11 + 11 + 1; a free solid box from (0.52, 0.51) of 0.3 x 0.2 is its own
+/// lattice of 4 x 3 particles from that corner. Their lattice nodes stop the fill (72 nodes
+/// strictly inside the fill box, less the box's 12) and give way to them. A round shape in
+/// free mode is refused by name.
+#[test]
+fn free_drawing_places_particles_on_the_shapes() {
+    let geometry = |round: &str| {
+        lattice_01(
+            3,
+            &format!(
+                r##"
+            <mainlist>
+                <setfrdrawmode auto="true" />
+                <setmkbound mk="0" />
+                <drawextrude closed="false"><extrude x="0" y="1" z="0" /><layers vdp="0,-1" />
+                    <point x="0" y="0" z="1" /><point x="0" y="0" z="0" /><point x="1.04" y="0" z="0" />
+                </drawextrude>
+                <setmkbound mk="1" />
+                <drawbox><boxfill>solid</boxfill><point x="0.52" y="-1" z="0.51" /><size x="0.3" y="2" z="0.2" /></drawbox>
+                {round}
+                <setfrdrawmode auto="false" />
+                <setmkfluid mk="0" />
+                <fillbox x="0.3" y="0" z="0.3"><modefill>void</modefill><point x="0" y="-1" z="0" /><size x="1" y="2" z="0.9" /></fillbox>
+            </mainlist>
+"##
+            ),
+        )
+    };
+    let (c, _, base) = gencase_of("Free", &geometry(""));
+    let mk = |m: u32| {
+        c.blocks
+            .iter()
+            .find(|b| b.mktype == m && b.kind == BlockKind::Fixed)
+            .unwrap()
+    };
+    assert_eq!(mk(0).count, 21 + 23);
+    assert_eq!(mk(1).count, 12);
+    assert_eq!(c.count(BlockKind::Fluid), 72 - 12);
+    let at = |p: [f64; 3]| {
+        (0..c.nbound()).any(|i| {
+            let q = c.particles.pos[i];
+            (q[0] - p[0]).abs() < 1e-9 && (q[2] - p[2]).abs() < 1e-9
+        })
+    };
+    assert!(
+        at([1.04 * 3.0 / 10.0, 0.0, 0.0]),
+        "the floor in 10 intervals"
+    );
+    assert!(at([-0.1, 0.0, -0.1]), "the second layer's mitred corner");
+    assert!(
+        at([-0.1 + 1.14 * 5.0 / 11.0, 0.0, -0.1]),
+        "its floor in 11 intervals"
+    );
+    assert!(
+        at([0.82, 0.0, 0.71]) && at([0.62, 0.0, 0.51]),
+        "the box's own lattice"
+    );
+    assert!(
+        !at([0.5, 0.0, 0.5]) && !at([0.1, 0.0, 0.0]),
+        "lattice nodes given way"
+    );
+    let dir = base.parent().unwrap().parent().unwrap().to_path_buf();
+    let path = write_def(
+        "DamBreak2D_Def.xml",
+        &geometry(
+            r#"<drawcylinder radius="0.1"><point x="2" y="0" z="1" /><point x="2" y="1" z="1" /></drawcylinder>"#,
+        ),
+        &dir,
+        "FreeRound",
+    );
+    let e = gencase_error(&path, None);
+    assert!(
+        e.contains("drawcylinder") && e.contains("setfrdrawmode"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

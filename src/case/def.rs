@@ -25,6 +25,9 @@ pub struct DefSource {
     pub uservars: Vec<(String, f64)>,
     /// The floating bodies, with what GenCase computes of them.
     pub floatings: Vec<FloatingBody>,
+    /// The free particles of each block that has some (its mk, how many: the block's last
+    /// particles).
+    pub free: Vec<(u32, u32)>,
 }
 
 /// What `write_gencase` wrote besides `Name.xml` and `Name.bi4`.
@@ -220,11 +223,18 @@ pub fn load_def(
     let mut particles = g.particles;
     let mut blocks = g.blocks;
     let shapes = g.shapes;
+    let free = g.free;
     // Floating bodies from their nodes (before a lattice of two particles a node splits them:
     // GenCase's inertia of 11_Floating is its nodes').
     let cell = dp.powi(if data2d { 2 } else { 3 });
     let floatings = super::floating::bodies(&floating_defs, &blocks, &particles, cell, rhop0);
     let pairs = lattice_kinds(&ctx, cdef)?;
+    if pairs != [false; 2] && !free.is_empty() {
+        return Err(ctx.err(
+            cdef,
+            "<lattice> of two particles a node with free particles (setfrdrawmode) is not supported",
+        ));
+    }
     split_nodes(&mut particles, &mut blocks, pairs, dp, data2d);
     // GenCase builds a case of boundaries alone (14_DEM's bowling: floating bodies only);
     // the solver needs fluid.
@@ -417,6 +427,7 @@ pub fn load_def(
             normals,
             uservars,
             floatings,
+            free,
         },
     ))
 }

@@ -15,7 +15,8 @@
 //! `setboxlimitmode`), `drawpoint`, `drawpoints`, `drawline`, `drawlines`, `drawpolygon`
 //! (2-D), `drawprism` (2-D, and 3-D with the top its base moved), `drawextrude` (open, with
 //! `layers`), `drawbeach` (2-D), `drawfilestl` and `drawfilevtk` (with `autofill`),
-//! `drawsphere`, `drawcylinder`, `drawellipsoid` (solid fill), `fillvoidpoint`, `move`,
+//! `drawsphere`, `drawcylinder`, `drawellipsoid` (solid fill), `fillvoidpoint`,
+//! `setfrdrawmode` (free particles of `drawextrude` and `drawbox`: `super::free_draw`), `move`,
 //! `matrixreset`, `matrixsave` / `matrixload`, `setmknextbound` / `setmknextfluid`, `list` /
 //! `runlist` (`times`), `setactive drawpoints drawshapes`, `resetdraw`, `setshapemode` and
 //! `shapeout` (the shape files of `super::shapes`), `setnormalinvert` (the side the shapes
@@ -23,6 +24,7 @@
 //! `newvar`, `setvar`, `exportvar`) are evaluated before. Any other command is rejected with
 //! its name and line.
 
+use super::free_draw::{BoxPart, FreeParticles};
 use super::shapes::{Matter, Shape, ShapeMode, ShapeOut, ShapeRecorder};
 use super::xml::{Ctx, Node, child, elements};
 use super::{BlockKind, MkBlock, Particles};
@@ -47,7 +49,12 @@ pub struct Lattice {
     /// Whether draws mark nodes (`setactive drawpoints`); false while a case draws shapes
     /// for its normals alone.
     pub drawing: bool,
+    /// `setfrdrawmode auto="true"`: the draws that follow are free shapes (`free_draw`),
+    /// whose nodes the free particles replace.
+    pub free_mode: bool,
     nodes: Vec<u32>,
+    /// Which nodes a free shape drew last (empty until one does).
+    free: Vec<bool>,
 }
 
 impl Lattice {
@@ -89,7 +96,9 @@ impl Lattice {
             n,
             data2d,
             drawing: true,
+            free_mode: false,
             nodes: vec![0; total as usize],
+            free: Vec::new(),
         })
     }
     fn idx(&self, i: [i64; 3]) -> Option<usize> {
@@ -172,7 +181,22 @@ impl Lattice {
     fn set(&mut self, i: [i64; 3], v: u32) {
         if let Some(j) = self.idx(i).filter(|_| self.drawing) {
             self.nodes[j] = v;
+            if self.free_mode && self.free.is_empty() {
+                self.free = vec![false; self.nodes.len()];
+            }
+            if let Some(f) = self.free.get_mut(j) {
+                *f = self.free_mode;
+            }
         }
+    }
+    /// Whether the node at `p`'s nearest lattice position is in the domain (a free particle
+    /// out of it is dropped, as GenCase drops it).
+    fn covers(&self, p: [f64; 3]) -> bool {
+        self.idx(self.nearest(p)).is_some()
+    }
+    /// Whether node `j` was drawn last by a free shape (its free particles replace it).
+    fn is_free(&self, j: usize) -> bool {
+        self.free.get(j).copied().unwrap_or(false)
     }
     fn get(&self, i: [i64; 3]) -> Option<u32> {
         self.idx(i).map(|j| self.nodes[j])
@@ -217,6 +241,8 @@ struct State {
     /// `setnormalinvert`: the shapes drawn face the other way (their faces' corners in the
     /// opposite order), which is the side boundary normals are taken from.
     invert_normals: bool,
+    /// The free shapes' particles (`setfrdrawmode`).
+    free: FreeParticles,
 }
 
 impl State {
@@ -243,6 +269,9 @@ pub struct Generated {
     pub blocks: Vec<MkBlock>,
     /// The `shapeout`s, for GenCase's shape files.
     pub shapes: Vec<ShapeOut>,
+    /// The free particles of each block that has some (its mk, how many): the last of its
+    /// particles.
+    pub free: Vec<(u32, u32)>,
 }
 
 /// Runs the geometry commands and returns the particles in id order (fixed, then moving, then
@@ -282,15 +311,24 @@ pub fn generate(
         fill_box_sides: false,
         saved: Vec::new(),
         invert_normals: false,
+        free: FreeParticles::default(),
     };
     run_list(ctx, main, lat, &mut st, &lists)?;
 
-    // Group nodes into blocks.
-    let mut groups: HashMap<u32, Vec<usize>> = HashMap::new();
+    // Group nodes into blocks; a free shape's nodes give way to its free particles.
+    let mut groups: HashMap<u32, Vec<[f64; 3]>> = HashMap::new();
     for (j, &v) in lat.nodes.iter().enumerate() {
-        if v != 0 {
-            groups.entry(v).or_default().push(j);
+        if v != 0 && !lat.is_free(j) {
+            groups
+                .entry(v)
+                .or_default()
+                .push(lat.pos(lat.index_of(j), posy));
         }
+    }
+    let mut free_count: HashMap<u32, u32> = HashMap::new();
+    for (mark, q) in std::mem::take(&mut st.free).without_overlaps(lat.dp) {
+        groups.entry(mark).or_default().push(q);
+        *free_count.entry(mark).or_default() += 1;
     }
     let mut keys: Vec<u32> = groups.keys().copied().collect();
     let kind_of = |k: u32| {
@@ -308,21 +346,25 @@ pub fn generate(
     keys.sort_by_key(|&k| (kind_of(k), k & MK_MASK));
     let mut p = Particles::default();
     let mut blocks = Vec::new();
+    let mut free = Vec::new();
     for k in keys {
         let nodes = &groups[&k];
         let bound = k & KIND_MASK == BOUND;
         let mktype = k & MK_MASK;
+        let mk = mktype + if bound { mkboundfirst } else { mkfluidfirst };
         blocks.push(MkBlock {
             kind: kind_of(k),
             mktype,
-            mk: mktype + if bound { mkboundfirst } else { mkfluidfirst },
+            mk,
             begin: p.len() as u32,
             count: nodes.len() as u32,
         });
+        if let Some(&c) = free_count.get(&k) {
+            free.push((mk, c));
+        }
         let off = st.block_shift.get(&k).copied().unwrap_or([0.0; 3]);
-        for &j in nodes {
+        for &q in nodes {
             p.idp.push(p.idp.len() as u32);
-            let q = lat.pos(lat.index_of(j), posy);
             p.pos.push([q[0] + off[0], q[1] + off[1], q[2] + off[2]]);
             p.vel.push([0.0; 3]);
             p.rho.push(rho0);
@@ -332,6 +374,7 @@ pub fn generate(
         particles: p,
         blocks,
         shapes: st.shapes.outs,
+        free,
     })
 }
 
@@ -344,6 +387,12 @@ fn run_list(
 ) -> Result<()> {
     for n in elements(list) {
         let tag = n.tag_name().name();
+        if lat.free_mode && FREE_REFUSED.contains(&tag) {
+            return Err(ctx.err(
+                n,
+                format!("{tag} in free drawing mode (setfrdrawmode auto=\"true\") is not supported by sphyrna's GenCase (drawbox and drawextrude are)"),
+            ));
+        }
         match tag {
             "setmkfluid" => st.mk = FLUID | mk_value(ctx, n)?,
             "setmkbound" => st.mk = BOUND | mk_value(ctx, n)?,
@@ -358,6 +407,8 @@ fn run_list(
                 }
             }
             "setshapemode" => st.shapes.mode = ShapeMode::parse(ctx, n)?,
+            // The draws that follow place free particles on their shapes (`free_draw`).
+            "setfrdrawmode" => lat.free_mode = ctx.bool_attr(n, "auto")?.unwrap_or(true),
             // The shapes drawn since the last one (and before, with reset="false").
             "shapeout" => {
                 let reset = ctx.bool_attr(n, "reset")?.unwrap_or(true);
@@ -509,6 +560,33 @@ fn run_list(
     Ok(())
 }
 
+/// The commands that draw or fill particles but have no free shape in sphyrna's GenCase:
+/// refused by name in free drawing mode.
+const FREE_REFUSED: &[&str] = &[
+    "fillbox",
+    "drawpoint",
+    "drawpoints",
+    "drawline",
+    "drawlines",
+    "drawpolygon",
+    "drawprism",
+    "drawsphere",
+    "drawcylinder",
+    "drawellipsoid",
+    "drawfilestl",
+    "drawfilevtk",
+    "drawbeach",
+    "fillvoidpoint",
+];
+
+/// Adds the free particles `pts` of the current mk (none for void, none while
+/// `setactive drawpoints` is off), those in the lattice's domain.
+fn add_free(lat: &Lattice, st: &mut State, pts: Vec<[f64; 3]>) {
+    if lat.drawing && st.mk & KIND_MASK != 0 {
+        st.free.add(st.mk, pts, |p| lat.covers(p));
+    }
+}
+
 fn shifted(p: [f64; 3], st: &State) -> [f64; 3] {
     [p[0] + st.shift[0], p[1] + st.shift[1], p[2] + st.shift[2]]
 }
@@ -630,6 +708,23 @@ fn draw_box(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &mut State) -> Result<()>
     }
     if lat.data2d {
         faces[1] = [false; 2];
+    }
+    if lat.free_mode {
+        if layers != [0.0] {
+            return Err(ctx.err(
+                n,
+                "drawbox with <layers> in free drawing mode (setfrdrawmode) is not supported",
+            ));
+        }
+        let part = match (solid, st.mode) {
+            (true, DrawMode::Solid) => BoxPart::Interior,
+            (true, _) => BoxPart::All,
+            (false, _) => BoxPart::Faces(faces),
+        };
+        let lo = std::array::from_fn(|k| a[k].min(b[k]));
+        let hi = std::array::from_fn(|k| a[k].max(b[k]));
+        let pts = super::free_draw::box_points(lo, hi, part, lat.dp, lat.data2d.then_some(st.posy));
+        add_free(lat, st, pts);
     }
     if solid {
         // Drawn in mode solid (the volume without its surface), a solid box holds the nodes
@@ -1040,12 +1135,21 @@ fn draw_extrude(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &mut State) -> Result
         if st.mode == DrawMode::Solid {
             continue;
         }
+        let cut = |p: [f64; 3]| -> [f64; 3] {
+            let t = (y0 - p[1]) / e[1];
+            std::array::from_fn(|i| p[i] + t * e[i])
+        };
+        if lat.free_mode {
+            let pts = if lat.data2d {
+                let section: Vec<[f64; 3]> = moved.iter().map(|&p| cut(p)).collect();
+                super::free_draw::polyline_points(&section, lat.dp)
+            } else {
+                super::free_draw::sheet_points(&moved, e, lat.dp)
+            };
+            add_free(lat, st, pts);
+        }
         for w in moved.windows(2) {
             if lat.data2d {
-                let cut = |p: [f64; 3]| -> [f64; 3] {
-                    let t = (y0 - p[1]) / e[1];
-                    std::array::from_fn(|i| p[i] + t * e[i])
-                };
                 draw_face_segment(lat, cut(w[0]), cut(w[1]), st.mk);
             } else {
                 let quad: Vec<[f64; 3]> = vec![

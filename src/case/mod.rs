@@ -5,6 +5,7 @@ pub mod def;
 pub mod domain;
 pub mod expr;
 pub mod floating;
+pub mod free_draw;
 pub mod gencase;
 pub mod gencase_out;
 pub mod initialize;

@@ -35,7 +35,7 @@ const USAGE: &str = "  GenCase config_in config_out [options]
     -save:<values>   Indicates the format of output files
        +/-all:        To choose or reject all options
        +/-vtkcells:   VTK with the cell of every particle and its mk
-       +/-vtkfreept:  free particles (sphyrna has none: no file)
+       +/-vtkfreept:  VTK with the free particles (setfrdrawmode), if any
        +/-vtkall:     VTK with all particles of the initial configuration
        +/-vtkbound:   VTK with boundary particles of the initial configuration
        +/-vtkfluid:   VTK with fluid particles of the initial configuration
@@ -141,6 +141,8 @@ pub fn run(args: &[String]) -> Result<()> {
         crate::case::def::load_def(&a.input, a.dp, crate::case::def::Purpose::GenCase)?;
     let files = crate::case::def::write_gencase(&case, &src, &a.output)?;
     let mut log = summary(&case);
+    // After the case's name and dp, before the particle summary (as GenCase's order).
+    log.splice(2..2, free_log(&src.free));
     for f in &files.shape_files {
         log.push(format!(
             "FileShapes> {}  shapes:{}  points:{}",
@@ -148,7 +150,7 @@ pub fn run(args: &[String]) -> Result<()> {
         ));
     }
     for name in &a.save {
-        if let Some(path) = save_vtk(&case, &a.output, name)? {
+        if let Some(path) = save_vtk(&case, &src.free, &a.output, name)? {
             log.push(path.display().to_string());
         }
     }
@@ -188,6 +190,18 @@ fn normals_log(n: &crate::case::normals::NormalsReport) -> Vec<String> {
         ));
     }
     l.extend(n.files[1..].iter().map(|f| f.display().to_string()));
+    l
+}
+
+/// GenCase's list of the free particles (setfrdrawmode) by mk; nothing without them.
+fn free_log(free: &[(u32, u32)]) -> Vec<String> {
+    if free.is_empty() {
+        return Vec::new();
+    }
+    let mut l = vec!["List of Free-Particles:".to_string()];
+    l.extend(free.iter().map(|(mk, c)| format!("  (mk={mk:>5}): {c:>9}")));
+    let total: u32 = free.iter().map(|f| f.1).sum();
+    l.push(format!("  Total.....: {total:>9}"));
     l
 }
 
@@ -245,24 +259,31 @@ fn summary(case: &Case) -> Vec<String> {
     l
 }
 
-/// The VTK file of one `-save` output, or None (`vtkfreept`: no free particles).
-fn save_vtk(case: &Case, out: &Path, what: &str) -> Result<Option<PathBuf>> {
+/// The VTK file of one `-save` output, or None (`vtkfreept` without free particles).
+fn save_vtk(case: &Case, free: &[(u32, u32)], out: &Path, what: &str) -> Result<Option<PathBuf>> {
     let suffix = match what {
         "vtkall" => "_All",
         "vtkbound" => "_Bound",
         "vtkfluid" => "_Fluid",
         "vtkcells" => "_MkCells",
+        "vtkfreept" if !free.is_empty() => "_FreePt",
         _ => return Ok(None),
     };
     let path = PathBuf::from(format!("{}{suffix}.vtk", out.display()));
     let p = &case.particles;
-    let keep: Vec<usize> = (0..case.np())
-        .filter(|&i| match what {
-            "vtkbound" => i < case.nbound(),
-            "vtkfluid" => i >= case.nbound(),
-            _ => true,
-        })
+    // A block's free particles are its last ones.
+    let free_ids: Vec<usize> = case
+        .blocks
+        .iter()
+        .filter_map(|b| free.iter().find(|f| f.0 == b.mk).map(|f| (b, f.1)))
+        .flat_map(|(b, c)| (b.begin + b.count - c) as usize..(b.begin + b.count) as usize)
         .collect();
+    let keep: Vec<usize> = match what {
+        "vtkbound" => (0..case.nbound()).collect(),
+        "vtkfluid" => (case.nbound()..case.np()).collect(),
+        "vtkfreept" => free_ids,
+        _ => (0..case.np()).collect(),
+    };
     // Each particle's block: its mk, and its type coded as PartVTK's Type (the order of
     // BlockKind: 0 fixed, 1 moving, 2 floating, 3 fluid).
     let (mk, kind): (Vec<u32>, Vec<u8>) = keep
