@@ -1,8 +1,7 @@
 // Particle shifting (numerics.md A8): the CUDA twins of src/physics/shifting.rs. The fluid
 // kernels' `_shift` variants sum each fluid particle's terms with its forces (sph.cu
-// fluid_forces); shifting_finish turns the sums into the shift of the step (device/mod.rs
-// shifting_pass), which the Verlet update and the Symplectic corrector then add to its
-// position.
+// fluid_forces); the Verlet update and the Symplectic corrector turn them into the shift of
+// the step (shifting_displacement, in sph.cu add_shift) and add it to its position.
 
 // The twin of shifting_pair: grad C += V_j g, div r -= V_j r_ij . g.
 PHYS void shifting_pair(float4& s, float vol_j, float rx, float ry, float rz, float gx, float gy, float gz) {
@@ -44,17 +43,6 @@ PHYS float4 shifting_displacement(float4 s, float vx, float vy, float vz, double
     const float b = fminf(fmaxf((float)((double)s.y * umagn), -max_dist), max_dist);
     const float c = fminf(fmaxf((float)((double)s.z * umagn), -max_dist), max_dist);
     return make_float4(a, b, c, 0.f);
-}
-
-// The shift of fluid particle i over dt from the sums its force kernel left in shift[i] (in
-// place): zero where a boundary neighbour stopped it (.w NaN).
-extern "C" __global__ void shifting_finish(const SphParams p, double coef_h, double tfs, double dim, float max_dist,
-                                           double dt, const float4* velrho, float4* shift) {
-    const unsigned i = p.npb + blockIdx.x * blockDim.x + threadIdx.x;
-    if (i >= p.np) return;
-    const float4 s = shift[i], vi = velrho[i];
-    shift[i] = s.w != s.w ? make_float4(0.f, 0.f, 0.f, 0.f)
-                          : shifting_displacement(s, vi.x, vi.y, vi.z, dt, coef_h, tfs, dim, max_dist);
 }
 
 // The twins on random rows of 16 doubles (gpu-check): in = (vol_j, r[3], g[3], sums[4],

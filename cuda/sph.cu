@@ -1066,24 +1066,38 @@ __device__ __forceinline__ void keep_moved_fluid(const SphParams& p, unsigned i,
     unpack_cell(p, code, cx, cy, cz);
     posc[i] = relative_to_cell(p, x, y, z, cx, cy, cz, __float_as_uint(code));
 }
-// Shifting (shift not null; cuda/shifting.cuh): fluid particle i's shift of the step added to its
-// new position (x, y, z) and to pos, after its exclusion test (as the CPU's update).
-__device__ __forceinline__ void add_shift(const float4* shift, unsigned i, double* pos, double& x, double& y, double& z) {
+// Shifting (shift not null; cuda/shifting.cuh): fluid particle i's shift of the step, from the
+// sums its force kernel left in shift[i] (.w NaN: stopped by a boundary neighbour, no shift)
+// and its velocity v at that interaction (shifting_displacement over dt), added to its new
+// position (x, y, z) and to pos, after its exclusion test (as the CPU's update).
+__device__ __forceinline__ void add_shift(const float4* shift, float4 v, unsigned i, double dt, double coef_h,
+                                          double tfs, double dim, float max_dist, double* pos, double& x, double& y,
+                                          double& z) {
     if (shift == nullptr) return;  // uniform: a kernel argument
-    const float4 d = shift[i];
+    const float4 s = shift[i];
+    const float4 d = s.w != s.w ? make_float4(0.f, 0.f, 0.f, 0.f)
+                                : shifting_displacement(s, v.x, v.y, v.z, dt, coef_h, tfs, dim, max_dist);
     x += (double)d.x; y += (double)d.y; z += (double)d.z;
     pos[3 * i] = x; pos[3 * i + 1] = y; pos[3 * i + 2] = z;
+}
+// The velocity of particle i at the interaction the update follows, which shifting takes
+// (read only with shift not null, before the update overwrites it).
+__device__ __forceinline__ float4 shift_velocity(const SphParams& p, const float4* shift, unsigned i,
+                                                 const float4* velrho) {
+    return shift != nullptr && i < p.np ? velrho[i] : make_float4(0.f, 0.f, 0.f, 0.f);
 }
 // The Verlet update of every particle, and with key not null the fluid's sort keys
 // (key_moved_fluid), or with posc not null its cell-relative positions (keep_moved_fluid).
 extern "C" __global__ void update_verlet(const SphParams p, double dt, int euler, const float4* acear, double* pos,
                                          float4* velrho, float4* velrho_m1, unsigned char* out, const float4* shift,
+                                         double shift_coef_h, double shift_tfs, double shift_dim, float shift_max,
                                          unsigned* key, unsigned* begin, int* box, float4* posc, unsigned* nout) {
     const unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
     double x = 0.0, y = 0.0, z = 0.0;
     unsigned char o = 0;
+    const float4 v = shift_velocity(p, shift, i, velrho);
     const bool fluid = i < p.np && verlet_particle(p, i, dt, euler, acear, pos, velrho, velrho_m1, out, x, y, z, o);
-    if (fluid) add_shift(shift, i, pos, x, y, z);
+    if (fluid) add_shift(shift, v, i, dt, shift_coef_h, shift_tfs, shift_dim, shift_max, pos, x, y, z);
     key_moved_fluid(p, i, fluid, x, y, z, o, key, begin, box);
     keep_moved_fluid(p, i, fluid, x, y, z, o, posc, nout);
 }
@@ -1149,13 +1163,15 @@ __device__ __forceinline__ bool symplectic_cor_particle(const SphParams& p, unsi
 // (key_moved_fluid), or with posc not null its cell-relative positions (keep_moved_fluid).
 extern "C" __global__ void update_symplectic_cor(const SphParams p, double dt, const float4* acear, double* pos,
                                                  float4* velrho, const float4* velrho_pre, unsigned char* out,
-                                                 const float4* shift, unsigned* key, unsigned* begin, int* box,
-                                                 float4* posc, unsigned* nout) {
+                                                 const float4* shift, double shift_coef_h, double shift_tfs,
+                                                 double shift_dim, float shift_max, unsigned* key, unsigned* begin,
+                                                 int* box, float4* posc, unsigned* nout) {
     const unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
     double x = 0.0, y = 0.0, z = 0.0;
     unsigned char o = 0;
+    const float4 v = shift_velocity(p, shift, i, velrho);
     const bool fluid = i < p.np && symplectic_cor_particle(p, i, dt, acear, pos, velrho, velrho_pre, out, x, y, z, o);
-    if (fluid) add_shift(shift, i, pos, x, y, z);
+    if (fluid) add_shift(shift, v, i, dt, shift_coef_h, shift_tfs, shift_dim, shift_max, pos, x, y, z);
     key_moved_fluid(p, i, fluid, x, y, z, o, key, begin, box);
     keep_moved_fluid(p, i, fluid, x, y, z, o, posc, nout);
 }

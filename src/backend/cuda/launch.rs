@@ -390,7 +390,6 @@ mod tests {
                     "sps_forces_cubic_3d",
                 ],
             ),
-            ("shifting_pass", &["shifting_finish"]),
             ("gpu_periodic_check", &["periodic_check"]),
             ("gpu_sps_check", &["sps_check"]),
             ("gpu_shifting_check", &["shifting_check"]),
@@ -457,7 +456,7 @@ mod tests {
             }
         }
         assert_eq!(
-            sites, 41,
+            sites, 40,
             "launch sites found in device/ (update when adding one)"
         );
         assert!(checked > 100, "{checked} kernel launches checked");

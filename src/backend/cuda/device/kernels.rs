@@ -49,9 +49,8 @@ pub(super) struct Funcs {
     /// The SPS pass and the stresses' gather (cuda/sps.cuh), loaded for laminar+SPS cases.
     pub(super) sps: Option<(Kernel, Kernel)>,
     /// Shifting (cuda/shifting.cuh), loaded for cases with shifting: the fluid kernel that
-    /// also sums the shifting terms, and the displacements from those sums.
+    /// also sums the shifting terms (the updates turn them into the shifts).
     pub(super) fluid_shift: Option<Kernel>,
-    pub(super) shifting: Option<Kernel>,
 }
 
 /// The two-phase kernels (cuda/multiphase.cuh), loaded only for two-phase cases.
@@ -235,13 +234,9 @@ impl Funcs {
                 Some(_) => Some(lf(&format!("{fluid}_shift"))?),
                 None => None,
             },
-            shifting: match &s.shifting {
-                Some(_) => Some(lf("shifting_finish")?),
-                None => None,
-            },
         };
         if s.shifting.is_some() {
-            kernels = format!("{kernels}, {fluid}_shift, shifting_finish");
+            kernels = format!("{kernels}, {fluid}_shift");
         }
         if s.sps.is_some() {
             kernels = format!("{kernels}, {}", pass_variant_name("sps_forces", s));

@@ -716,29 +716,13 @@ impl CudaBackend {
         })
     }
 
-    /// The shifts of a step `dt` (cuda/shifting.cuh `shifting_finish`): each fluid particle's
-    /// displacement from the shifting sums its force kernel left in `shift`, which the update
-    /// adds; nothing without shifting.
-    fn shifting_pass(&mut self, dt: f64) -> Result<()> {
-        let (Some(sh), Some(f)) = (self.shift.as_mut(), self.f.shifting.as_ref()) else {
-            return Ok(());
-        };
-        let npb = self.p.npb as usize;
-        let nf = self.p.np as usize - npb;
-        if nf > 0 {
+    /// The shifting constants the updates take (cuda/sph.cu add_shift): A h, the free-surface
+    /// threshold, the dimension and the clamp; zeros without shifting.
+    fn shift_consts(&self) -> (f64, f64, f64, f32) {
+        self.shift.as_ref().map_or((0.0, 0.0, 0.0, 0.0), |sh| {
             let c = &sh.consts;
-            let mut l = f.args(&self.stream);
-            l.arg(&self.p)
-                .arg(&c.coef_h)
-                .arg(&c.tfs)
-                .arg(&c.dim)
-                .arg(&c.max_dist)
-                .arg(&dt)
-                .arg(&self.velrho)
-                .arg(&mut sh.shift);
-            unsafe { l.launch(cfg(nf, BS)) }?;
-        }
-        self.mark("shifting")
+            (c.coef_h, c.tfs, c.dim, c.max_dist)
+        })
     }
 
     /// The largest shift a step `dt` may give a particle, for the kept cell lists' skin: the
@@ -895,11 +879,11 @@ impl CudaBackend {
         }
         let euler_i = euler as i32;
         let np_now = self.np();
-        self.shifting_pass(dt)?;
         let moved = kept::verlet_move(dt, v, a, self.gravity_norm())
             + self.shift_bound(self.shift_rate, dt);
         let after = self.before_update(moved, Excludes::Yes)?;
         let null = 0u64;
+        let shift_c = self.shift_consts();
         let mut l = self.f.update_verlet.args(&self.stream);
         l.arg(&self.p)
             .arg(&dt)
@@ -913,6 +897,10 @@ impl CudaBackend {
             Some(sh) => l.arg(&sh.shift),
             None => l.arg(&null),
         };
+        l.arg(&shift_c.0)
+            .arg(&shift_c.1)
+            .arg(&shift_c.2)
+            .arg(&shift_c.3);
         keys_args!(self, l, after.keyed(), &null);
         keep_args!(self, l, after.keep(), &null);
         unsafe { l.launch(cfg(np_now, BS)) }?;
@@ -952,11 +940,11 @@ impl CudaBackend {
         let dt_cor = self.compute_dt(a, v, c)?;
         let np_now = self.np();
         // Shifting in the corrector only (numerics.md A8), over the step's dt.
-        self.shifting_pass(dt)?;
         let moved = kept::symplectic_corrector_move(dt, vmax_n, a, self.gravity_norm())
             + self.shift_bound(self.shift_rate, dt);
         let after = self.before_update(moved, Excludes::Yes)?;
         let null = 0u64;
+        let shift_c = self.shift_consts();
         let mut l = self.f.update_sym_cor.args(&self.stream);
         l.arg(&self.p)
             .arg(&dt)
@@ -969,6 +957,10 @@ impl CudaBackend {
             Some(sh) => l.arg(&sh.shift),
             None => l.arg(&null),
         };
+        l.arg(&shift_c.0)
+            .arg(&shift_c.1)
+            .arg(&shift_c.2)
+            .arg(&shift_c.3);
         keys_args!(self, l, after.keyed(), &null);
         keep_args!(self, l, after.keep(), &null);
         unsafe { l.launch(cfg(np_now, BS)) }?;
