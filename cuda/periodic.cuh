@@ -7,6 +7,8 @@
 //   periodic_totals  the new boundary count and total;
 //   periodic_scatter the source and image of every new slot;
 //   periodic_gather_pos (then the sort's gathers) the arrays in the new order.
+// Between sorts, where the cell lists are kept, the copies follow their particles
+// (periodic_offsets after each sort, periodic_refresh after each update).
 
 // The twin of periodic_wrap (src/neighbour/periodic.rs): back into [lo, hi) along each
 // periodic axis, adding inc[k] beyond the upper face and subtracting it below the lower one.
@@ -119,11 +121,46 @@ extern "C" __global__ void periodic_gather_pos(const PeriodicConsts c, unsigned 
     copy[s] = k > 0;
 }
 
-// index[idp[i]] = i for the boundary particles i < npb that are not copies (after a sort).
-extern "C" __global__ void periodic_index_bound(unsigned npb, const unsigned* idp, const unsigned char* copy,
-                                                unsigned* index) {
+// index[idp[i]] = i for the particles i < n that are not copies (after a sort; n = npb: the
+// boundary's alone).
+extern "C" __global__ void periodic_index(unsigned n, const unsigned* idp, const unsigned char* copy, unsigned* index) {
     const unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
-    if (i < npb && !copy[i]) index[idp[i]] = i;
+    if (i < n && !copy[i]) index[idp[i]] = i;
+}
+
+// After a sort and periodic_index over every particle: delta[3 i ..] = the offset of copy i from
+// its particle, which periodic_refresh adds to the particle's position between sorts.
+extern "C" __global__ void periodic_offsets(unsigned n, const unsigned* idp, const unsigned char* copy,
+                                            const unsigned* index, const double* pos, double* delta) {
+    const unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i >= n || !copy[i]) return;
+    const unsigned s = index[idp[i]];
+    for (int a = 0; a < 3; a++) delta[3 * i + a] = pos[3 * i + a] - pos[3 * s + a];
+}
+
+// Between sorts (cell lists kept, device/kept.rs), after each update: every copy takes its
+// particle's state as a rebuild would give it, the position moved by its offset, the velocity
+// and density, the previous state (prev) and the SPS stresses (tau not null); a fluid copy also
+// its position relative to its listed cell (as keep_moved_fluid writes it). What the copy's
+// own update made of its neighbours (none beyond the band's outer edge) is overwritten so.
+extern "C" __global__ void periodic_refresh(const SphParams p, const unsigned* idp, const unsigned char* copy,
+                                            const unsigned* index, const double* delta, double* pos, float4* velrho,
+                                            float4* prev, float* tau, float4* posc) {
+    const unsigned i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i >= p.np || !copy[i]) return;
+    const unsigned s = index[idp[i]];
+    const double x = pos[3 * s] + delta[3 * i], y = pos[3 * s + 1] + delta[3 * i + 1],
+                 z = pos[3 * s + 2] + delta[3 * i + 2];
+    pos[3 * i] = x; pos[3 * i + 1] = y; pos[3 * i + 2] = z;
+    velrho[i] = velrho[s];
+    prev[i] = prev[s];
+    if (tau != nullptr)  // uniform: a kernel argument
+        for (int k = 0; k < 6; k++) tau[6 * i + k] = tau[6 * s + k];
+    if (i < p.npb) return;
+    const float code = posc[i].w;
+    int cx, cy, cz;
+    unpack_cell(p, code, cx, cy, cz);
+    posc[i] = relative_to_cell(p, x, y, z, cx, cy, cz, __float_as_uint(code));
 }
 
 // The boundary copies take their particle's density (after the mDBC pass, which computes each

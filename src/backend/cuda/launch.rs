@@ -312,6 +312,7 @@ mod tests {
             include_str!("device/flume.rs"),
             include_str!("device/kernels.rs"),
             include_str!("device/memory.rs"),
+            include_str!("device/periodic.rs"),
         );
         let sigs = ptx_signatures(super::super::device::PTX);
         // Funcs fields loaded under a literal name.
@@ -343,7 +344,9 @@ mod tests {
             ("pf.totals", "periodic_totals"),
             ("pf.scatter", "periodic_scatter"),
             ("pf.gather_pos", "periodic_gather_pos"),
-            ("pf.index_bound", "periodic_index_bound"),
+            ("pf.index", "periodic_index"),
+            ("pf.offsets", "periodic_offsets"),
+            ("pf.refresh", "periodic_refresh"),
             ("pf.copy_bound_density", "periodic_copy_bound_density"),
             ("pf.copy_bound_wall", "periodic_copy_bound_wall"),
             ("pf.mask_ids", "periodic_mask_ids"),
@@ -456,7 +459,7 @@ mod tests {
             }
         }
         assert_eq!(
-            sites, 40,
+            sites, 54,
             "launch sites found in device/ (update when adding one)"
         );
         assert!(checked > 100, "{checked} kernel launches checked");

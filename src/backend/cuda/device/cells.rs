@@ -440,7 +440,8 @@ impl CudaBackend {
             self.take_excluded(keep)?;
             self.p.np = keep as u32;
         }
-        self.mark("sort: exclusion")
+        self.mark("sort: exclusion")?;
+        self.link_copies()
     }
 
     /// Copies the excluded tail [keep, np) to the host for PartOut.

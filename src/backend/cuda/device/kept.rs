@@ -30,12 +30,12 @@ pub(super) const SKIN_2D: f64 = 0.2;
 pub(super) const SKIN_3D: f64 = 0.05;
 
 /// The skin of a run in metres: `SKIN_2D` or `SKIN_3D` of the smaller cell edge; 0 (a sort
-/// after every update) for the two-phase model, with moving bodies (`moving`: their
-/// boundary is sorted after every update, and the fluid with it) and with periodic
-/// boundaries (their copies are rebuilt before every sort).
+/// after every update) for the two-phase model and with moving bodies (`moving`: their
+/// boundary is sorted after every update, and the fluid with it). With periodic boundaries
+/// the copies follow their particles between sorts (`periodic`).
 pub(super) fn skin_limit(s: &Setup, moving: bool) -> f64 {
     let frac = if s.data2d { SKIN_2D } else { SKIN_3D };
-    let keep = s.mp.is_none() && !moving && s.periodic.is_none();
+    let keep = s.mp.is_none() && !moving;
     if keep {
         frac * s.grid.size.min(s.grid.size_x)
     } else {
@@ -123,7 +123,7 @@ impl CudaBackend {
                 self.skin += moved;
                 self.p.skin = skin_param(self.skin);
                 self.kept_sorts += 1;
-                return Ok(());
+                return self.refresh_copies();
             }
         }
         self.skin = 0.0;

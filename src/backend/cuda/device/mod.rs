@@ -262,6 +262,10 @@ impl CudaBackend {
         let np = snap.idp.len();
         let mut s = s;
         s.grid = gpu_grid(&s);
+        // Periodic copies that cover the kept cell lists' skin (a sort does not come every
+        // update).
+        let skin = kept::skin_limit(&s, !s.bodies.is_empty());
+        let s = periodic::widen_for_skin(s, skin);
         // Room for the periodic copies: twice those of the start, and more as they come.
         let cap = match &s.periodic {
             Some(per) => {
@@ -284,8 +288,9 @@ impl CudaBackend {
         let (win, margins) = initial_window(&s, &snap.pos, npb, skin_max);
         p.set_window(win);
         let need = device_bytes(cap, nc, s.mp.map(|m| m.csf()))
-            + s.periodic
-                .map_or(0, |_| cap * periodic::PeriodicState::PER_SLOT)
+            + s.periodic.map_or(0, |_| {
+                cap * periodic::PeriodicState::bytes_per_slot(skin_max > 0.0)
+            })
             + s.sps.map_or(0, |_| cap * SPS_BYTES)
             + s.shifting.map_or(0, |_| cap * 16);
         let (free, total) = cudarc::driver::result::mem_get_info().map_err(cu)?;
@@ -445,7 +450,17 @@ impl CudaBackend {
             },
             shift_rate: 0.0,
             per: match &s.periodic {
-                Some(per) => Some(periodic::PeriodicState::new(st, per.consts(), cap, npb)?),
+                Some(per) => {
+                    let nids = snap.idp.iter().max().map_or(0, |&m| m as usize + 1);
+                    let kept = skin_max > 0.0;
+                    Some(periodic::PeriodicState::new(
+                        st,
+                        per.consts(),
+                        cap,
+                        nids,
+                        kept,
+                    )?)
+                }
                 None => None,
             },
             prof: match std::env::var_os("SPHYRNA_PROFILE") {
@@ -1140,10 +1155,9 @@ impl Backend for CudaBackend {
             self.np0
         };
         device_bytes(slots, self.nc_full, self.mp.as_ref().map(|m| m.csf))
-            + self
-                .per
-                .as_ref()
-                .map_or(0, |_| self.cap * periodic::PeriodicState::PER_SLOT)
+            + self.per.as_ref().map_or(0, |p| {
+                self.cap * periodic::PeriodicState::bytes_per_slot(p.kept())
+            })
             + self.sps.as_ref().map_or(0, |_| slots * SPS_BYTES)
             + self.shift.as_ref().map_or(0, |_| slots * 16)
             + self.wall.as_ref().map_or(0, |_| slots * 16)
