@@ -1006,6 +1006,7 @@ pub fn gpu_check(cases: &Path) -> Result<bool> {
         ("PeriodicChannel2D_Def.xml", 0.01, 600, ""),
         ("Poiseuille2D_Def.xml", 5e-5, 300, ""),
         ("Poiseuille2D_mDBC_Def.xml", 5e-5, 300, ""),
+        ("Couette2D_mDBC_Def.xml", 5e-5, 300, ""),
         ("DamBreak2D_mDBC_Def.xml", 0.01, 100, "noslip"),
         ("DamBreak2D_mDBC_Def.xml", 0.01, 100, "freeslip"),
         ("DamBreak2D_Def.xml", 0.01, 100, "SPS"),

@@ -110,7 +110,9 @@ enum Cmd {
     /// Plane Poiseuille start-up (Morris et al. 1997): the fluid's v_x per layer of dp across
     /// the gap against the series solution, per PART (CSV: time, RMS and largest error
     /// relative to F L^2 / (8 nu)); the body force is the case's gravity along x, nu its Visco.
-    /// With --profile, the layers of the PART nearest that time instead.
+    /// With --lid, plane Couette start-up under the upper wall moving at that speed (errors
+    /// relative to F L^2 / (8 nu) + |lid|). With --profile, the layers of the PART nearest
+    /// that time instead.
     Poiseuille {
         case: PathBuf,
         outdir: PathBuf,
@@ -120,6 +122,9 @@ enum Cmd {
         /// Gap between the walls [m].
         #[arg(long)]
         gap: f64,
+        /// Velocity of the upper wall along x [m/s] (Couette).
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+        lid: f64,
         #[arg(long)]
         profile: Option<f64>,
     },
@@ -599,6 +604,7 @@ fn real_main(cli: Cli) -> sphyrna::Result<()> {
             outdir,
             z0,
             gap,
+            lid,
             profile,
         } => {
             let c = sphyrna::case::load(&case, &Overrides::default())?;
@@ -607,6 +613,7 @@ fn real_main(cli: Cli) -> sphyrna::Result<()> {
                 gap,
                 force: c.constants.gravity[0],
                 nu: c.params.visco,
+                lid,
             };
             let dp = c.constants.dp;
             let files = sphyrna::post::part_files(&outdir)?;

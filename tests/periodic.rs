@@ -77,6 +77,7 @@ fn poiseuille_start_up_follows_the_series() {
     let out = out_dir("poiseuille");
     run(&opts("Poiseuille2D_Def.xml", &out, 1.0125, 0.0225, false)).unwrap();
     let ch = Channel {
+        lid: 0.0,
         z0: 0.0,
         gap: 1e-3,
         force: 2e-4,
@@ -144,6 +145,7 @@ fn poiseuille_start_up_follows_the_series() {
 #[test]
 fn mdbc2_no_slip_walls_give_the_poiseuille_profile() {
     let ch = Channel {
+        lid: 0.0,
         z0: 0.0,
         gap: 1e-3,
         force: 2e-4,
@@ -205,6 +207,40 @@ fn mdbc2_no_slip_walls_give_the_poiseuille_profile() {
     assert!(ratio(&free) > 0.5, "free slip: {}", ratio(&free));
     std::fs::remove_dir_all(&out).ok();
     std::fs::remove_dir_all(&free_out).ok();
+}
+
+/// A moving no-slip wall (mDBC2 on a moving body): Couette2D_mDBC's lid, set moving at v0 =
+/// 2.5e-5 m/s at t = 0, drives the channel's start-up within 1 % RMS of v0 of the series at
+/// every Part from 0.1125 s (0.45 % at 0.5625 s; DBC's moving lid 1.6 %); the layers next to
+/// the lid move at about v0, those next to the fixed wall at about 0.
+#[test]
+fn a_moving_no_slip_wall_gives_the_couette_profile() {
+    let v0 = 2.5e-5;
+    let ch = Channel {
+        lid: v0,
+        z0: 0.0,
+        gap: 1e-3,
+        force: 0.0,
+        nu: 1e-6,
+    };
+    let out = out_dir("couette-noslip");
+    run(&opts("Couette2D_mDBC_Def.xml", &out, 0.5625, 0.1125, false)).unwrap();
+    let files = part_files(&out).unwrap();
+    assert_eq!(files.len(), 6);
+    for f in &files[1..] {
+        let p = profile(f, &ch, 5e-5).unwrap();
+        assert!(p.rms < 0.01, "t {}: rms {}", p.time, p.rms);
+    }
+    let last = profile(files.last().unwrap(), &ch, 5e-5).unwrap();
+    let l = &last.layers;
+    assert_eq!(l.len(), 20);
+    assert!(
+        l[0].1.abs() < 0.05 * v0 && (l[19].1 - v0).abs() < 0.05 * v0,
+        "{l:?}"
+    );
+    let log = std::fs::read_to_string(out.join("Run.out")).unwrap();
+    assert!(log.contains("mDBC2"), "{log}");
+    std::fs::remove_dir_all(&out).ok();
 }
 
 /// The channel with its periodic key's line replaced by `line`, loaded: its error.
