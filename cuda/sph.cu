@@ -874,7 +874,11 @@ __device__ float bound_continuity(const SphParams& p, unsigned i, const float4* 
 //   outside the candidate loops; at 9 blocks it ran 0.6 % slower, at 10 (48 registers, 2h
 //   spilled and reloaded in every pair body) 3.4 % slower. The laminar and cubic 3-D kernels
 //   spill 70 to 160 bytes at 10.
+// - 2-D with shifting (`_shift`), 8 blocks (FORCES_MIN_BLOCKS_2D_SHIFT): at 10 its sums spill
+//   60 bytes in 48 registers; on the 2-D dam break at 1 M particles (H100) the shifting step
+//   then cost 1.173 plain steps, at 8 blocks 1.148.
 #define FORCES_MIN_BLOCKS_2D 10
+#define FORCES_MIN_BLOCKS_2D_SHIFT 8
 #define FORCES_MIN_BLOCKS_3D 8
 // Each block also writes the maxima of the dt terms of its particles to partial[3 blockIdx.x]
 // (the fused reduction, block_max3), so no pass over the arrays follows. Thread t runs fluid
@@ -914,14 +918,14 @@ __device__ float bound_continuity(const SphParams& p, unsigned i, const float4* 
 // One variant a (kernel, viscosity, density diffusion, dimension, mDBC2 or not, shifting or
 // not): `_2d` on the 2-D grid of one edge, `_3d` on the 3-D grid finer along x (device/cells.rs
 // gpu_grid).
-#define FLUID_DIM(K, KN, V, VN, D, DIM, D3, MINB)                                                          \
+#define FLUID_DIM(K, KN, V, VN, D, DIM, D3, MINB, MINB_SHIFT)                                              \
     FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_##DIM, K, V, D, D3, D3, MINB, 0, 0)                  \
     FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_##DIM##_slip, K, V, D, D3, D3, MINB, 1, 0)           \
-    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_##DIM##_shift, K, V, D, D3, D3, MINB, 0, 1)          \
-    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_##DIM##_slip_shift, K, V, D, D3, D3, MINB, 1, 1)
-#define FLUID_DIMS(K, KN, V, VN, D)                                  \
-    FLUID_DIM(K, KN, V, VN, D, 2d, false, FORCES_MIN_BLOCKS_2D) \
-    FLUID_DIM(K, KN, V, VN, D, 3d, true, FORCES_MIN_BLOCKS_3D)
+    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_##DIM##_shift, K, V, D, D3, D3, MINB_SHIFT, 0, 1)    \
+    FLUID_VARIANT(fluid_forces_##KN##_##VN##_ddt##D##_##DIM##_slip_shift, K, V, D, D3, D3, MINB_SHIFT, 1, 1)
+#define FLUID_DIMS(K, KN, V, VN, D)                                                        \
+    FLUID_DIM(K, KN, V, VN, D, 2d, false, FORCES_MIN_BLOCKS_2D, FORCES_MIN_BLOCKS_2D_SHIFT) \
+    FLUID_DIM(K, KN, V, VN, D, 3d, true, FORCES_MIN_BLOCKS_3D, FORCES_MIN_BLOCKS_3D)
 #define FLUID_DDT(K, KN, V, VN) \
     FLUID_DIMS(K, KN, V, VN, 0) FLUID_DIMS(K, KN, V, VN, 1) FLUID_DIMS(K, KN, V, VN, 2) FLUID_DIMS(K, KN, V, VN, 3)
 FLUID_DDT(K_WENDLAND, wendland, V_ARTIFICIAL, artificial)
