@@ -10,7 +10,7 @@
   Laminar viscosity (ViscoTreatment = 3), 20 particles across the gap (dp = 5e-5 m), Parts
   every 0.0225 s as Poiseuille2D_mDBC's (the series' times 0.0225, 0.045, 0.1125, 0.225 s).
   Run: sphyrna run cases/Couette2D_mDBC_Def.xml out/Couette2D_mDBC
-  Check: sphyrna poiseuille cases/Couette2D_mDBC_Def.xml out/Couette2D_mDBC --z0 0 --gap 1e-3 --lid 2.5e-5
+  Check: sphyrna poiseuille of the run, the lower wall at z 0, the gap 1e-3 m, the lid 2.5e-5 m/s
 -->
 <case>
     <casedef>
