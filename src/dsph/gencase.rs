@@ -271,17 +271,16 @@ fn save_vtk(case: &Case, free: &[(u32, u32)], out: &Path, what: &str) -> Result<
     };
     let path = PathBuf::from(format!("{}{suffix}.vtk", out.display()));
     let p = &case.particles;
-    // A block's free particles are its last ones.
-    let free_ids: Vec<usize> = case
-        .blocks
-        .iter()
-        .filter_map(|b| free.iter().find(|f| f.0 == b.mk).map(|f| (b, f.1)))
-        .flat_map(|(b, c)| (b.begin + b.count - c) as usize..(b.begin + b.count) as usize)
-        .collect();
     let keep: Vec<usize> = match what {
         "vtkbound" => (0..case.nbound()).collect(),
         "vtkfluid" => (case.nbound()..case.np()).collect(),
-        "vtkfreept" => free_ids,
+        // A block's free particles are its last ones.
+        "vtkfreept" => case
+            .blocks
+            .iter()
+            .filter_map(|b| free.iter().find(|f| f.0 == b.mk).map(|f| (b, f.1)))
+            .flat_map(|(b, c)| (b.begin + b.count - c) as usize..(b.begin + b.count) as usize)
+            .collect(),
         _ => (0..case.np()).collect(),
     };
     // Each particle's block: its mk, and its type coded as PartVTK's Type (the order of

@@ -459,7 +459,7 @@ mod tests {
             }
         }
         assert_eq!(
-            sites, 54,
+            sites, 53,
             "launch sites found in device/ (update when adding one)"
         );
         assert!(checked > 100, "{checked} kernel launches checked");

@@ -264,8 +264,8 @@ impl CudaBackend {
         s.grid = gpu_grid(&s);
         // Periodic copies that cover the kept cell lists' skin (a sort does not come every
         // update).
-        let skin = kept::skin_limit(&s, !s.bodies.is_empty());
-        let s = periodic::widen_for_skin(s, skin);
+        let skin_max = kept::skin_limit(&s, !s.bodies.is_empty());
+        let s = periodic::widen_for_skin(s, skin_max);
         // Room for the periodic copies: twice those of the start, and more as they come.
         let cap = match &s.periodic {
             Some(per) => {
@@ -284,7 +284,6 @@ impl CudaBackend {
         };
         let mut p = SphParams::new(&s, npb, np)?;
         let nc = p.ncells as usize;
-        let skin_max = kept::skin_limit(&s, !s.bodies.is_empty());
         let (win, margins) = initial_window(&s, &snap.pos, npb, skin_max);
         p.set_window(win);
         let need = device_bytes(cap, nc, s.mp.map(|m| m.csf()))

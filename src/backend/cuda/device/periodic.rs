@@ -205,21 +205,27 @@ impl CudaBackend {
         self.mark("periodic copies")
     }
 
-    /// After a sort, with kept cell lists: each particle's slot by id and each copy's offset
-    /// from its particle, which `refresh_copies` reads until the next sort.
+    /// After a sort: each particle's slot by id (of every particle with kept cell lists, of
+    /// the boundary's for mDBC's copies, `copy_bound_densities`; none else) and, with kept
+    /// lists, each copy's offset from its particle, which `refresh_copies` reads until the
+    /// next sort.
     pub(super) fn link_copies(&mut self) -> Result<()> {
         let (Some(per), Some(pf)) = (self.per.as_mut(), self.f.periodic.as_ref()) else {
             return Ok(());
         };
-        if !per.kept() {
-            return Ok(());
-        }
+        let n = match (per.kept(), self.s.mdbc.is_some()) {
+            (true, _) => self.p.np,
+            (false, true) => self.p.npb,
+            (false, false) => return Ok(()),
+        };
         let st = self.stream.clone();
-        let n = self.p.np;
         let c = cfg(n as usize, BS);
         let mut l = pf.index.args(&st);
         l.arg(&n).arg(&self.idp).arg(&per.copy).arg(&mut per.index);
         unsafe { l.launch(c) }?;
+        if !per.kept() {
+            return Ok(());
+        }
         let mut l = pf.offsets.args(&st);
         l.arg(&n)
             .arg(&self.idp)
@@ -256,7 +262,8 @@ impl CudaBackend {
         self.mark("periodic copies")
     }
 
-    /// After the mDBC pass: the boundary copies take their particle's density.
+    /// After the mDBC pass: the boundary copies take their particle's density (their slots
+    /// by id from the last sort's `link_copies`).
     pub(super) fn copy_bound_densities(&mut self) -> Result<()> {
         let (Some(per), Some(pf)) = (self.per.as_mut(), self.f.periodic.as_ref()) else {
             return Ok(());
@@ -264,12 +271,6 @@ impl CudaBackend {
         let st = self.stream.clone();
         let npb = self.p.npb;
         let c = cfg(npb as usize, BS);
-        let mut l = pf.index.args(&st);
-        l.arg(&npb)
-            .arg(&self.idp)
-            .arg(&per.copy)
-            .arg(&mut per.index);
-        unsafe { l.launch(c) }?;
         let mut l = pf.copy_bound_density.args(&st);
         l.arg(&npb)
             .arg(&self.idp)
