@@ -185,27 +185,42 @@ MDBC_VARIANT(mdbc_ghost_density_cubic_3d, K_CUBIC, true, true)
 #define SLIP_NOSLIP 2
 #define SLIP_FREESLIP 3
 
-// Twin of Mdbc2Sums: GhostSums, the Shepard numerator of the velocity (double) and the
-// submersion test.
+// Twin of Mdbc2Sums: GhostSums, the Shepard numerator of the velocity (double), with FO
+// (the first-order ghost velocity) its first-order right-hand sides vel_grad[k][c] (double),
+// and the submersion test. Without FO vel_grad is not declared: the Shepard pass keeps its
+// registers.
+template <bool FO>
 struct Mdbc2Sums {
     GhostSums base;
     double vel[3];
+    double vel_grad[FO ? 3 : 1][3];
     float submerged;
 };
 
-__device__ __forceinline__ void mdbc2_sums_zero(Mdbc2Sums& s) {
+template <bool FO>
+__device__ __forceinline__ void mdbc2_sums_zero(Mdbc2Sums<FO>& s) {
     ghost_sums_zero(s.base);
     for (int k = 0; k < 3; k++) s.vel[k] = 0.0;
+    if (FO)
+        for (int k = 0; k < 3; k++)
+            for (int c = 0; c < 3; c++) s.vel_grad[FO ? k : 0][c] = 0.0;
     s.submerged = 0.f;
 }
 
 // Twin of mdbc2_ghost_pair.
-PHYS void mdbc2_ghost_pair(Mdbc2Sums& s, const float r[3], float w, float fac, float mass, float rho_j, const float vel_j[3]) {
+template <bool FO>
+PHYS void mdbc2_ghost_pair(Mdbc2Sums<FO>& s, const float r[3], float w, float fac, float mass, float rho_j,
+                           const float vel_j[3]) {
     mdbc_ghost_pair(s.base, r, w, fac, mass, rho_j);
     const float vol = mass / rho_j;
     const float vw = w * vol;
     s.submerged -= vol * (r[0] * (fac * r[0]) + r[1] * (fac * r[1]) + r[2] * (fac * r[2]));
     for (int k = 0; k < 3; k++) s.vel[k] += (double)(vw * vel_j[k]);
+    if (FO)
+        for (int k = 0; k < 3; k++) {
+            const float vg = (fac * r[k]) * vol;
+            for (int c = 0; c < 3; c++) s.vel_grad[FO ? k : 0][c] += (double)(vg * vel_j[c]);
+        }
 }
 
 // Twin of inf_norm.
@@ -220,11 +235,11 @@ __device__ __forceinline__ float mdbc2_inf_norm(const double m[N][N]) {
     return best;
 }
 
-// Twin of first_order_density: false where |det| < MDBC_DET_LIMIT or the scaled condition
-// number exceeds MDBC2_COND_MAX.
+// Twin of first_order_row: false where |det| < MDBC_DET_LIMIT or the scaled condition number
+// exceeds MDBC2_COND_MAX; else the first row of the inverse, scattered to the entries idx,
+// into row[4].
 template <int N>
-__device__ __forceinline__ bool mdbc2_first_order_density(const GhostSums& s, const double b[4], const int idx[N], float dp,
-                                                          float* rho) {
+__device__ __forceinline__ bool first_order_row(const GhostSums& s, const int idx[N], float dp, double row[4]) {
     double m[N][N];
     for (int i = 0; i < N; i++)
         for (int j = 0; j < N; j++) m[i][j] = s.a[idx[i]][idx[j]];
@@ -236,23 +251,57 @@ __device__ __forceinline__ bool mdbc2_first_order_density(const GhostSums& s, co
         for (int j = 0; j < N; j++) inv[i][j] = mdbc_cofactor<N>(m, j, i) / det;
     const float cond = (dp * dp) * mdbc2_inf_norm<N>(m) * mdbc2_inf_norm<N>(inv);
     if (!(cond <= MDBC2_COND_MAX)) return false;
-    double acc = 0.0;
-    for (int j = 0; j < N; j++) acc += inv[0][j] * b[idx[j]];
-    *rho = (float)acc;
+    for (int c = 0; c < 4; c++) row[c] = 0.0;
+    for (int j = 0; j < N; j++) row[idx[j]] = inv[0][j];
     return true;
+}
+
+// Twin of mdbc2_first_order_row.
+template <bool D3>
+PHYS bool mdbc2_first_order_row(const GhostSums& s, float dp, double row[4]) {
+    if ((float)s.a[0][0] < MDBC2_SUMWAB_MIN) return false;
+    const int idx3[3] = {0, 1, 3}, idx4[4] = {0, 1, 2, 3};
+    return D3 ? first_order_row<4>(s, idx4, dp, row) : first_order_row<3>(s, idx3, dp, row);
+}
+
+// Twin of first_order_value.
+PHYS float first_order_value(const double row[4], const double b[4]) {
+    double v = 0.0;
+    for (int c = 0; c < 4; c++) v += row[c] * b[c];
+    return (float)v;
+}
+
+// Twin of ghost_density_of_fit (fit: whether row holds one).
+PHYS float ghost_density_of_fit(const GhostSums& s, bool fit, const double row[4], float rho0) {
+    const double sumwab = s.a[0][0];
+    const float shepard = (float)((double)s.rho / sumwab);
+    if ((float)sumwab < MDBC2_SUMWAB_MIN) return fmaxf(shepard, rho0);
+    const double b[4] = {(double)s.rho, (double)s.grad[0], (double)s.grad[1], (double)s.grad[2]};
+    return fit ? first_order_value(row, b) : shepard;
 }
 
 // Twin of mdbc2_ghost_density.
 template <bool D3>
 PHYS float mdbc2_ghost_density(const GhostSums& s, float dp, float rho0) {
-    const double sumwab = s.a[0][0];
-    const float shepard = (float)((double)s.rho / sumwab);
-    if ((float)sumwab < MDBC2_SUMWAB_MIN) return fmaxf(shepard, rho0);
-    const double b[4] = {(double)s.rho, (double)s.grad[0], (double)s.grad[1], (double)s.grad[2]};
-    const int idx3[3] = {0, 1, 3}, idx4[4] = {0, 1, 2, 3};
-    float rho;
-    const bool ok = D3 ? mdbc2_first_order_density<4>(s, b, idx4, dp, &rho) : mdbc2_first_order_density<3>(s, b, idx3, dp, &rho);
-    return ok ? rho : shepard;
+    double row[4];
+    const bool fit = mdbc2_first_order_row<D3>(s, dp, row);
+    return ghost_density_of_fit(s, fit, row, rho0);
+}
+
+// Twin of mdbc2_ghost_velocity.
+template <bool D3, bool FO>
+PHYS void mdbc2_ghost_velocity(const Mdbc2Sums<FO>& s, bool fit, const double row[4], float v_g[3]) {
+    const double a11 = s.base.a[0][0];
+    for (int c = 0; c < 3; c++) {
+        if (c == 1 && !D3) {
+            v_g[c] = 0.f;
+        } else if (FO && fit) {
+            const double b[4] = {s.vel[c], s.vel_grad[0][c], s.vel_grad[FO ? 1 : 0][c], s.vel_grad[FO ? 2 : 0][c]};
+            v_g[c] = first_order_value(row, b);
+        } else {
+            v_g[c] = (float)(s.vel[c] / a11);
+        }
+    }
 }
 
 // Twin of mdbc2_pressure_clone.
@@ -279,8 +328,8 @@ PHYS void wall_tangential_velocity(const float nor[3], const float v[3], float t
 
 // Twin of mdbc2_wall_state: the boundary particle's density into *rho, its wall state
 // (tangential velocity, on) into *wall.
-template <bool D3>
-PHYS void mdbc2_wall_state(const Mdbc2Sums& s, int mode, const float nor[3], const float v_w[3], const float a_w[3],
+template <bool D3, bool FO>
+PHYS void mdbc2_wall_state(const Mdbc2Sums<FO>& s, int mode, const float nor[3], const float v_w[3], const float a_w[3],
                            const float gravity[3], float dp, float cs0, float rho0, float* rho, float4* wall) {
     float t[3];
     if (!(s.submerged > 0.f)) {
@@ -289,12 +338,14 @@ PHYS void mdbc2_wall_state(const Mdbc2Sums& s, int mode, const float nor[3], con
         *wall = make_float4(t[0], t[1], t[2], 0.f);
         return;
     }
-    const float rho_g = mdbc2_ghost_density<D3>(s.base, dp, rho0);
+    double row[4];
+    const bool fit = mdbc2_first_order_row<D3>(s.base, dp, row);
+    const float rho_g = ghost_density_of_fit(s.base, fit, row, rho0);
     const float g_minus_a[3] = {gravity[0] - a_w[0], gravity[1] - a_w[1], gravity[2] - a_w[2]};
     const float dpos[3] = {-nor[0], -nor[1], -nor[2]};
     *rho = mdbc2_pressure_clone<D3>(rho_g, nor, g_minus_a, dpos, cs0, rho0);
-    const double a11 = s.base.a[0][0];
-    const float v_g[3] = {(float)(s.vel[0] / a11), D3 ? (float)(s.vel[1] / a11) : 0.f, (float)(s.vel[2] / a11)};
+    float v_g[3];
+    mdbc2_ghost_velocity<D3, FO>(s, fit, row, v_g);
     float v_b[3];
     for (int k = 0; k < 3; k++) v_b[k] = mode == SLIP_FREESLIP ? v_g[k] : v_w[k] + v_w[k] - v_g[k];
     wall_tangential_velocity(nor, v_b, t);
@@ -305,14 +356,13 @@ PHYS void mdbc2_wall_state(const Mdbc2Sums& s, int mode, const float nor[3], con
 // row r_gj (3), rho_j, v_j (3), unused; the group's first rows also hold in their last float the
 // mass (row 0), rho0 (row 1), the dimension (row 2), the mode (row 3), dp (row 4), cs0 (row 5),
 // and in row 6 .. 8 the vector to the ghost node, the wall's velocity and g - a_w (the first
-// three floats of each, the row's neighbour then taken as absent). out[8 group ..] = rho_b and
-// the wall state (4), then the submersion sum and the ghost density.
-extern "C" __global__ void mdbc2_check(const KernelConsts k, unsigned n, const float* in, float* out) {
-    const unsigned g = blockIdx.x * blockDim.x + threadIdx.x;
-    if ((g + 1) * MDBC_CHECK_GROUP > n) return;
-    const float* a = in + 8 * MDBC_CHECK_GROUP * g;
+// three floats of each, the row's neighbour then taken as absent; row 6's last float 1 for the
+// first-order ghost velocity, 0 for Shepard's). out[8 group ..] = rho_b and the wall state (4),
+// then the submersion sum, the ghost density and 1 where the first-order velocity was taken.
+template <bool FO>
+__device__ __forceinline__ void mdbc2_check_group(const KernelConsts& k, const float* a, float* o) {
     const bool d3 = a[16 + 7] > 2.5f;
-    Mdbc2Sums s;
+    Mdbc2Sums<FO> s;
     mdbc2_sums_zero(s);
     for (int q = 0; q < MDBC_CHECK_GROUP; q++) {
         if (q >= 6 && q <= 8) continue;
@@ -321,7 +371,7 @@ extern "C" __global__ void mdbc2_check(const KernelConsts k, unsigned n, const f
         const float d = sqrtf(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
         if (d >= 2.f * k.h) continue;
         const float v[3] = {row[4], row[5], row[6]};
-        mdbc2_ghost_pair(s, r, wendland_w(d, k), wendland_fac(d, k), a[7], row[3], v);
+        mdbc2_ghost_pair<FO>(s, r, wendland_w(d, k), wendland_fac(d, k), a[7], row[3], v);
     }
     const float nor[3] = {a[48], d3 ? a[49] : 0.f, a[50]};
     const float v_w[3] = {a[56], a[57], a[58]};
@@ -331,21 +381,30 @@ extern "C" __global__ void mdbc2_check(const KernelConsts k, unsigned n, const f
     const float dp = a[32 + 7], cs0 = a[40 + 7], rho0 = a[8 + 7];
     float rho;
     float4 w;
-    if (d3) mdbc2_wall_state<true>(s, mode, nor, v_w, zero, g_a, dp, cs0, rho0, &rho, &w);
-    else mdbc2_wall_state<false>(s, mode, nor, v_w, zero, g_a, dp, cs0, rho0, &rho, &w);
-    float* o = out + 8 * g;
+    if (d3) mdbc2_wall_state<true, FO>(s, mode, nor, v_w, zero, g_a, dp, cs0, rho0, &rho, &w);
+    else mdbc2_wall_state<false, FO>(s, mode, nor, v_w, zero, g_a, dp, cs0, rho0, &rho, &w);
     o[0] = rho; o[1] = w.x; o[2] = w.y; o[3] = w.z; o[4] = w.w;
     o[5] = s.submerged;
     o[6] = (s.submerged > 0.f) ? (d3 ? mdbc2_ghost_density<true>(s.base, dp, rho0) : mdbc2_ghost_density<false>(s.base, dp, rho0))
                                : rho0;
-    o[7] = 0.f;
+    double row[4];
+    const bool fit = d3 ? mdbc2_first_order_row<true>(s.base, dp, row) : mdbc2_first_order_row<false>(s.base, dp, row);
+    o[7] = (FO && s.submerged > 0.f && fit) ? 1.f : 0.f;
+}
+extern "C" __global__ void mdbc2_check(const KernelConsts k, unsigned n, const float* in, float* out) {
+    const unsigned g = blockIdx.x * blockDim.x + threadIdx.x;
+    if ((g + 1) * MDBC_CHECK_GROUP > n) return;
+    const float* a = in + 8 * MDBC_CHECK_GROUP * g;
+    if (a[48 + 7] > 0.5f) mdbc2_check_group<true>(k, a, out + 8 * g);
+    else mdbc2_check_group<false>(k, a, out + 8 * g);
 }
 
 // The mDBC2 pass: boundary particle i (one thread each) with a ghost vector n (by id; zero:
 // none, the particle keeps DBC, its own velocity and on) takes its density into velrho[i].w
 // and its wall state into wall[i]; its wall velocity is its own (velrho[i].xyz, that of its
 // body), its acceleration that of its body's last move in `bodies`. Fluid velrho is only read.
-template <int KERNEL, bool D3, bool AX>
+// FO: the ghost node's first-order velocity (MdbcGhostVelocity 1), else Shepard's.
+template <int KERNEL, bool D3, bool AX, bool FO>
 __device__ __forceinline__ void mdbc2_wall_pass(const SphParams& p, unsigned i, const double* __restrict__ pos,
                                                 const unsigned* __restrict__ idp, const float* __restrict__ ghost,
                                                 const float4* __restrict__ posc, const unsigned* __restrict__ begin_f,
@@ -359,12 +418,12 @@ __device__ __forceinline__ void mdbc2_wall_pass(const SphParams& p, unsigned i, 
         wall[i] = make_float4(vi.x, vi.y, vi.z, 1.f);
         return;
     }
-    Mdbc2Sums s;
+    Mdbc2Sums<FO> s;
     mdbc2_sums_zero(s);
     for_ghost_neighbours<KERNEL, D3, AX>(p, i, n, pos, posc, begin_f, [&](unsigned j, const float r[3], float w, float fac) {
         const float4 vj = velrho[j];
         const float v[3] = {vj.x, vj.y, vj.z};
-        mdbc2_ghost_pair(s, r, w, fac, p.mass_fluid, vj.w, v);
+        mdbc2_ghost_pair<FO>(s, r, w, fac, p.mass_fluid, vj.w, v);
     });
     float a_w[3] = {0.f, 0.f, 0.f};
     for (int b = 0; b < bodies.n; b++)
@@ -372,18 +431,23 @@ __device__ __forceinline__ void mdbc2_wall_pass(const SphParams& p, unsigned i, 
             for (int k = 0; k < 3; k++) a_w[k] = bodies.acc[b][k];
     float rho;
     float4 w;
-    mdbc2_wall_state<D3>(s, mode, n, v_w, a_w, p.gravity, dp, p.cs0, p.rho0, &rho, &w);
+    mdbc2_wall_state<D3, FO>(s, mode, n, v_w, a_w, p.gravity, dp, p.cs0, p.rho0, &rho, &w);
     velrho[i].w = rho;
     wall[i] = w;
 }
-#define MDBC2_VARIANT(NAME, K, D3, AX)                                                                            \
+#define MDBC2_VARIANT(NAME, K, D3, AX, FO)                                                                        \
     extern "C" __global__ void NAME(const SphParams p, const double* pos, const unsigned* idp, const float* ghost,   \
                                     const float4* posc, const unsigned* begin_f, float4* velrho, float4* wall,      \
                                     const BodySteps bodies, int mode, float dp) {                                  \
         const unsigned i = blockIdx.x * blockDim.x + threadIdx.x;                                                 \
-        if (i < p.npb) mdbc2_wall_pass<K, D3, AX>(p, i, pos, idp, ghost, posc, begin_f, velrho, wall, bodies, mode, dp); \
+        if (i < p.npb)                                                                                            \
+            mdbc2_wall_pass<K, D3, AX, FO>(p, i, pos, idp, ghost, posc, begin_f, velrho, wall, bodies, mode, dp); \
     }
-MDBC2_VARIANT(mdbc2_wall_state_wendland_2d, K_WENDLAND, false, false)
-MDBC2_VARIANT(mdbc2_wall_state_wendland_3d, K_WENDLAND, true, true)
-MDBC2_VARIANT(mdbc2_wall_state_cubic_2d, K_CUBIC, false, false)
-MDBC2_VARIANT(mdbc2_wall_state_cubic_3d, K_CUBIC, true, true)
+MDBC2_VARIANT(mdbc2_wall_state_wendland_2d, K_WENDLAND, false, false, true)
+MDBC2_VARIANT(mdbc2_wall_state_wendland_3d, K_WENDLAND, true, true, true)
+MDBC2_VARIANT(mdbc2_wall_state_cubic_2d, K_CUBIC, false, false, true)
+MDBC2_VARIANT(mdbc2_wall_state_cubic_3d, K_CUBIC, true, true, true)
+MDBC2_VARIANT(mdbc2_wall_state_shepard_wendland_2d, K_WENDLAND, false, false, false)
+MDBC2_VARIANT(mdbc2_wall_state_shepard_wendland_3d, K_WENDLAND, true, true, false)
+MDBC2_VARIANT(mdbc2_wall_state_shepard_cubic_2d, K_CUBIC, false, false, false)
+MDBC2_VARIANT(mdbc2_wall_state_shepard_cubic_3d, K_CUBIC, true, true, false)

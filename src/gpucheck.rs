@@ -230,7 +230,8 @@ pub fn cpu_mdbc_check(k: &crate::physics::KernelConsts, a: &[f32]) -> f32 {
 /// cuda/mdbc.cuh): those of [`random_mdbc_inputs`] with fluid velocities of up to 1 m/s, a
 /// third of the groups with no neighbour inside the support (switched off); rows 6 to 8 hold
 /// the vector to the ghost node (1.5 dp along a random direction), the wall's velocity and
-/// g - a_w, and the group's first rows the mode (2 or 3), dp and c0 besides.
+/// g - a_w, and the group's first rows the mode (2 or 3), dp and c0 besides; row 6's last
+/// float 1 (first-order ghost velocity) in groups 2 and 3 of every 4, 0 (Shepard) in the others.
 pub fn random_mdbc2_inputs(
     k: &crate::physics::KernelConsts,
     dp: f32,
@@ -266,6 +267,7 @@ pub fn random_mdbc2_inputs(
             v[base + 56 + c] = 0.2 * (2.0 * g.next() - 1.0);
             v[base + 64 + c] = [0.3, 0.0, -9.81][c] + (2.0 * g.next() - 1.0);
         }
+        v[base + 48 + 7] = ((grp / 2) % 2) as f32;
         if dim == 2 {
             v[base + 57] = 0.0;
         }
@@ -277,11 +279,21 @@ pub fn random_mdbc2_inputs(
 }
 
 /// The CPU values of `mdbc2_check` for one group of rows (src/physics/mdbc.rs): the boundary
-/// density, the wall state, the submersion sum and the ghost density (rho0 when dry).
-pub fn cpu_mdbc2_check(k: &crate::physics::KernelConsts, a: &[f32]) -> [f32; 7] {
+/// density, the wall state, the submersion sum, the ghost density (rho0 when dry) and 1 where
+/// the first-order ghost velocity was taken.
+pub fn cpu_mdbc2_check(k: &crate::physics::KernelConsts, a: &[f32]) -> [f32; 8] {
+    if a[48 + 7] > 0.5 {
+        cpu_mdbc2_check_of::<true>(k, a)
+    } else {
+        cpu_mdbc2_check_of::<false>(k, a)
+    }
+}
+
+fn cpu_mdbc2_check_of<const FO: bool>(k: &crate::physics::KernelConsts, a: &[f32]) -> [f32; 8] {
     use crate::physics::kernel::{wendland_fac, wendland_w};
     use crate::physics::mdbc::{
-        Mdbc2Sums, SlipMode, mdbc2_ghost_density, mdbc2_ghost_pair, mdbc2_wall_state,
+        Mdbc2Sums, SlipMode, mdbc2_first_order_row, mdbc2_ghost_density, mdbc2_ghost_pair,
+        mdbc2_wall_state,
     };
     let d3 = a[16 + 7] > 2.5;
     let mut s = Mdbc2Sums::default();
@@ -296,7 +308,7 @@ pub fn cpu_mdbc2_check(k: &crate::physics::KernelConsts, a: &[f32]) -> [f32; 7] 
         }
         let w = wendland_w(d, k);
         let f = wendland_fac(d, k);
-        mdbc2_ghost_pair(&mut s, r, w, f, a[7], row[3], [row[4], row[5], row[6]]);
+        mdbc2_ghost_pair::<FO>(&mut s, r, w, f, a[7], row[3], [row[4], row[5], row[6]]);
     }
     let nor = [a[48], if d3 { a[49] } else { 0.0 }, a[50]];
     let v_w = [a[56], a[57], a[58]];
@@ -308,16 +320,23 @@ pub fn cpu_mdbc2_check(k: &crate::physics::KernelConsts, a: &[f32]) -> [f32; 7] 
     };
     let (dp, cs0, rho0) = (a[32 + 7], a[40 + 7], a[8 + 7]);
     let (rho, w) = if d3 {
-        mdbc2_wall_state::<true>(&s, mode, nor, v_w, [0.0; 3], g_a, dp, cs0, rho0)
+        mdbc2_wall_state::<true, FO>(&s, mode, nor, v_w, [0.0; 3], g_a, dp, cs0, rho0)
     } else {
-        mdbc2_wall_state::<false>(&s, mode, nor, v_w, [0.0; 3], g_a, dp, cs0, rho0)
+        mdbc2_wall_state::<false, FO>(&s, mode, nor, v_w, [0.0; 3], g_a, dp, cs0, rho0)
     };
     let ghost = match (s.submerged > 0.0, d3) {
         (false, _) => rho0,
         (true, true) => mdbc2_ghost_density::<true>(&s.base, dp, rho0),
         (true, false) => mdbc2_ghost_density::<false>(&s.base, dp, rho0),
     };
-    [rho, w[0], w[1], w[2], w[3], s.submerged, ghost]
+    let fit = if d3 {
+        mdbc2_first_order_row::<true>(&s.base, dp)
+    } else {
+        mdbc2_first_order_row::<false>(&s.base, dp)
+    };
+    let first_order = FO && s.submerged > 0.0 && fit.is_some();
+    let fo = if first_order { 1.0 } else { 0.0 };
+    [rho, w[0], w[1], w[2], w[3], s.submerged, ghost, fo]
 }
 
 fn line(ok: bool, what: &str, detail: String) -> bool {
@@ -529,24 +548,25 @@ fn mdbc2_check() -> Result<bool> {
         let groups = 20_000;
         let input = random_mdbc2_inputs(&k, dp, dim, groups);
         let gpu = crate::backend::cuda::gpu_mdbc2_check(k, &input, 0)?;
-        let (mut rho, mut vel, mut sub, mut off) = (0f32, 0f32, 0f32, 0usize);
+        let (mut rho, mut vel, mut sub, mut off, mut fo) = (0f32, 0f32, 0f32, 0usize, 0usize);
         let mut flags = true;
         for g in 0..groups {
             let rows = &input[8 * MDBC_CHECK_GROUP * g..][..8 * MDBC_CHECK_GROUP];
             let c = cpu_mdbc2_check(&k, rows);
-            let d = &gpu[8 * g..8 * g + 7];
+            let d = &gpu[8 * g..8 * g + 8];
             rho = rho.max(rel(c[0], d[0], 1.0)).max(rel(c[6], d[6], 1.0));
             for q in 1..4 {
                 vel = vel.max((c[q] - d[q]).abs());
             }
             sub = sub.max((c[5] - d[5]).abs() / c[5].abs().max(1.0));
-            flags &= c[4] == d[4];
+            flags &= c[4] == d[4] && c[7] == d[7];
             off += (c[4] == 0.0) as usize;
+            fo += (c[7] == 1.0) as usize;
         }
         ok &= line(
             rho < 1e-5 && vel < 1e-5 && sub < 1e-5 && flags,
             &format!(
-                "mdbc2_ghost_pair + mdbc2_wall_state ({dim}-D, {groups} random ghost nodes, no-slip and free slip, {off} switched off)"
+                "mdbc2_ghost_pair + mdbc2_wall_state ({dim}-D, {groups} random ghost nodes, no-slip and free slip, {off} switched off, {fo} with the first-order velocity, the others Shepard's)"
             ),
             format!(
                 "max relative difference of densities {rho:.2e}, of wall velocities {vel:.2e} m/s, of the submersion sum {sub:.2e}; on/off flags {}",
@@ -994,7 +1014,8 @@ pub fn gpu_check(cases: &Path) -> Result<bool> {
     // The last field: the case as it is (""), with laminar+SPS viscosity ("SPS":
     // ViscoTreatment=2, Visco 1e-6), with shifting ("shifting": Shifting=3, ShiftTFS at
     // the recommended 1.5 in 2-D and 2.75 in 3-D), or with mDBC2's walls ("noslip",
-    // "freeslip": SlipMode 2 and 3).
+    // "freeslip": SlipMode 2 and 3; "shepard": the case's mDBC2 with the ghost node's Shepard
+    // velocity, MdbcGhostVelocity=0).
     for (file, dp, steps, variant) in [
         ("DamBreak2D_Def.xml", 0.01, 100, ""),
         ("DamBreak2D_mDBC_Def.xml", 0.01, 100, ""),
@@ -1007,6 +1028,7 @@ pub fn gpu_check(cases: &Path) -> Result<bool> {
         ("Poiseuille2D_Def.xml", 5e-5, 300, ""),
         ("Poiseuille2D_mDBC_Def.xml", 5e-5, 300, ""),
         ("Couette2D_mDBC_Def.xml", 5e-5, 300, ""),
+        ("Poiseuille2D_mDBC_Def.xml", 5e-5, 300, "shepard"),
         ("DamBreak2D_mDBC_Def.xml", 0.01, 100, "noslip"),
         ("DamBreak2D_mDBC_Def.xml", 0.01, 100, "freeslip"),
         ("DamBreak2D_Def.xml", 0.01, 100, "SPS"),
@@ -1034,6 +1056,9 @@ pub fn gpu_check(cases: &Path) -> Result<bool> {
             }
             "noslip" => c.params.mdbc_slip = crate::physics::mdbc::SlipMode::NoSlip,
             "freeslip" => c.params.mdbc_slip = crate::physics::mdbc::SlipMode::FreeSlip,
+            "shepard" => {
+                c.params.mdbc_ghost_velocity = crate::physics::mdbc::GhostVelocity::Shepard
+            }
             _ => {}
         }
         let setup = Setup::new(&c);

@@ -79,7 +79,15 @@ pub fn formulation_lines(case: &Case, s: &Setup) -> Vec<String> {
             },
             fmt_g(p.visco),
             fmt_g(p.visco_bound_factor)
-        ),
+        ) + &match (p.visco_kind, p.visco_lattice_norm) {
+            (ViscoKind::Laminar, true) => format!(
+                "; ViscoLatticeNorm=1: the viscous operator normalised on the lattice, nu x {:.6} (exact for quadratic fields at h/dp={}; Quinlan, Basa & Lastiwka 2006, Int. J. Numer. Methods Eng. 66:2064-2085)",
+                crate::physics::laminar_norm(case),
+                fmt_g(c.h / c.dp)
+            ),
+            (ViscoKind::Laminar, false) => "; ViscoLatticeNorm=0: Lo & Shao's sum as it is".to_string(),
+            _ => String::new(),
+        },
         format!(
             "DensityDiffusion: {}",
             match p.ddt {
@@ -103,10 +111,14 @@ pub fn formulation_lines(case: &Case, s: &Setup) -> Vec<String> {
                 let npb = case.nbound();
                 let without = m.ghost_by_id.iter().filter(|n| **n == [0.0; 3]).count();
                 format!(
-                    "Boundary: mDBC2 (English et al. 2022, Comput. Part. Mech. 9:1-15, doi:10.1007/s40571-021-00403-3; DualSPHysics 5.4), SlipMode={} ({}): density of the ghost node by the first-order interpolation of Liu & Liu 2006 (Arch. Comput. Methods Eng. 17:25-76) where sum V W >= 0.1 and dp^2 ||A|| ||A^-1|| <= 50, else Shepard; pressure cloned hydrostatically to the boundary particle; wall velocity {} from the ghost node's Shepard velocity, its tangential part in the viscous terms; a boundary particle whose ghost node finds no fluid is switched off; MdbcThreshold is not used by mDBC2, MdbcCorrector={}; {} of {npb} boundary particles without normal keep DBC",
+                    "Boundary: mDBC2 (English et al. 2022, Comput. Part. Mech. 9:1-15, doi:10.1007/s40571-021-00403-3; DualSPHysics 5.4), SlipMode={} ({}): density of the ghost node by the first-order interpolation of Liu & Liu 2006 (Arch. Comput. Methods Eng. 17:25-76) where sum V W >= 0.1 and dp^2 ||A|| ||A^-1|| <= 50, else Shepard; pressure cloned hydrostatically to the boundary particle; wall velocity {} from the ghost node's {}, its tangential part in the viscous terms; a boundary particle whose ghost node finds no fluid is switched off; MdbcThreshold is not used by mDBC2, MdbcCorrector={}; {} of {npb} boundary particles without normal keep DBC",
                     m.slip.key(),
                     if m.slip == crate::physics::mdbc::SlipMode::NoSlip { "no-slip" } else { "free slip" },
                     if m.slip == crate::physics::mdbc::SlipMode::NoSlip { "2 v_wall - v_ghost" } else { "v_ghost" },
+                    match m.ghost_velocity {
+                        crate::physics::mdbc::GhostVelocity::FirstOrder => "first-order velocity where its fit is well conditioned, else Shepard's (MdbcGhostVelocity=1)",
+                        crate::physics::mdbc::GhostVelocity::Shepard => "Shepard velocity (MdbcGhostVelocity=0, as DualSPHysics 5.4)",
+                    },
                     m.corrector as u8,
                     without
                 )

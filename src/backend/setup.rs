@@ -65,6 +65,8 @@ pub struct MdbcSetup {
     /// `SlipMode`: 1 extrapolates the density only; mDBC2's 2 and 3 also give the wall its
     /// velocity and may switch a boundary particle off (`physics::mdbc`).
     pub slip: crate::physics::mdbc::SlipMode,
+    /// `MdbcGhostVelocity`: mDBC2's ghost-node velocity, first order or Shepard's.
+    pub ghost_velocity: crate::physics::mdbc::GhostVelocity,
     /// The particle spacing dp (mDBC2's scaled condition number).
     pub dp: f32,
     /// Each boundary particle's vector to its ghost node by id, twice GenCase's vector to the
@@ -159,6 +161,7 @@ impl Setup {
                     threshold: p.mdbc_threshold as f32,
                     corrector: p.mdbc_corrector,
                     slip: p.mdbc_slip,
+                    ghost_velocity: p.mdbc_ghost_velocity,
                     dp: c.dp as f32,
                     ghost_by_id: n.iter().map(|v| v.map(|c| 2.0 * c)).collect(),
                 }),

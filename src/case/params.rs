@@ -47,6 +47,10 @@ pub struct Params {
     pub visco_kind: ViscoKind,
     pub visco: f64,
     pub visco_bound_factor: f64,
+    /// `ViscoLatticeNorm` (1, the default): the laminar viscous operator normalised on the
+    /// case's lattice (physics::viscosity::laminar_lattice_norm); 0: Lo & Shao's term as
+    /// DualSPHysics sums it.
+    pub visco_lattice_norm: bool,
     pub ddt: DensityDiffusion,
     pub ddt_value: f64,
     pub coef_dt_min: f64,
@@ -75,6 +79,9 @@ pub struct Params {
     pub mdbc_corrector: bool,
     /// `SlipMode` (1): mDBC's density only, or mDBC2's no-slip (2) and free-slip (3) walls.
     pub mdbc_slip: crate::physics::mdbc::SlipMode,
+    /// `MdbcGhostVelocity` (mDBC2): 1 (default) the ghost node's first-order velocity, 0
+    /// DualSPHysics 5.4's Shepard velocity.
+    pub mdbc_ghost_velocity: crate::physics::mdbc::GhostVelocity,
     /// The line of `NoPenetration=1` (mDBC2's no-penetration correction, refused with
     /// `SlipMode` 2 and 3 when the case is checked); None when off.
     pub no_penetration_line: Option<u32>,
@@ -197,6 +204,7 @@ impl Default for Params {
             visco_kind: ViscoKind::Artificial,
             visco: f64::NAN,
             visco_bound_factor: 1.0,
+            visco_lattice_norm: true,
             ddt: DensityDiffusion::None,
             ddt_value: 0.1,
             coef_dt_min: 0.05,
@@ -217,6 +225,7 @@ impl Default for Params {
             mdbc_threshold: 0.0,
             mdbc_corrector: false,
             mdbc_slip: crate::physics::mdbc::SlipMode::Vel0,
+            mdbc_ghost_velocity: crate::physics::mdbc::GhostVelocity::FirstOrder,
             no_penetration_line: None,
             periodic: PeriodicKeys::default(),
             sps: false,
@@ -324,6 +333,7 @@ impl Params {
                 }
                 "Visco" => p.visco = at_least(0.0, false)?,
                 "ViscoBoundFactor" => p.visco_bound_factor = at_least(0.0, false)?,
+                "ViscoLatticeNorm" => p.visco_lattice_norm = switch01()?,
                 "DensityDT" | "DeltaSPH" => {
                     p.ddt = match iv()? {
                         0 => DensityDiffusion::None,
@@ -392,6 +402,14 @@ impl Params {
                             ));
                         }
                     }
+                }
+                "MdbcGhostVelocity" => {
+                    use crate::physics::mdbc::GhostVelocity;
+                    p.mdbc_ghost_velocity = if switch01()? {
+                        GhostVelocity::FirstOrder
+                    } else {
+                        GhostVelocity::Shepard
+                    };
                 }
                 "NoPenetration" => {
                     p.no_penetration_line = switch01()?.then(|| ctx.line(n));

@@ -7,10 +7,12 @@
 //!
 //! mDBC2 (`SlipMode` 2 no-slip, 3 free-slip; DualSPHysics 5.4, numerics.md A11.2) keeps the
 //! ghost node's density only where its interpolation is well conditioned, clones the pressure
-//! to the boundary particle hydrostatically, and gives the wall a velocity: the Shepard
-//! velocity of the ghost node mirrored through the wall's own (no-slip) or copied (free
-//! slip). Its tangential part is what the fluid's viscous terms see; a boundary particle whose
-//! ghost node finds no fluid is switched off (no mass in the fluid's sums).
+//! to the boundary particle hydrostatically, and gives the wall a velocity: the velocity of
+//! the ghost node mirrored through the wall's own (no-slip) or copied (free slip). The ghost
+//! node's velocity is the first-order interpolation of its density where that is well
+//! conditioned (`MdbcGhostVelocity` 1, the default) or the Shepard velocity of DualSPHysics
+//! 5.4 (0). Its tangential part is what the fluid's viscous terms see; a boundary particle
+//! whose ghost node finds no fluid is switched off (no mass in the fluid's sums).
 //!
 //! The CUDA twins (cuda/mdbc.cuh) carry the same names; `gpu-check` compares them on random
 //! neighbourhoods.
@@ -142,21 +144,48 @@ impl SlipMode {
     }
 }
 
+/// How mDBC2 interpolates the ghost node's velocity (`MdbcGhostVelocity`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum GhostVelocity {
+    /// 0: the Shepard velocity sum V W v / sum V W of DualSPHysics 5.4. Next to a wall the
+    /// ghost node's support is cut by it, and the Shepard mean leans to the fluid further in:
+    /// the no-slip wall drags as if it stood about 0.1 dp inside the fluid.
+    Shepard,
+    /// 1 (default): the first-order interpolation of the density (Liu & Liu 2006), exact for
+    /// a linear velocity field, where it is well conditioned; Shepard's elsewhere.
+    #[default]
+    FirstOrder,
+}
+
+impl GhostVelocity {
+    /// `MdbcGhostVelocity`'s value.
+    pub fn key(self) -> u32 {
+        match self {
+            GhostVelocity::Shepard => 0,
+            GhostVelocity::FirstOrder => 1,
+        }
+    }
+}
+
 /// What mDBC2's ghost node adds up beyond [`GhostSums`]: the Shepard numerator of the
-/// velocity, sum V_j W_gj v_j (double, as DualSPHysics sums it), and the submersion test
-/// -sum V_j r_gj . grad_g W_gj, positive as soon as one fluid particle lies inside the support.
+/// velocity, sum V_j W_gj v_j (double, as DualSPHysics sums it), the first-order right-hand
+/// sides `vel_grad[k][c]` = sum V_j (grad_g W_gj)_k v_j,c (double; summed only with `FO`, the
+/// first-order ghost velocity), and the submersion test -sum V_j r_gj . grad_g W_gj, positive
+/// as soon as one fluid particle lies inside the support.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Mdbc2Sums {
     pub base: GhostSums,
     pub vel: [f64; 3],
+    pub vel_grad: [[f64; 3]; 3],
     pub submerged: f32,
 }
 
 /// Adds fluid neighbour j (velocity `vel_j`) of a ghost node to mDBC2's sums (English et al.
-/// 2022, eqs. 9-11; the velocity's Shepard sum of DualSPHysics 5.4's mDBC2).
+/// 2022, eqs. 9-11; the velocity's Shepard sum of DualSPHysics 5.4's mDBC2, and with `FO` the
+/// velocity's first-order right-hand sides).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub fn mdbc2_ghost_pair(
+pub fn mdbc2_ghost_pair<const FO: bool>(
     s: &mut Mdbc2Sums,
     r: [f32; 3],
     w: f32,
@@ -172,6 +201,14 @@ pub fn mdbc2_ghost_pair(
     for k in 0..3 {
         s.vel[k] += (vw * vel_j[k]) as f64;
     }
+    if FO {
+        for k in 0..3 {
+            let vg = (fac * r[k]) * vol;
+            for c in 0..3 {
+                s.vel_grad[k][c] += (vg * vel_j[c]) as f64;
+            }
+        }
+    }
 }
 
 /// Kernel sum sum V_j W_gj below which mDBC2 takes the Shepard density, at least rho0.
@@ -185,29 +222,44 @@ pub const MDBC2_COND_MAX: f32 = 50.0;
 /// and max(rho0, Shepard) where the kernel sum is below 0.1 (numerics.md A11.2).
 #[inline(always)]
 pub fn mdbc2_ghost_density<const D3: bool>(s: &GhostSums, dp: f32, rho0: f32) -> f32 {
+    ghost_density_of_fit(s, mdbc2_first_order_row::<D3>(s, dp), rho0)
+}
+
+/// [`mdbc2_ghost_density`] from the fit of [`mdbc2_first_order_row`].
+#[inline(always)]
+fn ghost_density_of_fit(s: &GhostSums, row: Option<[f64; 4]>, rho0: f32) -> f32 {
     let sumwab = s.a[0][0];
     let shepard = (s.rho as f64 / sumwab) as f32;
     if (sumwab as f32) < MDBC2_SUMWAB_MIN {
         return shepard.max(rho0);
     }
-    let (b, idx) = (s.rhs(), unknowns::<D3>());
-    let first = if D3 {
-        first_order_density::<4>(&s.a, &b, idx, dp)
-    } else {
-        first_order_density::<3>(&s.a, &b, idx, dp)
-    };
-    first.unwrap_or(shepard)
+    match row {
+        Some(row) => first_order_value(&row, &s.rhs()),
+        None => shepard,
+    }
 }
 
-/// rho_g of the first-order system on the rows and columns `idx`, None where |det| <
-/// `MDBC_DET_LIMIT` or the scaled condition number exceeds `MDBC2_COND_MAX`.
+/// The first row of A^-1 (on the rows and columns 1, x, (y,) z; row[c] multiplies the
+/// right-hand side's entry c, 0 for y in 2-D): the weights that give a field's first-order
+/// value at the ghost node from its sums. None where sum V W < 0.1, |det A| < `MDBC_DET_LIMIT`
+/// or the scaled condition number dp^2 ||A||_inf ||A^-1||_inf exceeds `MDBC2_COND_MAX`.
 #[inline(always)]
-fn first_order_density<const N: usize>(
-    a: &[[f64; 4]; 4],
-    b: &[f64; 4],
-    idx: &[usize],
-    dp: f32,
-) -> Option<f32> {
+pub fn mdbc2_first_order_row<const D3: bool>(s: &GhostSums, dp: f32) -> Option<[f64; 4]> {
+    if (s.a[0][0] as f32) < MDBC2_SUMWAB_MIN {
+        return None;
+    }
+    if D3 {
+        first_order_row::<4>(&s.a, unknowns::<true>(), dp)
+    } else {
+        first_order_row::<3>(&s.a, unknowns::<false>(), dp)
+    }
+}
+
+/// The first row of the inverse of `a` on the rows and columns `idx`, scattered to the
+/// entries `idx`; None where |det| < `MDBC_DET_LIMIT` or the scaled condition number exceeds
+/// `MDBC2_COND_MAX`.
+#[inline(always)]
+fn first_order_row<const N: usize>(a: &[[f64; 4]; 4], idx: &[usize], dp: f32) -> Option<[f64; 4]> {
     let (m, det) = invertible::<N>(a, idx)?;
     // The inverse: inv[i][j] = cofactor (j, i) / det.
     let inv: [[f64; N]; N] =
@@ -216,11 +268,46 @@ fn first_order_density<const N: usize>(
     if cond.is_nan() || cond > MDBC2_COND_MAX {
         return None;
     }
-    let mut rho = 0.0f64;
+    let mut row = [0.0f64; 4];
     for (j, &c) in idx.iter().enumerate() {
-        rho += inv[0][j] * b[c];
+        row[c] = inv[0][j];
     }
-    Some(rho as f32)
+    Some(row)
+}
+
+/// A field's first-order value at the ghost node: row . b, b = [sum V W f, sum V grad W f]
+/// (the y entry 0 in 2-D).
+#[inline(always)]
+fn first_order_value(row: &[f64; 4], b: &[f64; 4]) -> f32 {
+    let mut v = 0.0f64;
+    for c in 0..4 {
+        v += row[c] * b[c];
+    }
+    v as f32
+}
+
+/// The ghost node's velocity v_g: with `FO` and a well-conditioned fit (`row`), the
+/// first-order interpolation row . [sum V W v, sum V grad W v] of each component, exact for a
+/// linear field; otherwise the Shepard velocity sum V W v / sum V W (DualSPHysics 5.4). The y
+/// component is 0 in 2-D.
+#[inline(always)]
+pub fn mdbc2_ghost_velocity<const D3: bool, const FO: bool>(
+    s: &Mdbc2Sums,
+    row: Option<[f64; 4]>,
+) -> [f32; 3] {
+    let a11 = s.base.a[0][0];
+    std::array::from_fn(|c| {
+        if c == 1 && !D3 {
+            return 0.0;
+        }
+        match row {
+            Some(row) if FO => {
+                let g = &s.vel_grad;
+                first_order_value(&row, &[s.vel[c], g[0][c], g[1][c], g[2][c]])
+            }
+            _ => (s.vel[c] / a11) as f32,
+        }
+    })
 }
 
 /// Infinity norm of a matrix, max_i sum_j |m_ij|, in single precision.
@@ -269,10 +356,11 @@ pub fn wall_tangential_velocity(nor: [f32; 3], v: [f32; 3]) -> [f32; 3] {
 ///
 /// `nor` is the vector to the ghost node, `v_w` and `a_w` the wall's velocity and
 /// acceleration, `gravity` g, `dp` the particle spacing. The wall's velocity is
-/// 2 v_w - v_g (no-slip) or v_g (free slip), v_g = sum V W v / sum V W (numerics.md A11.2).
+/// 2 v_w - v_g (no-slip) or v_g (free slip), v_g of [`mdbc2_ghost_velocity`] (`FO`: first
+/// order; numerics.md A11.2).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub fn mdbc2_wall_state<const D3: bool>(
+pub fn mdbc2_wall_state<const D3: bool, const FO: bool>(
     s: &Mdbc2Sums,
     mode: SlipMode,
     nor: [f32; 3],
@@ -287,16 +375,12 @@ pub fn mdbc2_wall_state<const D3: bool>(
         let t = wall_tangential_velocity(nor, v_w);
         return (rho0, [t[0], t[1], t[2], 0.0]);
     }
-    let rho_g = mdbc2_ghost_density::<D3>(&s.base, dp, rho0);
+    let row = mdbc2_first_order_row::<D3>(&s.base, dp);
+    let rho_g = ghost_density_of_fit(&s.base, row, rho0);
     let g_minus_a = std::array::from_fn(|k| gravity[k] - a_w[k]);
     let dpos = nor.map(|c| -c);
     let rho = mdbc2_pressure_clone::<D3>(rho_g, nor, g_minus_a, dpos, cs0, rho0);
-    let a11 = s.base.a[0][0];
-    let v_g = [
-        (s.vel[0] / a11) as f32,
-        if D3 { (s.vel[1] / a11) as f32 } else { 0.0 },
-        (s.vel[2] / a11) as f32,
-    ];
+    let v_g = mdbc2_ghost_velocity::<D3, FO>(s, row);
     let v_b = match mode {
         SlipMode::FreeSlip => v_g,
         _ => std::array::from_fn(|k| v_w[k] + v_w[k] - v_g[k]),
@@ -448,6 +532,27 @@ mod tests {
     /// is that of the field at the ghost node, and the pressure clone moves it to the boundary
     /// particle along g; a wall with no fluid in reach switches off with rho0 and its own
     /// tangential velocity.
+    /// Calls `pair(r_gj, W, F, z_j)` for the 2-D fluid lattice above a wall at z = 0 (nodes at
+    /// x = i dp, z = (k + 1/2) dp) within 2h of `ghost`.
+    fn over_fluid_above_a_wall(
+        ghost: [f32; 3],
+        dp: f32,
+        h: f32,
+        k: &crate::physics::KernelConsts,
+        mut pair: impl FnMut([f32; 3], f32, f32, f32),
+    ) {
+        for i in -6..=6 {
+            for kz in 0..8 {
+                let pj = [i as f32 * dp, 0.0, (kz as f32 + 0.5) * dp];
+                let r = [ghost[0] - pj[0], 0.0, ghost[2] - pj[2]];
+                let d = (r[0] * r[0] + r[2] * r[2]).sqrt();
+                if d < 2.0 * h {
+                    pair(r, wendland_w(d, k), wendland_fac(d, k), pj[2]);
+                }
+            }
+        }
+    }
+
     #[test]
     fn mdbc2_hydrostatic_wall_and_a_dry_one() {
         let dp = 0.01f32;
@@ -460,25 +565,25 @@ mod tests {
         let nor = [0.0, 0.0, 1.5 * dp];
         let rho_at = |z: f32| rho0 + rho0 * g * (0.2 - z) / (cs0 * cs0);
         let mut s = Mdbc2Sums::default();
-        for i in -6..=6 {
-            for kz in 0..8 {
-                let pj = [i as f32 * dp, 0.0, (kz as f32 + 0.5) * dp];
-                let r = [ghost[0] - pj[0], 0.0, ghost[2] - pj[2]];
-                let d = (r[0] * r[0] + r[2] * r[2]).sqrt();
-                if d >= 2.0 * h {
-                    continue;
-                }
-                let w = wendland_w(d, &k);
-                let f = wendland_fac(d, &k);
-                mdbc2_ghost_pair(&mut s, r, w, f, mass, rho_at(pj[2]), [0.1, 0.0, 0.0]);
-            }
-        }
+        over_fluid_above_a_wall(ghost, dp, h, &k, |r, w, f, z| {
+            mdbc2_ghost_pair::<true>(&mut s, r, w, f, mass, rho_at(z), [0.1, 0.0, 0.0]);
+        });
         assert!(s.submerged > 0.0);
         let rho_g = mdbc2_ghost_density::<false>(&s.base, dp, rho0);
         // The field at the ghost node (the first-order interpolation, not Shepard's).
         assert!((rho_g - rho_at(ghost[2])).abs() < 2e-3, "{rho_g}");
         let state = |sums: &Mdbc2Sums, mode, v_w, a_w| {
-            mdbc2_wall_state::<false>(sums, mode, nor, v_w, a_w, [0.0, 0.0, -g], dp, cs0, rho0)
+            mdbc2_wall_state::<false, true>(
+                sums,
+                mode,
+                nor,
+                v_w,
+                a_w,
+                [0.0, 0.0, -g],
+                dp,
+                cs0,
+                rho0,
+            )
         };
         let (rho_b, w) = state(&s, SlipMode::NoSlip, [0.0; 3], [0.0; 3]);
         // p_b = p_g + rho0 g (1.5 dp): the hydrostatic field continued to the wall particle,
@@ -500,6 +605,48 @@ mod tests {
             [0.0; 3],
         );
         assert_eq!((r, w), (rho0, [0.3, 0.0, 0.0, 0.0]));
+    }
+
+    /// A sheared fluid over a no-slip wall, v_x = a z (the wall at z = 0, fluid layers from
+    /// dp/2 up): the ghost node of the first wall layer, at z = dp/2, takes a dp/2 from the
+    /// first-order interpolation, and the wall particle -a dp/2, the linear profile continued
+    /// through the wall. Shepard's mean, cut by the wall, leans to the faster fluid above.
+    #[test]
+    fn the_first_order_ghost_velocity_continues_a_shear_through_the_wall() {
+        let dp = 0.01f32;
+        let h = 1.25 * dp;
+        let k = crate::physics::KernelConsts::new(KernelKind::Wendland, h as f64, dp as f64, 2);
+        let (rho0, cs0, a) = (1000.0f32, 20.0f32, 3.0f32);
+        let mass = rho0 * dp * dp;
+        let ghost = [0.0f32, 0.0, 0.5 * dp];
+        let nor = [0.0, 0.0, dp];
+        let sums = |fo: bool| {
+            let mut s = Mdbc2Sums::default();
+            over_fluid_above_a_wall(ghost, dp, h, &k, |r, w, f, z| {
+                let v = [a * z, 0.0, 0.0];
+                if fo {
+                    mdbc2_ghost_pair::<true>(&mut s, r, w, f, mass, rho0, v);
+                } else {
+                    mdbc2_ghost_pair::<false>(&mut s, r, w, f, mass, rho0, v);
+                }
+            });
+            s
+        };
+        let (fo, sh) = (sums(true), sums(false));
+        let g = [0.0, 0.0, -9.81];
+        let (v0, a0) = ([0.0; 3], [0.0; 3]);
+        let no_slip = SlipMode::NoSlip;
+        let (_, w) = mdbc2_wall_state::<false, true>(&fo, no_slip, nor, v0, a0, g, dp, cs0, rho0);
+        let want = -a * 0.5 * dp;
+        assert!((w[0] - want).abs() < 1e-6 * a, "{} against {want}", w[0]);
+        let (_, ws) = mdbc2_wall_state::<false, false>(&sh, no_slip, nor, v0, a0, g, dp, cs0, rho0);
+        // Shepard: the wall drags harder, as if it stood inside the fluid.
+        assert!(ws[0] < want - 0.1 * a * dp, "{} against {want}", ws[0]);
+        // Without FO the first-order sums stay empty and the Shepard velocity is taken.
+        assert_eq!(sh.vel_grad, [[0.0; 3]; 3]);
+        let v =
+            mdbc2_ghost_velocity::<false, false>(&fo, mdbc2_first_order_row::<false>(&fo.base, dp));
+        assert_eq!(v[0], -ws[0]);
     }
 
     /// Too few neighbours for a well-conditioned system: Shepard's value, and at least rho0

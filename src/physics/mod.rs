@@ -24,6 +24,26 @@ pub const ALMOST_ZERO: f32 = 1e-18;
 /// A particle may move at most this fraction of a cell in one step (`MovLimit`, A12).
 pub const MOV_LIMIT_COEF: f64 = 0.9;
 
+/// The factor of the laminar viscosity: the lattice normalisation kappa of
+/// [`viscosity::laminar_lattice_norm`] for laminar viscosity with `ViscoLatticeNorm` on, 1
+/// otherwise (artificial viscosity's alpha is a coefficient, not an operator's scale).
+pub fn laminar_norm(case: &Case) -> f64 {
+    let (c, p) = (&case.constants, &case.params);
+    if p.visco_kind != crate::case::params::ViscoKind::Laminar || !p.visco_lattice_norm {
+        return 1.0;
+    }
+    let k = KernelConsts::new(p.kernel, c.h, c.dp, c.dim());
+    let eta2 = ETA2_COEF * c.h * c.h;
+    match p.kernel {
+        crate::case::params::KernelKind::Wendland => {
+            viscosity::laminar_lattice_norm::<kernel::Wendland>(&k, c.dp, c.dim(), eta2)
+        }
+        crate::case::params::KernelKind::CubicSpline => {
+            viscosity::laminar_lattice_norm::<kernel::CubicSpline>(&k, c.dp, c.dim(), eta2)
+        }
+    }
+}
+
 /// Constants of the pair interaction, in single precision (numerics.md B5).
 #[derive(Debug, Clone, Copy)]
 pub struct PairConsts {
@@ -54,7 +74,7 @@ impl PairConsts {
         let p = &case.params;
         let h = c.h;
         let cs0 = c.cs0();
-        let visco = p.visco;
+        let visco = p.visco * laminar_norm(case);
         PairConsts {
             kernel: KernelConsts::new(p.kernel, h, c.dp, c.dim()),
             h: h as f32,

@@ -22,11 +22,12 @@ impl MpConsts {
         let dvol = c.dp.powi(c.dim() as i32);
         let gmag = c.gravity_magnitude();
         let rho0_max = t.phases.iter().map(|f| f.rho0).fold(0.0, f64::max);
+        let norm = super::laminar_norm(case);
         let mut phases = [PhaseConsts::default(); MAX_PHASES];
         for (k, f) in t.phases.iter().enumerate() {
             let visco = f.visco.unwrap_or(p.visco);
             let mu = match p.visco_kind {
-                ViscoKind::Laminar => visco * f.rho0,
+                ViscoKind::Laminar => visco * f.rho0 * norm,
                 ViscoKind::Artificial => 0.0,
             };
             let b = f.b();

@@ -9,7 +9,7 @@ use crate::motion::{BodyStep, step_of};
 use crate::neighbour::cells::CellList;
 use crate::physics::kernel::Kernel;
 use crate::physics::mdbc::{
-    GhostSums, Mdbc2Sums, mdbc_boundary_density, mdbc_ghost_pair, mdbc2_ghost_pair,
+    GhostSums, GhostVelocity, Mdbc2Sums, mdbc_boundary_density, mdbc_ghost_pair, mdbc2_ghost_pair,
     mdbc2_wall_state,
 };
 use rayon::prelude::*;
@@ -91,7 +91,6 @@ pub(super) fn wall_states<K: Kernel, const D3: bool>(
     rho: &mut [f32],
     wall: &mut [[f32; 4]],
 ) {
-    let c = &s.pair;
     rho.par_iter_mut()
         .zip(wall.par_iter_mut())
         .enumerate()
@@ -104,14 +103,39 @@ pub(super) fn wall_states<K: Kernel, const D3: bool>(
             if n == [0.0; 3] {
                 return;
             }
-            let mut sums = Mdbc2Sums::default();
-            for_ghost_neighbours::<K, D3>(p, i, n, s, fc, buf, |r, w, fac, pj| {
-                mdbc2_ghost_pair(&mut sums, r, w, fac, c.mass_fluid, pj.rho, pj.vel);
-            });
             let a_w = step_of(steps, idp[i]).map_or([0.0; 3], |st| st.acc);
-            let (r, w) =
-                mdbc2_wall_state::<D3>(&sums, m.slip, n, v_w, a_w, s.gravity, m.dp, c.cs0, c.rho0);
+            let (r, w) = match m.ghost_velocity {
+                GhostVelocity::FirstOrder => {
+                    wall_state::<K, D3, true>(p, i, n, s, m, fc, buf, v_w, a_w)
+                }
+                GhostVelocity::Shepard => {
+                    wall_state::<K, D3, false>(p, i, n, s, m, fc, buf, v_w, a_w)
+                }
+            };
             *out = r;
             *w_out = w;
         });
+}
+
+/// Boundary particle i's density and wall state from the fluid around its ghost node (the
+/// vector `n` away), its wall moving at `v_w` and accelerating at `a_w`; `FO`: the ghost
+/// node's first-order velocity, else Shepard's.
+#[allow(clippy::too_many_arguments)]
+fn wall_state<K: Kernel, const D3: bool, const FO: bool>(
+    p: &[Particle],
+    i: usize,
+    n: [f32; 3],
+    s: &Setup,
+    m: &MdbcSetup,
+    fc: &CellList,
+    buf: &mut NbBuf,
+    v_w: [f32; 3],
+    a_w: [f32; 3],
+) -> (f32, [f32; 4]) {
+    let c = &s.pair;
+    let mut sums = Mdbc2Sums::default();
+    for_ghost_neighbours::<K, D3>(p, i, n, s, fc, buf, |r, w, fac, pj| {
+        mdbc2_ghost_pair::<FO>(&mut sums, r, w, fac, c.mass_fluid, pj.rho, pj.vel);
+    });
+    mdbc2_wall_state::<D3, FO>(&sums, m.slip, n, v_w, a_w, s.gravity, m.dp, c.cs0, c.rho0)
 }

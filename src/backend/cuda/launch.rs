@@ -382,6 +382,10 @@ mod tests {
                     "mdbc2_wall_state_wendland_3d",
                     "mdbc2_wall_state_cubic_2d",
                     "mdbc2_wall_state_cubic_3d",
+                    "mdbc2_wall_state_shepard_wendland_2d",
+                    "mdbc2_wall_state_shepard_wendland_3d",
+                    "mdbc2_wall_state_shepard_cubic_2d",
+                    "mdbc2_wall_state_shepard_cubic_3d",
                 ],
             ),
             (

@@ -117,12 +117,14 @@ pub fn variant_names(s: &Setup) -> (String, String) {
     )
 }
 
-/// The mDBC pass of a slip mode: the density alone (1), or mDBC2's wall states (2, 3).
-pub fn mdbc_pass_name(slip: crate::physics::mdbc::SlipMode) -> &'static str {
-    if slip.mdbc2() {
-        "mdbc2_wall_state"
-    } else {
-        "mdbc_ghost_density"
+/// The mDBC pass of a slip mode: the density alone (1), or mDBC2's wall states (2, 3) with
+/// the ghost node's first-order or (`_shepard`) Shepard velocity.
+pub fn mdbc_pass_name(m: &crate::backend::setup::MdbcSetup) -> &'static str {
+    use crate::physics::mdbc::GhostVelocity;
+    match (m.slip.mdbc2(), m.ghost_velocity) {
+        (false, _) => "mdbc_ghost_density",
+        (true, GhostVelocity::FirstOrder) => "mdbc2_wall_state",
+        (true, GhostVelocity::Shepard) => "mdbc2_wall_state_shepard",
     }
 }
 
@@ -219,7 +221,7 @@ impl Funcs {
                 if s.data2d { "2d" } else { "3d" }
             ))?,
             mdbc: match &s.mdbc {
-                Some(m) => Some(lf(&pass_variant_name(mdbc_pass_name(m.slip), s))?),
+                Some(m) => Some(lf(&pass_variant_name(mdbc_pass_name(m), s))?),
                 None => None,
             },
             periodic: match &s.periodic {
@@ -242,10 +244,7 @@ impl Funcs {
             kernels = format!("{kernels}, {}", pass_variant_name("sps_forces", s));
         }
         if let Some(m) = &s.mdbc {
-            kernels = format!(
-                "{}, {kernels}",
-                pass_variant_name(mdbc_pass_name(m.slip), s)
-            );
+            kernels = format!("{}, {kernels}", pass_variant_name(mdbc_pass_name(m), s));
         }
         if !s.bodies.is_empty() {
             kernels += ", move_bodies";
