@@ -7,6 +7,8 @@
 # traversal that skips only non-neighbours, a sort that moves the same data).
 # Usage: scripts/gpu-bitwise-ab.sh BIN_A BIN_B [OUTDIR]
 # BITWISE_CASES=REGEX runs only the cases whose name matches (e.g. 'DamBreak2D|WaveFlume2D').
+# BITWISE_SED=EXPR gives build B each definition as the sed expression EXPR edits it (a copy
+# beside it, cases/NAME_ab_Def.xml), e.g. to switch off in B a term that build A does not have.
 set -uo pipefail
 a=${1:?binary A}
 b=${2:?binary B}
@@ -17,10 +19,16 @@ for c in "DamBreak2D 0.01 0.02" "Spheric2 0.04 0.05" "Droplet2D 0.0005 0.002" "D
          "WaveFlume2D 0.02 0.1" "DeckImpact2D_Air 0.02 0.002"; do
   set -- $c
   [[ -z ${BITWISE_CASES:-} || $1 =~ ^(${BITWISE_CASES})$ ]] || continue
+  def_b=cases/$1_Def.xml
+  if [[ -n ${BITWISE_SED:-} ]]; then
+    def_b=cases/$1_ab_Def.xml
+    sed -e "$BITWISE_SED" "cases/$1_Def.xml" >"$def_b"
+  fi
   for k in a b; do
-    bin=$a; [[ $k == b ]] && bin=$b
+    bin=$a def=cases/$1_Def.xml
+    [[ $k == b ]] && bin=$b def=$def_b
     rm -rf "$out/$1_$k"
-    "$bin" run "cases/$1_Def.xml" "$out/$1_$k" --gpu --dp "$2" --tmax "$3" --tout "$3" -q >/dev/null 2>"$out/$1_$k.err" ||
+    "$bin" run "$def" "$out/$1_$k" --gpu --dp "$2" --tmax "$3" --tout "$3" -q >/dev/null 2>"$out/$1_$k.err" ||
       echo "run of $1 by $k failed: $(tail -2 "$out/$1_$k.err")"
   done
   same=1
