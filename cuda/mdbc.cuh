@@ -186,14 +186,15 @@ MDBC_VARIANT(mdbc_ghost_density_cubic_3d, K_CUBIC, true, true)
 #define SLIP_FREESLIP 3
 
 // Twin of Mdbc2Sums: GhostSums, the Shepard numerator of the velocity (double), with FO
-// (the first-order ghost velocity) its first-order right-hand sides vel_grad[k][c] (double),
-// and the submersion test. Without FO vel_grad is not declared: the Shepard pass keeps its
-// registers.
+// (the first-order ghost velocity) its first-order right-hand sides vel_grad[k][c] (double)
+// and the neighbours' smallest and largest velocity components, and the submersion test.
+// Without FO those are not used: the Shepard pass keeps its registers.
 template <bool FO>
 struct Mdbc2Sums {
     GhostSums base;
     double vel[3];
     double vel_grad[FO ? 3 : 1][3];
+    float vel_min[FO ? 3 : 1], vel_max[FO ? 3 : 1];
     float submerged;
 };
 
@@ -202,8 +203,11 @@ __device__ __forceinline__ void mdbc2_sums_zero(Mdbc2Sums<FO>& s) {
     ghost_sums_zero(s.base);
     for (int k = 0; k < 3; k++) s.vel[k] = 0.0;
     if (FO)
-        for (int k = 0; k < 3; k++)
+        for (int k = 0; k < 3; k++) {
             for (int c = 0; c < 3; c++) s.vel_grad[FO ? k : 0][c] = 0.0;
+            s.vel_min[FO ? k : 0] = INFINITY;
+            s.vel_max[FO ? k : 0] = -INFINITY;
+        }
     s.submerged = 0.f;
 }
 
@@ -220,6 +224,8 @@ PHYS void mdbc2_ghost_pair(Mdbc2Sums<FO>& s, const float r[3], float w, float fa
         for (int k = 0; k < 3; k++) {
             const float vg = (fac * r[k]) * vol;
             for (int c = 0; c < 3; c++) s.vel_grad[FO ? k : 0][c] += (double)(vg * vel_j[c]);
+            s.vel_min[FO ? k : 0] = fminf(s.vel_min[FO ? k : 0], vel_j[k]);
+            s.vel_max[FO ? k : 0] = fmaxf(s.vel_max[FO ? k : 0], vel_j[k]);
         }
 }
 
@@ -297,7 +303,7 @@ PHYS void mdbc2_ghost_velocity(const Mdbc2Sums<FO>& s, bool fit, const double ro
             v_g[c] = 0.f;
         } else if (FO && fit) {
             const double b[4] = {s.vel[c], s.vel_grad[0][c], s.vel_grad[FO ? 1 : 0][c], s.vel_grad[FO ? 2 : 0][c]};
-            v_g[c] = first_order_value(row, b);
+            v_g[c] = fminf(fmaxf(first_order_value(row, b), s.vel_min[FO ? c : 0]), s.vel_max[FO ? c : 0]);
         } else {
             v_g[c] = (float)(s.vel[c] / a11);
         }

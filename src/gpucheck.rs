@@ -232,6 +232,9 @@ pub fn cpu_mdbc_check(k: &crate::physics::KernelConsts, a: &[f32]) -> f32 {
 /// the vector to the ghost node (1.5 dp along a random direction), the wall's velocity and
 /// g - a_w, and the group's first rows the mode (2 or 3), dp and c0 besides; row 6's last
 /// float 1 (first-order ghost velocity) in groups 2 and 3 of every 4, 0 (Shepard) in the others.
+/// In 3-D the neighbours of the first-order groups lie near the nodes of a cube of 3 x 3 x 3
+/// nodes 0.8 h apart about the ghost node (less rows 6 to 8), each weighing as 8 particles:
+/// random ones seldom give a well-conditioned fit there.
 pub fn random_mdbc2_inputs(
     k: &crate::physics::KernelConsts,
     dp: f32,
@@ -243,8 +246,15 @@ pub fn random_mdbc2_inputs(
     for grp in 0..groups {
         let base = 8 * MDBC_CHECK_GROUP * grp;
         let dry = grp % 3 == 2;
+        let first_order = (grp / 2) % 2 == 1;
         for q in 0..MDBC_CHECK_GROUP {
             let row = &mut v[base + 8 * q..][..8];
+            if first_order && dim == 3 {
+                let node = [q % 3, (q / 3) % 3, q / 9].map(|i| i as f32 - 1.0);
+                for (c, n) in [0, 1, 2].into_iter().zip(node) {
+                    row[c] = 0.8 * k.h * (n + 0.2 * (g.next() - 0.5));
+                }
+            }
             if dry {
                 row[0] = row[0].signum() * (2.0 * k.h + row[0].abs());
             }
@@ -267,7 +277,12 @@ pub fn random_mdbc2_inputs(
             v[base + 56 + c] = 0.2 * (2.0 * g.next() - 1.0);
             v[base + 64 + c] = [0.3, 0.0, -9.81][c] + (2.0 * g.next() - 1.0);
         }
-        v[base + 48 + 7] = ((grp / 2) % 2) as f32;
+        v[base + 48 + 7] = if first_order { 1.0 } else { 0.0 };
+        if first_order && dim == 3 {
+            // Each of the 21 neighbours weighs as 8 particles would: the moment matrix of a
+            // full 3-D support, whose determinant passes MDBC_DET_LIMIT.
+            v[base + 7] *= 8.0;
+        }
         if dim == 2 {
             v[base + 57] = 0.0;
         }
@@ -1160,4 +1175,32 @@ pub fn gpu_check(cases: &Path) -> Result<bool> {
         );
     }
     Ok(ok)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The mDBC2 pair check exercises the first-order ghost velocity in 2-D and 3-D.
+    #[test]
+    fn the_mdbc2_check_takes_first_order_fits_in_both_dimensions() {
+        use crate::case::params::KernelKind;
+        for (dim, dp) in [(2usize, 0.01f32), (3, 0.02)] {
+            let h = 1.2 * dp * (dim as f32).sqrt();
+            let k =
+                crate::physics::KernelConsts::new(KernelKind::Wendland, h as f64, dp as f64, dim);
+            let groups = 2000;
+            let input = random_mdbc2_inputs(&k, dp, dim, groups);
+            let fo = (0..groups)
+                .filter(|g| {
+                    let rows = &input[8 * MDBC_CHECK_GROUP * g..][..8 * MDBC_CHECK_GROUP];
+                    cpu_mdbc2_check(&k, rows)[7] == 1.0
+                })
+                .count();
+            assert!(
+                fo > groups / 5,
+                "{dim}-D: {fo} of {groups} groups first order"
+            );
+        }
+    }
 }

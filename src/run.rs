@@ -116,7 +116,7 @@ pub fn formulation_lines(case: &Case, s: &Setup) -> Vec<String> {
                     if m.slip == crate::physics::mdbc::SlipMode::NoSlip { "no-slip" } else { "free slip" },
                     if m.slip == crate::physics::mdbc::SlipMode::NoSlip { "2 v_wall - v_ghost" } else { "v_ghost" },
                     match m.ghost_velocity {
-                        crate::physics::mdbc::GhostVelocity::FirstOrder => "first-order velocity where its fit is well conditioned, else Shepard's (MdbcGhostVelocity=1)",
+                        crate::physics::mdbc::GhostVelocity::FirstOrder => "first-order velocity where its fit is well conditioned, each component within the fluid neighbours' range (Barth & Jespersen 1989), else Shepard's (MdbcGhostVelocity=1)",
                         crate::physics::mdbc::GhostVelocity::Shepard => "Shepard velocity (MdbcGhostVelocity=0, as DualSPHysics 5.4)",
                     },
                     m.corrector as u8,

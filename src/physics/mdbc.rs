@@ -152,7 +152,10 @@ pub enum GhostVelocity {
     /// the no-slip wall drags as if it stood about 0.1 dp inside the fluid.
     Shepard,
     /// 1 (default): the first-order interpolation of the density (Liu & Liu 2006), exact for
-    /// a linear velocity field, where it is well conditioned; Shepard's elsewhere.
+    /// a linear velocity field, where it is well conditioned, each component kept within the
+    /// range of the fluid neighbours' (the limiter of Barth & Jespersen 1989, AIAA Paper
+    /// 89-0366: a ghost node lies inside the fluid, where the range holds the exact value of a
+    /// linear field, but a fit to a splash can overshoot it); Shepard's elsewhere.
     #[default]
     FirstOrder,
 }
@@ -168,16 +171,32 @@ impl GhostVelocity {
 }
 
 /// What mDBC2's ghost node adds up beyond [`GhostSums`]: the Shepard numerator of the
-/// velocity, sum V_j W_gj v_j (double, as DualSPHysics sums it), the first-order right-hand
-/// sides `vel_grad[k][c]` = sum V_j (grad_g W_gj)_k v_j,c (double; summed only with `FO`, the
-/// first-order ghost velocity), and the submersion test -sum V_j r_gj . grad_g W_gj, positive
-/// as soon as one fluid particle lies inside the support.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+/// velocity, sum V_j W_gj v_j (double, as DualSPHysics sums it), with `FO` (the first-order
+/// ghost velocity) the first-order right-hand sides `vel_grad[k][c]` = sum V_j (grad_g
+/// W_gj)_k v_j,c (double) and the neighbours' smallest and largest velocity components, and
+/// the submersion test -sum V_j r_gj . grad_g W_gj, positive as soon as one fluid particle
+/// lies inside the support.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Mdbc2Sums {
     pub base: GhostSums,
     pub vel: [f64; 3],
     pub vel_grad: [[f64; 3]; 3],
+    pub vel_min: [f32; 3],
+    pub vel_max: [f32; 3],
     pub submerged: f32,
+}
+
+impl Default for Mdbc2Sums {
+    fn default() -> Self {
+        Mdbc2Sums {
+            base: GhostSums::default(),
+            vel: [0.0; 3],
+            vel_grad: [[0.0; 3]; 3],
+            vel_min: [f32::INFINITY; 3],
+            vel_max: [f32::NEG_INFINITY; 3],
+            submerged: 0.0,
+        }
+    }
 }
 
 /// Adds fluid neighbour j (velocity `vel_j`) of a ghost node to mDBC2's sums (English et al.
@@ -207,6 +226,8 @@ pub fn mdbc2_ghost_pair<const FO: bool>(
             for c in 0..3 {
                 s.vel_grad[k][c] += (vg * vel_j[c]) as f64;
             }
+            s.vel_min[k] = s.vel_min[k].min(vel_j[k]);
+            s.vel_max[k] = s.vel_max[k].max(vel_j[k]);
         }
     }
 }
@@ -288,7 +309,8 @@ fn first_order_value(row: &[f64; 4], b: &[f64; 4]) -> f32 {
 
 /// The ghost node's velocity v_g: with `FO` and a well-conditioned fit (`row`), the
 /// first-order interpolation row . [sum V W v, sum V grad W v] of each component, exact for a
-/// linear field; otherwise the Shepard velocity sum V W v / sum V W (DualSPHysics 5.4). The y
+/// linear field, kept within the neighbours' range of that component (Barth & Jespersen
+/// 1989); otherwise the Shepard velocity sum V W v / sum V W (DualSPHysics 5.4). The y
 /// component is 0 in 2-D.
 #[inline(always)]
 pub fn mdbc2_ghost_velocity<const D3: bool, const FO: bool>(
@@ -303,7 +325,8 @@ pub fn mdbc2_ghost_velocity<const D3: bool, const FO: bool>(
         match row {
             Some(row) if FO => {
                 let g = &s.vel_grad;
-                first_order_value(&row, &[s.vel[c], g[0][c], g[1][c], g[2][c]])
+                let v = first_order_value(&row, &[s.vel[c], g[0][c], g[1][c], g[2][c]]);
+                v.max(s.vel_min[c]).min(s.vel_max[c])
             }
             _ => (s.vel[c] / a11) as f32,
         }
@@ -642,6 +665,16 @@ mod tests {
         let (_, ws) = mdbc2_wall_state::<false, false>(&sh, no_slip, nor, v0, a0, g, dp, cs0, rho0);
         // Shepard: the wall drags harder, as if it stood inside the fluid.
         assert!(ws[0] < want - 0.1 * a * dp, "{} against {want}", ws[0]);
+        // A ghost node on the wall itself, outside the fluid: the fit's 0 is below every
+        // neighbour's velocity, and the limiter keeps the slowest one, a dp/2.
+        let mut s = Mdbc2Sums::default();
+        over_fluid_above_a_wall([0.0; 3], dp, h, &k, |r, w, f, z| {
+            mdbc2_ghost_pair::<true>(&mut s, r, w, f, mass, rho0, [a * z, 0.0, 0.0]);
+        });
+        let row = mdbc2_first_order_row::<false>(&s.base, dp);
+        assert!(row.is_some());
+        let v = mdbc2_ghost_velocity::<false, true>(&s, row);
+        assert_eq!(v[0], a * (0.5 * dp));
         // Without FO the first-order sums stay empty and the Shepard velocity is taken.
         assert_eq!(sh.vel_grad, [[0.0; 3]; 3]);
         let v =
