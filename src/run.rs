@@ -585,8 +585,9 @@ fn run_logged(
     let max_steps = opts.overrides.nsteps.map(|n| step0 + n);
     // Why the run stopped before TimeMax, with its exit status.
     let mut stop: Option<(u8, String)> = None;
-    // Steps in a row whose dt was raised to DtMin, and the fluid excluded in the last PART.
-    let (mut at_dt_min, mut dt_modified) = (0u64, be.dt_modified());
+    // Steps in a row whose dt was raised to DtMin by more than DT_RAISE_FAR, and the fluid
+    // excluded in the last PART.
+    let (mut at_dt_min, mut dt_raised_far) = (0u64, be.dt_raised_far());
     let mut out_last_part = 0usize;
     while be.time() < tmax - 1e-12 * tmax.max(1.0) && max_steps.is_none_or(|m| steps < m) {
         let np = be.np();
@@ -624,9 +625,9 @@ fn run_logged(
                 be.np()
             ));
         }
-        let m = be.dt_modified();
-        at_dt_min = if m > dt_modified { at_dt_min + 1 } else { 0 };
-        dt_modified = m;
+        let m = be.dt_raised_far();
+        at_dt_min = if m > dt_raised_far { at_dt_min + 1 } else { 0 };
+        dt_raised_far = m;
         let stuck = at_dt_min >= DT_MIN_STEPS_STOP;
         let t = be.time();
         let last = t >= tmax - 1e-12 * tmax.max(1.0) || max_steps == Some(steps) || stuck;
@@ -694,7 +695,7 @@ fn run_logged(
                 stop = Some((
                     crate::error::status::DT_STUCK,
                     format!(
-                        "dt was raised to DtMin ({} s) in each of the last {at_dt_min} steps: the run does not advance",
+                        "dt was raised to DtMin ({} s), by more than a tenth, in each of the last {at_dt_min} steps: the run does not advance",
                         fmt_g(setup.dt_min)
                     ),
                 ));

@@ -132,6 +132,8 @@ pub trait Backend {
     fn ncells(&self) -> usize;
     /// Number of times dt fell below DtMin and was raised to it.
     fn dt_modified(&self) -> u64;
+    /// Number of those steps whose own dt lay more than `setup::DT_RAISE_FAR` below DtMin.
+    fn dt_raised_far(&self) -> u64;
     /// Kernel sums at `points` from the current particles (gauges, probes).
     fn sample_points(&mut self, points: &[[f64; 3]]) -> Result<Vec<PointSums>>;
     /// Highest liquid particle on each line (-inf where none).

@@ -188,15 +188,16 @@ impl Setup {
 impl Setup {
     /// The time step of numerics.md A10 from the reduced maxima: `DtFixed` when set, else
     /// [`variable_dt`](crate::physics::timestep::variable_dt) raised to `DtMin` when below it
-    /// (the `bool` says so). `Err` carries a description when dt is not finite.
-    pub fn choose_dt(&self, amax: f64, vmax: f64, visc: f64) -> Result<(f64, bool), String> {
+    /// (the [`DtRaise`] says so, and whether by more than `DT_RAISE_FAR`). `Err` carries a
+    /// description when dt is not finite.
+    pub fn choose_dt(&self, amax: f64, vmax: f64, visc: f64) -> Result<(f64, DtRaise), String> {
         if !(amax.is_finite() && vmax.is_finite()) {
             return Err(format!(
                 "the accelerations or velocities are not finite (max |a| = {amax}, max |v| = {vmax})"
             ));
         }
         if self.dt_fixed > 0.0 {
-            return Ok((self.dt_fixed, false));
+            return Ok((self.dt_fixed, DtRaise::No));
         }
         let dt =
             crate::physics::timestep::variable_dt(self.h, self.cfl, self.cs0, amax, vmax, visc)
@@ -206,10 +207,69 @@ impl Setup {
                 "the time step is not finite (max |a| = {amax}, max |v| = {vmax})"
             ));
         }
-        Ok(if dt < self.dt_min {
-            (self.dt_min, true)
+        Ok(if dt * DT_RAISE_FAR < self.dt_min {
+            (self.dt_min, DtRaise::Far)
+        } else if dt < self.dt_min {
+            (self.dt_min, DtRaise::Slightly)
         } else {
-            (dt, false)
+            (dt, DtRaise::No)
         })
+    }
+}
+
+/// DtMin above the step's own dt by more than this factor: the step runs at a Courant number
+/// more than a tenth above `CFLnumber` (a run whose own dt sits just under DtMin, as the
+/// oscillating droplet's at R/dp 20 does, is not held back).
+pub const DT_RAISE_FAR: f64 = 1.1;
+
+/// Whether [`Setup::choose_dt`] raised dt to DtMin, and how far.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DtRaise {
+    No,
+    /// Raised by at most `DT_RAISE_FAR`.
+    Slightly,
+    /// Raised by more.
+    Far,
+}
+
+impl DtRaise {
+    /// Whether dt was raised (DualSPHysics's `DtModif`).
+    pub fn raised(self) -> bool {
+        self != DtRaise::No
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{DT_RAISE_FAR, DtRaise, Setup};
+    use crate::case::{self, Overrides};
+    use std::path::Path;
+
+    /// dt below DtMin is raised to it; by more than `DT_RAISE_FAR` the raise is `Far` (what
+    /// stops a run that does not advance), by less `Slightly`; `DtFixed` is never raised.
+    #[test]
+    fn dt_under_dt_min_is_raised_and_far_only_beyond_a_tenth() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/DamBreak2D_Def.xml");
+        let c = case::load(&path, &Overrides::default()).expect("DamBreak2D loads");
+        let mut s = Setup::new(&c);
+        let (own, raise) = s.choose_dt(10.0, 1.0, 0.0).unwrap();
+        assert_eq!(raise, DtRaise::No);
+        s.dt_min = own * 1.05;
+        assert_eq!(
+            s.choose_dt(10.0, 1.0, 0.0).unwrap(),
+            (s.dt_min, DtRaise::Slightly)
+        );
+        s.dt_min = own * DT_RAISE_FAR * 1.01;
+        assert_eq!(
+            s.choose_dt(10.0, 1.0, 0.0).unwrap(),
+            (s.dt_min, DtRaise::Far)
+        );
+        assert!(DtRaise::Slightly.raised() && DtRaise::Far.raised() && !DtRaise::No.raised());
+        s.dt_fixed = own / 10.0;
+        assert_eq!(
+            s.choose_dt(10.0, 1.0, 0.0).unwrap(),
+            (own / 10.0, DtRaise::No)
+        );
+        assert!(s.choose_dt(f64::NAN, 1.0, 0.0).is_err());
     }
 }

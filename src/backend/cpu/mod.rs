@@ -2,6 +2,7 @@
 //! single-phase fluid-fluid pairs, computed once each in slabs that write disjoint ranges
 //! ([`symmetric`]); no atomics, and results do not depend on the thread count.
 
+use super::setup::DtRaise;
 use super::{Backend, Excluded, MaxZLine, PointSums, Setup, Snapshot, StepState};
 use crate::case::params::{DensityDiffusion, KernelKind, StepAlgorithm, ViscoKind};
 use crate::error::{Error, Result};
@@ -97,6 +98,8 @@ pub struct CpuBackend {
     dt_next: f64,
     excluded: Vec<Excluded>,
     dt_modif: u64,
+    /// Steps whose dt was raised to DtMin by more than `DT_RAISE_FAR`.
+    dt_raised_far: u64,
     /// Two-phase model data; `None` for single-phase cases (no array, no pass).
     mp: Option<multiphase::MpState>,
     /// Moving bodies and the displacement applied so far.
@@ -189,6 +192,7 @@ impl CpuBackend {
             dt_next: st.dt_next,
             excluded: Vec::new(),
             dt_modif: st.dt_modified,
+            dt_raised_far: 0,
             mp: None,
             motion: crate::motion::Motion::new(s.bodies.clone(), time),
             mdbc_rho: Vec::new(),
@@ -699,8 +703,9 @@ impl CpuBackend {
         let speed2 = self.motion.speed2();
         let vmax = crate::physics::timestep::dt_speed(vmax, speed2, self.s.dt_all_particles);
         match self.s.choose_dt(f.amax as f64, vmax, f.visc as f64) {
-            Ok((dt, modified)) => {
-                self.dt_modif += modified as u64;
+            Ok((dt, raise)) => {
+                self.dt_modif += raise.raised() as u64;
+                self.dt_raised_far += (raise == DtRaise::Far) as u64;
                 Ok(dt)
             }
             Err(m) => Err(self.diagnose(&m)),
@@ -971,6 +976,9 @@ impl Backend for CpuBackend {
     }
     fn dt_modified(&self) -> u64 {
         self.dt_modif
+    }
+    fn dt_raised_far(&self) -> u64 {
+        self.dt_raised_far
     }
     fn sample_points(&mut self, points: &[[f64; 3]]) -> Result<Vec<PointSums>> {
         Ok(self.sample_points_cpu(points))

@@ -71,6 +71,7 @@ pub use checks::{
 
 use super::params::{DampingZones, SphParams};
 use super::profile::PhaseTimer;
+use crate::backend::setup::DtRaise;
 use crate::backend::{Backend, Excluded, MaxZLine, PointSums, Setup, Snapshot, StepState};
 use crate::case::params::StepAlgorithm;
 use crate::error::{Error, Result};
@@ -190,6 +191,8 @@ pub struct CudaBackend {
     dt_next: f64,
     excluded: Vec<Excluded>,
     dt_modif: u64,
+    /// Steps whose dt was raised to DtMin by more than `DT_RAISE_FAR`.
+    dt_raised_far: u64,
     np0: usize,
     mp: Option<MpArrays>,
     /// Interaction kernels this run launches (logged at start-up).
@@ -422,6 +425,7 @@ impl CudaBackend {
             dt_next: state.dt_next,
             excluded: Vec::new(),
             dt_modif: state.dt_modified,
+            dt_raised_far: 0,
             np0: np,
             cap,
             sps: match &s.sps {
@@ -838,11 +842,12 @@ impl CudaBackend {
     fn compute_dt(&mut self, amax: f64, vmax: f64, visc: f64) -> Result<f64> {
         let speed2 = self.motion.speed2();
         let vmax = crate::physics::timestep::dt_speed(vmax, speed2, self.s.dt_all_particles);
-        let (dt, modified) = match self.s.choose_dt(amax, vmax, visc) {
+        let (dt, raise) = match self.s.choose_dt(amax, vmax, visc) {
             Ok(r) => r,
             Err(m) => return Err(self.diagnose(&format!("{m} on the GPU"))),
         };
-        self.dt_modif += modified as u64;
+        self.dt_modif += raise.raised() as u64;
+        self.dt_raised_far += (raise == DtRaise::Far) as u64;
         Ok(dt)
     }
 
@@ -1166,6 +1171,9 @@ impl Backend for CudaBackend {
     }
     fn dt_modified(&self) -> u64 {
         self.dt_modif
+    }
+    fn dt_raised_far(&self) -> u64 {
+        self.dt_raised_far
     }
     fn sample_points(&mut self, points: &[[f64; 3]]) -> Result<Vec<PointSums>> {
         self.point_sums(points)
