@@ -14,7 +14,7 @@
 # against the laminar step of the 2-D dam break at 1 M particles by bench-variant-speed.sh,
 # and the Poiseuille example 15 to its TimeMax, its profile against the series), and shifting
 # (`shifting`: its step against the same dam break without it, and the moving-square example
-# 03 to its TimeMax), and mDBC2's walls (`slip`: Poiseuille2D_mDBC's start-up against the series,
+# 03 to its TimeMax), and mDBC2's walls (`slip`: the start-ups of Poiseuille2D_mDBC, Couette2D_mDBC and Poiseuille2D against the series,
 # DualSPHysics's mDBC Poiseuille mdbc/02 HR to its TimeMax with -mdbc_noslip and its profile,
 # and the no-slip step against the SlipMode 1 step of the 2-D mDBC dam break at 1 M
 # particles). Each step's
@@ -74,9 +74,12 @@ for step in ${STEPS:-check bitwise ab table}; do
         "main/03_MovingSquare/CaseMovingSquare" 2>&1 | tee "$out/shifting-examples.txt" ;;
     slip) ex=${EXAMPLES:-../shared/dsph-examples}
       rm -rf /tmp/sphyrna-slip && mkdir -p /tmp/sphyrna-slip
-      "$bin" run cases/Poiseuille2D_mDBC_Def.xml /tmp/sphyrna-slip/p2d --gpu -q
-      { grep -E '^(Backend|Steps|Total runtime)' /tmp/sphyrna-slip/p2d/Run.out
-        "$bin" poiseuille cases/Poiseuille2D_mDBC_Def.xml /tmp/sphyrna-slip/p2d --z0 0 --gap 1e-3; } 2>&1 | tee "$out/slip-poiseuille2d.txt"
+      for c in Poiseuille2D_mDBC Couette2D_mDBC Poiseuille2D; do
+        lid=(); [[ $c == Couette2D_mDBC ]] && lid=(--lid 2.5e-5)
+        "$bin" run "cases/${c}_Def.xml" "/tmp/sphyrna-slip/$c" --gpu -q
+        { echo "== $c"; grep -E '^(Backend|Steps|Total runtime)' "/tmp/sphyrna-slip/$c/Run.out"
+          "$bin" poiseuille "cases/${c}_Def.xml" "/tmp/sphyrna-slip/$c" --z0 0 --gap 1e-3 "${lid[@]}"; }
+      done 2>&1 | tee "$out/slip-poiseuille.txt"
       EXAMPLES=$ex SOLVER_FLAGS=-mdbc_noslip OUT=/tmp/sphyrna-slip scripts/examples-timemax.sh "$bin" --gpu \
         "mdbc/02_Poiseuille/CasePoiseuilleHR" 2>&1 | tee "$out/slip-mdbc02.txt"
       "$bin" poiseuille "$ex/v5.2/mdbc/02_Poiseuille/CasePoiseuilleHR_Def.xml" \

@@ -1043,7 +1043,6 @@ fn floating_bodies_and_two_particles_a_node() {
 /// nothing inside, which `fillvoidpoint` fills (81 nodes). `matrixsave`/`matrixload` keep
 /// and restore the translation, `runlist times` repeats a list and `setmknextbound` takes the
 /// next mkbound: two rows of three 2 x 2 blocks, mkbound 2 to 7, the second row 0.5 m up.
-/// Variables set inside a list are refused (GenCase evaluates them as the list runs).
 #[test]
 fn beaches_void_fills_repeated_lists_and_saved_matrices() {
     let geometry = |extra: &str| {
@@ -1095,14 +1094,6 @@ fn beaches_void_fills_repeated_lists_and_saved_matrices() {
         "{p:?}"
     );
     let dir = base.parent().unwrap().parent().unwrap().to_path_buf();
-    let path = write_def(
-        "DamBreak2D_Def.xml",
-        &geometry(r#"<setvar w="1" />"#),
-        &dir,
-        "ListVar",
-    );
-    let e = gencase_error(&path, None);
-    assert!(e.contains("<setvar> inside a <list>"), "{e}");
     // Layers of a round shape are refused, not drawn as one.
     let path = write_def(
         "DamBreak2D_Def.xml",
@@ -1118,6 +1109,55 @@ fn beaches_void_fills_repeated_lists_and_saved_matrices() {
     let e = gencase_error(&path, None);
     assert!(e.contains("<layers> is not supported"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Variables set in a list take their values each time it runs, as GenCase runs the commands
+/// in order: a list drawing a bar of `w` nodes from `x0`, then moving `x0` past it and adding
+/// one to `w`, run three times from w = 1, draws bars of 1, 2 and 3 nodes (mkbound 0, 1, 2 at
+/// x = 0, 0.3 and 0.7 m); `exportvar` exports w as it stands then (4). `redraw mkbound="1"`
+/// gives bar 1 the current mk (5), and `redrawbox` under `setmkvoid` empties the nodes within
+/// its box (bar 2's last node, x = 0.9 m).
+#[test]
+fn variables_set_in_lists_and_redraws() {
+    let geometry = lattice_01(
+        3,
+        r##"
+            <list name="Bar">
+                <drawbox><boxfill>solid</boxfill><point x="#x0" y="-1" z="0" /><size x="#(w-1)*0.1" y="2" z="0" /></drawbox>
+                <setvar x0="x0+w*0.1+0.2" w="w+1" />
+                <setmknextbound next="true" />
+            </list>
+            <mainlist>
+                <newvar w="1" x0="0" />
+                <setmkbound mk="0" />
+                <runlist name="Bar" times="3" />
+                <exportvar vars="w" />
+                <setmkfluid mk="0" />
+                <drawbox><boxfill>solid</boxfill><point x="2" y="-1" z="1" /><size x="0" y="2" z="0" /></drawbox>
+                <setmkbound mk="5" />
+                <redraw mkbound="1" />
+                <setmkvoid />
+                <redrawbox><point x="0.85" y="-1" z="-0.1" /><size x="0.1" y="2" z="0.2" /></redrawbox>
+            </mainlist>
+"##,
+    );
+    let (c, _, base) = gencase_of("ListVars", &geometry);
+    let count = |mk: u32| c.blocks.iter().find(|b| b.mk == mk).map(|b| b.count);
+    assert_eq!(count(10), Some(1));
+    assert_eq!(count(11), None);
+    assert_eq!(count(12), Some(2));
+    assert_eq!(count(15), Some(2));
+    let xs = |mk: u32| -> Vec<f64> {
+        let b = c.blocks.iter().find(|b| b.mk == mk).unwrap();
+        (b.begin..b.begin + b.count)
+            .map(|i| c.particles.pos[i as usize][0])
+            .collect()
+    };
+    assert!((xs(15)[0] - 0.3).abs() < 1e-9 && (xs(15)[1] - 0.4).abs() < 1e-9);
+    assert!((xs(12)[0] - 0.7).abs() < 1e-9 && (xs(12)[1] - 0.8).abs() < 1e-9);
+    let xml = std::fs::read_to_string(base.with_extension("xml")).unwrap();
+    assert!(xml.contains(r#"<varnum name="w" value="4""#), "{xml}");
+    std::fs::remove_dir_all(base.parent().unwrap().parent().unwrap()).ok();
 }
 
 /// A definition saved in Latin-1 (a comment's "é" as the byte 0xE9, as some of DualSPHysics's
@@ -1149,8 +1189,10 @@ fn a_latin1_definition_is_read_and_passed_on() {
 /// particles on the polylines themselves, each segment in round(length / dp) equal intervals:
 /// 10 + 10 + 1 and 11 + 11 + 1; a free solid box from (0.52, 0.51) of 0.3 x 0.2 is its own
 /// lattice of 4 x 3 particles from that corner. Their lattice nodes stop the fill (72 nodes
-/// strictly inside the fill box, less the box's 12) and give way to them. A round shape in
-/// free mode is refused by name.
+/// strictly inside the fill box, less the box's 12) and give way to them. A free cylinder
+/// along y of radius 0.195 with a cover on the plane is GenCase's disc: ceil(1.95) = 2 rings
+/// at 0.0975 and 0.195 m of ceil(2 pi 0.975) = 7 and ceil(2 pi 1.95) = 13 particles, from +x.
+/// A cylinder along x, and a sphere, in free mode are refused by name.
 #[test]
 fn free_drawing_places_particles_on_the_shapes() {
     let geometry = |round: &str| {
@@ -1208,19 +1250,38 @@ fn free_drawing_places_particles_on_the_shapes() {
         !at([0.5, 0.0, 0.5]) && !at([0.1, 0.0, 0.0]),
         "lattice nodes given way"
     );
+    std::fs::remove_dir_all(base.parent().unwrap().parent().unwrap()).ok();
+    let disc = r#"<setmkbound mk="2" /><drawcylinder radius="0.195"><point x="2" y="0" z="1" /><point x="2" y="1" z="1" /></drawcylinder>"#;
+    let (c, _, base) = gencase_of("FreeDisc", &geometry(disc));
+    let b = c
+        .blocks
+        .iter()
+        .find(|b| b.mktype == 2 && b.kind == BlockKind::Fixed)
+        .unwrap();
+    assert_eq!(b.count, 7 + 13);
+    let on = |p: [f64; 3]| {
+        (b.begin..b.begin + b.count).any(|i| {
+            let q = c.particles.pos[i as usize];
+            (q[0] - p[0]).abs() < 1e-9 && (q[2] - p[2]).abs() < 1e-9
+        })
+    };
+    assert!(on([2.0975, 0.0, 1.0]) && on([2.195, 0.0, 1.0]) && !on([2.0, 0.0, 1.0]));
     let dir = base.parent().unwrap().parent().unwrap().to_path_buf();
-    let path = write_def(
-        "DamBreak2D_Def.xml",
-        &geometry(
-            r#"<drawcylinder radius="0.1"><point x="2" y="0" z="1" /><point x="2" y="1" z="1" /></drawcylinder>"#,
+    for (name, round, want) in [
+        (
+            "FreeAlongX",
+            r#"<drawcylinder radius="0.1"><point x="2" y="0" z="1" /><point x="2.5" y="0" z="1" /></drawcylinder>"#,
+            "only a cylinder along y",
         ),
-        &dir,
-        "FreeRound",
-    );
-    let e = gencase_error(&path, None);
-    assert!(
-        e.contains("drawcylinder") && e.contains("setfrdrawmode"),
-        "{e}"
-    );
+        (
+            "FreeSphere",
+            r#"<drawsphere radius="0.1"><point x="2" y="0" z="1" /></drawsphere>"#,
+            "setfrdrawmode",
+        ),
+    ] {
+        let path = write_def("DamBreak2D_Def.xml", &geometry(round), &dir, name);
+        let e = gencase_error(&path, None);
+        assert!(e.contains(want), "{e}");
+    }
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -211,8 +211,9 @@ fn mdbc2_no_slip_walls_give_the_poiseuille_profile() {
 
 /// A moving no-slip wall (mDBC2 on a moving body): Couette2D_mDBC's lid, set moving at v0 =
 /// 2.5e-5 m/s at t = 0, drives the channel's start-up within 1 % RMS of v0 of the series at
-/// every Part from 0.1125 s (0.45 % at 0.5625 s; DBC's moving lid 1.6 %); the layers next to
-/// the lid move at about v0, those next to the fixed wall at about 0.
+/// every Part from 0.1125 s, within 0.1 % at 0.5625 s (0.005 % with the ghost node's
+/// first-order velocity, 0.45 % with DualSPHysics's Shepard velocity; DBC's moving lid 1.6 %);
+/// the layers next to the lid move at about v0, those next to the fixed wall at about 0.
 #[test]
 fn a_moving_no_slip_wall_gives_the_couette_profile() {
     let v0 = 2.5e-5;
@@ -232,6 +233,7 @@ fn a_moving_no_slip_wall_gives_the_couette_profile() {
         assert!(p.rms < 0.01, "t {}: rms {}", p.time, p.rms);
     }
     let last = profile(files.last().unwrap(), &ch, 5e-5).unwrap();
+    assert!(last.rms < 1e-3, "t {}: rms {}", last.time, last.rms);
     let l = &last.layers;
     assert_eq!(l.len(), 20);
     assert!(

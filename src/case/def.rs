@@ -139,7 +139,8 @@ pub fn load_def(
     // GenCase's predefined variables (Dp, PosMin_x, ...) exist before the case's own
     // (`newvarcte`, `newvar`, `setvar`), which may use them; a definition whose dp or limits
     // use the case's variables has them collected first.
-    let uservars;
+    // `predefined` are the variables the geometry's commands start from.
+    let (uservars, predefined);
     let Definition {
         dp,
         pmin,
@@ -147,12 +148,15 @@ pub fn load_def(
         pref,
     } = match definition(&mut ctx, defn, dp_override) {
         Ok(d) => {
+            predefined = ctx.vars.clone();
             uservars = collect_vars(&mut ctx, casedef)?;
             d
         }
         Err(_) => {
             uservars = collect_vars(&mut ctx, casedef)?;
-            definition(&mut ctx, defn, dp_override)?
+            let d = definition(&mut ctx, defn, dp_override)?;
+            predefined = ctx.vars.clone();
+            d
         }
     };
     let data2d = pmin[1] == pmax[1];
@@ -211,6 +215,7 @@ pub fn load_def(
     let mut lat = Lattice::new(dp, pref, pmin, pmax, data2d).map_err(|e| ctx.err(defn, e))?;
     let g = generate(
         &ctx,
+        predefined,
         geometry,
         &mut lat,
         posy,

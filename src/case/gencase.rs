@@ -18,15 +18,18 @@
 //! `drawsphere`, `drawcylinder`, `drawellipsoid` (solid fill), `fillvoidpoint`,
 //! `setfrdrawmode` (free particles of `drawextrude` and `drawbox`: `super::free_draw`), `move`,
 //! `matrixreset`, `matrixsave` / `matrixload`, `setmknextbound` / `setmknextfluid`, `list` /
-//! `runlist` (`times`), `setactive drawpoints drawshapes`, `resetdraw`, `setshapemode` and
+//! `runlist` (`times`), `redraw` / `redrawbox` (with `mkbound` / `mkfluid`), `setactive
+//! drawpoints drawshapes`, `resetdraw`, `setshapemode` and
 //! `shapeout` (the shape files of `super::shapes`), `setnormalinvert` (the side the shapes
 //! face, for the boundary normals of `super::normals`), `abort`; the variables (`newvarcte`,
-//! `newvar`, `setvar`, `exportvar`) are evaluated before. Any other command is rejected with
-//! its name and line.
+//! `newvar`, `setvar`) as the commands run (a list's `setvar` each time it runs), their
+//! exports (`exportvar`) by `xml::collect_vars`. Any other command is rejected with its name
+//! and line.
 
+use super::expr::Vars;
 use super::free_draw::{BoxPart, FreeParticles};
 use super::shapes::{Matter, Shape, ShapeMode, ShapeOut, ShapeRecorder};
-use super::xml::{Ctx, Node, child, elements};
+use super::xml::{Ctx, Node, child, elements, runlist_times, set_vars};
 use super::{BlockKind, MkBlock, Particles};
 use crate::error::Result;
 use std::collections::{HashMap, VecDeque};
@@ -275,11 +278,13 @@ pub struct Generated {
 }
 
 /// Runs the geometry commands and returns the particles in id order (fixed, then moving, then
-/// fluid; each by mk, nodes in x-fastest order) with their blocks. `moving` lists the
-/// mkbound values of the moving bodies.
+/// fluid; each by mk, nodes in x-fastest order) with their blocks. `vars` are the variables
+/// before the definition's own (GenCase's predefined ones), which the variable commands set
+/// as they run. `moving` lists the mkbound values of the moving bodies.
 #[allow(clippy::too_many_arguments)]
 pub fn generate(
     ctx: &Ctx,
+    vars: Vars,
     geometry: Node,
     lat: &mut Lattice,
     posy: f64,
@@ -299,6 +304,11 @@ pub fn generate(
     }
     let main =
         child(commands, "mainlist").ok_or_else(|| ctx.err(commands, "missing <mainlist>"))?;
+    let mut ctx = Ctx {
+        path: ctx.path,
+        doc: ctx.doc,
+        vars,
+    };
     let mut st = State {
         mk: 0,
         posy,
@@ -313,7 +323,7 @@ pub fn generate(
         invert_normals: false,
         free: FreeParticles::default(),
     };
-    run_list(ctx, main, lat, &mut st, &lists)?;
+    run_list(&mut ctx, main, lat, &mut st, &lists)?;
 
     // Group nodes into blocks; a free shape's nodes give way to its free particles.
     let mut groups: HashMap<u32, Vec<[f64; 3]>> = HashMap::new();
@@ -379,7 +389,7 @@ pub fn generate(
 }
 
 fn run_list(
-    ctx: &Ctx,
+    ctx: &mut Ctx,
     list: Node,
     lat: &mut Lattice,
     st: &mut State,
@@ -416,9 +426,9 @@ fn run_list(
                     .shapeout(n.attribute("file").unwrap_or("").trim(), reset);
             }
             "normals" | "list" => {}
-            // Variables, evaluated in document order before the geometry runs, and their
-            // exports (`xml::collect_vars`).
-            "newvarcte" | "newvar" | "setvar" | "exportvar" => {}
+            // Variables, as the commands run; their exports are `xml::collect_vars`'s.
+            "newvarcte" | "newvar" | "setvar" => set_vars(ctx, n)?,
+            "exportvar" => {}
             // The definition's own checks: stop, with its text, when the condition holds.
             "abort" => {
                 let cond = n.attribute("if").unwrap_or("1").trim();
@@ -513,12 +523,9 @@ fn run_list(
                 if st.depth > 32 {
                     return Err(ctx.err(n, "runlist nested too deeply (recursive list?)"));
                 }
-                let times = ctx.num_or(n, "times", 1.0)?;
-                if !(times >= 0.0 && times.fract() == 0.0 && times <= 1e6) {
-                    return Err(ctx.err(n, "runlist times must be a whole number (0 to 1e6)"));
-                }
+                let times = runlist_times(ctx, n)?;
                 st.depth += 1;
-                for _ in 0..times as u32 {
+                for _ in 0..times {
                     run_list(ctx, *l, lat, st, lists)?;
                 }
                 st.depth -= 1;
@@ -549,6 +556,7 @@ fn run_list(
             "drawextrude" => draw_extrude(ctx, n, lat, st)?,
             "drawbeach" => draw_beach(ctx, n, lat, st)?,
             "fillvoidpoint" => fill_void_point(ctx, n, lat, st)?,
+            "redraw" | "redrawbox" => redraw(ctx, n, lat, st)?,
             other => {
                 return Err(ctx.err(
                     n,
@@ -571,7 +579,6 @@ const FREE_REFUSED: &[&str] = &[
     "drawpolygon",
     "drawprism",
     "drawsphere",
-    "drawcylinder",
     "drawellipsoid",
     "drawfilestl",
     "drawfilevtk",
@@ -823,6 +830,54 @@ fn fill_box(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &State) -> Result<()> {
         Some(mks) => v == 0 || (v & KIND_MASK == BOUND && !mks.contains(&(v & MK_MASK))),
     };
     flood_void(lat, lat.nearest(seed), st.mk, inside, passable);
+    Ok(())
+}
+
+/// `redraw` and `redrawbox`: the drawn nodes (those of `mkbound` or `mkfluid` alone, where
+/// either is given; `redrawbox`'s within its box, from its sides' nearest nodes) take the
+/// current mk, or are emptied under `setmkvoid` (mDBC 07 draws its shapes for the normals,
+/// then empties the lattice before drawing its particles).
+fn redraw(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &State) -> Result<()> {
+    if !lat.drawing {
+        return Ok(());
+    }
+    if !st.free.is_empty() {
+        return Err(ctx.err(
+            n,
+            "redraw after free particles were drawn (setfrdrawmode) is not supported",
+        ));
+    }
+    let mut selected: Vec<u32> = Vec::new();
+    for (attr, kind) in [("mkbound", BOUND), ("mkfluid", FLUID)] {
+        if let Some(list) = n.attribute(attr) {
+            let mks = super::xml::parse_mk_list(list).ok_or_else(|| {
+                ctx.err(
+                    n,
+                    format!("{attr}=\"{list}\" is not a list of values and ranges"),
+                )
+            })?;
+            selected.extend(mks.into_iter().map(|m| kind | m));
+        }
+    }
+    let range: Option<[(i64, i64); 3]> = if n.tag_name().name() == "redrawbox" {
+        let (a, b) = box_corners(ctx, n, st)?;
+        Some(std::array::from_fn(|k| lat.range(k, a[k], b[k])))
+    } else {
+        None
+    };
+    for j in 0..lat.nodes.len() {
+        let v = lat.nodes[j];
+        if v == 0 || !(selected.is_empty() || selected.contains(&v)) {
+            continue;
+        }
+        if let Some(r) = range {
+            let c = lat.index_of(j);
+            if !(0..3).all(|k| c[k] >= r[k].0 && c[k] <= r[k].1) {
+                continue;
+            }
+        }
+        lat.nodes[j] = st.mk;
+    }
     Ok(())
 }
 
@@ -1598,6 +1653,12 @@ fn draw_round(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &mut State) -> Result<(
     {
         return Err(ctx.err(n, "radius must be positive"));
     }
+    if lat.free_mode {
+        // `FREE_REFUSED` leaves only the cylinder here.
+        let disc = free_disc_section(lat, c, pts[1], radii[0], st.mode, st.posy)
+            .map_err(|m| ctx.err(n, m))?;
+        add_free(lat, st, disc);
+    }
     st.add_shape(match tag {
         "drawcylinder" => Shape::cylinder(st.matter(), c, pts[1], radii[0]),
         _ => Shape::ellipsoid(st.matter(), c, radii),
@@ -1675,6 +1736,52 @@ fn draw_round(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &mut State) -> Result<(
         }
     }
     Ok(())
+}
+
+/// The free particles of a cylinder from `a` to `b` of radius `r` in a 2-D case: its section
+/// by the plane, where its axis is normal to the plane and one of its covers lies on it (the
+/// cylinder of mDBC 05), is the disc drawn as GenCase 5.0 draws it (1,298 particles for
+/// r = 19.5 dp): ceil(r / dp) rings at radii k r / ceil(r / dp), k = 1 to ceil(r / dp), each of
+/// ceil(2 pi r_k / dp) particles from the +x direction, no centre. Other sections, 3-D
+/// cylinders and draw modes other than full are errors (their rules are not known).
+fn free_disc_section(
+    lat: &Lattice,
+    a: [f64; 3],
+    b: [f64; 3],
+    r: f64,
+    mode: DrawMode,
+    posy: f64,
+) -> std::result::Result<Vec<[f64; 3]>, String> {
+    if !lat.data2d {
+        return Err(
+            "drawcylinder in free drawing mode (setfrdrawmode) is supported in 2-D cases only"
+                .into(),
+        );
+    }
+    if mode != DrawMode::Full {
+        return Err("drawcylinder in free drawing mode is supported in draw mode full only".into());
+    }
+    let tol = 1e-9 * lat.dp.max(r);
+    let normal =
+        (a[0] - b[0]).abs() < tol && (a[2] - b[2]).abs() < tol && (a[1] - b[1]).abs() > tol;
+    let on_plane = (a[1] - posy).abs() < tol || (b[1] - posy).abs() < tol;
+    if !(normal && on_plane) {
+        return Err("drawcylinder in free drawing mode: only a cylinder along y with a cover on the case's plane (its section a disc) is supported".into());
+    }
+    let dp = lat.dp;
+    let rings = ((r / dp) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
+    let mut out = Vec::new();
+    for k in 1..=rings {
+        let rk = r * k as f64 / rings as f64;
+        let m = ((std::f64::consts::TAU * rk / dp) * (1.0 - 1e-12))
+            .ceil()
+            .max(1.0) as usize;
+        for i in 0..m {
+            let t = std::f64::consts::TAU * i as f64 / m as f64;
+            out.push([a[0] + rk * t.cos(), posy, a[2] + rk * t.sin()]);
+        }
+    }
+    Ok(out)
 }
 
 #[cfg(test)]

@@ -257,48 +257,86 @@ pub fn parse_mk_list(s: &str) -> Option<Vec<u32>> {
     Some(v)
 }
 
-/// Collects `<newvarcte name="value" …/>` variables (any depth under `node`, in document
-/// order), and returns those `<exportvar vars="a,b*">` exports (their values where it stands;
-/// sorted by name, each once), which GenCase writes into `Name.xml`'s `<uservars>`.
+/// Runs the variable commands (`newvarcte`, `newvar`, `setvar`) under `node` in the order
+/// GenCase runs them: document order, a `<list>`'s body only where a `<runlist>` runs it (as
+/// many `times` as it says, with the values of that moment), so that `ctx.vars` ends as the
+/// geometry leaves them (the values the sections after it read). Returns the `<exportvar
+/// vars="a,b*">` exports (their values where the export runs; sorted by name, each once),
+/// which GenCase writes into `Name.xml`'s `<uservars>`.
 pub fn collect_vars(ctx: &mut Ctx, node: Node) -> Result<Vec<(String, f64)>> {
+    let lists: std::collections::HashMap<&str, Node> = node
+        .descendants()
+        .filter(|n| n.is_element() && n.tag_name().name() == "list")
+        .filter_map(|n| Some((n.attribute("name")?, n)))
+        .collect();
     let mut exported: std::collections::BTreeMap<String, f64> = Default::default();
-    for n in node.descendants().filter(|n| n.is_element()) {
-        if n.tag_name().name() == "exportvar" {
-            let list = n
-                .attribute("vars")
-                .ok_or_else(|| ctx.err(n, "missing attribute vars"))?;
-            for pat in list.split(',').map(str::trim).filter(|p| !p.is_empty()) {
-                let found = ctx.vars.matching(pat);
-                if found.is_empty() {
-                    return Err(
-                        ctx.err(n, format!("exportvar: no numeric variable matches '{pat}'"))
-                    );
+    walk_vars(ctx, node, &lists, &mut exported, 0)?;
+    Ok(exported.into_iter().collect())
+}
+
+fn walk_vars(
+    ctx: &mut Ctx,
+    node: Node,
+    lists: &std::collections::HashMap<&str, Node>,
+    exported: &mut std::collections::BTreeMap<String, f64>,
+    depth: u32,
+) -> Result<()> {
+    for n in elements(node) {
+        match n.tag_name().name() {
+            "list" => {}
+            "runlist" => {
+                let name = n.attribute("name").unwrap_or("");
+                let l = *lists
+                    .get(name)
+                    .ok_or_else(|| ctx.err(n, format!("no <list name=\"{name}\">")))?;
+                if depth > 32 {
+                    return Err(ctx.err(n, "runlist nested too deeply (recursive list?)"));
                 }
-                exported.extend(found);
-            }
-        }
-        if matches!(n.tag_name().name(), "newvarcte" | "newvar" | "setvar") {
-            // Evaluated once, in document order: one in a list, which may run later or many
-            // times, would take the wrong value.
-            if n.ancestors().any(|a| a.tag_name().name() == "list") {
-                return Err(ctx.err(
-                    n,
-                    format!(
-                        "<{}> inside a <list>: variables set while lists run are not supported (set them in the mainlist)",
-                        n.tag_name().name()
-                    ),
-                ));
-            }
-            for a in n.attributes() {
-                if a.name().starts_with('_') || a.name() == "comment" {
-                    continue;
+                for _ in 0..runlist_times(ctx, n)? {
+                    walk_vars(ctx, l, lists, exported, depth + 1)?;
                 }
-                let v = ctx.eval_str(n, a.name(), a.value())?;
-                ctx.vars.set(a.name(), v);
             }
+            "exportvar" => {
+                let list = n
+                    .attribute("vars")
+                    .ok_or_else(|| ctx.err(n, "missing attribute vars"))?;
+                for pat in list.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+                    let found = ctx.vars.matching(pat);
+                    if found.is_empty() {
+                        return Err(
+                            ctx.err(n, format!("exportvar: no numeric variable matches '{pat}'"))
+                        );
+                    }
+                    exported.extend(found);
+                }
+            }
+            "newvarcte" | "newvar" | "setvar" => set_vars(ctx, n)?,
+            _ => walk_vars(ctx, n, lists, exported, depth)?,
         }
     }
-    Ok(exported.into_iter().collect())
+    Ok(())
+}
+
+/// A `<runlist>`'s `times` (1 by default): a whole number from 0 to 1e6.
+pub fn runlist_times(ctx: &Ctx, n: Node) -> Result<u32> {
+    let times = ctx.num_or(n, "times", 1.0)?;
+    if !(times >= 0.0 && times.fract() == 0.0 && times <= 1e6) {
+        return Err(ctx.err(n, "runlist times must be a whole number (0 to 1e6)"));
+    }
+    Ok(times as u32)
+}
+
+/// One `newvarcte`, `newvar` or `setvar`: each attribute (but `comment` and `_`-prefixed
+/// ones) a variable set to its value, evaluated with the variables set before it.
+pub fn set_vars(ctx: &mut Ctx, n: Node) -> Result<()> {
+    for a in n.attributes() {
+        if a.name().starts_with('_') || a.name() == "comment" {
+            continue;
+        }
+        let v = ctx.eval_str(n, a.name(), a.value())?;
+        ctx.vars.set(a.name(), v);
+    }
+    Ok(())
 }
 
 #[cfg(test)]
