@@ -75,6 +75,8 @@
                         <point x="#-0.02+Dp" y="0" z="#-0.02+Dp" />
                         <size x="#0.04-2*Dp" y="0" z="#0.04-2*Dp" />
                     </drawbox>
+                    <!-- The drop as the nodes inside its shape (drawn full, a shape also takes the nodes within 0.65 dp outside it) -->
+                    <setdrawmode mode="solid" />
                     <setmkfluid mk="1" />
                     <drawsphere radius="0.01">
                         <point x="0" y="0" z="0" />

@@ -58,6 +58,8 @@
                         <point x="#0.0+Dp" y="0" z="#0.0+Dp" />
                         <size x="#1.0-2*Dp" y="0" z="#1.0-2*Dp" />
                     </drawbox>
+                    <!-- The drop as the nodes inside its shape (drawn full, a shape also takes the nodes within 0.65 dp outside it) -->
+                    <setdrawmode mode="solid" />
                     <setmkfluid mk="1" />
                     <drawellipsoid>
                         <point x="0.5" y="0" z="0.5" />

@@ -71,6 +71,31 @@ fn dp_override_scales_the_counts() {
     assert!((c.constants.mass_fluid - 0.4).abs() < 1e-12);
 }
 
+/// The shipped drops are the nodes inside their shapes (drawn in mode solid): the oscillating
+/// droplet's ellipse of semi-axes 0.22 and 0.1818 m at dp 0.01 holds 1,261 particles, each
+/// inside it, so that Lamb's period of the nominal shape is the reference (drawn full, the
+/// nodes within 0.65 dp outside it make it 1,337 and the period 5 % longer).
+#[test]
+fn the_shipped_drops_are_the_nodes_inside_their_shapes() {
+    let path = case_path("OscillatingDroplet2D_Def.xml");
+    let ov = Overrides {
+        dp: Some(0.01),
+        ..Default::default()
+    };
+    let c = case::load(&path, &ov).unwrap();
+    let drop = c
+        .blocks
+        .iter()
+        .find(|b| b.kind == BlockKind::Fluid && b.mktype == 1)
+        .unwrap();
+    assert_eq!(drop.count, 1261);
+    for i in drop.begin..drop.begin + drop.count {
+        let p = c.particles.pos[i as usize];
+        let q = ((p[0] - 0.5) / 0.22).powi(2) + ((p[2] - 0.5) / 0.1818181818).powi(2);
+        assert!(q <= 1.0 + 1e-9, "{p:?} outside the ellipse");
+    }
+}
+
 #[test]
 fn still_tank_and_spheric2_counts() {
     let c = case::load(&case_path("StillTank2D_Def.xml"), &Overrides::default()).unwrap();
