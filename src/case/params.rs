@@ -308,9 +308,15 @@ impl Params {
             match key {
                 "StepAlgorithm" => algo = iv()?,
                 "VerletSteps" => {
+                    // 0: every step the Euler step, as DualSPHysics counts them (mDBC 05 sets it
+                    // beside StepAlgorithm 2, where it does nothing).
                     verlet_steps = match iv()? {
-                        k @ 1..=1_000_000 => k as u32,
-                        k => return Err(ctx.err(n, format!("VerletSteps={k}: must be 1 or more"))),
+                        k @ 0..=1_000_000 => k as u32,
+                        k => {
+                            return Err(
+                                ctx.err(n, format!("VerletSteps={k}: must be 0 to 1000000"))
+                            );
+                        }
                     }
                 }
                 "Kernel" => {

@@ -14,7 +14,7 @@ pub struct Special {
     pub damping: Vec<DampingZone>,
     pub gauges: Vec<Gauge>,
     /// `<initialize>`'s boundary normal planes (mDBC only).
-    pub initialize: Vec<super::initialize::NormalPlane>,
+    pub initialize: Vec<super::initialize::NormalOp>,
 }
 
 /// What the gauge defaults depend on.
