@@ -29,7 +29,7 @@
 use super::expr::Vars;
 use super::free_draw::{BoxPart, FreeParticles};
 use super::shapes::{Matter, Shape, ShapeMode, ShapeOut, ShapeRecorder};
-use super::xml::{Ctx, Node, child, elements, runlist_times, set_vars};
+use super::xml::{Ctx, Lists, Node, child, elements, named_lists, runlist_target, set_vars};
 use super::{BlockKind, MkBlock, Particles};
 use crate::error::Result;
 use std::collections::{HashMap, VecDeque};
@@ -296,12 +296,7 @@ pub fn generate(
 ) -> Result<Generated> {
     let commands =
         child(geometry, "commands").ok_or_else(|| ctx.err(geometry, "missing <commands>"))?;
-    let mut lists = HashMap::new();
-    for l in elements(commands).filter(|n| n.tag_name().name() == "list") {
-        if let Some(name) = l.attribute("name") {
-            lists.insert(name.to_string(), l);
-        }
-    }
+    let lists = named_lists(commands);
     let main =
         child(commands, "mainlist").ok_or_else(|| ctx.err(commands, "missing <mainlist>"))?;
     let mut ctx = Ctx {
@@ -393,7 +388,7 @@ fn run_list(
     list: Node,
     lat: &mut Lattice,
     st: &mut State,
-    lists: &HashMap<String, Node>,
+    lists: &Lists,
 ) -> Result<()> {
     for n in elements(list) {
         let tag = n.tag_name().name();
@@ -516,17 +511,10 @@ fn run_list(
                 st.block_shift.insert(kind | mk, ctx.xyz(n)?);
             }
             "runlist" => {
-                let name = n.attribute("name").unwrap_or("");
-                let l = lists
-                    .get(name)
-                    .ok_or_else(|| ctx.err(n, format!("no <list name=\"{name}\">")))?;
-                if st.depth > 32 {
-                    return Err(ctx.err(n, "runlist nested too deeply (recursive list?)"));
-                }
-                let times = runlist_times(ctx, n)?;
+                let (l, times) = runlist_target(ctx, n, lists, st.depth)?;
                 st.depth += 1;
                 for _ in 0..times {
-                    run_list(ctx, *l, lat, st, lists)?;
+                    run_list(ctx, l, lat, st, lists)?;
                 }
                 st.depth -= 1;
             }
@@ -859,24 +847,25 @@ fn redraw(ctx: &Ctx, n: Node, lat: &mut Lattice, st: &State) -> Result<()> {
             selected.extend(mks.into_iter().map(|m| kind | m));
         }
     }
-    let range: Option<[(i64, i64); 3]> = if n.tag_name().name() == "redrawbox" {
+    // The box's nodes (`redrawbox`), else every node.
+    let nodes: Box<dyn Iterator<Item = usize>> = if n.tag_name().name() == "redrawbox" {
         let (a, b) = box_corners(ctx, n, st)?;
-        Some(std::array::from_fn(|k| lat.range(k, a[k], b[k])))
-    } else {
-        None
-    };
-    for j in 0..lat.nodes.len() {
-        let v = lat.nodes[j];
-        if v == 0 || !(selected.is_empty() || selected.contains(&v)) {
-            continue;
-        }
-        if let Some(r) = range {
-            let c = lat.index_of(j);
-            if !(0..3).all(|k| c[k] >= r[k].0 && c[k] <= r[k].1) {
-                continue;
+        let r: [(i64, i64); 3] = std::array::from_fn(|k| lat.clip(k, lat.range(k, a[k], b[k])));
+        let mut in_box = Vec::new();
+        for z in r[2].0..=r[2].1 {
+            for y in r[1].0..=r[1].1 {
+                in_box.extend((r[0].0..=r[0].1).filter_map(|x| lat.idx([x, y, z])));
             }
         }
-        lat.nodes[j] = st.mk;
+        Box::new(in_box.into_iter())
+    } else {
+        Box::new(0..lat.nodes.len())
+    };
+    for j in nodes {
+        let v = lat.nodes[j];
+        if v != 0 && (selected.is_empty() || selected.contains(&v)) {
+            lat.nodes[j] = st.mk;
+        }
     }
     Ok(())
 }

@@ -264,11 +264,10 @@ pub fn parse_mk_list(s: &str) -> Option<Vec<u32>> {
 /// vars="a,b*">` exports (their values where the export runs; sorted by name, each once),
 /// which GenCase writes into `Name.xml`'s `<uservars>`.
 pub fn collect_vars(ctx: &mut Ctx, node: Node) -> Result<Vec<(String, f64)>> {
-    let lists: std::collections::HashMap<&str, Node> = node
-        .descendants()
-        .filter(|n| n.is_element() && n.tag_name().name() == "list")
-        .filter_map(|n| Some((n.attribute("name")?, n)))
-        .collect();
+    let lists = child(node, "geometry")
+        .and_then(|g| child(g, "commands"))
+        .map(named_lists)
+        .unwrap_or_default();
     let mut exported: std::collections::BTreeMap<String, f64> = Default::default();
     walk_vars(ctx, node, &lists, &mut exported, 0)?;
     Ok(exported.into_iter().collect())
@@ -277,22 +276,16 @@ pub fn collect_vars(ctx: &mut Ctx, node: Node) -> Result<Vec<(String, f64)>> {
 fn walk_vars(
     ctx: &mut Ctx,
     node: Node,
-    lists: &std::collections::HashMap<&str, Node>,
+    lists: &Lists,
     exported: &mut std::collections::BTreeMap<String, f64>,
-    depth: u32,
+    depth: usize,
 ) -> Result<()> {
     for n in elements(node) {
         match n.tag_name().name() {
             "list" => {}
             "runlist" => {
-                let name = n.attribute("name").unwrap_or("");
-                let l = *lists
-                    .get(name)
-                    .ok_or_else(|| ctx.err(n, format!("no <list name=\"{name}\">")))?;
-                if depth > 32 {
-                    return Err(ctx.err(n, "runlist nested too deeply (recursive list?)"));
-                }
-                for _ in 0..runlist_times(ctx, n)? {
+                let (l, times) = runlist_target(ctx, n, lists, depth)?;
+                for _ in 0..times {
                     walk_vars(ctx, l, lists, exported, depth + 1)?;
                 }
             }
@@ -317,13 +310,37 @@ fn walk_vars(
     Ok(())
 }
 
-/// A `<runlist>`'s `times` (1 by default): a whole number from 0 to 1e6.
-pub fn runlist_times(ctx: &Ctx, n: Node) -> Result<u32> {
+/// The named `<list>`s of a `<commands>`, by name.
+pub type Lists<'a, 'i> = std::collections::HashMap<&'a str, Node<'a, 'i>>;
+
+/// The `<list name>`s of `commands` (the active ones, as the commands run them).
+pub fn named_lists<'a, 'i>(commands: Node<'a, 'i>) -> Lists<'a, 'i> {
+    elements(commands)
+        .filter(|n| n.tag_name().name() == "list")
+        .filter_map(|n| Some((n.attribute("name")?, n)))
+        .collect()
+}
+
+/// The list a `<runlist>` at nesting `depth` runs and its `times` (1 by default, a whole
+/// number from 0 to 1e6); an error for a list not defined, or nested more than 32 deep.
+pub fn runlist_target<'a, 'i>(
+    ctx: &Ctx,
+    n: Node,
+    lists: &Lists<'a, 'i>,
+    depth: usize,
+) -> Result<(Node<'a, 'i>, u32)> {
+    let name = n.attribute("name").unwrap_or("");
+    let l = *lists
+        .get(name)
+        .ok_or_else(|| ctx.err(n, format!("no <list name=\"{name}\">")))?;
+    if depth > 32 {
+        return Err(ctx.err(n, "runlist nested too deeply (recursive list?)"));
+    }
     let times = ctx.num_or(n, "times", 1.0)?;
     if !(times >= 0.0 && times.fract() == 0.0 && times <= 1e6) {
         return Err(ctx.err(n, "runlist times must be a whole number (0 to 1e6)"));
     }
-    Ok(times as u32)
+    Ok((l, times as u32))
 }
 
 /// One `newvarcte`, `newvar` or `setvar`: each attribute (but `comment` and `_`-prefixed

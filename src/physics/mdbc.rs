@@ -551,10 +551,6 @@ mod tests {
         );
     }
 
-    /// A fluid at rest with a linear hydrostatic density: the ghost node's first-order density
-    /// is that of the field at the ghost node, and the pressure clone moves it to the boundary
-    /// particle along g; a wall with no fluid in reach switches off with rho0 and its own
-    /// tangential velocity.
     /// Calls `pair(r_gj, W, F, z_j)` for the 2-D fluid lattice above a wall at z = 0 (nodes at
     /// x = i dp, z = (k + 1/2) dp) within 2h of `ghost`.
     fn over_fluid_above_a_wall(
@@ -576,6 +572,10 @@ mod tests {
         }
     }
 
+    /// A fluid at rest with a linear hydrostatic density: the ghost node's first-order density
+    /// is that of the field at the ghost node, and the pressure clone moves it to the boundary
+    /// particle along g; a wall with no fluid in reach switches off with rho0 and its own
+    /// tangential velocity.
     #[test]
     fn mdbc2_hydrostatic_wall_and_a_dry_one() {
         let dp = 0.01f32;
